@@ -1,0 +1,61 @@
+cmake_minimum_required(VERSION 3.25)
+project(formation VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(FORMATION_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FORMATION_BUILD_TESTS "Build the tests" ON)
+option(FORMATION_BUILD_BENCH "Build the benchmarks" ON)
+
+# Determinism: no fused multiply-add contraction, so results do not depend
+# on which instructions the compiler picks.
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Werror -ffp-contract=off)
+if(FORMATION_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+
+# One target per layer; each links only the layers above it (DESIGN.md),
+# so a forbidden include fails to link.
+function(formation_layer name)
+  cmake_parse_arguments(L "" "" "DEPS" ${ARGN})
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${name}/*.cpp)
+  add_library(formation_${name} STATIC ${srcs})
+  target_include_directories(formation_${name} PUBLIC ${CMAKE_SOURCE_DIR}/include PRIVATE ${CMAKE_SOURCE_DIR}/src)
+  target_link_libraries(formation_${name} PUBLIC ${L_DEPS})
+  add_library(formation::${name} ALIAS formation_${name})
+endfunction()
+
+formation_layer(geometry)
+formation_layer(world DEPS formation::geometry PkgConfig::CAIRO)
+formation_layer(robot DEPS formation::geometry)
+formation_layer(sensing DEPS formation::world formation::robot)
+formation_layer(control DEPS formation::geometry)
+formation_layer(sim DEPS formation::sensing formation::control)
+formation_layer(scenario DEPS formation::sim yaml-cpp fmt::fmt)
+target_compile_definitions(formation_scenario PRIVATE FORMATION_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios")
+formation_layer(io DEPS formation::sim nlohmann_json::nlohmann_json fmt::fmt)
+formation_layer(render DEPS formation::sim PkgConfig::CAIRO)
+
+add_executable(formation apps/formation/main.cpp)
+target_link_libraries(formation PRIVATE formation::scenario formation::io formation::render CLI11::CLI11 fmt::fmt)
+target_include_directories(formation PRIVATE ${CMAKE_SOURCE_DIR}/apps)
+
+if(FORMATION_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(FORMATION_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

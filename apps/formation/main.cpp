@@ -1,0 +1,294 @@
+// The formation command line: thin wiring of scenario, sim, io and render.
+
+#include <sys/resource.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fmt/format.h>
+#include <string>
+#include <vector>
+
+#include "formation/control/param_table.hpp"
+#include "formation/io/trajectory_writer.hpp"
+#include "formation/render/final_image.hpp"
+#include "formation/scenario/scenario.hpp"
+
+namespace fs = std::filesystem;
+using formation::scenario::Override;
+using formation::scenario::ScenarioError;
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitInternal = 1;
+constexpr int kExitBadInput = 2;
+
+// Errors at the command line boundary: reported on stderr, exit 2.
+struct UsageError {
+  std::string message;
+};
+
+fs::path resolve_or_throw(const std::string& arg) {
+  auto path = formation::scenario::resolve(arg);
+  if (!path) {
+    throw ScenarioError({{arg, 0, 0, "no such scenario file, nor a bundled scenario of that name (see list-scenarios)"}});
+  }
+  return *path;
+}
+
+std::vector<Override> parse_overrides(const std::vector<std::string>& sets) {
+  std::vector<Override> out;
+  for (const std::string& s : sets) {
+    auto o = formation::scenario::parse_override(s);
+    if (!o) throw ScenarioError({{"--set " + s, 0, 0, "expected KEY=VALUE, e.g. --set sim.max_time=60"}});
+    out.push_back(*o);
+  }
+  return out;
+}
+
+std::int64_t peak_rss_bytes() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<std::int64_t>(u.ru_maxrss) * 1024;  // Linux reports KiB
+}
+
+formation::render::Scene make_scene(const formation::sim::Simulation& sim, const std::string& title,
+                                    std::vector<std::vector<formation::geometry::Pose2>> trails) {
+  formation::render::Scene scene;
+  scene.world = &sim.world();
+  scene.time_s = sim.time();
+  scene.title = title;
+  for (std::size_t id = 0; id < sim.robot_count(); ++id) {
+    scene.robots.push_back({sim.name(id), sim.role(id), sim.model(id).radius_m, std::move(trails[id])});
+    if (const auto& g = sim.goal(id)) {
+      const bool seen = std::any_of(scene.goals.begin(), scene.goals.end(), [&](const auto& m) {
+        return m.position == g->position && m.tolerance_m == g->tolerance_m;
+      });
+      if (!seen) scene.goals.push_back({g->position, g->tolerance_m});
+    }
+  }
+  return scene;
+}
+
+struct RunOptions {
+  std::string scenario;
+  std::string out;
+  std::optional<std::uint64_t> seed;
+  std::vector<std::string> sets;
+  int record_every = 1;
+  bool no_trajectory = false;
+  bool quiet = false;
+};
+
+int run_command(const RunOptions& opt) {
+  const fs::path file = resolve_or_throw(opt.scenario);
+  auto overrides = parse_overrides(opt.sets);
+  if (opt.seed) overrides.push_back({"seed", std::to_string(*opt.seed)});
+  const formation::scenario::Scenario scn = formation::scenario::load(file, overrides);
+  if (!opt.quiet) {
+    for (const auto& w : scn.warnings) fmt::print(stderr, "{}\n", formation::scenario::format(w, "warning"));
+  }
+  const fs::path out = opt.out.empty() ? fs::path("out") / scn.name : fs::path(opt.out);
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) throw UsageError{fmt::format("cannot create output directory '{}': {}", out.string(), ec.message())};
+
+  auto sim = formation::scenario::make_simulation(scn);
+  std::optional<formation::io::TrajectoryWriter> traj;
+  if (!opt.no_trajectory) {
+    traj.emplace((out / "trajectory.csv").string(), opt.record_every);
+    if (!traj->ok()) throw UsageError{traj->error()};
+  }
+  // Trails for the picture: every step for small teams, thinned for big ones.
+  const std::size_t n = sim->robot_count();
+  const std::int64_t trail_every = n <= 100 ? 1 : 10;
+  std::vector<std::vector<formation::geometry::Pose2>> trails(n);
+  for (std::size_t id = 0; id < n; ++id) trails[id].push_back(sim->poses()[id]);
+
+  const auto start = std::chrono::steady_clock::now();
+  while (!sim->done()) {
+    sim->step();
+    if (traj) traj->after_step(*sim);
+    if (sim->tick() % trail_every == 0 || sim->done()) {
+      for (std::size_t id = 0; id < n; ++id) trails[id].push_back(sim->poses()[id]);
+    }
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (traj) {
+    traj->finish(*sim);
+    if (!traj->ok()) throw UsageError{traj->error()};
+  }
+  if (auto err = formation::io::write_metrics_json(*sim, scn.name, wall, (out / "metrics.json").string()); !err.empty()) {
+    throw UsageError{err};
+  }
+  const auto scene = make_scene(*sim, scn.name, std::move(trails));
+  if (auto err = formation::render::write_png(scene, (out / "final.png").string()); !err.empty()) {
+    throw UsageError{err};
+  }
+  if (!opt.quiet) {
+    const auto& m = sim->metrics();
+    fmt::print("{}: {} after {:.1f} s ({} steps, {:.3f} s wall): arrived {}/{}, collisions {} obstacle / {} robot\n",
+               scn.name, *sim->stop_reason(), sim->time(), sim->tick(), wall, m.arrived_count, n,
+               m.obstacle_collisions, m.robot_collisions);
+    fmt::print("  outputs in {}/ (metrics.json{}, final.png)\n", out.string(), traj ? ", trajectory.csv" : "");
+  }
+  return kExitOk;
+}
+
+int validate_command(const std::string& arg) {
+  const fs::path file = resolve_or_throw(arg);
+  const auto scn = formation::scenario::load(file);
+  for (const auto& w : scn.warnings) fmt::print(stderr, "{}\n", formation::scenario::format(w, "warning"));
+  fmt::print("{}: ok: '{}', {} robot{}, {} obstacle{}, controller {}\n", file.string(), scn.name, scn.robots.size(),
+             scn.robots.size() == 1 ? "" : "s", scn.polygons.size() + scn.circles.size(),
+             scn.polygons.size() + scn.circles.size() == 1 ? "" : "s", scn.controller.type);
+  return kExitOk;
+}
+
+int list_command() {
+  const auto all = formation::scenario::list_bundled();
+  std::size_t width = 0;
+  for (const auto& b : all) width = std::max(width, b.name.size());
+  for (const auto& b : all) fmt::print("{:<{}}  {}\n", b.name, width, b.description);
+  if (all.empty()) fmt::print(stderr, "no bundled scenarios under {}\n", formation::scenario::bundled_dir().string());
+  return kExitOk;
+}
+
+template <class P>
+void print_fields(std::span<const formation::control::ParamField<P>> fields) {
+  const P defaults{};
+  for (const auto& f : fields) {
+    const std::string value = std::visit([&defaults](auto member) { return fmt::format("{}", defaults.*member); },
+                                         f.member);
+    fmt::print("  {:<20} {:>8}  {:<8} {}\n", f.key, value, f.unit, f.doc);
+  }
+}
+
+int params_command(const std::string& type) {
+  if (type == "velocity_potential") {
+    print_fields(formation::control::velocity_potential_fields());
+  } else if (type == "apf") {
+    print_fields(formation::control::apf_fields());
+  } else {
+    throw UsageError{fmt::format("unknown controller '{}' (velocity_potential | apf)", type)};
+  }
+  return kExitOk;
+}
+
+struct BenchOptions {
+  std::size_t robots = 0;  // 0: the scenario's own
+  std::int64_t steps = 2000;
+  int threads = 1;
+  std::string world = "concave";
+  bool json = false;
+};
+
+int bench_command(const BenchOptions& opt) {
+  const std::string name = "thesis/ch8-" + opt.world;
+  const auto resolved = formation::scenario::resolve(name);
+  const fs::path file = resolved ? *resolved : resolve_or_throw(opt.world);
+  auto scn = formation::scenario::load(file);
+  if (opt.robots != 0 && opt.robots != scn.robots.size()) {
+    const auto ext = scn.make_world().extent();
+    const std::string region = fmt::format("{{min: [{}, {}], max: [{}, {}]}}", ext.min.x, ext.min.y, ext.max.x, ext.max.y);
+    scn = formation::scenario::load(
+        file, {{"robots", fmt::format("[{{count: {}, region: {}, yaw: random}}]", opt.robots, region)}});
+  }
+  if (opt.threads != 1) fmt::print(stderr, "bench: stepping is single-threaded in this version; --threads {} ignored\n", opt.threads);
+  // Step time only: a finished run is rebuilt outside the timed part.
+  double wall = 0.0;
+  std::uint64_t rays = 0;
+  std::int64_t done_steps = 0;
+  auto sim = formation::scenario::make_simulation(scn);
+  while (done_steps < opt.steps) {
+    if (sim->done()) {
+      rays += sim->rays_cast();
+      sim = formation::scenario::make_simulation(scn);
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    std::int64_t k = 0;
+    for (; k < opt.steps - done_steps && !sim->done(); ++k) sim->step();
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    done_steps += k;
+  }
+  rays += sim->rays_cast();
+  const double robot_steps = static_cast<double>(done_steps) * static_cast<double>(scn.robots.size());
+  const double rps = wall > 0.0 ? robot_steps / wall : 0.0;
+  const double rays_ps = wall > 0.0 ? static_cast<double>(rays) / wall : 0.0;
+  if (opt.json) {
+    fmt::print(
+        "{{\"robots\": {}, \"steps\": {}, \"threads\": 1, \"world\": \"{}\", \"wall_time\": {:.6f}, "
+        "\"robot_steps_per_s\": {:.1f}, \"rays_per_s\": {:.1f}, \"us_per_robot_step\": {:.3f}, \"peak_rss_bytes\": {}}}\n",
+        scn.robots.size(), done_steps, opt.world, wall, rps, rays_ps, rps > 0 ? 1e6 / rps : 0.0, peak_rss_bytes());
+  } else {
+    fmt::print("robots {}  steps {}  world {}  wall {:.3f} s\n", scn.robots.size(), done_steps, opt.world, wall);
+    fmt::print("robot_steps_per_s {:.1f}  ({:.3f} us per robot-step)\n", rps, rps > 0 ? 1e6 / rps : 0.0);
+    fmt::print("rays_per_s {:.1f}\npeak_rss_bytes {}\n", rays_ps, peak_rss_bytes());
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"formation: navigation, formations and swarms of differential-drive robots"};
+  app.require_subcommand(1);
+  app.set_help_all_flag("--help-all", "all subcommands' help");
+
+  RunOptions run;
+  auto* run_cmd = app.add_subcommand("run", "run a scenario and write metrics.json, trajectory.csv and final.png");
+  run_cmd->add_option("scenario", run.scenario, "scenario file, or a bundled name such as thesis/ch8-concave")
+      ->required();
+  run_cmd->add_option("--out", run.out, "output directory (default out/<scenario name>)");
+  run_cmd->add_option("--seed", run.seed, "seed for every random choice (overrides the scenario's)");
+  run_cmd->add_option("--set", run.sets, "override a scenario key: KEY=VALUE, the value read as YAML")
+      ->allow_extra_args(false);
+  run_cmd->add_option("--record-every", run.record_every, "keep every K-th step in trajectory.csv")
+      ->check(CLI::Range(1, 1000000));
+  run_cmd->add_flag("--no-trajectory", run.no_trajectory, "do not write trajectory.csv");
+  run_cmd->add_flag("--quiet", run.quiet, "print nothing on success");
+
+  std::string validate_arg;
+  auto* validate_cmd = app.add_subcommand("validate", "check a scenario file and report every error");
+  validate_cmd->add_option("scenario", validate_arg, "scenario file or bundled name")->required();
+
+  auto* list_cmd = app.add_subcommand("list-scenarios", "list the bundled scenarios");
+
+  std::string params_type;
+  auto* params_cmd = app.add_subcommand("params", "list a controller's parameters with units and defaults");
+  params_cmd->add_option("controller", params_type, "velocity_potential | apf")->required();
+
+  BenchOptions bench;
+  auto* bench_cmd = app.add_subcommand("bench", "time the sense-decide-act step");
+  bench_cmd->add_option("--robots", bench.robots, "robots (default: the scenario's)")->check(CLI::Range(1, 10000000));
+  bench_cmd->add_option("--steps", bench.steps, "steps to time")->check(CLI::Range(1, 100000000));
+  bench_cmd->add_option("--threads", bench.threads, "worker threads")->check(CLI::Range(1, 1024));
+  bench_cmd->add_option("--world", bench.world, "a ch8 world (no-obstacles, one-obstacle, concave, narrow-passage) or a scenario file");
+  bench_cmd->add_flag("--json", bench.json, "print a JSON object");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kExitOk : kExitBadInput;
+  }
+  try {
+    if (*run_cmd) return run_command(run);
+    if (*validate_cmd) return validate_command(validate_arg);
+    if (*list_cmd) return list_command();
+    if (*params_cmd) return params_command(params_type);
+    if (*bench_cmd) return bench_command(bench);
+  } catch (const ScenarioError& e) {
+    for (const auto& d : e.diagnostics()) fmt::print(stderr, "{}\n", formation::scenario::format(d));
+    return kExitBadInput;
+  } catch (const UsageError& e) {
+    fmt::print(stderr, "formation: error: {}\n", e.message);
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "formation: internal error: {}\n", e.what());
+    return kExitInternal;
+  }
+  return kExitInternal;
+}

@@ -1,0 +1,49 @@
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string_view>
+#include <vector>
+
+#include "formation/geometry/pose2.hpp"
+
+namespace formation::control {
+
+/// One range reading as a controller sees it, in the robot frame.
+struct RangeObservation {
+  geometry::Vec2 mount;     ///< sensor position in the robot frame [m]
+  double bearing_rad = 0.0; ///< sensor axis in the robot frame [rad], CCW from forward
+  double range_m = 0.0;     ///< measured range from the sensor [m]
+  double max_range_m = 0.0; ///< the sensor's maximum range [m]
+  bool hit = false;         ///< false: nothing within max range
+};
+
+/// Everything a controller may know, as plain data: the simulator fills it
+/// from its sensors, the hardware backend from its packets.
+struct Observation {
+  double time_s = 0.0;                  ///< time since the start [s]
+  double dt_s = 0.1;                    ///< control period [s]; > 0
+  geometry::Pose2 pose;                 ///< the robot's pose in the world frame
+  std::optional<geometry::Vec2> goal;   ///< goal position [m], if it has one
+  double goal_tolerance_m = 0.1;        ///< arrival distance [m]
+  std::vector<RangeObservation> ranges; ///< one per sensor
+};
+
+/// A unicycle command: forward speed [m/s] and turn rate [rad/s, CCW].
+struct Command {
+  double v = 0.0;
+  double omega = 0.0;
+};
+
+/// A controller: an observation in, a command out. One instance per robot;
+/// it may keep state between calls (a chosen turning side, say).
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  /// The command for the coming control period.
+  virtual Command decide(const Observation& obs) = 0;
+  /// The controller's type name as in scenario files.
+  virtual std::string_view type() const = 0;
+};
+
+}  // namespace formation::control

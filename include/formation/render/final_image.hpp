@@ -1,0 +1,71 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "formation/geometry/pose2.hpp"
+#include "formation/geometry/vec2.hpp"
+#include "formation/world/world.hpp"
+
+namespace formation::render {
+
+/// One robot's run as drawn: its trail and, at the trail's end, its footprint.
+struct RobotTrack {
+  /// Robot name, as in the scenario.
+  std::string name;
+  /// "leader" is drawn red, "follower" blue; robots of any other role
+  /// ("navigator", ...) take the colours of a small palette in scene order.
+  std::string role;
+  /// Footprint radius [m]; > 0.
+  double radius_m = 0.0;
+  /// The trail in time order, world frame [m, rad]; the last is the final pose.
+  /// A track with no poses is not drawn; non-finite poses are skipped.
+  std::vector<geometry::Pose2> poses;
+};
+
+/// A goal as drawn: a diamond at the position and a circle of the tolerance.
+struct GoalMark {
+  /// Goal position, world frame [m].
+  geometry::Vec2 position;
+  /// Arrival tolerance [m]; >= 0 (0 draws no circle).
+  double tolerance_m = 0.0;
+};
+
+/// Everything a picture of a finished run shows, as plain data, so it can be
+/// filled from a live simulation or from recorded files alike.
+struct Scene {
+  /// The static world; not owned, must be non-null and outlive the call.
+  const world::World* world = nullptr;
+  /// The robots, in id order.
+  std::vector<RobotTrack> robots;
+  /// Distinct goals; the caller removes duplicates (a shared goal is drawn once).
+  std::vector<GoalMark> goals;
+  /// Time stamp printed on the picture [s].
+  double time_s = 0.0;
+  /// Printed in the top-left corner, e.g. the scenario name; may be empty.
+  std::string title;
+};
+
+/// Picture size and framing.
+struct ImageOptions {
+  /// Largest image width [px]; in [1, 32767].
+  int width_px = 1000;
+  /// Largest image height [px]; in [1, 32767].
+  int max_height_px = 1000;
+  /// Free space around the view box [m]; >= 0.
+  double margin_m = 0.5;
+};
+
+/// Writes the scene as a PNG at path; returns an error message naming the
+/// path on failure, an empty string on success.
+/// The view box is the world's bounds if it has any, else the box around all
+/// obstacles, goals and trails, grown by margin_m; it is scaled to fit
+/// width_px and max_height_px with its aspect ratio kept, and that is the image size.
+std::string write_png(const Scene& scene, const std::string& path, const ImageOptions& opt = {});
+
+/// Where a world point [m] is drawn, in image pixel units from the image's
+/// top-left corner, x right and y down: the point lies in pixel
+/// (floor(x), floor(y)). Uses the same framing as write_png.
+geometry::Vec2 world_to_pixel(const Scene& scene, const ImageOptions& opt, geometry::Vec2 world_point);
+
+}  // namespace formation::render

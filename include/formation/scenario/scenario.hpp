@@ -1,0 +1,123 @@
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "formation/control/apf.hpp"
+#include "formation/control/velocity_potential.hpp"
+#include "formation/geometry/pose2.hpp"
+#include "formation/sim/simulation.hpp"
+#include "formation/world/world.hpp"
+
+namespace formation::scenario {
+
+/// One problem found in the input, where it is.
+struct Diagnostic {
+  std::string file;  ///< the scenario file, or "--set KEY=VALUE" for an override
+  int line = 0;      ///< 1-based; 0 when unknown
+  int column = 0;    ///< 1-based; 0 when unknown
+  std::string message;
+};
+
+/// "FILE:LINE:COLUMN: error: MESSAGE" (or "warning" for a warning).
+std::string format(const Diagnostic& d, std::string_view severity = "error");
+
+/// Every problem of a scenario that could not be loaded.
+class ScenarioError : public std::runtime_error {
+ public:
+  explicit ScenarioError(std::vector<Diagnostic> diagnostics);
+  const std::vector<Diagnostic>& diagnostics() const { return diagnostics_; }
+
+ private:
+  std::vector<Diagnostic> diagnostics_;
+};
+
+/// A `--set KEY=VALUE` override: a dotted path and a YAML value.
+struct Override {
+  std::string key;
+  std::string value;
+};
+/// Splits "KEY=VALUE"; nullopt when there is no '=' or the key is empty.
+std::optional<Override> parse_override(const std::string& text);
+
+/// The controller section, with every type's parameters (defaults where unset).
+struct ControllerSpec {
+  std::string type = "velocity_potential";
+  control::VelocityPotentialParams velocity_potential;
+  control::ApfParams apf;
+};
+
+/// The formation section (leader-follower), validated and kept for the
+/// formation layer.
+struct FormationSpec {
+  std::string leader;  ///< robot name, or an id as text; empty: the first robot
+  std::string shape = "v";
+  double spacing_m = 0.75;
+  double angle_deg = 30.0;
+  std::vector<std::pair<double, double>> slots;  ///< [rho_d m, alpha_d deg]
+  bool reconfigure = true;
+  std::optional<std::pair<double, double>> leader_motion;  ///< v [m/s], omega [deg/s]
+};
+
+/// One robot, groups already expanded and placed.
+struct RobotSpec {
+  std::string name;
+  std::string model = "x80";
+  geometry::Pose2 pose;  ///< yaw in radians
+  std::optional<sim::Goal> goal;  ///< its own goal, or the scenario's
+};
+
+/// A validated scenario: plain data, SI units, radians.
+struct Scenario {
+  std::string name;
+  std::string description;
+  std::filesystem::path file;
+  std::uint64_t seed = 1;
+  sim::SimConfig sim;
+  std::vector<geometry::Polygon> polygons;  ///< polygon and rect obstacles
+  std::vector<geometry::Circle> circles;
+  std::optional<geometry::Rect> bounds;
+  std::optional<world::OccupancyMap> map;
+  std::optional<sim::Goal> goal;
+  std::vector<RobotSpec> robots;
+  ControllerSpec controller;
+  std::optional<FormationSpec> formation;
+  /// Things that are not errors but a user should hear of (a parameter of
+  /// another controller type, ignored), formatted like errors.
+  std::vector<Diagnostic> warnings;
+
+  /// The static world the scenario describes.
+  world::World make_world() const;
+};
+
+/// Loads and validates a scenario file, applying overrides first. Throws
+/// ScenarioError listing every problem found (unreadable file, YAML syntax,
+/// unknown key, wrong type, impossible value, unplaceable robot).
+Scenario load(const std::filesystem::path& file, const std::vector<Override>& overrides = {});
+
+/// Builds the simulation a scenario describes: world, robots, controllers.
+std::unique_ptr<sim::Simulation> make_simulation(const Scenario& scenario);
+
+/// Where the bundled scenarios live: $FORMATION_SCENARIOS if set, else the
+/// source tree's scenarios/ folder.
+std::filesystem::path bundled_dir();
+
+/// Resolves a scenario argument: an existing file as it is, else a bundled
+/// name such as "thesis/ch8-concave". nullopt when neither exists.
+std::optional<std::filesystem::path> resolve(const std::string& arg);
+
+/// A bundled scenario: its name (path under bundled_dir() without .yaml) and description.
+struct BundledScenario {
+  std::string name;
+  std::string description;
+  std::filesystem::path file;
+};
+/// Every bundled scenario, sorted by name.
+std::vector<BundledScenario> list_bundled();
+
+}  // namespace formation::scenario

@@ -1,0 +1,31 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+namespace formation::sim {
+
+/// What the simulation measured of one robot.
+struct RobotMetrics {
+  bool arrived = false;
+  std::optional<double> arrival_time_s;  ///< first time within tolerance [s]
+  double path_length_m = 0.0;            ///< sum of step chords [m]
+  std::int64_t obstacle_collisions = 0;  ///< contacts with obstacles or walls that began
+  std::int64_t robot_collisions = 0;     ///< contacts with other robots that began
+};
+
+/// What the simulation measured of a run, updated after every step.
+struct RunMetrics {
+  std::vector<RobotMetrics> robots;
+  std::size_t arrived_count = 0;
+  std::int64_t obstacle_collisions = 0;
+  std::int64_t robot_collisions = 0;
+  /// Least footprint-to-obstacle-or-wall distance over the run [m];
+  /// nullopt where the world has nothing to measure against.
+  std::optional<double> min_obstacle_clearance_m;
+  /// Least centre distance minus both radii over all pairs [m]; nullopt with one robot.
+  std::optional<double> min_robot_separation_m;
+};
+
+}  // namespace formation::sim

@@ -1,0 +1,135 @@
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "formation/control/controller.hpp"
+#include "formation/geometry/pose2.hpp"
+#include "formation/robot/kinematics.hpp"
+#include "formation/robot/robot_model.hpp"
+#include "formation/sensing/noise.hpp"
+#include "formation/sensing/range_sensing.hpp"
+#include "formation/sim/metrics.hpp"
+#include "formation/world/world.hpp"
+
+namespace formation::sim {
+
+/// A robot's goal: arrived when its centre is within tolerance.
+struct Goal {
+  geometry::Vec2 position;  ///< [m]
+  double tolerance_m = 0.1; ///< [m]; > 0
+};
+
+/// When a run ends (besides max_time, which always ends it).
+enum class StopCondition { all_arrived, first_arrived, leader_arrived, max_time };
+
+/// The scenario name of a stop condition.
+std::string_view to_string(StopCondition s);
+
+/// One robot as the simulation is given it.
+struct RobotSetup {
+  std::string name;
+  std::string role = "navigator";
+  robot::RobotModel model = robot::x80();
+  geometry::Pose2 pose;
+  std::optional<Goal> goal;
+  std::unique_ptr<control::Controller> controller;  ///< null: the robot stands still
+};
+
+/// Run-wide settings.
+struct SimConfig {
+  double dt_s = 0.1;        ///< step [s]; > 0
+  double max_time_s = 300;  ///< [s]; > 0
+  StopCondition stop = StopCondition::all_arrived;
+  std::uint64_t seed = 1;   ///< seeds every random stream
+  std::size_t leader = 0;   ///< robot id of the leader (for leader_arrived)
+};
+
+/// The fixed-step simulation of DESIGN.md: each step every robot senses the
+/// world as it is at the step's start, every controller decides, then the
+/// motions are carried out in id order (exact arcs within the drive limits)
+/// and any that would overlap an obstacle, a wall or another robot is not:
+/// the robot only turns on the spot (a disc turning overlaps nothing new)
+/// and a collision event is counted when such a contact begins.
+/// Robot state is kept in arrays by id; nothing in step() allocates.
+class Simulation {
+ public:
+  Simulation(world::World world, std::vector<RobotSetup> robots, const SimConfig& config);
+
+  /// Advances one step of dt. Precondition: !done().
+  void step();
+  /// True once the stop condition holds or max_time is reached.
+  bool done() const { return stop_reason_.has_value(); }
+  /// Why the run ended (nullopt while it runs): "all_arrived", ..., "max_time".
+  std::optional<std::string_view> stop_reason() const { return stop_reason_; }
+
+  /// Steps taken so far; time is tick * dt, never accumulated.
+  std::int64_t tick() const { return tick_; }
+  double time() const { return static_cast<double>(tick_) * config_.dt_s; }
+  const SimConfig& config() const { return config_; }
+  const world::World& world() const { return world_; }
+
+  std::size_t robot_count() const { return poses_.size(); }
+  const std::string& name(std::size_t id) const { return static_[id].name; }
+  const std::string& role(std::size_t id) const { return static_[id].role; }
+  const robot::RobotModel& model(std::size_t id) const { return static_[id].model; }
+  const std::optional<Goal>& goal(std::size_t id) const { return static_[id].goal; }
+  std::string_view controller_type() const;
+
+  /// Poses now, by robot id.
+  std::span<const geometry::Pose2> poses() const { return poses_; }
+  /// Poses at the start of the last step.
+  std::span<const geometry::Pose2> previous_poses() const { return previous_poses_; }
+  /// The twists carried out over the last step (zero before the first).
+  std::span<const robot::Twist> executed() const { return executed_; }
+  /// The last readings of robot id's sensors.
+  std::span<const sensing::RangeReading> readings(std::size_t id) const;
+
+  /// What has been measured so far.
+  const RunMetrics& metrics() const { return metrics_; }
+  /// Rays cast so far (for benchmarks).
+  std::uint64_t rays_cast() const { return rays_cast_; }
+
+  /// A hash of the exact state (poses' bits, tick), for determinism checks.
+  std::uint64_t state_hash() const;
+
+ private:
+  struct Static {
+    std::string name;
+    std::string role;
+    robot::RobotModel model;
+    std::optional<Goal> goal;
+    std::unique_ptr<control::Controller> controller;
+  };
+  void sense_and_decide();
+  void act();
+  void measure();
+  void update_stop();
+  bool blocked_by_world(const geometry::Circle& disc, geometry::Vec2 from) const;
+  std::optional<std::size_t> blocking_robot(std::size_t id, const geometry::Circle& disc) const;
+
+  world::World world_;
+  SimConfig config_;
+  std::int64_t tick_ = 0;
+  std::vector<Static> static_;
+  std::vector<geometry::Pose2> poses_;
+  std::vector<geometry::Pose2> previous_poses_;
+  std::vector<robot::Twist> commands_;
+  std::vector<robot::Twist> executed_;
+  std::vector<geometry::Circle> discs_;
+  std::vector<sensing::NoiseStream> noise_;
+  std::vector<std::size_t> reading_offset_;
+  std::vector<sensing::RangeReading> readings_;
+  std::vector<control::Observation> observations_;
+  std::vector<std::uint8_t> obstacle_contact_;
+  std::vector<std::uint8_t> robot_contact_;
+  RunMetrics metrics_;
+  std::uint64_t rays_cast_ = 0;
+  std::optional<std::string_view> stop_reason_;
+};
+
+}  // namespace formation::sim

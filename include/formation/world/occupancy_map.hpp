@@ -1,0 +1,53 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "formation/geometry/ray.hpp"
+#include "formation/geometry/shapes.hpp"
+
+namespace formation::world {
+
+/// A bitmap of occupied cells placed in the world, as Stage places a map:
+/// the image covers `size` metres with its lower-left corner at `origin`.
+/// Cell (col, row) has row 0 at the bottom (the image's last line).
+class OccupancyMap {
+ public:
+  /// cols x rows cells, row-major from the bottom row; occupied[i] != 0 is occupied.
+  OccupancyMap(int cols, int rows, std::vector<std::uint8_t> occupied, geometry::Vec2 origin, geometry::Vec2 size);
+
+  /// Loads a PNG: a pixel is occupied when it is dark (luminance < 0.5) and
+  /// opaque (alpha >= 0.5). Returns nullopt with *why set when unreadable.
+  static std::optional<OccupancyMap> load_png(const std::string& path, geometry::Vec2 origin, geometry::Vec2 size,
+                                              std::string* why);
+
+  int cols() const { return cols_; }
+  int rows() const { return rows_; }
+  geometry::Vec2 origin() const { return origin_; }
+  geometry::Vec2 size() const { return size_; }
+  /// Cell width and height [m].
+  geometry::Vec2 cell_size() const { return cell_; }
+  /// Whether a cell is occupied; cells outside the image are free.
+  bool occupied(int col, int row) const {
+    return col >= 0 && row >= 0 && col < cols_ && row < rows_ && cells_[static_cast<std::size_t>(row) * cols_ + col] != 0;
+  }
+  /// The rectangle a cell covers.
+  geometry::Rect cell_rect(int col, int row) const;
+  /// Distance along the ray to the first occupied cell (grid traversal), if in range.
+  std::optional<double> cast_ray(const geometry::Ray& ray) const;
+  /// Distance from p to the nearest occupied cell, negative inside one,
+  /// capped at max_dist [m].
+  double signed_distance(geometry::Vec2 p, double max_dist) const;
+
+ private:
+  int cols_;
+  int rows_;
+  std::vector<std::uint8_t> cells_;
+  geometry::Vec2 origin_;
+  geometry::Vec2 size_;
+  geometry::Vec2 cell_;
+};
+
+}  // namespace formation::world

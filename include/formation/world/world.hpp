@@ -1,0 +1,75 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "formation/geometry/ray.hpp"
+#include "formation/geometry/shapes.hpp"
+#include "formation/world/occupancy_map.hpp"
+
+namespace formation::world {
+
+/// Where a ray first meets the static world.
+struct RayHit {
+  double distance = 0.0;  ///< along the ray [m]
+  geometry::Vec2 point;   ///< world frame [m]
+};
+
+/// The static world: polygon and circle obstacles, optional arena bounds
+/// (walls; everything outside is solid) and an optional occupancy bitmap,
+/// with a uniform grid over the edges and circles so ray casts and distance
+/// queries touch only nearby geometry. Immutable once built.
+class World {
+ public:
+  /// Side of a grid cell [m]; 1 m holds a handful of edges in typical arenas.
+  static constexpr double kCellSize = 1.0;
+
+  World() : World({}, {}, std::nullopt, std::nullopt) {}
+  World(std::vector<geometry::Polygon> polygons, std::vector<geometry::Circle> circles,
+        std::optional<geometry::Rect> bounds, std::optional<OccupancyMap> map);
+
+  const std::vector<geometry::Polygon>& polygons() const { return polygons_; }
+  const std::vector<geometry::Circle>& circles() const { return circles_; }
+  const std::optional<geometry::Rect>& bounds() const { return bounds_; }
+  const std::optional<OccupancyMap>& map() const { return map_; }
+  /// A box holding all the static geometry (the bounds when there are any).
+  geometry::Rect extent() const { return extent_; }
+
+  /// The nearest hit of the ray on any static obstacle, wall or occupied
+  /// cell, within ray.max_range.
+  std::optional<RayHit> cast_ray(const geometry::Ray& ray) const;
+
+  /// Signed distance from p to the nearest obstacle or wall [m], negative
+  /// inside an obstacle or outside the bounds; capped at max_dist.
+  double signed_distance(geometry::Vec2 p, double max_dist) const;
+
+  /// Clearance of a disc: signed_distance(center) - radius, capped [m].
+  double clearance(const geometry::Circle& disc, double max_dist) const {
+    return signed_distance(disc.center, max_dist + disc.radius) - disc.radius;
+  }
+
+ private:
+  struct Cell {
+    std::uint32_t first = 0;  // into items_
+    std::uint32_t count = 0;
+  };
+  // An item is an edge (index into edges_) or, when >= edges_.size(), a circle.
+  void build_grid();
+  bool cell_of(geometry::Vec2 p, int& cx, int& cy) const;
+  template <class Visit>
+  void visit_cells_in_box(const geometry::Rect& box, Visit&& visit) const;
+
+  std::vector<geometry::Polygon> polygons_;
+  std::vector<geometry::Circle> circles_;
+  std::optional<geometry::Rect> bounds_;
+  std::optional<OccupancyMap> map_;
+  std::vector<geometry::Segment> edges_;  // polygon edges, then wall edges
+  geometry::Rect extent_;
+  int grid_cols_ = 0;
+  int grid_rows_ = 0;
+  std::vector<Cell> cells_;
+  std::vector<std::uint32_t> items_;
+};
+
+}  // namespace formation::world

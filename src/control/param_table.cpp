@@ -1,0 +1,53 @@
+#include "formation/control/param_table.hpp"
+
+#include <array>
+
+namespace formation::control {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+using VP = VelocityPotentialParams;
+using AP = ApfParams;
+
+const std::array<ParamField<VP>, 16> kVelocityPotential{{
+    {"v_max", "m/s", "v_max: speed of the attractive flow and the speed limit (eq. 4.57)", &VP::v_max, 0, kInf, true},
+    {"omega_max", "rad/s", "omega_max: turn-rate limit (eq. 4.52)", &VP::omega_max, 0, kInf, true},
+    {"k_a", "", "k_a: attractive gain (eq. 4.59-4.60)", &VP::k_a, 0, kInf, false},
+    {"k_n", "m^2/s", "k_n: normal (source) gain of the vortex (eq. 4.69)", &VP::k_n, 0, kInf, false},
+    {"k_t", "m^2/s", "k_t: tangential gain of the vortex (eq. 4.69)", &VP::k_t, 0, kInf, false},
+    {"k_o", "", "k_o: turn gain near an obstacle (eq. 4.71)", &VP::k_o, 0, kInf, false},
+    {"goal_radius", "m", "rho_GR: the robot slows down within this of the goal (eq. 4.56)", &VP::goal_radius, 0, kInf, true},
+    {"obstacle_radius", "m", "rho_OR: readings nearer than this are obstacles (eq. 4.62)", &VP::obstacle_radius, 0,
+     kInf, true},
+    {"turn_time", "s", "Delta t of eq. 4.60 and 4.71: the heading error is closed over this time", &VP::turn_time, 0,
+     kInf, true},
+    {"align_speed", "bool", "scale speed by max(0, cos(heading error)); false keeps the thesis' constant speed",
+     &VP::align_speed},
+    {"brake_distance", "m", "cap speed at (nearest reading ahead - this) / turn_time; 0: no cap (thesis)",
+     &VP::brake_distance, 0, kInf, false},
+    {"hold_side", "bool", "keep the vortex's turning side while the nearest obstacle is dead ahead", &VP::hold_side},
+    {"front_half_angle_deg", "deg", "half-width of the dead-ahead cone for hold_side", &VP::front_half_angle_deg, 0, 90,
+     false},
+    {"sum_readings", "bool", "a vortex for every reading in range (true) or the nearest only (the thesis)",
+     &VP::sum_readings},
+    {"ignore_goal_near_obstacle", "bool", "drop the attraction while an obstacle is in view (appendix G)",
+     &VP::ignore_goal_near_obstacle},
+    {"view_half_angle_deg", "deg", "ignore sensors mounted farther than this off the nose (thesis: the rear ones)",
+     &VP::view_half_angle_deg, 0, 180, false},
+}};
+
+const std::array<ParamField<AP>, 7> kApf{{
+    {"v_max", "m/s", "speed limit", &AP::v_max, 0, kInf, true},
+    {"omega_max", "rad/s", "turn-rate limit", &AP::omega_max, 0, kInf, true},
+    {"zeta", "1/s^2", "zeta: attractive gain (eq. 4.3)", &AP::zeta, 0, kInf, false},
+    {"eta", "m^3/s^2", "eta: repulsive gain (eq. 4.5)", &AP::eta, 0, kInf, false},
+    {"influence", "m", "Q*: obstacles farther than this are ignored (eq. 4.5)", &AP::influence, 0, kInf, true},
+    {"k_v", "s", "speed per unit force: v = min(v_max, k_v |F|)", &AP::k_v, 0, kInf, true},
+    {"k_omega", "1/s", "turn rate per radian of heading error", &AP::k_omega, 0, kInf, true},
+}};
+}  // namespace
+
+std::span<const ParamField<VelocityPotentialParams>> velocity_potential_fields() { return kVelocityPotential; }
+std::span<const ParamField<ApfParams>> apf_fields() { return kApf; }
+
+}  // namespace formation::control

@@ -1,0 +1,66 @@
+#include <fmt/format.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "formation/io/trajectory_writer.hpp"
+
+namespace formation::io {
+
+namespace {
+nlohmann::json optional_number(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+}  // namespace
+
+std::string write_metrics_json(const sim::Simulation& sim, const std::string& scenario_name, double wall_time_s,
+                               const std::string& path) {
+  const sim::RunMetrics& m = sim.metrics();
+  nlohmann::json j;
+  j["scenario"] = scenario_name;
+  j["controller"] = std::string(sim.controller_type());
+  j["seed"] = sim.config().seed;
+  j["dt"] = sim.config().dt_s;
+  j["steps"] = sim.tick();
+  j["sim_time"] = sim.time();
+  j["wall_time"] = wall_time_s;
+  j["stop_reason"] = sim.stop_reason() ? std::string(*sim.stop_reason()) : std::string("running");
+  std::size_t with_goal = 0;
+  for (std::size_t id = 0; id < sim.robot_count(); ++id) with_goal += sim.goal(id).has_value();
+  j["all_arrived"] = with_goal > 0 && m.arrived_count == with_goal;
+  j["arrived_count"] = m.arrived_count;
+  j["obstacle_collisions"] = m.obstacle_collisions;
+  j["robot_collisions"] = m.robot_collisions;
+  j["min_obstacle_clearance"] = optional_number(m.min_obstacle_clearance_m);
+  j["min_robot_separation"] = optional_number(m.min_robot_separation_m);
+  j["rays_cast"] = sim.rays_cast();
+  j["state_hash"] = fmt::format("{:016x}", sim.state_hash());
+  nlohmann::json robots = nlohmann::json::array();
+  for (std::size_t id = 0; id < sim.robot_count(); ++id) {
+    const sim::RobotMetrics& r = m.robots[id];
+    const robot::RobotModel& model = sim.model(id);
+    nlohmann::json rj;
+    rj["id"] = id;
+    rj["name"] = sim.name(id);
+    rj["role"] = sim.role(id);
+    rj["radius"] = model.radius_m;
+    rj["v_max"] = model.v_max_mps;
+    rj["omega_max"] = model.omega_max_radps;
+    rj["arrived"] = r.arrived;
+    rj["arrival_time"] = optional_number(r.arrival_time_s);
+    rj["path_length"] = r.path_length_m;
+    rj["obstacle_collisions"] = r.obstacle_collisions;
+    rj["robot_collisions"] = r.robot_collisions;
+    const geometry::Pose2& p = sim.poses()[id];
+    rj["final_pose"] = {p.position.x, p.position.y, p.theta};
+    robots.push_back(std::move(rj));
+  }
+  j["robots"] = std::move(robots);
+  std::ofstream out(path);
+  if (!out) return fmt::format("cannot write '{}'", path);
+  out << j.dump(2) << '\n';
+  if (!out) return fmt::format("cannot write '{}'", path);
+  return {};
+}
+
+}  // namespace formation::io

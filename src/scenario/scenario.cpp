@@ -1,0 +1,759 @@
+#include "formation/scenario/scenario.hpp"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "formation/control/param_table.hpp"
+#include "formation/geometry/angle.hpp"
+#include "formation/robot/robot_model.hpp"
+#include "formation/sensing/noise.hpp"
+
+#ifndef FORMATION_SCENARIO_DIR
+#define FORMATION_SCENARIO_DIR "scenarios"
+#endif
+
+namespace formation::scenario {
+
+namespace fs = std::filesystem;
+using geometry::Circle;
+using geometry::Pose2;
+using geometry::Rect;
+using geometry::Vec2;
+
+std::string format(const Diagnostic& d, std::string_view severity) {
+  if (d.line > 0) return fmt::format("{}:{}:{}: {}: {}", d.file, d.line, d.column, severity, d.message);
+  return fmt::format("{}: {}: {}", d.file, severity, d.message);
+}
+
+namespace {
+std::string join_messages(const std::vector<Diagnostic>& ds) {
+  std::string out;
+  for (const Diagnostic& d : ds) {
+    if (!out.empty()) out += '\n';
+    out += format(d);
+  }
+  return out;
+}
+}  // namespace
+
+ScenarioError::ScenarioError(std::vector<Diagnostic> diagnostics)
+    : std::runtime_error(join_messages(diagnostics)), diagnostics_(std::move(diagnostics)) {}
+
+std::optional<Override> parse_override(const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) return std::nullopt;
+  return Override{text.substr(0, eq), text.substr(eq + 1)};
+}
+
+world::World Scenario::make_world() const { return world::World(polygons, circles, bounds, map); }
+
+namespace {
+
+std::vector<std::string> split_path(const std::string& key) {
+  std::vector<std::string> parts;
+  std::string part;
+  std::istringstream in(key);
+  while (std::getline(in, part, '.')) parts.push_back(part);
+  return parts;
+}
+
+bool is_index(const std::string& s) {
+  return !s.empty() && s.size() < 9 && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+// Reads one scenario, collecting every problem with where it is. Each value
+// is read with its dotted path, so a problem in an overridden value is
+// reported against the --set that put it there.
+class Reader {
+ public:
+  Reader(std::string file, std::vector<Override> overrides) : file_(std::move(file)), overrides_(std::move(overrides)) {}
+
+  std::vector<Diagnostic>& diagnostics() { return diags_; }
+
+  void error(const YAML::Node& node, const std::string& path, const std::string& msg) {
+    // A value that came from --set is reported against the --set.
+    for (const Override& o : overrides_) {
+      if (path == o.key || path.starts_with(o.key + ".")) {
+        diags_.push_back({"--set " + o.key + "=" + o.value, 0, 0, path + ": " + msg});
+        return;
+      }
+    }
+    const YAML::Mark m = node.Mark();
+    const bool known = m.line >= 0 && node.IsDefined();
+    diags_.push_back({file_, known ? m.line + 1 : 0, known ? m.column + 1 : 0, (path.empty() ? msg : path + ": " + msg)});
+  }
+  void error_at_file(const std::string& msg) { diags_.push_back({file_, 0, 0, msg}); }
+  void warn(const YAML::Node& node, const std::string& path, const std::string& msg) {
+    const YAML::Mark m = node.Mark();
+    warnings_.push_back({file_, m.line >= 0 ? m.line + 1 : 0, m.line >= 0 ? m.column + 1 : 0, path + ": " + msg});
+  }
+  std::vector<Diagnostic>& warnings() { return warnings_; }
+
+  // A map whose keys must all be in `allowed`.
+  bool expect_map(const YAML::Node& n, const std::string& path, std::initializer_list<std::string_view> allowed) {
+    if (!n.IsMap()) {
+      error(n, path, "expected a mapping");
+      return false;
+    }
+    for (auto it = n.begin(); it != n.end(); ++it) {
+      const std::string key = it->first.IsScalar() ? it->first.Scalar() : std::string();
+      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+        std::string list;
+        for (std::string_view a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+        error(it->first, join(path, key), fmt::format("unknown key '{}' (expected one of: {})", key, list));
+      }
+    }
+    return true;
+  }
+
+  static std::string join(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
+
+  std::optional<double> number(const YAML::Node& n, const std::string& path) {
+    double v = 0.0;
+    if (!n.IsScalar() || !YAML::convert<double>::decode(n, v) || !std::isfinite(v)) {
+      error(n, path, "expected a finite number");
+      return std::nullopt;
+    }
+    return v;
+  }
+  // A number with a range check; `what` says the range in words.
+  std::optional<double> number(const YAML::Node& n, const std::string& path, double lo, double hi, bool lo_open,
+                               const char* what) {
+    auto v = number(n, path);
+    if (!v) return v;
+    if (*v < lo || *v > hi || (lo_open && *v == lo)) {
+      error(n, path, fmt::format("{} must be {}", *v, what));
+      return std::nullopt;
+    }
+    return v;
+  }
+  std::optional<bool> boolean(const YAML::Node& n, const std::string& path) {
+    bool v = false;
+    if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v)) {
+      error(n, path, "expected true or false");
+      return std::nullopt;
+    }
+    return v;
+  }
+  std::optional<std::string> string(const YAML::Node& n, const std::string& path) {
+    if (!n.IsScalar()) {
+      error(n, path, "expected a string");
+      return std::nullopt;
+    }
+    return n.Scalar();
+  }
+  std::optional<std::string> choice(const YAML::Node& n, const std::string& path,
+                                    std::initializer_list<std::string_view> options) {
+    auto s = string(n, path);
+    if (!s) return s;
+    if (std::find(options.begin(), options.end(), *s) == options.end()) {
+      std::string list;
+      for (std::string_view o : options) list += (list.empty() ? "" : " | ") + std::string(o);
+      error(n, path, fmt::format("'{}' is not one of {}", *s, list));
+      return std::nullopt;
+    }
+    return s;
+  }
+  std::optional<std::vector<double>> numbers(const YAML::Node& n, const std::string& path, std::size_t count,
+                                             const char* what) {
+    if (!n.IsSequence() || n.size() != count) {
+      error(n, path, fmt::format("expected {}", what));
+      return std::nullopt;
+    }
+    std::vector<double> out;
+    for (std::size_t i = 0; i < count; ++i) {
+      auto v = number(n[i], path + "." + std::to_string(i));
+      if (!v) return std::nullopt;
+      out.push_back(*v);
+    }
+    return out;
+  }
+  std::optional<Vec2> point(const YAML::Node& n, const std::string& path) {
+    auto v = numbers(n, path, 2, "a point [x, y] in metres");
+    if (!v) return std::nullopt;
+    return Vec2{(*v)[0], (*v)[1]};
+  }
+  std::optional<Rect> rect(const YAML::Node& n, const std::string& path) {
+    if (!expect_map(n, path, {"min", "max"})) return std::nullopt;
+    if (!n["min"] || !n["max"]) {
+      error(n, path, "needs both min and max");
+      return std::nullopt;
+    }
+    auto lo = point(n["min"], join(path, "min"));
+    auto hi = point(n["max"], join(path, "max"));
+    if (!lo || !hi) return std::nullopt;
+    if (!(lo->x < hi->x && lo->y < hi->y)) {
+      error(n, path, "min must be below max in both x and y");
+      return std::nullopt;
+    }
+    return Rect{*lo, *hi};
+  }
+  std::optional<sim::Goal> goal(const YAML::Node& n, const std::string& path) {
+    if (!expect_map(n, path, {"position", "tolerance"})) return std::nullopt;
+    if (!n["position"]) {
+      error(n, path, "needs a position");
+      return std::nullopt;
+    }
+    auto p = point(n["position"], join(path, "position"));
+    double tol = 0.1;
+    if (n["tolerance"]) {
+      auto t = number(n["tolerance"], join(path, "tolerance"), 0.0, 1e9, true, "> 0 (metres)");
+      if (!t) return std::nullopt;
+      tol = *t;
+    }
+    if (!p) return std::nullopt;
+    return sim::Goal{*p, tol};
+  }
+
+  // Reads the parameters of one controller type. Keys of another type's
+  // parameters are not errors but warnings, so `--set controller.type=apf`
+  // works on a file tuned for velocity_potential.
+  template <class P, class Other>
+  void params(const YAML::Node& n, const std::string& path, std::span<const control::ParamField<P>> fields,
+              std::span<const control::ParamField<Other>> other_fields, std::string_view type, P& out) {
+    if (!n.IsMap()) {
+      error(n, path, "expected a mapping");
+      return;
+    }
+    for (auto it = n.begin(); it != n.end(); ++it) {
+      const std::string key = it->first.IsScalar() ? it->first.Scalar() : std::string();
+      const std::string p = join(path, key);
+      auto f = std::find_if(fields.begin(), fields.end(), [&](const auto& field) { return field.key == key; });
+      const bool others = std::any_of(other_fields.begin(), other_fields.end(),
+                                      [&](const auto& field) { return field.key == key; });
+      if (f == fields.end() && others) {
+        warn(it->first, p, fmt::format("'{}' is not a parameter of {}; ignored", key, type));
+        continue;
+      }
+      if (f == fields.end()) {
+        std::string list;
+        for (const auto& field : fields) list += (list.empty() ? "" : ", ") + std::string(field.key);
+        error(it->first, p, fmt::format("unknown parameter '{}' (expected one of: {})", key, list));
+        continue;
+      }
+      if (auto* dm = std::get_if<double P::*>(&f->member)) {
+        std::string range = f->min_exclusive ? fmt::format("> {}", f->min) : fmt::format(">= {}", f->min);
+        if (std::isfinite(f->max)) range += fmt::format(" and <= {}", f->max);
+        if (auto v = number(it->second, p, f->min, f->max, f->min_exclusive, range.c_str())) out.*(*dm) = *v;
+      } else if (auto* bm = std::get_if<bool P::*>(&f->member)) {
+        if (auto v = boolean(it->second, p)) out.*(*bm) = *v;
+      }
+    }
+  }
+
+ private:
+  std::string file_;
+  std::vector<Override> overrides_;
+  std::vector<Diagnostic> diags_;
+  std::vector<Diagnostic> warnings_;
+};
+
+// Applies one override to the document, creating maps on the way as needed.
+bool apply_override(YAML::Node root, const Override& o, std::vector<Diagnostic>& diags) {
+  const std::string where = "--set " + o.key + "=" + o.value;
+  YAML::Node value;
+  try {
+    value = YAML::Load(o.value);
+  } catch (const YAML::Exception& e) {
+    diags.push_back({where, 0, 0, fmt::format("the value is not valid YAML: {}", e.msg)});
+    return false;
+  }
+  const auto parts = split_path(o.key);
+  if (parts.empty() || std::any_of(parts.begin(), parts.end(), [](const std::string& p) { return p.empty(); })) {
+    diags.push_back({where, 0, 0, "the key must be a dotted path such as controller.params.k_a"});
+    return false;
+  }
+  // Walk with fresh handles: assigning to a yaml-cpp Node handle rebinds it.
+  std::vector<YAML::Node> chain{root};
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    YAML::Node cur = chain.back();
+    if (cur.IsSequence()) {
+      if (!is_index(parts[i]) || std::stoul(parts[i]) >= cur.size()) {
+        diags.push_back({where, 0, 0, fmt::format("'{}' is not an index of the list at this point", parts[i])});
+        return false;
+      }
+      chain.push_back(cur[std::stoul(parts[i])]);
+    } else {
+      if (cur.IsDefined() && !cur.IsNull() && !cur.IsMap()) {
+        diags.push_back({where, 0, 0, fmt::format("cannot set '{}' inside a value that is not a mapping", parts[i])});
+        return false;
+      }
+      chain.push_back(cur[parts[i]]);
+    }
+  }
+  YAML::Node parent = chain.back();
+  const std::string& last = parts.back();
+  if (parent.IsSequence()) {
+    if (!is_index(last) || std::stoul(last) >= parent.size()) {
+      diags.push_back({where, 0, 0, fmt::format("'{}' is not an index of the list", last)});
+      return false;
+    }
+    parent[std::stoul(last)] = value;
+  } else {
+    if (parent.IsDefined() && !parent.IsNull() && !parent.IsMap()) {
+      diags.push_back({where, 0, 0, fmt::format("cannot set '{}' inside a value that is not a mapping", last)});
+      return false;
+    }
+    parent[last] = value;
+  }
+  return true;
+}
+
+struct GroupSpec {
+  std::size_t first = 0;
+  std::size_t count = 0;
+  Rect region;
+  std::optional<double> yaw;  // radians; nullopt: random
+  YAML::Node node;
+  std::string path;
+};
+
+class Loader {
+ public:
+  Loader(const fs::path& file, const std::vector<Override>& overrides) : file_(file), r_(file.string(), overrides) {}
+
+  Scenario run(YAML::Node root) {
+    Scenario s;
+    s.file = file_;
+    s.name = file_.stem().string();
+    if (!r_.expect_map(root, "", {"name", "description", "seed", "sim", "world", "goal", "robots", "controller",
+                                  "formation"})) {
+      return s;
+    }
+    if (root["name"]) {
+      if (auto v = r_.string(root["name"], "name")) s.name = *v;
+    }
+    if (root["description"]) {
+      if (auto v = r_.string(root["description"], "description")) s.description = *v;
+    }
+    if (root["seed"]) {
+      std::uint64_t seed = 0;
+      if (!root["seed"].IsScalar() || !YAML::convert<std::uint64_t>::decode(root["seed"], seed)) {
+        r_.error(root["seed"], "seed", "expected a non-negative integer");
+      } else {
+        s.seed = seed;
+      }
+    }
+    s.sim.seed = s.seed;
+    read_sim(root["sim"], s);
+    read_world(root["world"], s);
+    if (root["goal"]) s.goal = r_.goal(root["goal"], "goal");
+    read_controller(root["controller"], s);
+    if (root["formation"]) read_formation(root["formation"], s);
+    read_robots(root["robots"], s);
+    return s;
+  }
+
+  std::vector<Diagnostic>& diagnostics() { return r_.diagnostics(); }
+  Reader& reader() { return r_; }
+
+ private:
+  void read_sim(const YAML::Node& n, Scenario& s) {
+    if (!n) return;
+    if (!r_.expect_map(n, "sim", {"dt", "max_time", "stop"})) return;
+    if (n["dt"]) {
+      if (auto v = r_.number(n["dt"], "sim.dt", 0.0, 1.0, true, "> 0 and <= 1 (seconds)")) s.sim.dt_s = *v;
+    }
+    if (n["max_time"]) {
+      if (auto v = r_.number(n["max_time"], "sim.max_time", 0.0, 1e7, true, "> 0 (seconds)")) s.sim.max_time_s = *v;
+    }
+    if (n["stop"]) {
+      if (auto v = r_.choice(n["stop"], "sim.stop", {"all_arrived", "first_arrived", "leader_arrived", "max_time"})) {
+        s.sim.stop = *v == "all_arrived"      ? sim::StopCondition::all_arrived
+                     : *v == "first_arrived"  ? sim::StopCondition::first_arrived
+                     : *v == "leader_arrived" ? sim::StopCondition::leader_arrived
+                                              : sim::StopCondition::max_time;
+      }
+    }
+  }
+
+  void read_world(const YAML::Node& n, Scenario& s) {
+    if (!n) return;
+    if (!r_.expect_map(n, "world", {"bounds", "obstacles", "map"})) return;
+    if (n["bounds"]) s.bounds = r_.rect(n["bounds"], "world.bounds");
+    if (const YAML::Node obs = n["obstacles"]) {
+      if (!obs.IsSequence()) {
+        r_.error(obs, "world.obstacles", "expected a list of obstacles");
+      } else {
+        for (std::size_t i = 0; i < obs.size(); ++i) read_obstacle(obs[i], "world.obstacles." + std::to_string(i), s);
+      }
+    }
+    if (n["map"]) read_map(n["map"], s);
+  }
+
+  void read_obstacle(const YAML::Node& n, const std::string& path, Scenario& s) {
+    if (!r_.expect_map(n, path, {"polygon", "circle", "rect"})) return;
+    const int kinds = (n["polygon"] ? 1 : 0) + (n["circle"] ? 1 : 0) + (n["rect"] ? 1 : 0);
+    if (kinds != 1) {
+      r_.error(n, path, "an obstacle has exactly one of polygon, circle or rect");
+      return;
+    }
+    if (const YAML::Node p = n["polygon"]) {
+      const std::string pp = path + ".polygon";
+      if (!p.IsSequence()) {
+        r_.error(p, pp, "expected a list of [x, y] vertices");
+        return;
+      }
+      std::vector<Vec2> vs;
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        auto v = r_.point(p[i], pp + "." + std::to_string(i));
+        if (!v) return;
+        vs.push_back(*v);
+      }
+      std::string why;
+      if (auto poly = geometry::make_polygon(vs, &why)) {
+        s.polygons.push_back(std::move(*poly));
+      } else {
+        r_.error(p, pp, why);
+      }
+    } else if (const YAML::Node c = n["circle"]) {
+      const std::string cp = path + ".circle";
+      if (!r_.expect_map(c, cp, {"center", "radius"})) return;
+      if (!c["center"] || !c["radius"]) {
+        r_.error(c, cp, "needs center and radius");
+        return;
+      }
+      auto center = r_.point(c["center"], cp + ".center");
+      auto radius = r_.number(c["radius"], cp + ".radius", 0.0, 1e9, true, "> 0 (metres)");
+      if (center && radius) s.circles.push_back({*center, *radius});
+    } else if (auto rc = r_.rect(n["rect"], path + ".rect")) {
+      s.polygons.push_back(geometry::rect_polygon(*rc));
+    }
+  }
+
+  void read_map(const YAML::Node& n, Scenario& s) {
+    if (!r_.expect_map(n, "world.map", {"image", "size", "origin"})) return;
+    if (!n["image"] || !n["size"]) {
+      r_.error(n, "world.map", "needs image and size");
+      return;
+    }
+    auto image = r_.string(n["image"], "world.map.image");
+    auto size = r_.point(n["size"], "world.map.size");
+    std::optional<Vec2> origin = Vec2{0.0, 0.0};
+    if (n["origin"]) origin = r_.point(n["origin"], "world.map.origin");
+    if (size && (size->x <= 0.0 || size->y <= 0.0)) {
+      r_.error(n["size"], "world.map.size", "both sides must be > 0 (metres)");
+      size.reset();
+    }
+    if (!image || !size || !origin) return;
+    const fs::path path = file_.parent_path() / *image;
+    std::string why;
+    if (auto m = world::OccupancyMap::load_png(path.string(), *origin, *size, &why)) {
+      s.map = std::move(*m);
+    } else {
+      r_.error(n["image"], "world.map.image", why);
+    }
+  }
+
+  void read_controller(const YAML::Node& n, Scenario& s) {
+    if (!n) return;
+    if (!r_.expect_map(n, "controller", {"type", "params"})) return;
+    if (n["type"]) {
+      if (auto t = r_.choice(n["type"], "controller.type",
+                             {"velocity_potential", "apf", "leader_follower", "self_organizing"})) {
+        if (*t == "leader_follower" || *t == "self_organizing") {
+          r_.error(n["type"], "controller.type",
+                   fmt::format("'{}' is not available in this version (velocity_potential and apf are)", *t));
+        }
+        s.controller.type = *t;
+      }
+    }
+    if (const YAML::Node p = n["params"]) {
+      if (s.controller.type == "apf") {
+        r_.params(p, "controller.params", control::apf_fields(), control::velocity_potential_fields(), "apf",
+                  s.controller.apf);
+      } else {
+        r_.params(p, "controller.params", control::velocity_potential_fields(), control::apf_fields(),
+                  "velocity_potential", s.controller.velocity_potential);
+      }
+    }
+  }
+
+  void read_formation(const YAML::Node& n, Scenario& s) {
+    if (!r_.expect_map(n, "formation",
+                       {"leader", "shape", "spacing", "angle_deg", "slots", "reconfigure", "leader_motion"})) {
+      return;
+    }
+    FormationSpec f;
+    if (n["leader"]) {
+      if (auto v = r_.string(n["leader"], "formation.leader")) f.leader = *v;
+    }
+    if (n["shape"]) {
+      if (auto v = r_.choice(n["shape"], "formation.shape", {"platoon", "v", "custom"})) f.shape = *v;
+    }
+    if (n["spacing"]) {
+      if (auto v = r_.number(n["spacing"], "formation.spacing", 0.0, 1e6, true, "> 0 (metres)")) f.spacing_m = *v;
+    }
+    if (n["angle_deg"]) {
+      if (auto v = r_.number(n["angle_deg"], "formation.angle_deg", -180.0, 180.0, false, "within [-180, 180] degrees")) {
+        f.angle_deg = *v;
+      }
+    }
+    if (const YAML::Node sl = n["slots"]) {
+      if (!sl.IsSequence()) {
+        r_.error(sl, "formation.slots", "expected a list of [rho_d, alpha_d_deg]");
+      } else {
+        for (std::size_t i = 0; i < sl.size(); ++i) {
+          if (auto v = r_.numbers(sl[i], "formation.slots." + std::to_string(i), 2, "[rho_d m, alpha_d deg]")) {
+            f.slots.emplace_back((*v)[0], (*v)[1]);
+          }
+        }
+      }
+    }
+    if (n["reconfigure"]) {
+      if (auto v = r_.boolean(n["reconfigure"], "formation.reconfigure")) f.reconfigure = *v;
+    }
+    if (const YAML::Node lm = n["leader_motion"]) {
+      if (r_.expect_map(lm, "formation.leader_motion", {"v", "omega_deg"})) {
+        auto v = lm["v"] ? r_.number(lm["v"], "formation.leader_motion.v") : std::optional<double>(0.0);
+        auto w = lm["omega_deg"] ? r_.number(lm["omega_deg"], "formation.leader_motion.omega_deg")
+                                 : std::optional<double>(0.0);
+        if (v && w) f.leader_motion = std::make_pair(*v, *w);
+      }
+    }
+    s.formation = f;
+  }
+
+  void read_robots(const YAML::Node& n, Scenario& s) {
+    if (!n) {
+      r_.error_at_file("the scenario needs a robots list");
+      return;
+    }
+    if (!n.IsSequence() || n.size() == 0) {
+      r_.error(n, "robots", "expected a non-empty list of robots");
+      return;
+    }
+    std::vector<YAML::Node> pose_nodes;  // where each placed robot was declared
+    std::vector<GroupSpec> groups;
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      const YAML::Node item = n[i];
+      const std::string path = "robots." + std::to_string(i);
+      if (!r_.expect_map(item, path, {"name", "model", "pose", "goal", "count", "region", "yaw"})) continue;
+      RobotSpec spec;
+      if (item["model"]) {
+        if (auto m = r_.choice(item["model"], path + ".model", {"x80"})) spec.model = *m;
+      }
+      if (item["goal"]) spec.goal = r_.goal(item["goal"], path + ".goal");
+      std::optional<std::string> name;
+      if (item["name"]) name = r_.string(item["name"], path + ".name");
+      if (item["count"]) {
+        long long count = 0;
+        if (!item["count"].IsScalar() || !YAML::convert<long long>::decode(item["count"], count) || count < 1 ||
+            count > 10'000'000) {
+          r_.error(item["count"], path + ".count", "expected a whole number >= 1");
+          continue;
+        }
+        if (item["pose"]) r_.error(item["pose"], path + ".pose", "a group is placed at random: give region, not pose");
+        if (!item["region"]) {
+          r_.error(item, path, "a group (count) needs a region to place its robots in");
+          continue;
+        }
+        auto region = r_.rect(item["region"], path + ".region");
+        std::optional<double> yaw;
+        if (item["yaw"] && !(item["yaw"].IsScalar() && item["yaw"].Scalar() == "random")) {
+          auto y = r_.number(item["yaw"], path + ".yaw");
+          if (!y) continue;
+          yaw = geometry::deg_to_rad(*y);
+        }
+        if (!region) continue;
+        groups.push_back({s.robots.size(), static_cast<std::size_t>(count), *region, yaw, item["count"], path});
+        for (long long k = 0; k < count; ++k) {
+          RobotSpec member = spec;
+          if (name) member.name = fmt::format("{}{}", *name, k + 1);
+          s.robots.push_back(member);
+          pose_nodes.push_back(item["count"]);
+        }
+      } else {
+        if (item["region"]) r_.error(item["region"], path + ".region", "region is for groups (with count)");
+        if (item["yaw"]) r_.error(item["yaw"], path + ".yaw", "yaw is for groups; a single robot's yaw is in pose");
+        if (!item["pose"]) {
+          r_.error(item, path, "a robot needs a pose [x, y, yaw_deg] (or count and region for a group)");
+          continue;
+        }
+        auto p = r_.numbers(item["pose"], path + ".pose", 3, "a pose [x, y, yaw] (metres, metres, degrees)");
+        if (!p) continue;
+        spec.pose = {{(*p)[0], (*p)[1]}, geometry::wrap_angle(geometry::deg_to_rad((*p)[2]))};
+        if (name) spec.name = *name;
+        s.robots.push_back(spec);
+        pose_nodes.push_back(item["pose"]);
+      }
+    }
+    if (!r_.diagnostics().empty()) return;  // placement needs a sound world and robot list
+    for (std::size_t id = 0; id < s.robots.size(); ++id) {
+      if (s.robots[id].name.empty()) s.robots[id].name = fmt::format("robot{}", id + 1);
+      if (!s.robots[id].goal) s.robots[id].goal = s.goal;
+    }
+    std::set<std::string> names;
+    for (std::size_t id = 0; id < s.robots.size(); ++id) {
+      if (!names.insert(s.robots[id].name).second) {
+        r_.error(pose_nodes[id], "robots", fmt::format("two robots are named '{}'", s.robots[id].name));
+      }
+    }
+    place(s, pose_nodes, groups);
+  }
+
+  // Checks the given poses, then places each group's robots at random:
+  // inside the bounds, clear of obstacles and of every robot placed before.
+  void place(Scenario& s, const std::vector<YAML::Node>& nodes, const std::vector<GroupSpec>& groups) {
+    const world::World w = s.make_world();
+    const bool has_world = !s.polygons.empty() || !s.circles.empty() || s.bounds || s.map;
+    std::vector<bool> in_group(s.robots.size(), false);
+    for (const GroupSpec& g : groups) {
+      for (std::size_t k = 0; k < g.count; ++k) in_group[g.first + k] = true;
+    }
+    std::vector<Circle> placed;
+    std::vector<std::size_t> placed_ids;
+    const double radius = robot::x80().radius_m;
+    auto fits = [&](Vec2 c) {
+      if (has_world && w.clearance({c, radius}, radius) < 0.0) return false;
+      for (const Circle& o : placed) {
+        if (distance(o.center, c) < o.radius + radius) return false;
+      }
+      return true;
+    };
+    for (std::size_t id = 0; id < s.robots.size(); ++id) {
+      if (in_group[id]) continue;
+      const Vec2 c = s.robots[id].pose.position;
+      if (has_world && w.clearance({c, radius}, radius) < 0.0) {
+        r_.error(nodes[id], fmt::format("robots.{}", id),
+                 fmt::format("robot '{}' at ({}, {}) overlaps an obstacle or lies outside the bounds",
+                             s.robots[id].name, c.x, c.y));
+        continue;
+      }
+      for (std::size_t k = 0; k < placed.size(); ++k) {
+        if (distance(placed[k].center, c) < placed[k].radius + radius) {
+          r_.error(nodes[id], fmt::format("robots.{}", id),
+                   fmt::format("robot '{}' overlaps robot '{}'", s.robots[id].name, s.robots[placed_ids[k]].name));
+        }
+      }
+      placed.push_back({c, radius});
+      placed_ids.push_back(id);
+    }
+    sensing::NoiseStream rng(s.seed, 0, static_cast<std::uint64_t>(sensing::StreamPurpose::placement));
+    for (const GroupSpec& g : groups) {
+      const Rect& reg = g.region;
+      std::size_t done = 0;
+      const std::size_t max_tries = 1000 + 200 * g.count;
+      for (std::size_t tries = 0; done < g.count && tries < max_tries; ++tries) {
+        const Vec2 c{reg.min.x + rng.uniform() * (reg.max.x - reg.min.x), reg.min.y + rng.uniform() * (reg.max.y - reg.min.y)};
+        const double yaw = g.yaw ? *g.yaw : geometry::wrap_angle(geometry::kTwoPi * rng.uniform());
+        if (!fits(c)) continue;
+        const std::size_t id = g.first + done;
+        s.robots[id].pose = {c, yaw};
+        placed.push_back({c, radius});
+        placed_ids.push_back(id);
+        ++done;
+      }
+      if (done < g.count) {
+        r_.error(g.node, g.path + ".count",
+                 fmt::format("cannot place {} robots in the region without overlap (placed {})", g.count, done));
+      }
+    }
+    if (s.controller.type == "velocity_potential" || s.controller.type == "apf") {
+      for (std::size_t id = 0; id < s.robots.size(); ++id) {
+        if (!s.robots[id].goal) {
+          r_.error(nodes[id], fmt::format("robots.{}", id),
+                   fmt::format("robot '{}' has no goal: set goal, or a goal for the robot", s.robots[id].name));
+          break;
+        }
+      }
+    }
+  }
+
+  fs::path file_;
+  Reader r_;
+};
+
+}  // namespace
+
+Scenario load(const fs::path& file, const std::vector<Override>& overrides) {
+  std::vector<Diagnostic> diags;
+  std::ifstream in(file);
+  if (!in) throw ScenarioError({{file.string(), 0, 0, "cannot open the scenario file"}});
+  YAML::Node root;
+  try {
+    root = YAML::Load(in);
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError({{file.string(), e.mark.line + 1, e.mark.column + 1, e.msg}});
+  }
+  if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  for (const Override& o : overrides) apply_override(root, o, diags);
+  if (!diags.empty()) throw ScenarioError(diags);
+  Loader loader(file, overrides);
+  Scenario s;
+  try {
+    s = loader.run(root);
+  } catch (const YAML::Exception& e) {
+    loader.diagnostics().push_back({file.string(), e.mark.line + 1, e.mark.column + 1, e.msg});
+  }
+  if (!loader.diagnostics().empty()) throw ScenarioError(loader.diagnostics());
+  s.warnings = std::move(loader.reader().warnings());
+  return s;
+}
+
+std::unique_ptr<sim::Simulation> make_simulation(const Scenario& s) {
+  std::vector<sim::RobotSetup> robots;
+  robots.reserve(s.robots.size());
+  for (const RobotSpec& r : s.robots) {
+    sim::RobotSetup setup;
+    setup.name = r.name;
+    setup.model = robot::x80();
+    setup.pose = r.pose;
+    setup.goal = r.goal;
+    if (s.controller.type == "apf") {
+      setup.controller = std::make_unique<control::Apf>(s.controller.apf);
+    } else {
+      setup.controller = std::make_unique<control::VelocityPotential>(s.controller.velocity_potential);
+    }
+    robots.push_back(std::move(setup));
+  }
+  return std::make_unique<sim::Simulation>(s.make_world(), std::move(robots), s.sim);
+}
+
+fs::path bundled_dir() {
+  if (const char* env = std::getenv("FORMATION_SCENARIOS"); env && *env) return env;
+  return FORMATION_SCENARIO_DIR;
+}
+
+std::optional<fs::path> resolve(const std::string& arg) {
+  std::error_code ec;
+  if (fs::is_regular_file(arg, ec)) return fs::path(arg);
+  fs::path bundled = bundled_dir() / (arg + ".yaml");
+  if (fs::is_regular_file(bundled, ec)) return bundled;
+  bundled = bundled_dir() / arg;
+  if (fs::is_regular_file(bundled, ec)) return bundled;
+  return std::nullopt;
+}
+
+std::vector<BundledScenario> list_bundled() {
+  std::vector<BundledScenario> out;
+  std::error_code ec;
+  const fs::path dir = bundled_dir();
+  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator();
+       it.increment(ec)) {
+    if (!it->is_regular_file() || it->path().extension() != ".yaml") continue;
+    fs::path rel = fs::relative(it->path(), dir, ec);
+    rel.replace_extension();
+    BundledScenario b{rel.generic_string(), "", it->path()};
+    try {
+      const YAML::Node n = YAML::LoadFile(it->path().string());
+      if (n.IsMap() && n["description"] && n["description"].IsScalar()) b.description = n["description"].Scalar();
+    } catch (const YAML::Exception&) {
+      b.description = "(unreadable)";
+    }
+    out.push_back(std::move(b));
+  }
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
+  return out;
+}
+
+}  // namespace formation::scenario

@@ -1,0 +1,111 @@
+#include "formation/world/occupancy_map.hpp"
+
+#include <cairo.h>
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <memory>
+
+#include "world/grid_walk.hpp"
+
+namespace formation::world {
+
+using geometry::Rect;
+using geometry::Vec2;
+
+OccupancyMap::OccupancyMap(int cols, int rows, std::vector<std::uint8_t> occupied, Vec2 origin, Vec2 size)
+    : cols_(cols), rows_(rows), cells_(std::move(occupied)), origin_(origin), size_(size) {
+  assert(cols_ > 0 && rows_ > 0 && size_.x > 0.0 && size_.y > 0.0);
+  assert(cells_.size() == static_cast<std::size_t>(cols_) * rows_);
+  cell_ = {size_.x / cols_, size_.y / rows_};
+}
+
+std::optional<OccupancyMap> OccupancyMap::load_png(const std::string& path, Vec2 origin, Vec2 size, std::string* why) {
+  std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface(
+      cairo_image_surface_create_from_png(path.c_str()), &cairo_surface_destroy);
+  if (cairo_surface_status(surface.get()) != CAIRO_STATUS_SUCCESS) {
+    if (why) *why = "cannot read PNG image '" + path + "': " + cairo_status_to_string(cairo_surface_status(surface.get()));
+    return std::nullopt;
+  }
+  cairo_surface_t* s = surface.get();
+  const int w = cairo_image_surface_get_width(s);
+  const int h = cairo_image_surface_get_height(s);
+  if (w <= 0 || h <= 0) {
+    if (why) *why = "PNG image '" + path + "' is empty";
+    return std::nullopt;
+  }
+  const cairo_format_t format = cairo_image_surface_get_format(s);
+  const int stride = cairo_image_surface_get_stride(s);
+  cairo_surface_flush(s);
+  const unsigned char* data = cairo_image_surface_get_data(s);
+  std::vector<std::uint8_t> cells(static_cast<std::size_t>(w) * h, 0);
+  for (int y = 0; y < h; ++y) {
+    const int row = h - 1 - y;  // image rows run top-down, map rows bottom-up
+    for (int x = 0; x < w; ++x) {
+      double lum = 1.0;
+      double alpha = 1.0;
+      if (format == CAIRO_FORMAT_A8) {
+        alpha = data[y * stride + x] / 255.0;
+        lum = 0.0;
+      } else if (format == CAIRO_FORMAT_ARGB32 || format == CAIRO_FORMAT_RGB24) {
+        std::uint32_t px = 0;
+        std::copy_n(data + y * stride + 4 * x, 4, reinterpret_cast<unsigned char*>(&px));
+        const double a = (format == CAIRO_FORMAT_ARGB32) ? ((px >> 24) & 0xff) / 255.0 : 1.0;
+        const double r = ((px >> 16) & 0xff) / 255.0;
+        const double g = ((px >> 8) & 0xff) / 255.0;
+        const double b = (px & 0xff) / 255.0;
+        alpha = a;
+        // Cairo stores premultiplied colour; undo it before judging darkness.
+        lum = (a > 0.0) ? (0.2126 * r + 0.7152 * g + 0.0722 * b) / a : 1.0;
+      } else if (format == CAIRO_FORMAT_A1) {
+        const unsigned char byte = data[y * stride + x / 8];
+        alpha = ((byte >> (x % 8)) & 1) ? 1.0 : 0.0;
+        lum = 0.0;
+      }
+      cells[static_cast<std::size_t>(row) * w + x] = (alpha >= 0.5 && lum < 0.5) ? 1 : 0;
+    }
+  }
+  return OccupancyMap(w, h, std::move(cells), origin, size);
+}
+
+Rect OccupancyMap::cell_rect(int col, int row) const {
+  const Vec2 lo{origin_.x + col * cell_.x, origin_.y + row * cell_.y};
+  return {lo, {lo.x + cell_.x, lo.y + cell_.y}};
+}
+
+std::optional<double> OccupancyMap::cast_ray(const geometry::Ray& ray) const {
+  std::optional<double> hit;
+  detail::walk_grid(ray, origin_, cell_.x, cell_.y, cols_, rows_, [&](int c, int r, double t_enter, double) {
+    if (occupied(c, r)) {
+      hit = std::max(0.0, t_enter);
+      return false;
+    }
+    return true;
+  });
+  return hit;
+}
+
+double OccupancyMap::signed_distance(Vec2 p, double max_dist) const {
+  const int c0 = static_cast<int>(std::floor((p.x - max_dist - origin_.x) / cell_.x));
+  const int c1 = static_cast<int>(std::floor((p.x + max_dist - origin_.x) / cell_.x));
+  const int r0 = static_cast<int>(std::floor((p.y - max_dist - origin_.y) / cell_.y));
+  const int r1 = static_cast<int>(std::floor((p.y + max_dist - origin_.y) / cell_.y));
+  double best = max_dist;
+  for (int r = std::max(r0, 0); r <= std::min(r1, rows_ - 1); ++r) {
+    for (int c = std::max(c0, 0); c <= std::min(c1, cols_ - 1); ++c) {
+      if (!occupied(c, r)) continue;
+      const Rect box = cell_rect(c, r);
+      if (box.contains(p)) {
+        // Inside an occupied cell: as deep as the nearest side of that cell.
+        const double depth = std::min({p.x - box.min.x, box.max.x - p.x, p.y - box.min.y, box.max.y - p.y});
+        best = std::min(best, -depth);
+      } else {
+        best = std::min(best, detail::distance_to_box(box, p));
+      }
+    }
+  }
+  return best;
+}
+
+}  // namespace formation::world

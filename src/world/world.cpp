@@ -1,0 +1,160 @@
+#include "formation/world/world.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "world/grid_walk.hpp"
+
+namespace formation::world {
+
+using geometry::Circle;
+using geometry::Polygon;
+using geometry::Ray;
+using geometry::Rect;
+using geometry::Segment;
+using geometry::Vec2;
+
+World::World(std::vector<Polygon> polygons, std::vector<Circle> circles, std::optional<Rect> bounds,
+             std::optional<OccupancyMap> map)
+    : polygons_(std::move(polygons)), circles_(std::move(circles)), bounds_(bounds), map_(std::move(map)) {
+  for (const Polygon& p : polygons_) {
+    for (std::size_t i = 0; i < p.size(); ++i) edges_.push_back(p.edge(i));
+  }
+  if (bounds_) {
+    const Rect& b = *bounds_;
+    const Vec2 c[4] = {b.min, {b.max.x, b.min.y}, b.max, {b.min.x, b.max.y}};
+    for (int i = 0; i < 4; ++i) edges_.push_back({c[i], c[(i + 1) % 4]});
+  }
+  build_grid();
+}
+
+void World::build_grid() {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  Rect ext{{kInf, kInf}, {-kInf, -kInf}};
+  auto grow = [&ext](const Rect& r) {
+    ext.min = {std::min(ext.min.x, r.min.x), std::min(ext.min.y, r.min.y)};
+    ext.max = {std::max(ext.max.x, r.max.x), std::max(ext.max.y, r.max.y)};
+  };
+  auto box_of = [](const Segment& s) {
+    return Rect{{std::min(s.a.x, s.b.x), std::min(s.a.y, s.b.y)}, {std::max(s.a.x, s.b.x), std::max(s.a.y, s.b.y)}};
+  };
+  auto box_of_circle = [](const Circle& c) {
+    return Rect{{c.center.x - c.radius, c.center.y - c.radius}, {c.center.x + c.radius, c.center.y + c.radius}};
+  };
+  for (const Segment& e : edges_) grow(box_of(e));
+  for (const Circle& c : circles_) grow(box_of_circle(c));
+  if (map_) grow({map_->origin(), map_->origin() + map_->size()});
+  if (ext.min.x > ext.max.x) ext = {{0.0, 0.0}, {kCellSize, kCellSize}};
+  extent_ = ext;
+  grid_cols_ = std::max(1, static_cast<int>(std::ceil((ext.max.x - ext.min.x) / kCellSize)));
+  grid_rows_ = std::max(1, static_cast<int>(std::ceil((ext.max.y - ext.min.y) / kCellSize)));
+  // Pad by one cell so items on the far boundary fall inside the grid.
+  grid_cols_ += 1;
+  grid_rows_ += 1;
+
+  // Two passes (count, then fill) give one flat array with no per-cell vectors.
+  const std::size_t n_cells = static_cast<std::size_t>(grid_cols_) * grid_rows_;
+  cells_.assign(n_cells, Cell{});
+  auto for_each_item = [&](auto&& emit) {
+    for (std::size_t i = 0; i < edges_.size(); ++i) {
+      visit_cells_in_box(box_of(edges_[i]), [&](std::size_t cell) { emit(cell, static_cast<std::uint32_t>(i)); });
+    }
+    for (std::size_t i = 0; i < circles_.size(); ++i) {
+      visit_cells_in_box(box_of_circle(circles_[i]),
+                         [&](std::size_t cell) { emit(cell, static_cast<std::uint32_t>(edges_.size() + i)); });
+    }
+  };
+  for_each_item([&](std::size_t cell, std::uint32_t) { ++cells_[cell].count; });
+  std::uint32_t offset = 0;
+  for (Cell& c : cells_) {
+    c.first = offset;
+    offset += c.count;
+    c.count = 0;
+  }
+  items_.assign(offset, 0);
+  for_each_item([&](std::size_t cell, std::uint32_t item) {
+    Cell& c = cells_[cell];
+    items_[c.first + c.count++] = item;
+  });
+}
+
+template <class Visit>
+void World::visit_cells_in_box(const Rect& box, Visit&& visit) const {
+  auto col = [&](double x) {
+    return std::clamp(static_cast<int>(std::floor((x - extent_.min.x) / kCellSize)), 0, grid_cols_ - 1);
+  };
+  auto row = [&](double y) {
+    return std::clamp(static_cast<int>(std::floor((y - extent_.min.y) / kCellSize)), 0, grid_rows_ - 1);
+  };
+  const int c0 = col(box.min.x), c1 = col(box.max.x), r0 = row(box.min.y), r1 = row(box.max.y);
+  for (int r = r0; r <= r1; ++r) {
+    for (int c = c0; c <= c1; ++c) visit(static_cast<std::size_t>(r) * grid_cols_ + c);
+  }
+}
+
+std::optional<RayHit> World::cast_ray(const Ray& ray) const {
+  // From inside solid the edges alone would show only its far side (or
+  // nothing, beyond the walls); circles and occupied cells answer 0 there,
+  // and so must polygons and the outside of the bounds.
+  if (bounds_ && !bounds_->contains(ray.origin)) return RayHit{0.0, ray.origin};
+  for (const Polygon& poly : polygons_) {
+    if (poly.bounds().contains(ray.origin) && geometry::contains(poly, ray.origin)) return RayHit{0.0, ray.origin};
+  }
+  double best = std::numeric_limits<double>::infinity();
+  const std::size_t n_edges = edges_.size();
+  detail::walk_grid(ray, extent_.min, kCellSize, kCellSize, grid_cols_, grid_rows_,
+                    [&](int cx, int cy, double, double t_exit) {
+                      const Cell& cell = cells_[static_cast<std::size_t>(cy) * grid_cols_ + cx];
+                      for (std::uint32_t k = 0; k < cell.count; ++k) {
+                        const std::uint32_t item = items_[cell.first + k];
+                        const std::optional<double> t = item < n_edges ? geometry::cast_ray(ray, edges_[item])
+                                                                       : geometry::cast_ray(ray, circles_[item - n_edges]);
+                        if (t && *t < best) best = *t;
+                      }
+                      // A hit before this cell's exit cannot be beaten by later cells.
+                      return best > t_exit;
+                    });
+  if (map_) {
+    if (auto t = map_->cast_ray(ray); t && *t < best) best = *t;
+  }
+  if (best > ray.max_range) return std::nullopt;
+  return RayHit{best, ray.at(best)};
+}
+
+double World::signed_distance(Vec2 p, double max_dist) const {
+  double best = max_dist;
+  const std::size_t n_poly_edges = edges_.size() - (bounds_ ? 4 : 0);
+  const std::size_t n_edges = edges_.size();
+  const Rect box{{p.x - max_dist, p.y - max_dist}, {p.x + max_dist, p.y + max_dist}};
+  visit_cells_in_box(box, [&](std::size_t cell_index) {
+    const Cell& cell = cells_[cell_index];
+    for (std::uint32_t k = 0; k < cell.count; ++k) {
+      const std::uint32_t item = items_[cell.first + k];
+      if (item < n_poly_edges) {
+        best = std::min(best, geometry::distance(edges_[item], p));
+      } else if (item >= n_edges) {
+        best = std::min(best, geometry::signed_distance(circles_[item - n_edges], p));
+      }
+    }
+  });
+  // Inside a polygon the distance to its boundary counts as negative.
+  for (const Polygon& poly : polygons_) {
+    const Rect b = poly.bounds();
+    if (b.contains(p) && geometry::contains(poly, p)) best = std::min(best, geometry::signed_distance(poly, p));
+  }
+  if (bounds_) {
+    const Rect& b = *bounds_;
+    if (b.contains(p)) {
+      best = std::min({best, p.x - b.min.x, b.max.x - p.x, p.y - b.min.y, b.max.y - p.y});
+    } else {
+      // Outside, the depth is the distance back to the arena, which beyond a
+      // corner is to the corner, not to the nearer wall's line.
+      best = std::min(best, -detail::distance_to_box(b, p));
+    }
+  }
+  if (map_) best = std::min(best, map_->signed_distance(p, max_dist));
+  return best;
+}
+
+}  // namespace formation::world
