@@ -32,8 +32,12 @@ Command Apf::decide(const Observation& obs) {
   const double magnitude = norm(f);
   if (magnitude == 0.0) return {};
   const double error = geometry::angle_diff(std::atan2(f.y, f.x), obs.pose.theta);
-  const double v = std::min(p_.v_max, p_.k_v * magnitude) * std::max(0.0, std::cos(error));
-  const double omega = std::clamp(p_.k_omega * error, -p_.omega_max, p_.omega_max);
+  // Both speed and turn rate scale with the force until speed saturates,
+  // so at a critical point (F -> 0) the robot comes to rest, as gradient
+  // descent does, rather than spinning after an arbitrary direction.
+  const double strength = std::min(1.0, p_.k_v * magnitude / p_.v_max);
+  const double v = p_.v_max * strength * std::max(0.0, std::cos(error));
+  const double omega = strength * std::clamp(p_.k_omega * error, -p_.omega_max, p_.omega_max);
   return {v, omega};
 }
 

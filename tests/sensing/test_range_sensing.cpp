@@ -188,8 +188,6 @@ TEST(ReadSensors, FillsEverySensorAndCountsRays) {
   EXPECT_FALSE(out[4].hit);  // the rear sonar looks away from the wall
 }
 
-// ---- noise
-
 robot::RangeSensorSpec noisy_front_sonar(double sd_m) {
   robot::RangeSensorSpec s = robot::x80().sensors[kFrontSonar];
   s.noise_sd_m = sd_m;

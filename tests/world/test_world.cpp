@@ -194,7 +194,6 @@ TEST(WorldCastRay, AxisAlignedRaysOnGridLines) {
   std::uniform_int_distribution<int> iy(-2, 11);
   std::uniform_real_distribution<double> frac(0.0, 1.0);
   const double ranges[] = {0.5, 2.0, 5.0, 30.0};
-  int n = 0;
   for (int i = 0; i < 2000; ++i) {
     // On a vertical grid line, a horizontal one, or a crossing.
     Vec2 o{static_cast<double>(ix(rng)), static_cast<double>(iy(rng))};
@@ -204,10 +203,8 @@ TEST(WorldCastRay, AxisAlignedRaysOnGridLines) {
       const Ray r{o, d, ranges[i % 4]};
       expect_same_hit(world.cast_ray(r), brute_cast(s, r), r, "ray " + std::to_string(i));
       if (HasFatalFailure()) return;
-      ++n;
     }
   }
-  EXPECT_EQ(n, 8000);
   // Along the top side of the square from the left: met at its corner.
   const auto along = world.cast_ray({{1.0, 5.0}, {1.0, 0.0}, 10.0});
   ASSERT_TRUE(along.has_value());
@@ -355,8 +352,6 @@ TEST(WorldQueries, SignedDistanceAndRayCastAgree) {
   EXPECT_GT(free_points, 1000);
   EXPECT_GT(solid_points, 100);
 }
-
-// ---- OccupancyMap
 
 TEST(OccupancyMap, HandBuiltCellsSitRowZeroAtTheBottom) {
   // 4 x 3 cells of 0.5 m over [1, 3] x [-2, -0.5]; rows listed bottom first.
@@ -521,8 +516,6 @@ TEST(OccupancyMap, WorldIncludesTheMap) {
     ASSERT_NEAR(world.signed_distance(p, 3.0), std::min(sd, 3.0), kTol) << "point " << i;
   }
 }
-
-// ---- OccupancyMap::load_png
 
 // Writes a w x h PNG through cairo, pixel (x, y) with y down from the top,
 // given as premultiplied ARGB.

@@ -17,10 +17,11 @@ struct ApfParams {
 
 /// Textbook gradient descent on U = U_att + U_rep (eq. 4.1-4.6), U_rep
 /// from the nearest sensed obstacle. The force F = -grad U is mapped onto
-/// the unicycle as: desired heading atan2(F), turn rate k_omega times the
-/// wrapped heading error, speed min(v_max, k_v |F|) times
-/// max(0, cos(heading error)). Nothing escapes a local minimum: where
-/// the forces cancel, the robot stops; that is the point of the baseline.
+/// the unicycle as: desired heading atan2(F); with s = min(1, k_v |F| / v_max),
+/// speed v_max s max(0, cos(heading error)) and turn rate s times k_omega
+/// times the wrapped heading error (clamped). Nothing escapes a local
+/// minimum: where the forces cancel, the robot comes to rest; that is the
+/// point of the baseline.
 class Apf final : public Controller {
  public:
   explicit Apf(const ApfParams& p = {}) : p_(p) {}

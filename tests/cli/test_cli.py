@@ -1,0 +1,122 @@
+#!/usr/bin/env python3
+"""The command line as a user meets it: exit codes, error format, verbs.
+
+usage: test_cli.py FORMATION_CLI SOURCE_DIR
+"""
+import json
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import unittest
+
+CLI = SRC = None
+ERROR_LINE = re.compile(r"^(?P<file>[^\n]+?):(?P<line>\d+):(?P<col>\d+): error: .+")
+
+
+def formation(*args, cwd=None):
+    return subprocess.run([CLI, *args], capture_output=True, text=True, timeout=300, cwd=cwd)
+
+
+class Cli(unittest.TestCase):
+    def write(self, d, text, name="s.yaml"):
+        path = os.path.join(d, name)
+        with open(path, "w") as f:
+            f.write(text)
+        return path
+
+    def test_a_missing_scenario_is_bad_input(self):
+        p = formation("run", "no/such/scenario.yaml")
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("error:", p.stderr)
+
+    def test_yaml_errors_are_file_line_column_and_exit_2_without_outputs(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = self.write(d, "robots:\n  - pose: [0, 0, 0]\ngoal: {position: [1, 1]\n")
+            out = os.path.join(d, "out")
+            p = formation("run", path, "--out", out)
+            self.assertEqual(p.returncode, 2)
+            m = ERROR_LINE.match(p.stderr.splitlines()[0])
+            self.assertIsNotNone(m, p.stderr)
+            self.assertEqual(m["file"], path)
+            self.assertFalse(os.path.exists(os.path.join(out, "metrics.json")))
+
+    def test_every_semantic_error_is_reported_with_its_line(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = self.write(d, "sim: {dt: -1}\ngoal: {position: [1, 1]}\nrobots:\n  - pose: [0, 0]\n"
+                                 "controller: {type: warp_drive}\n")
+            p = formation("validate", path)
+            self.assertEqual(p.returncode, 2)
+            lines = [ERROR_LINE.match(l) for l in p.stderr.splitlines()]
+            self.assertTrue(all(lines), p.stderr)
+            self.assertEqual(sorted(int(m["line"]) for m in lines), [1, 4, 5])
+
+    def test_validate_and_list_scenarios(self):
+        p = formation("validate", "thesis/ch8-concave")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("ok", p.stdout)
+        p = formation("list-scenarios")
+        self.assertEqual(p.returncode, 0)
+        for name in ("thesis/ch8-no-obstacles", "thesis/ch8-one-obstacle", "thesis/ch8-concave",
+                     "thesis/ch8-narrow-passage"):
+            self.assertRegex(p.stdout, re.escape(name) + r"\s+\S+")
+
+    def test_set_overrides_and_their_errors(self):
+        with tempfile.TemporaryDirectory() as d:
+            p = formation("run", "thesis/ch8-no-obstacles", "--out", d, "--quiet", "--set", "sim.max_time=3",
+                          "--set", "controller.params.k_a=1.5")
+            self.assertEqual(p.returncode, 0, p.stderr)
+            with open(os.path.join(d, "metrics.json")) as f:
+                m = json.load(f)
+            self.assertEqual(m["steps"], 30)
+            self.assertEqual(m["stop_reason"], "max_time")
+            p = formation("run", "thesis/ch8-no-obstacles", "--out", d, "--set", "sim.dt=-1")
+            self.assertEqual(p.returncode, 2)
+            self.assertIn("--set sim.dt=-1", p.stderr)
+            p = formation("run", "thesis/ch8-no-obstacles", "--out", d, "--set", "nonsense")
+            self.assertEqual(p.returncode, 2)
+
+    def test_seed_and_default_output_directory(self):
+        with tempfile.TemporaryDirectory() as d:
+            p = formation("run", os.path.join(SRC, "scenarios", "thesis", "ch8-no-obstacles.yaml"), "--quiet",
+                          "--seed", "5", "--no-trajectory", cwd=d)
+            self.assertEqual(p.returncode, 0, p.stderr)
+            out = os.path.join(d, "out", "thesis", "ch8-no-obstacles")
+            with open(os.path.join(out, "metrics.json")) as f:
+                m = json.load(f)
+            self.assertEqual(m["seed"], 5)
+            self.assertFalse(os.path.exists(os.path.join(out, "trajectory.csv")))
+            for key in ("scenario", "controller", "seed", "dt", "steps", "sim_time", "wall_time", "stop_reason",
+                        "all_arrived", "arrived_count", "obstacle_collisions", "robot_collisions",
+                        "min_obstacle_clearance", "min_robot_separation", "robots"):
+                self.assertIn(key, m)
+            self.assertIsNone(m["min_robot_separation"])  # one robot: nothing to measure
+            for key in ("id", "name", "role", "radius", "v_max", "omega_max", "arrived", "arrival_time",
+                        "path_length", "obstacle_collisions", "robot_collisions"):
+                self.assertIn(key, m["robots"][0])
+
+    def test_params_lists_every_parameter_with_its_default(self):
+        p = formation("params", "velocity_potential")
+        self.assertEqual(p.returncode, 0)
+        for key, default in (("v_max", "0.4"), ("omega_max", "0.5"), ("k_a", "0.8"), ("goal_radius", "1")):
+            self.assertRegex(p.stdout, rf"\b{key}\s+{re.escape(default)}\b")
+        self.assertEqual(formation("params", "nonsense").returncode, 2)
+
+    def test_bench_json(self):
+        p = formation("bench", "--steps", "50", "--json")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        b = json.loads(p.stdout)
+        for key in ("robots", "steps", "threads", "wall_time", "robot_steps_per_s", "rays_per_s", "peak_rss_bytes"):
+            self.assertIn(key, b)
+        self.assertEqual(b["steps"], 50)
+        self.assertGreater(b["robot_steps_per_s"], 0)
+
+    def test_unknown_verbs_and_options_are_bad_input(self):
+        self.assertEqual(formation("fly").returncode, 2)
+        self.assertEqual(formation("run", "thesis/ch8-concave", "--warp").returncode, 2)
+
+
+if __name__ == "__main__":
+    CLI, SRC = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
+    unittest.main(argv=[sys.argv[0], "-v"])

@@ -1,0 +1,153 @@
+#include "formation/control/velocity_potential.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "formation/geometry/angle.hpp"
+
+namespace formation::control {
+namespace {
+
+using geometry::deg_to_rad;
+using geometry::Vec2;
+
+constexpr double kTol = 1e-9;
+
+// An X80-like observation with nothing in range on any of its 13 sensors.
+Observation open_field(geometry::Pose2 pose, Vec2 goal) {
+  Observation obs;
+  obs.pose = pose;
+  obs.goal = goal;
+  const double bearings_deg[] = {45, 0, -45, -135, 180, 135, 40, 10, -10, -40, -90, 180, 90};
+  for (double b : bearings_deg) obs.ranges.push_back({{0.0, 0.0}, deg_to_rad(b), 2.55, 2.55, false});
+  return obs;
+}
+
+TEST(VelocityPotential, FacingTheGoalFarAwayDrivesStraightAtTheAttractiveSpeed) {
+  VelocityPotentialParams p;
+  VelocityPotential vp(p);
+  const Command c = vp.decide(open_field({{0, 0}, 0.0}, {10, 0}));
+  // eq. 4.59: |v_a| = k_a (1 - exp(-rho_G / rho_GR)) v_max.
+  EXPECT_NEAR(c.v, p.k_a * (1.0 - std::exp(-10.0)) * p.v_max, kTol);
+  EXPECT_NEAR(c.omega, 0.0, kTol);
+}
+
+TEST(VelocityPotential, SlowsDownInsideTheGoalRadiusAsEq456Says) {
+  VelocityPotentialParams p;
+  for (double rho : {0.05, 0.2, 0.5, 1.0, 2.0}) {
+    VelocityPotential vp(p);
+    const Command c = vp.decide(open_field({{0, 0}, 0.0}, {rho, 0}));
+    EXPECT_NEAR(c.v, p.k_a * p.v_max * (1.0 - std::exp(-rho / p.goal_radius)), kTol) << "rho_G " << rho;
+  }
+  VelocityPotential vp(p);
+  const double near = vp.decide(open_field({{0, 0}, 0.0}, {0.2, 0})).v;
+  const double far = vp.decide(open_field({{0, 0}, 0.0}, {3.0, 0})).v;
+  EXPECT_LT(near, 0.25 * far);
+}
+
+TEST(VelocityPotential, TurnsTowardAGoalOnEitherSideWithAtan2) {
+  VelocityPotential vp;
+  // Goal behind-left and behind-right: atan(dy/dx) would point the wrong way.
+  const Command left = vp.decide(open_field({{0, 0}, 0.0}, {-3, 1}));
+  VelocityPotential vp2;
+  const Command right = vp2.decide(open_field({{0, 0}, 0.0}, {-3, -1}));
+  EXPECT_GT(left.omega, 0.0);
+  EXPECT_LT(right.omega, 0.0);
+}
+
+TEST(VelocityPotential, AGoalStraightBehindIsTurnedToOnTheSpotNotDrivenAwayFrom) {
+  VelocityPotentialParams p;
+  VelocityPotential vp(p);
+  const Command c = vp.decide(open_field({{0, 0}, 0.0}, {-3, 1e-9}));
+  EXPECT_NEAR(c.v, 0.0, 1e-6);
+  EXPECT_NEAR(std::abs(c.omega), p.omega_max, kTol);
+}
+
+TEST(VelocityPotential, TheThesisKeepsItsSpeedWhateverTheHeading) {
+  VelocityPotentialParams p;
+  p.align_speed = false;
+  VelocityPotential vp(p);
+  const Command c = vp.decide(open_field({{0, 0}, 0.0}, {-3, 0.5}));
+  EXPECT_NEAR(c.v, p.k_a * p.v_max * (1.0 - std::exp(-std::hypot(3.0, 0.5))), kTol);
+}
+
+TEST(VelocityPotential, TurnRateIsTheWrappedHeadingErrorOverTurnTimeClamped) {
+  VelocityPotentialParams p;
+  p.omega_max = 10.0;
+  VelocityPotential vp(p);
+  const double theta = deg_to_rad(170.0);
+  const Vec2 goal{10 * std::cos(deg_to_rad(-170.0)), 10 * std::sin(deg_to_rad(-170.0))};
+  const Command c = vp.decide(open_field({{0, 0}, theta}, goal));
+  // The error is +20 deg through the wrap at pi, not -340 deg (eq. 4.60).
+  const double f = 1.0 - std::exp(-10.0 / p.goal_radius);
+  EXPECT_NEAR(c.omega, p.k_a * f * deg_to_rad(20.0) / p.turn_time, 1e-9);
+}
+
+TEST(VelocityPotential, AnObstacleOnTheLeftSendsTheRobotClockwiseAroundIt) {
+  VelocityPotentialParams p;
+  VelocityPotential vp(p);
+  Observation obs = open_field({{0, 0}, 0.0}, {10, 0});
+  obs.ranges[0].range_m = 0.5;  // the +45 deg sonar
+  obs.ranges[0].hit = true;
+  const Command c = vp.decide(obs);
+  EXPECT_LT(c.omega, 0.0);
+  // The resultant by hand, eq. 4.59-4.70, nearest reading only.
+  const double f_o = std::exp(-0.5 / p.obstacle_radius);
+  const double theta_n = deg_to_rad(45.0) - geometry::kPi;
+  const double theta_t = theta_n + geometry::kPi / 2.0;
+  const Vec2 r = Vec2{p.k_a * (1.0 - std::exp(-10.0)) * p.v_max, 0.0} +
+                 f_o * (p.k_n * (1.0 / 0.5) * geometry::unit(theta_n) + p.k_t * (1.0 / 0.5) * geometry::unit(theta_t));
+  const double err = std::atan2(r.y, r.x);
+  EXPECT_NEAR(c.omega, std::max(-p.omega_max, p.k_o * f_o * err / p.turn_time), 1e-9);
+}
+
+TEST(VelocityPotential, AnObstacleOnTheRightSendsItCounterClockwise) {
+  VelocityPotential vp;
+  Observation obs = open_field({{0, 0}, 0.0}, {10, 0});
+  obs.ranges[9].range_m = 0.4;  // the -40 deg infrared
+  obs.ranges[9].hit = true;
+  EXPECT_GT(vp.decide(obs).omega, 0.0);
+}
+
+TEST(VelocityPotential, ReadingsBeyondTheObstacleRadiusOrBehindAreIgnored) {
+  VelocityPotentialParams p;
+  VelocityPotential vp(p);
+  Observation obs = open_field({{0, 0}, 0.0}, {10, 0});
+  obs.ranges[1].range_m = p.obstacle_radius + 0.01;  // front sonar, out of the radius
+  obs.ranges[1].hit = true;
+  obs.ranges[4].range_m = 0.2;  // rear sonar at 180 deg, outside view_half_angle_deg
+  obs.ranges[4].hit = true;
+  const Command with = vp.decide(obs);
+  VelocityPotential clean(p);
+  const Command without = clean.decide(open_field({{0, 0}, 0.0}, {10, 0}));
+  EXPECT_NEAR(with.v, without.v, kTol);
+  EXPECT_NEAR(with.omega, without.omega, kTol);
+}
+
+TEST(VelocityPotential, ThePicksTheNearestReadingNotTheLastUnderTheLimit) {
+  Observation obs = open_field({{0, 0}, 0.0}, {10, 0});
+  obs.ranges[0] = {{0, 0}, deg_to_rad(45), 0.3, 2.55, true};
+  obs.ranges[2] = {{0, 0}, deg_to_rad(-45), 0.6, 2.55, true};
+  EXPECT_EQ(nearest_obstacle(obs, 1.0, geometry::kPi), 0);
+}
+
+TEST(VelocityPotential, AWallDeadAheadStopsTheRobotShortOfIt) {
+  VelocityPotentialParams p;
+  VelocityPotential vp(p);
+  Observation obs = open_field({{0, 0}, 0.0}, {10, 0});
+  obs.ranges[1] = {{0.19, 0}, 0.0, p.brake_distance * 0.5, 2.55, true};
+  EXPECT_NEAR(vp.decide(obs).v, 0.0, kTol);
+}
+
+TEST(VelocityPotential, NoGoalNoMotion) {
+  VelocityPotential vp;
+  Observation obs = open_field({{0, 0}, 0.0}, {1, 1});
+  obs.goal.reset();
+  const Command c = vp.decide(obs);
+  EXPECT_EQ(c.v, 0.0);
+  EXPECT_EQ(c.omega, 0.0);
+}
+
+}  // namespace
+}  // namespace formation::control

@@ -1,0 +1,6 @@
+# expect: TODO
+world:
+  bounds: {min: [0, 10], max: [10, 10]}
+goal: {position: [5, 5]}
+robots:
+  - pose: [1, 1, 0]

@@ -1,0 +1,7 @@
+# expect: TODO
+world:
+  obstacles:
+    - circle: {center: [3, 3], radius: -0.5}
+goal: {position: [5, 5]}
+robots:
+  - pose: [0, 0, 0]

@@ -1,0 +1,6 @@
+# expect: TODO
+goal: {position: [5, 5]}
+robots:
+  - count: 3
+    pose: [0, 0, 0]
+    region: {min: [0, 0], max: [3, 3]}

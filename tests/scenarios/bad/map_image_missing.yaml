@@ -1,0 +1,8 @@
+# expect: TODO
+world:
+  map:
+    image: maps/no-such-map.png
+    size: [10, 10]
+goal: {position: [5, 5]}
+robots:
+  - pose: [0, 0, 0]

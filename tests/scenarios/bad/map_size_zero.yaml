@@ -1,0 +1,8 @@
+# expect: TODO
+world:
+  map:
+    image: ../../../scenarios/maps/cave.png
+    size: [10, 0]
+goal: {position: [5, 5]}
+robots:
+  - pose: [0, 0, 0]

@@ -1,0 +1,6 @@
+# expect: TODO
+sim:
+  max_time: [60, 120]
+goal: {position: [5, 5]}
+robots:
+  - pose: [0, 0, 0]

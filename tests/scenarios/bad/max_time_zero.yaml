@@ -1,0 +1,7 @@
+# expect: TODO
+sim:
+  dt: 0.1
+  max_time: 0
+goal: {position: [5, 5]}
+robots:
+  - pose: [0, 0, 0]

@@ -1,0 +1,5 @@
+# expect: TODO
+goal: {position: [5, 5]}
+robots:
+  - name: [1, 2]
+    pose: [0, 0, 0]

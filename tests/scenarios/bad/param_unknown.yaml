@@ -1,0 +1,9 @@
+# expect: TODO
+goal: {position: [5, 5]}
+robots:
+  - pose: [0, 0, 0]
+controller:
+  type: velocity_potential
+  params:
+    k_a: 0.8
+    k_z: 1.0

@@ -1,0 +1,9 @@
+# expect: TODO
+world:
+  obstacles:
+    - rect: {min: [1, -1], max: [2, 1]}
+goal: {position: [5, 5]}
+robots:
+  - pose: [0, 0, 0]
+  - name: stuck
+    pose: [1.5, 0, 0]

@@ -1,0 +1,6 @@
+# expect: TODO
+goal: {position: [5, 5]}
+robots:
+  - pose: [0, 0, 0]
+  - name: second
+    model: x80

@@ -1,0 +1,3 @@
+# expect: TODO
+goal: {position: [5, 5]}
+sim: {dt: 0.1}

@@ -1,0 +1,7 @@
+# expect: TODO
+goal: {position: [5, 5]}
+robots:
+  - name: scout
+    pose: [0, 0, 0]
+  - name: scout
+    pose: [2, 0, 0]

@@ -1,0 +1,5 @@
+# expect: TODO
+sim: {dt: 0.1, max_tim: 60}
+goal: {position: [5, 5]}
+robots:
+  - pose: [0, 0, 0]

@@ -1,0 +1,6 @@
+# expect: TODO
+goal: {position: [5, 5]}
+robot:
+  - pose: [0, 0, 0]
+robots:
+  - pose: [0, 0, 0]

@@ -1,0 +1,192 @@
+#include "formation/sim/simulation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "formation/control/velocity_potential.hpp"
+#include "formation/geometry/angle.hpp"
+
+namespace formation::sim {
+namespace {
+
+using geometry::Pose2;
+using geometry::Vec2;
+
+constexpr double kTol = 1e-9;
+
+// A controller that always asks for the same twist.
+class Constant final : public control::Controller {
+ public:
+  Constant(double v, double omega) : cmd_{v, omega} {}
+  control::Command decide(const control::Observation&) override { return cmd_; }
+  std::string_view type() const override { return "constant"; }
+
+ private:
+  control::Command cmd_;
+};
+
+RobotSetup robot_at(Pose2 pose, std::unique_ptr<control::Controller> c, std::optional<Goal> goal = std::nullopt) {
+  RobotSetup r;
+  r.name = "r";
+  r.pose = pose;
+  r.goal = goal;
+  r.controller = std::move(c);
+  return r;
+}
+
+world::World box_world(double half) {
+  return world::World({}, {}, geometry::Rect{{-half, -half}, {half, half}}, std::nullopt);
+}
+
+TEST(Simulation, DrivingIntoAWallStallsWithoutOverlapAndCountsOneCollision) {
+  std::vector<RobotSetup> robots;
+  robots.push_back(robot_at({{0, 0}, 0.0}, std::make_unique<Constant>(1.0, 0.3)));
+  SimConfig cfg;
+  cfg.max_time_s = 10.0;
+  cfg.stop = StopCondition::max_time;
+  Simulation sim(box_world(1.0), std::move(robots), cfg);
+  int stalled_steps = 0;
+  while (!sim.done()) {
+    sim.step();
+    const Pose2 p = sim.poses()[0];
+    EXPECT_GE(sim.world().clearance({p.position, 0.19}, 1.0), 0.0) << "t " << sim.time();
+    if (sim.executed()[0].v == 0.0) {
+      ++stalled_steps;
+      // Stalled: the turn is still carried out, the translation is not.
+      EXPECT_EQ(sim.previous_poses()[0].position, p.position);
+      EXPECT_NEAR(geometry::angle_diff(p.theta, sim.previous_poses()[0].theta), 0.3 * cfg.dt_s, kTol);
+    }
+  }
+  EXPECT_GT(stalled_steps, 0);
+  EXPECT_GE(sim.metrics().obstacle_collisions, 1);
+  EXPECT_EQ(sim.metrics().robots[0].obstacle_collisions, sim.metrics().obstacle_collisions);
+  ASSERT_TRUE(sim.metrics().min_obstacle_clearance_m.has_value());
+  EXPECT_GE(*sim.metrics().min_obstacle_clearance_m, 0.0);
+}
+
+TEST(Simulation, AContactIsOneEventNotOnePerStep) {
+  std::vector<RobotSetup> robots;
+  robots.push_back(robot_at({{0, 0}, 0.0}, std::make_unique<Constant>(0.5, 0.0)));  // straight at the wall, forever
+  SimConfig cfg;
+  cfg.max_time_s = 20.0;
+  cfg.stop = StopCondition::max_time;
+  Simulation sim(box_world(1.0), std::move(robots), cfg);
+  while (!sim.done()) sim.step();
+  EXPECT_EQ(sim.metrics().obstacle_collisions, 1);
+  EXPECT_LT(sim.poses()[0].position.x, 1.0 - 0.19 + kTol);
+  EXPECT_GT(sim.poses()[0].position.x, 1.0 - 0.19 - 0.5 * cfg.dt_s - kTol);
+}
+
+TEST(Simulation, RobotsDrivingHeadOnNeverOverlap) {
+  std::vector<RobotSetup> robots;
+  robots.push_back(robot_at({{-1, 0}, 0.0}, std::make_unique<Constant>(0.7, 0.0)));
+  robots.push_back(robot_at({{1, 0}, geometry::kPi}, std::make_unique<Constant>(0.7, 0.0)));
+  SimConfig cfg;
+  cfg.max_time_s = 5.0;
+  cfg.stop = StopCondition::max_time;
+  Simulation sim(world::World{}, std::move(robots), cfg);
+  while (!sim.done()) {
+    sim.step();
+    EXPECT_GE(distance(sim.poses()[0].position, sim.poses()[1].position), 0.38 - kTol);
+  }
+  EXPECT_EQ(sim.metrics().robot_collisions, 2);  // one event for each robot
+  ASSERT_TRUE(sim.metrics().min_robot_separation_m.has_value());
+  EXPECT_GE(*sim.metrics().min_robot_separation_m, -kTol);
+  EXPECT_LT(*sim.metrics().min_robot_separation_m, 0.7 * cfg.dt_s * 2 + kTol);
+  EXPECT_FALSE(sim.metrics().min_obstacle_clearance_m.has_value());  // nothing static to measure
+}
+
+TEST(Simulation, MotionIsTheExactArcOfTheExecutedTwist) {
+  std::vector<RobotSetup> robots;
+  robots.push_back(robot_at({{0, 0}, 0.4}, std::make_unique<Constant>(0.3, 0.8)));
+  SimConfig cfg;
+  cfg.max_time_s = 3.0;
+  cfg.stop = StopCondition::max_time;
+  Simulation sim(world::World{}, std::move(robots), cfg);
+  while (!sim.done()) sim.step();
+  // A constant twist traces a circle of radius v/omega about a fixed centre.
+  const double r = 0.3 / 0.8;
+  const Vec2 centre = Vec2{0, 0} + r * geometry::unit(0.4 + geometry::kPi / 2);
+  EXPECT_NEAR(distance(sim.poses()[0].position, centre), r, 1e-9);
+  EXPECT_NEAR(geometry::angle_diff(sim.poses()[0].theta, 0.4 + 0.8 * 3.0), 0.0, 1e-9);
+  EXPECT_NEAR(sim.metrics().robots[0].path_length_m, 30 * 2 * r * std::sin(0.8 * 0.1 / 2), 1e-9);
+}
+
+TEST(Simulation, MaxTimeEndsAfterExactlyItsTicks) {
+  std::vector<RobotSetup> robots;
+  robots.push_back(robot_at({{0, 0}, 0.0}, std::make_unique<Constant>(0.0, 0.0), Goal{{5, 5}, 0.1}));
+  SimConfig cfg;
+  cfg.dt_s = 0.1;
+  cfg.max_time_s = 7.3;
+  Simulation sim(world::World{}, std::move(robots), cfg);
+  while (!sim.done()) sim.step();
+  EXPECT_EQ(sim.tick(), 73);
+  EXPECT_EQ(*sim.stop_reason(), "max_time");
+  EXPECT_FALSE(sim.metrics().robots[0].arrived);
+}
+
+TEST(Simulation, FirstArrivedStopsAtTheFirstArrivalAndAllArrivedWaitsForAll) {
+  for (StopCondition stop : {StopCondition::first_arrived, StopCondition::all_arrived}) {
+    std::vector<RobotSetup> robots;
+    robots.push_back(robot_at({{0, 0}, 0.0}, std::make_unique<Constant>(0.5, 0.0), Goal{{1, 0}, 0.05}));
+    robots.push_back(robot_at({{0, 1}, 0.0}, std::make_unique<Constant>(0.5, 0.0), Goal{{2, 1}, 0.05}));
+    SimConfig cfg;
+    cfg.stop = stop;
+    Simulation sim(world::World{}, std::move(robots), cfg);
+    while (!sim.done()) sim.step();
+    if (stop == StopCondition::first_arrived) {
+      EXPECT_EQ(*sim.stop_reason(), "first_arrived");
+      EXPECT_EQ(sim.metrics().arrived_count, 1u);
+      EXPECT_NEAR(*sim.metrics().robots[0].arrival_time_s, 1.9, 1e-9);  // within 0.05 of x = 1 at 0.95 m
+    } else {
+      EXPECT_EQ(*sim.stop_reason(), "all_arrived");
+      EXPECT_EQ(sim.metrics().arrived_count, 2u);
+      // An arrived robot stops where it arrived.
+      EXPECT_NEAR(sim.poses()[0].position.x, 0.95, 1e-9);
+    }
+  }
+}
+
+TEST(Simulation, VelocityPotentialArrivesFromRandomStartsInTheOpen) {
+  std::mt19937_64 rng(42);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int k = 0; k < 30; ++k) {
+    const Vec2 start{3 * u(rng), 3 * u(rng)};
+    const Vec2 goal{3 * u(rng), 3 * u(rng)};
+    if (distance(start, goal) < 0.5) continue;
+    std::vector<RobotSetup> robots;
+    robots.push_back(robot_at({start, geometry::kPi * u(rng)}, std::make_unique<control::VelocityPotential>(),
+                              Goal{goal, 0.1}));
+    SimConfig cfg;
+    cfg.max_time_s = 120.0;
+    Simulation sim(world::World{}, std::move(robots), cfg);
+    while (!sim.done()) sim.step();
+    EXPECT_EQ(*sim.stop_reason(), "all_arrived") << "case " << k;
+    EXPECT_LE(distance(sim.poses()[0].position, goal), 0.1 + kTol);
+  }
+}
+
+TEST(Simulation, RunsAreBitIdenticalAndNoiseFollowsTheSeed) {
+  auto run = [](std::uint64_t seed) {
+    std::vector<geometry::Polygon> polys;
+    polys.push_back(*geometry::make_polygon({{2, -0.5}, {3, -0.5}, {3, 0.6}, {2, 0.6}}));
+    std::vector<RobotSetup> robots;
+    RobotSetup r = robot_at({{0, 0}, 0.0}, std::make_unique<control::VelocityPotential>(), Goal{{5, 0}, 0.1});
+    for (auto& s : r.model.sensors) s.noise_sd_m = 0.02;
+    robots.push_back(std::move(r));
+    SimConfig cfg;
+    cfg.seed = seed;
+    cfg.max_time_s = 60;
+    Simulation sim(world::World(std::move(polys), {}, geometry::Rect{{-2, -3}, {7, 3}}, std::nullopt), std::move(robots),
+                   cfg);
+    while (!sim.done()) sim.step();
+    return sim.state_hash();
+  };
+  EXPECT_EQ(run(7), run(7));
+  EXPECT_NE(run(7), run(8));
+}
+
+}  // namespace
+}  // namespace formation::sim
