@@ -162,7 +162,7 @@ void print_fields(std::span<const formation::control::ParamField<P>> fields) {
   for (const auto& f : fields) {
     const std::string value = std::visit([&defaults](auto member) { return fmt::format("{}", defaults.*member); },
                                          f.member);
-    fmt::print("  {:<20} {:>8}  {:<8} {}\n", f.key, value, f.unit, f.doc);
+    fmt::print("  {:<26} {:>6}  {:<8} {}\n", f.key, value, f.unit, f.doc);
   }
 }
 

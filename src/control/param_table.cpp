@@ -21,7 +21,7 @@ const std::array<ParamField<VP>, 16> kVelocityPotential{{
      kInf, true},
     {"turn_time", "s", "Delta t of eq. 4.60 and 4.71: the heading error is closed over this time", &VP::turn_time, 0,
      kInf, true},
-    {"align_speed", "bool", "scale speed by max(0, cos(heading error)); false keeps the thesis' constant speed",
+    {"align_speed", "bool", "scale speed by (1 + cos(heading error))/2; false keeps the thesis' constant speed",
      &VP::align_speed},
     {"brake_distance", "m", "cap speed at (nearest reading ahead - this) / turn_time; 0: no cap (thesis)",
      &VP::brake_distance, 0, kInf, false},

@@ -151,3 +151,38 @@ TEST(VelocityPotential, NoGoalNoMotion) {
 
 }  // namespace
 }  // namespace formation::control
+
+namespace formation::control {
+namespace {
+
+TEST(VelocityPotentialOptions, SumReadingsAddsAVortexPerReadingSoOpposedWallsBalance) {
+  VelocityPotentialParams p;
+  p.sum_readings = true;
+  p.brake_distance = 0.0;
+  Observation obs = open_field({{0, 0}, 0.0}, {10, 0});
+  obs.ranges[10] = {{0, -0.12}, deg_to_rad(-90), 0.3, 0.8, true};  // right wall
+  obs.ranges[12] = {{0, 0.12}, deg_to_rad(90), 0.3, 0.8, true};    // left wall, as near
+  VelocityPotential summed(p);
+  const Command c = summed.decide(obs);
+  // The normals cancel and both tangents point ahead: straight on, at speed.
+  EXPECT_NEAR(c.omega, 0.0, 1e-9);
+  EXPECT_NEAR(c.v, p.v_max, 1e-9);
+  p.sum_readings = false;
+  VelocityPotential nearest(p);
+  EXPECT_GT(std::abs(nearest.decide(obs).omega), 0.1);  // one wall alone turns it
+}
+
+TEST(VelocityPotentialOptions, IgnoringTheGoalNearAnObstacleFollowsTheVortexAlone) {
+  VelocityPotentialParams p;
+  p.ignore_goal_near_obstacle = true;
+  p.omega_max = 100.0;
+  Observation obs = open_field({{0, 0}, 0.0}, {10, 0});
+  obs.ranges[12] = {{0, 0.12}, deg_to_rad(90), 0.5, 0.8, true};  // wall on the left
+  VelocityPotential vp(p);
+  // Normal at -90 deg plus tangent at 0 deg: the resultant points at -45 deg.
+  const double f_o = std::exp(-0.5 / p.obstacle_radius);
+  EXPECT_NEAR(vp.decide(obs).omega, p.k_o * f_o * deg_to_rad(-45.0) / p.turn_time, 1e-9);
+}
+
+}  // namespace
+}  // namespace formation::control
