@@ -129,8 +129,8 @@ int run_command(const RunOptions& opt) {
   }
   if (!opt.quiet) {
     const auto& m = sim->metrics();
-    fmt::print("{}: {} after {:.1f} s ({} steps, {:.3f} s wall): arrived {}/{}, collisions {} obstacle / {} robot\n",
-               scn.name, *sim->stop_reason(), sim->time(), sim->tick(), wall, m.arrived_count, n,
+    fmt::print("{} ({}): {} after {:.1f} s ({} steps, {:.3f} s wall): arrived {}/{}, collisions {} obstacle / {} robot\n",
+               scn.name, sim->controller_type(), *sim->stop_reason(), sim->time(), sim->tick(), wall, m.arrived_count, n,
                m.obstacle_collisions, m.robot_collisions);
     fmt::print("  outputs in {}/ (metrics.json{}, final.png)\n", out.string(), traj ? ", trajectory.csv" : "");
   }

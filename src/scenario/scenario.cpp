@@ -537,8 +537,15 @@ class Loader {
     for (std::size_t i = 0; i < n.size(); ++i) {
       const YAML::Node item = n[i];
       const std::string path = "robots." + std::to_string(i);
-      if (!r_.expect_map(item, path, {"name", "model", "pose", "goal", "count", "region", "yaw"})) continue;
+      if (!r_.expect_map(item, path, {"name", "model", "pose", "goal", "count", "region", "yaw", "range_noise_sd"})) {
+        continue;
+      }
       RobotSpec spec;
+      if (item["range_noise_sd"]) {
+        auto sd = r_.number(item["range_noise_sd"], path + ".range_noise_sd", 0.0, 10.0, false, ">= 0 (metres)");
+        if (!sd) continue;
+        spec.range_noise_sd_m = *sd;
+      }
       if (item["model"]) {
         if (auto m = r_.choice(item["model"], path + ".model", {"x80"})) spec.model = *m;
       }
@@ -707,6 +714,7 @@ std::unique_ptr<sim::Simulation> make_simulation(const Scenario& s) {
     sim::RobotSetup setup;
     setup.name = r.name;
     setup.model = robot::x80();
+    for (robot::RangeSensorSpec& sensor : setup.model.sensors) sensor.noise_sd_m = r.range_noise_sd_m;
     setup.pose = r.pose;
     setup.goal = r.goal;
     if (s.controller.type == "apf") {

@@ -96,6 +96,18 @@ class Cli(unittest.TestCase):
                         "path_length", "obstacle_collisions", "robot_collisions"):
                 self.assertIn(key, m["robots"][0])
 
+    def test_range_noise_is_seeded(self):
+        hashes = []
+        for seed in ("3", "3", "4"):
+            with tempfile.TemporaryDirectory() as d:
+                p = formation("run", "thesis/ch8-one-obstacle", "--out", d, "--quiet", "--seed", seed,
+                              "--set", "robots.0.range_noise_sd=0.03")
+                self.assertEqual(p.returncode, 0, p.stderr)
+                with open(os.path.join(d, "metrics.json")) as f:
+                    hashes.append(json.load(f)["state_hash"])
+        self.assertEqual(hashes[0], hashes[1])
+        self.assertNotEqual(hashes[0], hashes[2])
+
     def test_params_lists_every_parameter_with_its_default(self):
         p = formation("params", "velocity_potential")
         self.assertEqual(p.returncode, 0)
