@@ -30,9 +30,8 @@ void robot_step(benchmark::State& state, const std::string& name, const std::str
     sim->step();
   }
   rays += sim->rays_cast();
-  state.counters["robot_steps_per_s"] =
-      benchmark::Counter(static_cast<double>(state.iterations()) * static_cast<double>(sim->robot_count()),
-                         benchmark::Counter::kIsRate);
+  state.counters["robot_steps_per_s"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * static_cast<double>(sim->robot_count()), benchmark::Counter::kIsRate);
   state.counters["rays_per_s"] = benchmark::Counter(static_cast<double>(rays), benchmark::Counter::kIsRate);
 }
 

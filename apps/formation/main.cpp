@@ -1,12 +1,12 @@
 // The formation command line: thin wiring of scenario, sim, io and render.
 
+#include <fmt/format.h>
 #include <sys/resource.h>
 
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fmt/format.h>
 #include <string>
 #include <vector>
 
@@ -33,7 +33,8 @@ struct UsageError {
 fs::path resolve_or_throw(const std::string& arg) {
   auto path = formation::scenario::resolve(arg);
   if (!path) {
-    throw ScenarioError({{arg, 0, 0, "no such scenario file, nor a bundled scenario of that name (see list-scenarios)"}});
+    throw ScenarioError(
+        {{arg, 0, 0, "no such scenario file, nor a bundled scenario of that name (see list-scenarios)"}});
   }
   return *path;
 }
@@ -120,7 +121,8 @@ int run_command(const RunOptions& opt) {
     traj->finish(*sim);
     if (!traj->ok()) throw UsageError{traj->error()};
   }
-  if (auto err = formation::io::write_metrics_json(*sim, scn.name, wall, (out / "metrics.json").string()); !err.empty()) {
+  if (auto err = formation::io::write_metrics_json(*sim, scn.name, wall, (out / "metrics.json").string());
+      !err.empty()) {
     throw UsageError{err};
   }
   const auto scene = make_scene(*sim, scn.name, std::move(trails));
@@ -129,9 +131,10 @@ int run_command(const RunOptions& opt) {
   }
   if (!opt.quiet) {
     const auto& m = sim->metrics();
-    fmt::print("{} ({}): {} after {:.1f} s ({} steps, {:.3f} s wall): arrived {}/{}, collisions {} obstacle / {} robot\n",
-               scn.name, sim->controller_type(), *sim->stop_reason(), sim->time(), sim->tick(), wall, m.arrived_count, n,
-               m.obstacle_collisions, m.robot_collisions);
+    fmt::print(
+        "{} ({}): {} after {:.1f} s ({} steps, {:.3f} s wall): arrived {}/{}, collisions {} obstacle / {} robot\n",
+        scn.name, sim->controller_type(), *sim->stop_reason(), sim->time(), sim->tick(), wall, m.arrived_count, n,
+        m.obstacle_collisions, m.robot_collisions);
     fmt::print("  outputs in {}/ (metrics.json{}, final.png)\n", out.string(), traj ? ", trajectory.csv" : "");
   }
   return kExitOk;
@@ -160,8 +163,8 @@ template <class P>
 void print_fields(std::span<const formation::control::ParamField<P>> fields) {
   const P defaults{};
   for (const auto& f : fields) {
-    const std::string value = std::visit([&defaults](auto member) { return fmt::format("{}", defaults.*member); },
-                                         f.member);
+    const std::string value =
+        std::visit([&defaults](auto member) { return fmt::format("{}", defaults.*member); }, f.member);
     fmt::print("  {:<26} {:>6}  {:<8} {}\n", f.key, value, f.unit, f.doc);
   }
 }
@@ -192,11 +195,13 @@ int bench_command(const BenchOptions& opt) {
   auto scn = formation::scenario::load(file);
   if (opt.robots != 0 && opt.robots != scn.robots.size()) {
     const auto ext = scn.make_world().extent();
-    const std::string region = fmt::format("{{min: [{}, {}], max: [{}, {}]}}", ext.min.x, ext.min.y, ext.max.x, ext.max.y);
+    const std::string region =
+        fmt::format("{{min: [{}, {}], max: [{}, {}]}}", ext.min.x, ext.min.y, ext.max.x, ext.max.y);
     scn = formation::scenario::load(
         file, {{"robots", fmt::format("[{{count: {}, region: {}, yaw: random}}]", opt.robots, region)}});
   }
-  if (opt.threads != 1) fmt::print(stderr, "bench: stepping is single-threaded in this version; --threads {} ignored\n", opt.threads);
+  if (opt.threads != 1)
+    fmt::print(stderr, "bench: stepping is single-threaded in this version; --threads {} ignored\n", opt.threads);
   // Step time only: a finished run is rebuilt outside the timed part.
   double wall = 0.0;
   std::uint64_t rays = 0;
@@ -220,7 +225,8 @@ int bench_command(const BenchOptions& opt) {
   if (opt.json) {
     fmt::print(
         "{{\"robots\": {}, \"steps\": {}, \"threads\": 1, \"world\": \"{}\", \"wall_time\": {:.6f}, "
-        "\"robot_steps_per_s\": {:.1f}, \"rays_per_s\": {:.1f}, \"us_per_robot_step\": {:.3f}, \"peak_rss_bytes\": {}}}\n",
+        "\"robot_steps_per_s\": {:.1f}, \"rays_per_s\": {:.1f}, \"us_per_robot_step\": {:.3f}, \"peak_rss_bytes\": "
+        "{}}}\n",
         scn.robots.size(), done_steps, opt.world, wall, rps, rays_ps, rps > 0 ? 1e6 / rps : 0.0, peak_rss_bytes());
   } else {
     fmt::print("robots {}  steps {}  world {}  wall {:.3f} s\n", scn.robots.size(), done_steps, opt.world, wall);
@@ -265,7 +271,8 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--robots", bench.robots, "robots (default: the scenario's)")->check(CLI::Range(1, 10000000));
   bench_cmd->add_option("--steps", bench.steps, "steps to time")->check(CLI::Range(1, 100000000));
   bench_cmd->add_option("--threads", bench.threads, "worker threads")->check(CLI::Range(1, 1024));
-  bench_cmd->add_option("--world", bench.world, "a ch8 world (no-obstacles, one-obstacle, concave, narrow-passage) or a scenario file");
+  bench_cmd->add_option("--world", bench.world,
+                        "a ch8 world (no-obstacles, one-obstacle, concave, narrow-passage) or a scenario file");
   bench_cmd->add_flag("--json", bench.json, "print a JSON object");
 
   try {

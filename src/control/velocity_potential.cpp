@@ -41,14 +41,14 @@ Command VelocityPotential::decide(const Observation& obs) {
   if (!obs.goal) return {};
   const Vec2 to_goal = *obs.goal - obs.pose.position;
   const double theta = obs.pose.theta;
-  const double rho_g = norm(to_goal);                           // eq. 4.53
-  const double theta_a = std::atan2(to_goal.y, to_goal.x);      // eq. 4.54
-  const double f_g = std::exp(-rho_g / p_.goal_radius);         // eq. 4.56
-  const Vec2 u_a = p_.v_max * unit(theta_a);                    // eq. 4.57-4.58
-  const Vec2 v_a = p_.k_a * (1.0 - f_g) * u_a;                  // eq. 4.59
+  const double rho_g = norm(to_goal);                       // eq. 4.53
+  const double theta_a = std::atan2(to_goal.y, to_goal.x);  // eq. 4.54
+  const double f_g = std::exp(-rho_g / p_.goal_radius);     // eq. 4.56
+  const Vec2 u_a = p_.v_max * unit(theta_a);                // eq. 4.57-4.58
+  const Vec2 v_a = p_.k_a * (1.0 - f_g) * u_a;              // eq. 4.59
 
   Vec2 resultant = v_a;
-  double turn_gain = p_.k_a * (1.0 - f_g);                      // eq. 4.60
+  double turn_gain = p_.k_a * (1.0 - f_g);  // eq. 4.60
   const int k = nearest_obstacle(obs, p_.obstacle_radius, view_half_angle_rad_);
   if (k < 0) {
     side_ = 0;
@@ -84,10 +84,10 @@ Command VelocityPotential::decide(const Observation& obs) {
       const double mag = 1.0 / rho_o;                            // eq. 4.61
       const double theta_n = theta_o - kPi;                      // eq. 4.63
       const int side = std::abs(b) <= front_half_angle_rad_ ? side_ : (b > 0.0 ? 1 : -1);
-      const double theta_t = theta_n + side * kPi / 2.0;         // eq. 4.64
-      const Vec2 u_n = mag * unit(theta_n);                      // eq. 4.65
-      const Vec2 u_t = mag * unit(theta_t);                      // eq. 4.66
-      resultant += f_o * (p_.k_n * u_n + p_.k_t * u_t);          // eq. 4.69-4.70 (without 4.70's stray '=')
+      const double theta_t = theta_n + side * kPi / 2.0;  // eq. 4.64
+      const Vec2 u_n = mag * unit(theta_n);               // eq. 4.65
+      const Vec2 u_t = mag * unit(theta_t);               // eq. 4.66
+      resultant += f_o * (p_.k_n * u_n + p_.k_t * u_t);   // eq. 4.69-4.70 (without 4.70's stray '=')
     }
     const double rho_near = std::max(obs.ranges[static_cast<std::size_t>(k)].range_m, 1e-3);
     turn_gain = p_.k_o * std::exp(-rho_near / p_.obstacle_radius);  // eq. 4.71, with the obstacle relation
@@ -110,7 +110,8 @@ Command VelocityPotential::decide(const Observation& obs) {
   if (p_.brake_distance > 0.0) {
     double ahead = std::numeric_limits<double>::infinity();
     for (const RangeObservation& r : obs.ranges) {
-      if (r.hit && std::abs(geometry::wrap_angle(r.bearing_rad)) <= kAheadHalfAngleRad) ahead = std::min(ahead, r.range_m);
+      if (r.hit && std::abs(geometry::wrap_angle(r.bearing_rad)) <= kAheadHalfAngleRad)
+        ahead = std::min(ahead, r.range_m);
     }
     v = std::min(v, std::max(0.0, ahead - p_.brake_distance) / p_.turn_time);
   }

@@ -19,7 +19,7 @@ std::optional<double> cast_ray(const Ray& ray, const Segment& s) {
     if (t > ray.max_range) return std::nullopt;
     return t;
   }
-  const double t = cross(w, e) / denom;   // along the ray
+  const double t = cross(w, e) / denom;              // along the ray
   const double u = cross(w, ray.direction) / denom;  // along the segment
   if (t < 0.0 || t > ray.max_range || u < 0.0 || u > 1.0) return std::nullopt;
   return t;

@@ -14,10 +14,14 @@ using geometry::Vec2;
 
 std::string_view to_string(StopCondition s) {
   switch (s) {
-    case StopCondition::all_arrived: return "all_arrived";
-    case StopCondition::first_arrived: return "first_arrived";
-    case StopCondition::leader_arrived: return "leader_arrived";
-    case StopCondition::max_time: return "max_time";
+    case StopCondition::all_arrived:
+      return "all_arrived";
+    case StopCondition::first_arrived:
+      return "first_arrived";
+    case StopCondition::leader_arrived:
+      return "leader_arrived";
+    case StopCondition::max_time:
+      return "max_time";
   }
   return "max_time";
 }
@@ -66,7 +70,8 @@ std::string_view Simulation::controller_type() const {
 }
 
 std::span<const sensing::RangeReading> Simulation::readings(std::size_t id) const {
-  return std::span<const sensing::RangeReading>(readings_).subspan(reading_offset_[id], static_[id].model.sensors.size());
+  return std::span<const sensing::RangeReading>(readings_).subspan(reading_offset_[id],
+                                                                   static_[id].model.sensors.size());
 }
 
 void Simulation::step() {
@@ -100,8 +105,8 @@ void Simulation::sense_and_decide() {
     const control::Command c = s.controller->decide(obs);
     const bool finite = std::isfinite(c.v) && std::isfinite(c.omega);
     assert(finite);
-    commands_[id] = finite ? robot::clamp_twist({c.v, c.omega}, s.model.v_max_mps, s.model.omega_max_radps)
-                           : robot::Twist{};
+    commands_[id] =
+        finite ? robot::clamp_twist({c.v, c.omega}, s.model.v_max_mps, s.model.omega_max_radps) : robot::Twist{};
   }
 }
 
@@ -184,14 +189,16 @@ void Simulation::measure() {
       const double cap = metrics_.min_obstacle_clearance_m ? *metrics_.min_obstacle_clearance_m
                                                            : distance(poses_[id].position, mid) + diag + 1.0;
       const double c = w.clearance({poses_[id].position, s.model.radius_m}, cap);
-      if (!metrics_.min_obstacle_clearance_m || c < *metrics_.min_obstacle_clearance_m) metrics_.min_obstacle_clearance_m = c;
+      if (!metrics_.min_obstacle_clearance_m || c < *metrics_.min_obstacle_clearance_m)
+        metrics_.min_obstacle_clearance_m = c;
     }
   }
   for (std::size_t i = 0; i < poses_.size(); ++i) {
     for (std::size_t j = i + 1; j < poses_.size(); ++j) {
       const double sep =
           distance(poses_[i].position, poses_[j].position) - static_[i].model.radius_m - static_[j].model.radius_m;
-      if (!metrics_.min_robot_separation_m || sep < *metrics_.min_robot_separation_m) metrics_.min_robot_separation_m = sep;
+      if (!metrics_.min_robot_separation_m || sep < *metrics_.min_robot_separation_m)
+        metrics_.min_robot_separation_m = sep;
     }
   }
 }

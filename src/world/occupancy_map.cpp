@@ -25,7 +25,8 @@ std::optional<OccupancyMap> OccupancyMap::load_png(const std::string& path, Vec2
   std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface(
       cairo_image_surface_create_from_png(path.c_str()), &cairo_surface_destroy);
   if (cairo_surface_status(surface.get()) != CAIRO_STATUS_SUCCESS) {
-    if (why) *why = "cannot read PNG image '" + path + "': " + cairo_status_to_string(cairo_surface_status(surface.get()));
+    if (why)
+      *why = "cannot read PNG image '" + path + "': " + cairo_status_to_string(cairo_surface_status(surface.get()));
     return std::nullopt;
   }
   cairo_surface_t* s = surface.get();

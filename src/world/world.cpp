@@ -103,18 +103,18 @@ std::optional<RayHit> World::cast_ray(const Ray& ray) const {
   }
   double best = std::numeric_limits<double>::infinity();
   const std::size_t n_edges = edges_.size();
-  detail::walk_grid(ray, extent_.min, kCellSize, kCellSize, grid_cols_, grid_rows_,
-                    [&](int cx, int cy, double, double t_exit) {
-                      const Cell& cell = cells_[static_cast<std::size_t>(cy) * grid_cols_ + cx];
-                      for (std::uint32_t k = 0; k < cell.count; ++k) {
-                        const std::uint32_t item = items_[cell.first + k];
-                        const std::optional<double> t = item < n_edges ? geometry::cast_ray(ray, edges_[item])
-                                                                       : geometry::cast_ray(ray, circles_[item - n_edges]);
-                        if (t && *t < best) best = *t;
-                      }
-                      // A hit before this cell's exit cannot be beaten by later cells.
-                      return best > t_exit;
-                    });
+  detail::walk_grid(
+      ray, extent_.min, kCellSize, kCellSize, grid_cols_, grid_rows_, [&](int cx, int cy, double, double t_exit) {
+        const Cell& cell = cells_[static_cast<std::size_t>(cy) * grid_cols_ + cx];
+        for (std::uint32_t k = 0; k < cell.count; ++k) {
+          const std::uint32_t item = items_[cell.first + k];
+          const std::optional<double> t = item < n_edges ? geometry::cast_ray(ray, edges_[item])
+                                                         : geometry::cast_ray(ray, circles_[item - n_edges]);
+          if (t && *t < best) best = *t;
+        }
+        // A hit before this cell's exit cannot be beaten by later cells.
+        return best > t_exit;
+      });
   if (map_) {
     if (auto t = map_->cast_ray(ray); t && *t < best) best = *t;
   }

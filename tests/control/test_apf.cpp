@@ -1,9 +1,8 @@
-#include "formation/control/apf.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "formation/control/apf.hpp"
 #include "formation/geometry/angle.hpp"
 
 namespace formation::control {

@@ -1,9 +1,8 @@
-#include "formation/control/velocity_potential.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "formation/control/velocity_potential.hpp"
 #include "formation/geometry/angle.hpp"
 
 namespace formation::control {

@@ -1,9 +1,9 @@
-#include "formation/geometry/angle.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
+
+#include "formation/geometry/angle.hpp"
 
 namespace formation::geometry {
 namespace {

@@ -1,5 +1,3 @@
-#include "formation/geometry/ray.hpp"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,6 +8,7 @@
 #include <vector>
 
 #include "formation/geometry/angle.hpp"
+#include "formation/geometry/ray.hpp"
 #include "formation/geometry/shapes.hpp"
 
 namespace formation::geometry {

@@ -1,5 +1,3 @@
-#include "formation/geometry/shapes.hpp"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,6 +8,7 @@
 #include <vector>
 
 #include "formation/geometry/angle.hpp"
+#include "formation/geometry/shapes.hpp"
 
 namespace formation::geometry {
 namespace {
@@ -54,7 +53,8 @@ double brute_segment_distance(Vec2 a, Vec2 b, Vec2 p) {
 
 double brute_boundary_distance(const std::vector<Vec2>& v, Vec2 p) {
   double best = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < v.size(); ++i) best = std::min(best, brute_segment_distance(v[i], v[(i + 1) % v.size()], p));
+  for (std::size_t i = 0; i < v.size(); ++i)
+    best = std::min(best, brute_segment_distance(v[i], v[(i + 1) % v.size()], p));
   return best;
 }
 

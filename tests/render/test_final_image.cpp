@@ -1,5 +1,3 @@
-#include "formation/render/final_image.hpp"
-
 #include <cairo.h>
 #include <gtest/gtest.h>
 
@@ -13,6 +11,8 @@
 #include <ostream>
 #include <string>
 #include <vector>
+
+#include "formation/render/final_image.hpp"
 
 // fontconfig 2.14 leaks a little while parsing its configuration the first
 // time cairo picks a font; that is not ours to fix, so LeakSanitizer is told
@@ -50,8 +50,8 @@ class Png {
     EXPECT_TRUE(x >= 0 && y >= 0 && x < width() && y < height()) << "probe (" << x << ", " << y << ") off the image";
     if (x < 0 || y < 0 || x >= width() || y >= height()) return {};
     cairo_surface_flush(surface_.get());
-    const unsigned char* row =
-        cairo_image_surface_get_data(surface_.get()) + static_cast<std::ptrdiff_t>(y) * cairo_image_surface_get_stride(surface_.get());
+    const unsigned char* row = cairo_image_surface_get_data(surface_.get()) +
+                               static_cast<std::ptrdiff_t>(y) * cairo_image_surface_get_stride(surface_.get());
     std::uint32_t v = 0;
     std::memcpy(&v, row + 4 * x, 4);
     // Opaque pixels, so premultiplied and straight colour agree.
@@ -66,9 +66,7 @@ std::ostream& operator<<(std::ostream& os, Rgb8 c) { return os << "rgb(" << c.r 
 
 // Colour classes, wide enough that antialiasing and palette tweaks pass.
 bool is_white(Rgb8 c) { return c.r >= 245 && c.g >= 245 && c.b >= 245; }
-bool is_mid_grey(Rgb8 c) {
-  return c.r >= 90 && c.r <= 170 && std::abs(c.r - c.g) <= 12 && std::abs(c.r - c.b) <= 12;
-}
+bool is_mid_grey(Rgb8 c) { return c.r >= 90 && c.r <= 170 && std::abs(c.r - c.g) <= 12 && std::abs(c.r - c.b) <= 12; }
 bool is_dark(Rgb8 c) { return c.r <= 90 && c.g <= 90 && c.b <= 90; }
 bool is_magenta(Rgb8 c) { return c.r >= 170 && c.b >= 170 && c.g <= 80; }
 bool is_red(Rgb8 c) { return c.r >= 170 && c.g <= 80 && c.b <= 80; }
@@ -87,9 +85,7 @@ class CairoStaticData : public ::testing::Environment {
 };
 const ::testing::Environment* const kCairoStaticData = ::testing::AddGlobalTestEnvironment(new CairoStaticData);
 
-std::string temp_path(const std::string& name) {
-  return (std::filesystem::path(::testing::TempDir()) / name).string();
-}
+std::string temp_path(const std::string& name) { return (std::filesystem::path(::testing::TempDir()) / name).string(); }
 
 // A 6 m x 4 m arena with a 1 m square obstacle and a circle.
 world::World small_world() {
@@ -183,9 +179,9 @@ TEST(render_final_image, ProbesFindObstaclesGoalRobotAndFreeSpace) {
   EXPECT_PRED1(is_mid_grey, probe({2.5, 1.5})) << probe({2.5, 1.5});  // the square's interior
   EXPECT_PRED1(is_mid_grey, probe({1.0, 2.5})) << probe({1.0, 2.5});  // the circle's centre
   EXPECT_PRED1(is_magenta, probe(kGoal)) << probe(kGoal);
-  EXPECT_PRED1(is_dark, probe({3.0, 0.0})) << probe({3.0, 0.0});      // the bottom wall
-  EXPECT_PRED1(is_white, probe({1.5, 3.2})) << probe({1.5, 3.2});     // free floor
-  EXPECT_PRED1(is_white, probe({6.25, 2.0})) << probe({6.25, 2.0});   // the margin outside the wall
+  EXPECT_PRED1(is_dark, probe({3.0, 0.0})) << probe({3.0, 0.0});     // the bottom wall
+  EXPECT_PRED1(is_white, probe({1.5, 3.2})) << probe({1.5, 3.2});    // free floor
+  EXPECT_PRED1(is_white, probe({6.25, 2.0})) << probe({6.25, 2.0});  // the margin outside the wall
 
   // Behind the centre, away from the heading line, which points forward.
   const Vec2 in_disc = kFinalPose.to_world({-0.5 * kRadiusM, 0.0});

@@ -1,11 +1,10 @@
-#include "formation/robot/kinematics.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
 #include "formation/geometry/angle.hpp"
+#include "formation/robot/kinematics.hpp"
 
 namespace formation::robot {
 namespace {

@@ -1,10 +1,9 @@
-#include "formation/robot/robot_model.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "formation/geometry/angle.hpp"
+#include "formation/robot/robot_model.hpp"
 
 namespace formation::robot {
 namespace {
@@ -21,9 +20,9 @@ struct Mount {
 };
 
 // DESIGN.md / thesis tables 7.4 and 7.6.
-constexpr Mount kSonars[] = {{0.14, 0.14, 45},     {0.19, 0.0, 0},    {0.14, -0.14, -45},
+constexpr Mount kSonars[] = {{0.14, 0.14, 45},      {0.19, 0.0, 0},    {0.14, -0.14, -45},
                              {-0.12, -0.125, -135}, {-0.18, 0.0, 180}, {-0.12, 0.125, 135}};
-constexpr Mount kInfrared[] = {{0.16, 0.10, 40}, {0.17, 0.04, 10}, {0.17, -0.04, -10}, {0.16, -0.10, -40},
+constexpr Mount kInfrared[] = {{0.16, 0.10, 40},  {0.17, 0.04, 10},  {0.17, -0.04, -10}, {0.16, -0.10, -40},
                                {0.0, -0.12, -90}, {-0.18, 0.0, 180}, {0.0, 0.12, 90}};
 
 void expect_mount(const RangeSensorSpec& s, const Mount& m, int index) {

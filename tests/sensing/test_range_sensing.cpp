@@ -1,5 +1,3 @@
-#include "formation/sensing/range_sensing.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,6 +10,7 @@
 #include "formation/geometry/shapes.hpp"
 #include "formation/robot/robot_model.hpp"
 #include "formation/sensing/noise.hpp"
+#include "formation/sensing/range_sensing.hpp"
 #include "formation/world/world.hpp"
 
 namespace formation::sensing {
@@ -24,7 +23,7 @@ using geometry::Pose2;
 using geometry::Vec2;
 
 constexpr double kTol = 1e-9;
-constexpr std::size_t kFrontSonar = 1;  // at (0.19, 0), looking ahead
+constexpr std::size_t kFrontSonar = 1;                                    // at (0.19, 0), looking ahead
 constexpr std::size_t kFrontLeftCentreIr = robot::kX80FirstInfrared + 1;  // (0.17, 0.04, 10 deg)
 constexpr std::size_t kLeftIr = robot::kX80FirstInfrared + 6;             // (0, 0.12, 90 deg), inside the disc
 constexpr std::size_t kNoSelf = static_cast<std::size_t>(-1);
@@ -33,7 +32,8 @@ constexpr std::size_t kNoSelf = static_cast<std::size_t>(-1);
 // face is `distance` ahead of the robot's centre.
 world::World wall_ahead(const Pose2& robot, double distance) {
   std::vector<Vec2> v;
-  for (Vec2 local : {Vec2{distance, -3.0}, Vec2{distance + 0.5, -3.0}, Vec2{distance + 0.5, 3.0}, Vec2{distance, 3.0}}) {
+  for (Vec2 local :
+       {Vec2{distance, -3.0}, Vec2{distance + 0.5, -3.0}, Vec2{distance + 0.5, 3.0}, Vec2{distance, 3.0}}) {
     v.push_back(robot.to_world(local));
   }
   auto wall = geometry::make_polygon(std::move(v));

@@ -1,5 +1,3 @@
-#include "formation/sim/simulation.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,6 +5,7 @@
 
 #include "formation/control/velocity_potential.hpp"
 #include "formation/geometry/angle.hpp"
+#include "formation/sim/simulation.hpp"
 
 namespace formation::sim {
 namespace {
@@ -157,8 +156,8 @@ TEST(Simulation, VelocityPotentialArrivesFromRandomStartsInTheOpen) {
     const Vec2 goal{3 * u(rng), 3 * u(rng)};
     if (distance(start, goal) < 0.5) continue;
     std::vector<RobotSetup> robots;
-    robots.push_back(robot_at({start, geometry::kPi * u(rng)}, std::make_unique<control::VelocityPotential>(),
-                              Goal{goal, 0.1}));
+    robots.push_back(
+        robot_at({start, geometry::kPi * u(rng)}, std::make_unique<control::VelocityPotential>(), Goal{goal, 0.1}));
     SimConfig cfg;
     cfg.max_time_s = 120.0;
     Simulation sim(world::World{}, std::move(robots), cfg);
@@ -179,8 +178,8 @@ TEST(Simulation, RunsAreBitIdenticalAndNoiseFollowsTheSeed) {
     SimConfig cfg;
     cfg.seed = seed;
     cfg.max_time_s = 60;
-    Simulation sim(world::World(std::move(polys), {}, geometry::Rect{{-2, -3}, {7, 3}}, std::nullopt), std::move(robots),
-                   cfg);
+    Simulation sim(world::World(std::move(polys), {}, geometry::Rect{{-2, -3}, {7, 3}}, std::nullopt),
+                   std::move(robots), cfg);
     while (!sim.done()) sim.step();
     return sim.state_hash();
   };

@@ -1,5 +1,3 @@
-#include "formation/world/world.hpp"
-
 #include <cairo.h>
 #include <gtest/gtest.h>
 
@@ -18,6 +16,7 @@
 #include "formation/geometry/ray.hpp"
 #include "formation/geometry/shapes.hpp"
 #include "formation/world/occupancy_map.hpp"
+#include "formation/world/world.hpp"
 
 namespace formation::world {
 namespace {

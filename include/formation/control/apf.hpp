@@ -6,13 +6,13 @@ namespace formation::control {
 
 /// Parameters of the artificial potential field baseline (thesis eq. 4.1-4.6).
 struct ApfParams {
-  double v_max = 0.4;        ///< speed limit [m/s]; > 0
-  double omega_max = 0.5;    ///< turn-rate limit [rad/s]; > 0
-  double zeta = 0.5;         ///< zeta, attractive gain of eq. 4.3 [1/s^2]; >= 0
-  double eta = 0.5;          ///< eta, repulsive gain of eq. 4.5 [m^3/s^2]; >= 0
-  double influence = 1.0;    ///< Q*, obstacles farther than this are ignored [m], eq. 4.5; > 0
-  double k_v = 1.0;          ///< speed per unit force [s]: v = min(v_max, k_v |F|); > 0
-  double k_omega = 1.0;      ///< turn gain on the heading error [1/s]; > 0
+  double v_max = 0.4;      ///< speed limit [m/s]; > 0
+  double omega_max = 0.5;  ///< turn-rate limit [rad/s]; > 0
+  double zeta = 0.5;       ///< zeta, attractive gain of eq. 4.3 [1/s^2]; >= 0
+  double eta = 0.5;        ///< eta, repulsive gain of eq. 4.5 [m^3/s^2]; >= 0
+  double influence = 1.0;  ///< Q*, obstacles farther than this are ignored [m], eq. 4.5; > 0
+  double k_v = 1.0;        ///< speed per unit force [s]: v = min(v_max, k_v |F|); > 0
+  double k_omega = 1.0;    ///< turn gain on the heading error [1/s]; > 0
 };
 
 /// Textbook gradient descent on U = U_att + U_rep (eq. 4.1-4.6), U_rep

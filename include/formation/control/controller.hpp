@@ -11,22 +11,22 @@ namespace formation::control {
 
 /// One range reading as a controller sees it, in the robot frame.
 struct RangeObservation {
-  geometry::Vec2 mount;     ///< sensor position in the robot frame [m]
-  double bearing_rad = 0.0; ///< sensor axis in the robot frame [rad], CCW from forward
-  double range_m = 0.0;     ///< measured range from the sensor [m]
-  double max_range_m = 0.0; ///< the sensor's maximum range [m]
-  bool hit = false;         ///< false: nothing within max range
+  geometry::Vec2 mount;      ///< sensor position in the robot frame [m]
+  double bearing_rad = 0.0;  ///< sensor axis in the robot frame [rad], CCW from forward
+  double range_m = 0.0;      ///< measured range from the sensor [m]
+  double max_range_m = 0.0;  ///< the sensor's maximum range [m]
+  bool hit = false;          ///< false: nothing within max range
 };
 
 /// Everything a controller may know, as plain data: the simulator fills it
 /// from its sensors, the hardware backend from its packets.
 struct Observation {
-  double time_s = 0.0;                  ///< time since the start [s]
-  double dt_s = 0.1;                    ///< control period [s]; > 0
-  geometry::Pose2 pose;                 ///< the robot's pose in the world frame
-  std::optional<geometry::Vec2> goal;   ///< goal position [m], if it has one
-  double goal_tolerance_m = 0.1;        ///< arrival distance [m]
-  std::vector<RangeObservation> ranges; ///< one per sensor
+  double time_s = 0.0;                   ///< time since the start [s]
+  double dt_s = 0.1;                     ///< control period [s]; > 0
+  geometry::Pose2 pose;                  ///< the robot's pose in the world frame
+  std::optional<geometry::Vec2> goal;    ///< goal position [m], if it has one
+  double goal_tolerance_m = 0.1;         ///< arrival distance [m]
+  std::vector<RangeObservation> ranges;  ///< one per sensor
 };
 
 /// A unicycle command: forward speed [m/s] and turn rate [rad/s, CCW].

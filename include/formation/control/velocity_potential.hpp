@@ -62,7 +62,7 @@ class VelocityPotential final : public Controller {
   double view_half_angle_rad_;
   double front_half_angle_rad_;
   int committed_turn_ = 0;  // +1/-1 while turning on the spot toward a heading far off; else 0
-  int side_ = 0;  // +1: tangent at theta_n + pi/2; -1: at theta_n - pi/2; 0: not chosen
+  int side_ = 0;            // +1: tangent at theta_n + pi/2; -1: at theta_n - pi/2; 0: not chosen
 };
 
 /// The nearest reading that counts as an obstacle: a hit closer than

@@ -15,9 +15,7 @@ struct Pose2 {
   /// A point given in the parent frame, expressed in this pose's frame.
   Vec2 to_local(Vec2 world) const { return rotate(world - position, -theta); }
   /// A pose given in this pose's frame, expressed in the parent frame.
-  Pose2 compose(const Pose2& local) const {
-    return {to_world(local.position), wrap_angle(theta + local.theta)};
-  }
+  Pose2 compose(const Pose2& local) const { return {to_world(local.position), wrap_angle(theta + local.theta)}; }
 };
 
 }  // namespace formation::geometry

@@ -14,20 +14,20 @@ enum class SensorKind { sonar, infrared };
 /// One range sensor on a robot.
 struct RangeSensorSpec {
   SensorKind kind = SensorKind::sonar;
-  geometry::Pose2 mount;        ///< pose in the robot frame [m, rad]
-  double min_range_m = 0.0;     ///< readings below this read as min_range_m
-  double max_range_m = 1.0;     ///< nothing within range reads max_range_m
-  double fov_rad = 0.0;         ///< full opening angle of the beam [rad]
-  int rays = 1;                 ///< rays sampling the field of view (>= 1)
-  double noise_sd_m = 0.0;      ///< standard deviation of Gaussian range noise [m]
+  geometry::Pose2 mount;     ///< pose in the robot frame [m, rad]
+  double min_range_m = 0.0;  ///< readings below this read as min_range_m
+  double max_range_m = 1.0;  ///< nothing within range reads max_range_m
+  double fov_rad = 0.0;      ///< full opening angle of the beam [rad]
+  int rays = 1;              ///< rays sampling the field of view (>= 1)
+  double noise_sd_m = 0.0;   ///< standard deviation of Gaussian range noise [m]
 };
 
 /// A differential-drive robot: disc footprint, drive limits, sensors.
 struct RobotModel {
   std::string name = "x80";
-  double radius_m = 0.19;          ///< footprint radius [m]; > 0
-  double v_max_mps = 1.0;          ///< forward/backward speed limit [m/s]; > 0
-  double omega_max_radps = 3.0;    ///< turn-rate limit [rad/s]; > 0
+  double radius_m = 0.19;        ///< footprint radius [m]; > 0
+  double v_max_mps = 1.0;        ///< forward/backward speed limit [m/s]; > 0
+  double omega_max_radps = 3.0;  ///< turn-rate limit [rad/s]; > 0
   std::vector<RangeSensorSpec> sensors;
 };
 

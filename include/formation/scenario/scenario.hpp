@@ -68,7 +68,7 @@ struct FormationSpec {
 struct RobotSpec {
   std::string name;
   std::string model = "x80";
-  geometry::Pose2 pose;  ///< yaw in radians
+  geometry::Pose2 pose;           ///< yaw in radians
   std::optional<sim::Goal> goal;  ///< its own goal, or the scenario's
   double range_noise_sd_m = 0.0;  ///< Gaussian noise on every range reading [m]
 };

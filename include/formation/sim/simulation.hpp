@@ -20,8 +20,8 @@ namespace formation::sim {
 
 /// A robot's goal: arrived when its centre is within tolerance.
 struct Goal {
-  geometry::Vec2 position;  ///< [m]
-  double tolerance_m = 0.1; ///< [m]; > 0
+  geometry::Vec2 position;   ///< [m]
+  double tolerance_m = 0.1;  ///< [m]; > 0
 };
 
 /// When a run ends (besides max_time, which always ends it).
@@ -45,8 +45,8 @@ struct SimConfig {
   double dt_s = 0.1;        ///< step [s]; > 0
   double max_time_s = 300;  ///< [s]; > 0
   StopCondition stop = StopCondition::all_arrived;
-  std::uint64_t seed = 1;   ///< seeds every random stream
-  std::size_t leader = 0;   ///< robot id of the leader (for leader_arrived)
+  std::uint64_t seed = 1;  ///< seeds every random stream
+  std::size_t leader = 0;  ///< robot id of the leader (for leader_arrived)
 };
 
 /// The fixed-step simulation of DESIGN.md: each step every robot senses the

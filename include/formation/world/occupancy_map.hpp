@@ -31,7 +31,8 @@ class OccupancyMap {
   geometry::Vec2 cell_size() const { return cell_; }
   /// Whether a cell is occupied; cells outside the image are free.
   bool occupied(int col, int row) const {
-    return col >= 0 && row >= 0 && col < cols_ && row < rows_ && cells_[static_cast<std::size_t>(row) * cols_ + col] != 0;
+    return col >= 0 && row >= 0 && col < cols_ && row < rows_ &&
+           cells_[static_cast<std::size_t>(row) * cols_ + col] != 0;
   }
   /// The rectangle a cell covers.
   geometry::Rect cell_rect(int col, int row) const;
