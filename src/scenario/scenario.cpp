@@ -308,6 +308,17 @@ bool apply_override(YAML::Node root, const Override& o, std::vector<Diagnostic>&
   return true;
 }
 
+// Where a robot was declared, for the errors found after groups are
+// expanded: paths use the index in the file's robots list, not the robot id,
+// so that they name the right item and match a --set of that item.
+struct RobotDecl {
+  YAML::Node item;      // the robots list item
+  std::string path;     // robots.I
+  YAML::Node where;     // its pose, or the group's count
+  std::string where_path;
+  YAML::Node name;      // its name, if given
+};
+
 struct GroupSpec {
   std::size_t first = 0;
   std::size_t count = 0;
@@ -532,7 +543,7 @@ class Loader {
       r_.error(n, "robots", "expected a non-empty list of robots");
       return;
     }
-    std::vector<YAML::Node> pose_nodes;  // where each placed robot was declared
+    std::vector<RobotDecl> decls;  // where each robot was declared, by id
     std::vector<GroupSpec> groups;
     for (std::size_t i = 0; i < n.size(); ++i) {
       const YAML::Node item = n[i];
@@ -577,7 +588,7 @@ class Loader {
           RobotSpec member = spec;
           if (name) member.name = fmt::format("{}{}", *name, k + 1);
           s.robots.push_back(member);
-          pose_nodes.push_back(item["count"]);
+          decls.push_back({item, path, item["count"], path + ".count", item["name"]});
         }
       } else {
         if (item["region"]) r_.error(item["region"], path + ".region", "region is for groups (with count)");
@@ -591,7 +602,7 @@ class Loader {
         spec.pose = {{(*p)[0], (*p)[1]}, geometry::wrap_angle(geometry::deg_to_rad((*p)[2]))};
         if (name) spec.name = *name;
         s.robots.push_back(spec);
-        pose_nodes.push_back(item["pose"]);
+        decls.push_back({item, path, item["pose"], path + ".pose", item["name"]});
       }
     }
     if (!r_.diagnostics().empty()) return;  // placement needs a sound world and robot list
@@ -602,15 +613,20 @@ class Loader {
     std::set<std::string> names;
     for (std::size_t id = 0; id < s.robots.size(); ++id) {
       if (!names.insert(s.robots[id].name).second) {
-        r_.error(pose_nodes[id], "robots", fmt::format("two robots are named '{}'", s.robots[id].name));
+        const RobotDecl& d = decls[id];
+        if (d.name) {
+          r_.error(d.name, d.path + ".name", fmt::format("two robots are named '{}'", s.robots[id].name));
+        } else {
+          r_.error(d.where, d.where_path, fmt::format("two robots are named '{}'", s.robots[id].name));
+        }
       }
     }
-    place(s, pose_nodes, groups);
+    place(s, decls, groups);
   }
 
   // Checks the given poses, then places each group's robots at random:
   // inside the bounds, clear of obstacles and of every robot placed before.
-  void place(Scenario& s, const std::vector<YAML::Node>& nodes, const std::vector<GroupSpec>& groups) {
+  void place(Scenario& s, const std::vector<RobotDecl>& decls, const std::vector<GroupSpec>& groups) {
     const world::World w = s.make_world();
     const bool has_world = !s.polygons.empty() || !s.circles.empty() || s.bounds || s.map;
     std::vector<bool> in_group(s.robots.size(), false);
@@ -631,14 +647,14 @@ class Loader {
       if (in_group[id]) continue;
       const Vec2 c = s.robots[id].pose.position;
       if (has_world && w.clearance({c, radius}, radius) < 0.0) {
-        r_.error(nodes[id], fmt::format("robots.{}", id),
+        r_.error(decls[id].where, decls[id].where_path,
                  fmt::format("robot '{}' at ({}, {}) overlaps an obstacle or lies outside the bounds",
                              s.robots[id].name, c.x, c.y));
         continue;
       }
       for (std::size_t k = 0; k < placed.size(); ++k) {
         if (distance(placed[k].center, c) < placed[k].radius + radius) {
-          r_.error(nodes[id], fmt::format("robots.{}", id),
+          r_.error(decls[id].where, decls[id].where_path,
                    fmt::format("robot '{}' overlaps robot '{}'", s.robots[id].name, s.robots[placed_ids[k]].name));
         }
       }
@@ -668,7 +684,7 @@ class Loader {
     if (s.controller.type == "velocity_potential" || s.controller.type == "apf") {
       for (std::size_t id = 0; id < s.robots.size(); ++id) {
         if (!s.robots[id].goal) {
-          r_.error(nodes[id], fmt::format("robots.{}", id),
+          r_.error(decls[id].item, decls[id].path,
                    fmt::format("robot '{}' has no goal: set goal, or a goal for the robot", s.robots[id].name));
           break;
         }

@@ -10,6 +10,7 @@
 #include "formation/geometry/angle.hpp"
 #include "formation/geometry/ray.hpp"
 #include "formation/geometry/shapes.hpp"
+#include "support/random_star.hpp"
 
 namespace formation::geometry {
 namespace {
@@ -17,21 +18,7 @@ namespace {
 constexpr double kTol = 1e-9;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// A random star-shaped polygon around centre (see test_shapes.cpp): always simple.
-std::vector<Vec2> random_star(std::mt19937_64& rng, Vec2 centre, double r_min, double r_max) {
-  std::uniform_int_distribution<int> count(3, 14);
-  std::uniform_real_distribution<double> unit01(0.0, 1.0);
-  std::uniform_real_distribution<double> radius(r_min, r_max);
-  const int n = count(rng);
-  const double jitter = n == 3 ? 0.25 : 0.7;
-  const double offset = kTwoPi * unit01(rng);
-  std::vector<Vec2> v;
-  for (int i = 0; i < n; ++i) {
-    const double a = offset + (i + 0.5 + jitter * (unit01(rng) - 0.5)) * kTwoPi / n;
-    v.push_back(centre + unit(a) * radius(rng));
-  }
-  return v;
-}
+using formation::testing::random_star;
 
 // Where the full line of the ray crosses segment ab, solved by Cramer's rule
 // in the test: t along the ray (any sign), u along the segment.

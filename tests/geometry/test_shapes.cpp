@@ -9,6 +9,7 @@
 
 #include "formation/geometry/angle.hpp"
 #include "formation/geometry/shapes.hpp"
+#include "support/random_star.hpp"
 
 namespace formation::geometry {
 namespace {
@@ -18,24 +19,7 @@ constexpr double kTol = 1e-9;
 // comparison: the two crossing counts may then disagree by rounding alone.
 constexpr double kBoundaryMargin = 1e-7;
 
-// A random star-shaped polygon around centre: sorted angles, each jittered
-// inside its own sector so that consecutive angles are less than pi apart,
-// with random radii. Such a polygon is always simple.
-std::vector<Vec2> random_star(std::mt19937_64& rng, Vec2 centre, double r_min, double r_max) {
-  std::uniform_int_distribution<int> count(3, 14);
-  std::uniform_real_distribution<double> unit01(0.0, 1.0);
-  std::uniform_real_distribution<double> radius(r_min, r_max);
-  const int n = count(rng);
-  // With 3 vertices a full-width jitter could open a gap wider than pi.
-  const double jitter = n == 3 ? 0.25 : 0.7;
-  const double offset = kTwoPi * unit01(rng);
-  std::vector<Vec2> v;
-  for (int i = 0; i < n; ++i) {
-    const double a = offset + (i + 0.5 + jitter * (unit01(rng) - 0.5)) * kTwoPi / n;
-    v.push_back(centre + unit(a) * radius(rng));
-  }
-  return v;
-}
+using formation::testing::random_star;
 
 // Distance from p to segment ab, written out independently of the library.
 double brute_segment_distance(Vec2 a, Vec2 b, Vec2 p) {

@@ -17,6 +17,7 @@
 #include "formation/geometry/shapes.hpp"
 #include "formation/world/occupancy_map.hpp"
 #include "formation/world/world.hpp"
+#include "support/random_star.hpp"
 
 namespace formation::world {
 namespace {
@@ -32,19 +33,9 @@ using geometry::Vec2;
 constexpr double kTol = 1e-9;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// A random star-shaped polygon around centre (see tests/geometry/test_shapes.cpp).
+// A random simple polygon (tests/support/random_star.hpp), validated.
 Polygon random_star(std::mt19937_64& rng, Vec2 centre, double r_min, double r_max) {
-  std::uniform_int_distribution<int> count(3, 10);
-  std::uniform_real_distribution<double> unit01(0.0, 1.0);
-  std::uniform_real_distribution<double> radius(r_min, r_max);
-  const int n = count(rng);
-  const double jitter = n == 3 ? 0.25 : 0.7;
-  const double offset = kTwoPi * unit01(rng);
-  std::vector<Vec2> v;
-  for (int i = 0; i < n; ++i) {
-    const double a = offset + (i + 0.5 + jitter * (unit01(rng) - 0.5)) * kTwoPi / n;
-    v.push_back(centre + geometry::unit(a) * radius(rng));
-  }
+  std::vector<Vec2> v = formation::testing::random_star(rng, centre, r_min, r_max, 10);
   auto poly = geometry::make_polygon(std::move(v));
   EXPECT_TRUE(poly.has_value());
   return *poly;
