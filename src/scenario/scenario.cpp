@@ -73,38 +73,52 @@ bool is_index(const std::string& s) {
 // reported against the --set that put it there.
 class Reader {
  public:
-  Reader(std::string file, std::vector<Override> overrides) : file_(std::move(file)), overrides_(std::move(overrides)) {}
+  Reader(std::string file, std::vector<Override> overrides)
+      : file_(std::move(file)), overrides_(std::move(overrides)) {}
 
   std::vector<Diagnostic>& diagnostics() { return diags_; }
 
   void error(const YAML::Node& node, const std::string& path, const std::string& msg) {
-    // A value that came from --set is reported against the --set.
-    for (const Override& o : overrides_) {
-      if (path == o.key || path.starts_with(o.key + ".")) {
-        diags_.push_back({"--set " + o.key + "=" + o.value, 0, 0, path + ": " + msg});
-        return;
-      }
-    }
-    const YAML::Mark m = node.Mark();
-    const bool known = m.line >= 0 && node.IsDefined();
-    diags_.push_back({file_, known ? m.line + 1 : 0, known ? m.column + 1 : 0, (path.empty() ? msg : path + ": " + msg)});
+    diags_.push_back(locate(node, path, msg));
   }
   void error_at_file(const std::string& msg) { diags_.push_back({file_, 0, 0, msg}); }
   void warn(const YAML::Node& node, const std::string& path, const std::string& msg) {
-    const YAML::Mark m = node.Mark();
-    warnings_.push_back({file_, m.line >= 0 ? m.line + 1 : 0, m.line >= 0 ? m.column + 1 : 0, path + ": " + msg});
+    warnings_.push_back(locate(node, path, msg));
   }
   std::vector<Diagnostic>& warnings() { return warnings_; }
+
+  // A value that came from --set is reported against the --set (the last
+  // one, which is the one in effect); anything else at its place in the file.
+  Diagnostic locate(const YAML::Node& node, const std::string& path, const std::string& msg) const {
+    const std::string text = path.empty() ? msg : path + ": " + msg;
+    auto where = [](const Override& o) { return "--set " + o.key + "=" + o.value; };
+    for (auto o = overrides_.rbegin(); o != overrides_.rend(); ++o) {
+      if (path == o->key || path.starts_with(o->key + ".")) return {where(*o), 0, 0, text};
+    }
+    const YAML::Mark m = node.Mark();
+    if (node.IsDefined() && m.line >= 0) return {file_, m.line + 1, m.column + 1, text};
+    // A node without a mark was made by a --set below it (seed.x=1 on a
+    // file without a seed).
+    for (auto o = overrides_.rbegin(); o != overrides_.rend(); ++o) {
+      if (o->key.starts_with(path + ".")) return {where(*o), 0, 0, text};
+    }
+    return {file_, 0, 0, text};
+  }
 
   // A map whose keys must all be in `allowed`.
   bool expect_map(const YAML::Node& n, const std::string& path, std::initializer_list<std::string_view> allowed) {
     if (!n.IsMap()) {
-      error(n, path, "expected a mapping");
+      error(n, path,
+            path.empty() ? "a scenario is a mapping of keys (sim, world, goal, robots, ...)" : "expected a mapping");
       return false;
     }
+    std::set<std::string> seen;
     for (auto it = n.begin(); it != n.end(); ++it) {
       const std::string key = it->first.IsScalar() ? it->first.Scalar() : std::string();
-      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+      if (!seen.insert(key).second) {
+        // yaml-cpp keeps both; a lookup would silently use one of them.
+        error(it->first, join(path, key), fmt::format("duplicate key '{}'", key));
+      } else if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
         std::string list;
         for (std::string_view a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
         error(it->first, join(path, key), fmt::format("unknown key '{}' (expected one of: {})", key, list));
@@ -224,12 +238,17 @@ class Reader {
       error(n, path, "expected a mapping");
       return;
     }
+    std::set<std::string> seen;
     for (auto it = n.begin(); it != n.end(); ++it) {
       const std::string key = it->first.IsScalar() ? it->first.Scalar() : std::string();
       const std::string p = join(path, key);
+      if (!seen.insert(key).second) {
+        error(it->first, p, fmt::format("duplicate key '{}'", key));
+        continue;
+      }
       auto f = std::find_if(fields.begin(), fields.end(), [&](const auto& field) { return field.key == key; });
-      const bool others = std::any_of(other_fields.begin(), other_fields.end(),
-                                      [&](const auto& field) { return field.key == key; });
+      const bool others =
+          std::any_of(other_fields.begin(), other_fields.end(), [&](const auto& field) { return field.key == key; });
       if (f == fields.end() && others) {
         warn(it->first, p, fmt::format("'{}' is not a parameter of {}; ignored", key, type));
         continue;
@@ -312,11 +331,11 @@ bool apply_override(YAML::Node root, const Override& o, std::vector<Diagnostic>&
 // expanded: paths use the index in the file's robots list, not the robot id,
 // so that they name the right item and match a --set of that item.
 struct RobotDecl {
-  YAML::Node item;      // the robots list item
-  std::string path;     // robots.I
-  YAML::Node where;     // its pose, or the group's count
+  YAML::Node item;   // the robots list item
+  std::string path;  // robots.I
+  YAML::Node where;  // its pose, or the group's count
   std::string where_path;
-  YAML::Node name;      // its name, if given
+  YAML::Node name;  // its name, if given
 };
 
 struct GroupSpec {
@@ -336,8 +355,8 @@ class Loader {
     Scenario s;
     s.file = file_;
     s.name = file_.stem().string();
-    if (!r_.expect_map(root, "", {"name", "description", "seed", "sim", "world", "goal", "robots", "controller",
-                                  "formation"})) {
+    if (!r_.expect_map(root, "",
+                       {"name", "description", "seed", "sim", "world", "goal", "robots", "controller", "formation"})) {
       return s;
     }
     if (root["name"]) {
@@ -505,7 +524,8 @@ class Loader {
       if (auto v = r_.number(n["spacing"], "formation.spacing", 0.0, 1e6, true, "> 0 (metres)")) f.spacing_m = *v;
     }
     if (n["angle_deg"]) {
-      if (auto v = r_.number(n["angle_deg"], "formation.angle_deg", -180.0, 180.0, false, "within [-180, 180] degrees")) {
+      if (auto v =
+              r_.number(n["angle_deg"], "formation.angle_deg", -180.0, 180.0, false, "within [-180, 180] degrees")) {
         f.angle_deg = *v;
       }
     }
@@ -583,6 +603,18 @@ class Loader {
           yaw = geometry::deg_to_rad(*y);
         }
         if (!region) continue;
+        // Disjoint footprints centred in the region lie in it grown by a
+        // radius: more than this many cannot fit, however they are placed
+        // (checked before expanding, which for millions takes minutes).
+        const double r = robot::x80().radius_m;
+        const double most = (region->max.x - region->min.x + 2.0 * r) * (region->max.y - region->min.y + 2.0 * r) /
+                            (geometry::kPi * r * r);
+        if (static_cast<double>(count) > most) {
+          r_.error(item["count"], path + ".count",
+                   fmt::format("cannot place {} robots in the region: at most {} footprints of radius {} m fit in it",
+                               count, static_cast<long long>(most), r));
+          continue;
+        }
         groups.push_back({s.robots.size(), static_cast<std::size_t>(count), *region, yaw, item["count"], path});
         for (long long k = 0; k < count; ++k) {
           RobotSpec member = spec;
@@ -666,10 +698,20 @@ class Loader {
       const Rect& reg = g.region;
       std::size_t done = 0;
       const std::size_t max_tries = 1000 + 200 * g.count;
-      for (std::size_t tries = 0; done < g.count && tries < max_tries; ++tries) {
-        const Vec2 c{reg.min.x + rng.uniform() * (reg.max.x - reg.min.x), reg.min.y + rng.uniform() * (reg.max.y - reg.min.y)};
+      // A full region is given up after this many misses in a row, so a
+      // huge count in a small region fails at once instead of after
+      // max_tries (billions for a count of millions).
+      const std::size_t max_misses = 20000;
+      std::size_t misses = 0;
+      for (std::size_t tries = 0; done < g.count && tries < max_tries && misses < max_misses; ++tries) {
+        const Vec2 c{reg.min.x + rng.uniform() * (reg.max.x - reg.min.x),
+                     reg.min.y + rng.uniform() * (reg.max.y - reg.min.y)};
         const double yaw = g.yaw ? *g.yaw : geometry::wrap_angle(geometry::kTwoPi * rng.uniform());
-        if (!fits(c)) continue;
+        if (!fits(c)) {
+          ++misses;
+          continue;
+        }
+        misses = 0;
         const std::size_t id = g.first + done;
         s.robots[id].pose = {c, yaw};
         placed.push_back({c, radius});

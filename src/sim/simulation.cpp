@@ -29,6 +29,9 @@ std::string_view to_string(StopCondition s) {
 Simulation::Simulation(world::World world, std::vector<RobotSetup> robots, const SimConfig& config)
     : world_(std::move(world)), config_(config) {
   assert(config_.dt_s > 0.0 && config_.max_time_s > 0.0);
+  // Compare ticks, not accumulated times: max_time / dt steps, rounded
+  // (clamped in double first, so the cast cannot overflow).
+  max_ticks_ = static_cast<std::int64_t>(std::clamp(std::round(config_.max_time_s / config_.dt_s), 0.0, 4.0e18));
   const std::size_t n = robots.size();
   static_.reserve(n);
   std::size_t offset = 0;
@@ -122,11 +125,14 @@ bool Simulation::blocked_by_world(const Circle& disc, Vec2 from) const {
   return false;
 }
 
-std::optional<std::size_t> Simulation::blocking_robot(std::size_t id, const Circle& disc) const {
+std::optional<std::size_t> Simulation::blocking_robot(std::size_t id, const Circle& disc, Vec2 from) const {
+  // The whole way, not just the end: two robots meeting head-on at a large
+  // dt must not pass through each other. The arc is taken as its chord.
+  const geometry::Segment path{from, disc.center};
   for (std::size_t j = 0; j < poses_.size(); ++j) {
     if (j == id) continue;
-    const double reach = disc.radius + discs_[j].radius;
-    if (norm2(poses_[j].position - disc.center) < reach * reach) return j;
+    const double reach = disc.radius + static_[j].model.radius_m;
+    if (norm2(geometry::closest_point(path, poses_[j].position) - poses_[j].position) < reach * reach) return j;
   }
   return std::nullopt;
 }
@@ -144,7 +150,7 @@ void Simulation::act() {
     bool hit_robot = false;
     if (cmd.v != 0.0) {
       hit_obstacle = blocked_by_world(disc, from.position);
-      hit_robot = !hit_obstacle && blocking_robot(id, disc).has_value();
+      hit_robot = !hit_obstacle && blocking_robot(id, disc, from.position).has_value();
     }
     if (hit_obstacle || hit_robot) {
       // Stalled, as in Stage: the translation is not carried out.
@@ -221,9 +227,7 @@ void Simulation::update_stop() {
     case StopCondition::max_time:
       break;
   }
-  // Compare ticks, not accumulated times: max_time / dt steps, rounded.
-  const auto max_ticks = static_cast<std::int64_t>(std::llround(config_.max_time_s / config_.dt_s));
-  if (!stop_reason_ && tick_ >= max_ticks) stop_reason_ = "max_time";
+  if (!stop_reason_ && tick_ >= max_ticks_) stop_reason_ = "max_time";
 }
 
 std::uint64_t Simulation::state_hash() const {

@@ -45,8 +45,10 @@ void walk_grid(const geometry::Ray& ray, geometry::Vec2 origin, double cell_w, d
   double t1 = 0.0;
   if (cols <= 0 || rows <= 0 || !clip_to_box(ray, box, t0, t1)) return;
   const geometry::Vec2 p = ray.at(t0);
-  int cx = std::clamp(static_cast<int>(std::floor((p.x - origin.x) / cell_w)), 0, cols - 1);
-  int cy = std::clamp(static_cast<int>(std::floor((p.y - origin.y) / cell_h)), 0, rows - 1);
+  // Clamped in double before the int cast (the entry point is on the box,
+  // but rounding may put it a hair outside).
+  int cx = static_cast<int>(std::clamp(std::floor((p.x - origin.x) / cell_w), 0.0, static_cast<double>(cols - 1)));
+  int cy = static_cast<int>(std::clamp(std::floor((p.y - origin.y) / cell_h), 0.0, static_cast<double>(rows - 1)));
   constexpr double kInf = std::numeric_limits<double>::infinity();
   const int step_x = ray.direction.x > 0.0 ? 1 : -1;
   const int step_y = ray.direction.y > 0.0 ? 1 : -1;

@@ -88,13 +88,18 @@ std::optional<double> OccupancyMap::cast_ray(const geometry::Ray& ray) const {
 }
 
 double OccupancyMap::signed_distance(Vec2 p, double max_dist) const {
-  const int c0 = static_cast<int>(std::floor((p.x - max_dist - origin_.x) / cell_.x));
-  const int c1 = static_cast<int>(std::floor((p.x + max_dist - origin_.x) / cell_.x));
-  const int r0 = static_cast<int>(std::floor((p.y - max_dist - origin_.y) / cell_.y));
-  const int r1 = static_cast<int>(std::floor((p.y + max_dist - origin_.y) / cell_.y));
+  // Cell ranges clamped in double before the int cast, so a far point or a
+  // huge max_dist cannot overflow it; an empty range is then lo > hi.
+  auto index = [](double v, double lo, double size, int n) {
+    return static_cast<int>(std::clamp(std::floor((v - lo) / size), -1.0, static_cast<double>(n)));
+  };
+  const int c0 = std::max(index(p.x - max_dist, origin_.x, cell_.x, cols_), 0);
+  const int c1 = std::min(index(p.x + max_dist, origin_.x, cell_.x, cols_), cols_ - 1);
+  const int r0 = std::max(index(p.y - max_dist, origin_.y, cell_.y, rows_), 0);
+  const int r1 = std::min(index(p.y + max_dist, origin_.y, cell_.y, rows_), rows_ - 1);
   double best = max_dist;
-  for (int r = std::max(r0, 0); r <= std::min(r1, rows_ - 1); ++r) {
-    for (int c = std::max(c0, 0); c <= std::min(c1, cols_ - 1); ++c) {
+  for (int r = r0; r <= r1; ++r) {
+    for (int c = c0; c <= c1; ++c) {
       if (!occupied(c, r)) continue;
       const Rect box = cell_rect(c, r);
       if (box.contains(p)) {

@@ -47,8 +47,16 @@ void World::build_grid() {
   if (map_) grow({map_->origin(), map_->origin() + map_->size()});
   if (ext.min.x > ext.max.x) ext = {{0.0, 0.0}, {kCellSize, kCellSize}};
   extent_ = ext;
-  grid_cols_ = std::max(1, static_cast<int>(std::ceil((ext.max.x - ext.min.x) / kCellSize)));
-  grid_rows_ = std::max(1, static_cast<int>(std::ceil((ext.max.y - ext.min.y) / kCellSize)));
+  // 1 m cells, or larger ones where 1 m would make more than kMaxCells.
+  const double w = ext.max.x - ext.min.x;
+  const double h = ext.max.y - ext.min.y;
+  cell_size_ = std::max({kCellSize, std::sqrt(w) * std::sqrt(h / kMaxCells), w / kMaxCells, h / kMaxCells});
+  if (!std::isfinite(cell_size_)) cell_size_ = std::numeric_limits<double>::max();
+  auto cells_along = [this](double len) {
+    return static_cast<int>(std::clamp(std::ceil(len / cell_size_), 1.0, static_cast<double>(kMaxCells)));
+  };
+  grid_cols_ = cells_along(w);
+  grid_rows_ = cells_along(h);
   // Pad by one cell so items on the far boundary fall inside the grid.
   grid_cols_ += 1;
   grid_rows_ += 1;
@@ -77,15 +85,55 @@ void World::build_grid() {
     Cell& c = cells_[cell];
     items_[c.first + c.count++] = item;
   });
+
+  // The polygons whose boxes overlap each cell, for "is this point inside one".
+  poly_cells_.assign(n_cells, Cell{});
+  for (const Polygon& poly : polygons_)
+    visit_cells_in_box(poly.bounds(), [&](std::size_t c) { ++poly_cells_[c].count; });
+  offset = 0;
+  for (Cell& c : poly_cells_) {
+    c.first = offset;
+    offset += c.count;
+    c.count = 0;
+  }
+  poly_items_.assign(offset, 0);
+  for (std::size_t i = 0; i < polygons_.size(); ++i) {
+    visit_cells_in_box(polygons_[i].bounds(), [&](std::size_t c) {
+      Cell& cell = poly_cells_[c];
+      poly_items_[cell.first + cell.count++] = static_cast<std::uint32_t>(i);
+    });
+  }
+}
+
+template <class Visit>
+void World::visit_polygons_containing(Vec2 p, Visit&& visit) const {
+  if (polygons_.empty() || !extent_.contains(p)) return;
+  const Cell& cell = poly_cells_[cell_index(p)];
+  for (std::uint32_t k = 0; k < cell.count; ++k) {
+    const Polygon& poly = polygons_[poly_items_[cell.first + k]];
+    if (poly.bounds().contains(p) && geometry::contains(poly, p)) visit(poly);
+  }
+}
+
+std::size_t World::cell_index(Vec2 p) const {
+  auto index = [this](double v, double lo, int n) {
+    // Clamped in double first: a far point must not overflow the int cast.
+    return static_cast<int>(std::clamp(std::floor((v - lo) / cell_size_), 0.0, static_cast<double>(n - 1)));
+  };
+  return static_cast<std::size_t>(index(p.y, extent_.min.y, grid_rows_)) * grid_cols_ +
+         index(p.x, extent_.min.x, grid_cols_);
 }
 
 template <class Visit>
 void World::visit_cells_in_box(const Rect& box, Visit&& visit) const {
+  // Clamped in double first: a far box must not overflow the int cast.
   auto col = [&](double x) {
-    return std::clamp(static_cast<int>(std::floor((x - extent_.min.x) / kCellSize)), 0, grid_cols_ - 1);
+    return static_cast<int>(
+        std::clamp(std::floor((x - extent_.min.x) / cell_size_), 0.0, static_cast<double>(grid_cols_ - 1)));
   };
   auto row = [&](double y) {
-    return std::clamp(static_cast<int>(std::floor((y - extent_.min.y) / kCellSize)), 0, grid_rows_ - 1);
+    return static_cast<int>(
+        std::clamp(std::floor((y - extent_.min.y) / cell_size_), 0.0, static_cast<double>(grid_rows_ - 1)));
   };
   const int c0 = col(box.min.x), c1 = col(box.max.x), r0 = row(box.min.y), r1 = row(box.max.y);
   for (int r = r0; r <= r1; ++r) {
@@ -98,13 +146,13 @@ std::optional<RayHit> World::cast_ray(const Ray& ray) const {
   // nothing, beyond the walls); circles and occupied cells answer 0 there,
   // and so must polygons and the outside of the bounds.
   if (bounds_ && !bounds_->contains(ray.origin)) return RayHit{0.0, ray.origin};
-  for (const Polygon& poly : polygons_) {
-    if (poly.bounds().contains(ray.origin) && geometry::contains(poly, ray.origin)) return RayHit{0.0, ray.origin};
-  }
+  bool inside = false;
+  visit_polygons_containing(ray.origin, [&inside](const Polygon&) { inside = true; });
+  if (inside) return RayHit{0.0, ray.origin};
   double best = std::numeric_limits<double>::infinity();
   const std::size_t n_edges = edges_.size();
   detail::walk_grid(
-      ray, extent_.min, kCellSize, kCellSize, grid_cols_, grid_rows_, [&](int cx, int cy, double, double t_exit) {
+      ray, extent_.min, cell_size_, cell_size_, grid_cols_, grid_rows_, [&](int cx, int cy, double, double t_exit) {
         const Cell& cell = cells_[static_cast<std::size_t>(cy) * grid_cols_ + cx];
         for (std::uint32_t k = 0; k < cell.count; ++k) {
           const std::uint32_t item = items_[cell.first + k];
@@ -139,10 +187,7 @@ double World::signed_distance(Vec2 p, double max_dist) const {
     }
   });
   // Inside a polygon the distance to its boundary counts as negative.
-  for (const Polygon& poly : polygons_) {
-    const Rect b = poly.bounds();
-    if (b.contains(p) && geometry::contains(poly, p)) best = std::min(best, geometry::signed_distance(poly, p));
-  }
+  visit_polygons_containing(p, [&](const Polygon& poly) { best = std::min(best, geometry::signed_distance(poly, p)); });
   if (bounds_) {
     const Rect& b = *bounds_;
     if (b.contains(p)) {

@@ -189,3 +189,27 @@ TEST(Simulation, RunsAreBitIdenticalAndNoiseFollowsTheSeed) {
 
 }  // namespace
 }  // namespace formation::sim
+
+namespace formation::sim {
+namespace {
+
+TEST(Simulation, RobotsDoNotPassThroughEachOtherAtALargeStep) {
+  // At dt = 1 s and 1 m/s two robots 0.8 m apart would swap places in one
+  // step if only the end of each motion were checked.
+  std::vector<RobotSetup> robots;
+  robots.push_back(robot_at({{0, 0}, 0.0}, std::make_unique<Constant>(1.0, 0.0)));
+  robots.push_back(robot_at({{0.8, 0}, geometry::kPi}, std::make_unique<Constant>(1.0, 0.0)));
+  SimConfig cfg;
+  cfg.dt_s = 1.0;
+  cfg.max_time_s = 3.0;
+  cfg.stop = StopCondition::max_time;
+  Simulation sim(world::World{}, std::move(robots), cfg);
+  while (!sim.done()) {
+    sim.step();
+    EXPECT_LT(sim.poses()[0].position.x, sim.poses()[1].position.x);
+  }
+  EXPECT_EQ(sim.metrics().robot_collisions, 2);
+}
+
+}  // namespace
+}  // namespace formation::sim

@@ -110,11 +110,12 @@ class Simulation {
   void measure();
   void update_stop();
   bool blocked_by_world(const geometry::Circle& disc, geometry::Vec2 from) const;
-  std::optional<std::size_t> blocking_robot(std::size_t id, const geometry::Circle& disc) const;
+  std::optional<std::size_t> blocking_robot(std::size_t id, const geometry::Circle& disc, geometry::Vec2 from) const;
 
   world::World world_;
   SimConfig config_;
   std::int64_t tick_ = 0;
+  std::int64_t max_ticks_ = 0;
   std::vector<Static> static_;
   std::vector<geometry::Pose2> poses_;
   std::vector<geometry::Pose2> previous_poses_;

@@ -24,6 +24,8 @@ class World {
  public:
   /// Side of a grid cell [m]; 1 m holds a handful of edges in typical arenas.
   static constexpr double kCellSize = 1.0;
+  /// The grid never has more cells than this; huge arenas get larger cells.
+  static constexpr double kMaxCells = 4.0e6;
 
   World() : World({}, {}, std::nullopt, std::nullopt) {}
   World(std::vector<geometry::Polygon> polygons, std::vector<geometry::Circle> circles,
@@ -56,7 +58,10 @@ class World {
   };
   // An item is an edge (index into edges_) or, when >= edges_.size(), a circle.
   void build_grid();
-  bool cell_of(geometry::Vec2 p, int& cx, int& cy) const;
+  std::size_t cell_index(geometry::Vec2 p) const;
+  // Calls visit(polygon) for every polygon containing p (boundary included).
+  template <class Visit>
+  void visit_polygons_containing(geometry::Vec2 p, Visit&& visit) const;
   template <class Visit>
   void visit_cells_in_box(const geometry::Rect& box, Visit&& visit) const;
 
@@ -66,10 +71,13 @@ class World {
   std::optional<OccupancyMap> map_;
   std::vector<geometry::Segment> edges_;  // polygon edges, then wall edges
   geometry::Rect extent_;
+  double cell_size_ = kCellSize;
   int grid_cols_ = 0;
   int grid_rows_ = 0;
   std::vector<Cell> cells_;
   std::vector<std::uint32_t> items_;
+  std::vector<Cell> poly_cells_;
+  std::vector<std::uint32_t> poly_items_;
 };
 
 }  // namespace formation::world

@@ -1,4 +1,4 @@
-# expect: TODO
+# expect: 6:9: 'leader_follower' is not available in this version
 goal: {position: [5, 5]}
 robots:
   - pose: [0, 0, 0]

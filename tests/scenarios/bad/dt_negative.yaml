@@ -1,4 +1,4 @@
-# expect: TODO
+# expect: 2:11: sim.dt: -0.1 must be > 0 and <= 1
 sim: {dt: -0.1}
 goal: {position: [5, 5]}
 robots:

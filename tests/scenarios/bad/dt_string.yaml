@@ -1,4 +1,4 @@
-# expect: TODO
+# expect: 3:7: sim.dt: expected a finite number
 sim:
   dt: fast
 goal: {position: [5, 5]}

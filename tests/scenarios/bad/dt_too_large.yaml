@@ -1,4 +1,4 @@
-# expect: TODO
+# expect: 2:11: sim.dt: 1.5 must be > 0 and <= 1
 sim: {dt: 1.5}
 goal: {position: [5, 5]}
 robots:

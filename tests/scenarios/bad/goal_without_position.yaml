@@ -1,4 +1,4 @@
-# expect: TODO
+# expect: 3:3: goal: needs a position
 goal:
   tolerance: 0.2
 robots:

@@ -1,4 +1,4 @@
-# expect: TODO
+# expect: 4:12: robots.0.count: cannot place 10 robots in the region without overlap
 goal: {position: [5, 5]}
 robots:
   - count: 10

@@ -1,4 +1,4 @@
-# expect: TODO
+# expect: 4:12: robots.0.count: expected a whole number >= 1
 goal: {position: [5, 5]}
 robots:
   - count: 0

@@ -1,4 +1,4 @@
-# expect: TODO
+# expect: 5:11: robots.0.pose: a group is placed at random
 goal: {position: [5, 5]}
 robots:
   - count: 3

@@ -1,4 +1,4 @@
-# expect: TODO
+# expect: 4:12: bad/maps/no-such-map.png': file not found
 world:
   map:
     image: maps/no-such-map.png

@@ -1,4 +1,4 @@
-# expect: TODO
+# expect: 5:11: world.map.size: both sides must be > 0
 world:
   map:
     image: ../../../scenarios/maps/cave.png

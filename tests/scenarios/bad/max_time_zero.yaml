@@ -1,4 +1,4 @@
-# expect: TODO
+# expect: 4:13: sim.max_time: 0 must be > 0
 sim:
   dt: 0.1
   max_time: 0

@@ -1,4 +1,4 @@
-# expect: TODO
+# expect: 4:5: robot 'lost' has no goal
 controller: {type: velocity_potential}
 robots:
   - name: lost

@@ -1,4 +1,4 @@
-# expect: TODO
+# expect: 4:7: world.obstacles.0: an obstacle has exactly one of polygon, circle or rect
 world:
   obstacles:
     - circle: {center: [3, 3], radius: 0.5}

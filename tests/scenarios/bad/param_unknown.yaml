@@ -1,4 +1,4 @@
-# expect: TODO
+# expect: 9:5: controller.params.k_z: unknown parameter 'k_z'
 goal: {position: [5, 5]}
 robots:
   - pose: [0, 0, 0]

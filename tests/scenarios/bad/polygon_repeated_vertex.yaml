@@ -1,4 +1,4 @@
-# expect: TODO
+# expect: 5:9: world.obstacles.0.polygon: a polygon has a repeated vertex
 world:
   obstacles:
     - polygon:

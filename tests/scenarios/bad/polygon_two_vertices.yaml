@@ -1,4 +1,4 @@
-# expect: TODO
+# expect: 4:16: world.obstacles.0.polygon: a polygon needs at least 3 vertices
 world:
   obstacles:
     - polygon: [[2, 2], [3, 3]]

@@ -1,4 +1,4 @@
-# expect: TODO
+# expect: 4:13: world.obstacles.0.rect: min must be below max
 world:
   obstacles:
     - rect: {min: [3, 2], max: [2, 4]}

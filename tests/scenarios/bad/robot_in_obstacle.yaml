@@ -1,4 +1,4 @@
-# expect: TODO
+# expect: 9:11: robots.1.pose: robot 'stuck' at (1.5, 0) overlaps an obstacle
 world:
   obstacles:
     - rect: {min: [1, -1], max: [2, 1]}

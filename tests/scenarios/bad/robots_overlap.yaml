@@ -1,4 +1,4 @@
-# expect: TODO
+# expect: 7:11: robots.1.pose: robot 'b' overlaps robot 'a'
 goal: {position: [5, 5]}
 robots:
   - name: a

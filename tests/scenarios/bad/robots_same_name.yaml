@@ -1,4 +1,4 @@
-# expect: TODO
+# expect: 6:11: robots.1.name: two robots are named 'scout'
 goal: {position: [5, 5]}
 robots:
   - name: scout

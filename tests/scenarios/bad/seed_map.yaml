@@ -1,4 +1,4 @@
-# expect: TODO
+# expect: 2:7: seed: expected a non-negative integer
 seed: {value: 3}
 goal: {position: [5, 5]}
 robots:

@@ -1,4 +1,4 @@
-# expect: TODO
+# expect: 4:3: world.obstacle: unknown key 'obstacle'
 world:
   bounds: {min: [-1, -1], max: [6, 6]}
   obstacle:

@@ -1,4 +1,4 @@
-# expect: TODO
-goal: {position: [5, 5]}
+# expect: 2:15: illegal map value
+goal: position: [5, 5]
 robots:
-  - pose: [0, 0, 0
+  - pose: [0, 0, 0]
