@@ -16,7 +16,7 @@ void robot_step(benchmark::State& state, const std::string& name, const std::str
     state.SkipWithError(("no bundled scenario " + name).c_str());
     return;
   }
-  const auto scn = formation::scenario::load(*file, {{"controller.type", controller}});
+  const auto scn = formation::scenario::load(*file, {{"controller.type", controller, {}}});
   auto sim = formation::scenario::make_simulation(scn);
   std::uint64_t rays = 0;
   for (auto _ : state) {

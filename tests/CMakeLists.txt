@@ -29,3 +29,4 @@ add_test(NAME golden.bundled_scenarios
 add_test(NAME cli.commands
   COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.py $<TARGET_FILE:formation> ${CMAKE_SOURCE_DIR})
 set_tests_properties(golden.bundled_scenarios cli.commands PROPERTIES ENVIRONMENT "${lsan_env}" TIMEOUT 1200)
+add_test(NAME layers.includes COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py ${CMAKE_SOURCE_DIR})

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -76,7 +77,7 @@ formation::render::Scene make_scene(const formation::sim::Simulation& sim, const
 struct RunOptions {
   std::string scenario;
   std::string out;
-  std::optional<std::uint64_t> seed;
+  std::optional<std::string> seed;  // checked by the loader, like the file's seed
   std::vector<std::string> sets;
   int record_every = 1;
   bool no_trajectory = false;
@@ -86,7 +87,7 @@ struct RunOptions {
 int run_command(const RunOptions& opt) {
   const fs::path file = resolve_or_throw(opt.scenario);
   auto overrides = parse_overrides(opt.sets);
-  if (opt.seed) overrides.push_back({"seed", std::to_string(*opt.seed)});
+  if (opt.seed) overrides.push_back({"seed", *opt.seed, "--seed " + *opt.seed});
   const formation::scenario::Scenario scn = formation::scenario::load(file, overrides);
   if (!opt.quiet) {
     for (const auto& w : scn.warnings) fmt::print(stderr, "{}\n", formation::scenario::format(w, "warning"));
@@ -198,7 +199,7 @@ int bench_command(const BenchOptions& opt) {
     const std::string region =
         fmt::format("{{min: [{}, {}], max: [{}, {}]}}", ext.min.x, ext.min.y, ext.max.x, ext.max.y);
     scn = formation::scenario::load(
-        file, {{"robots", fmt::format("[{{count: {}, region: {}, yaw: random}}]", opt.robots, region)}});
+        file, {{"robots", fmt::format("[{{count: {}, region: {}, yaw: random}}]", opt.robots, region), {}}});
   }
   if (opt.threads != 1)
     fmt::print(stderr, "bench: stepping is single-threaded in this version; --threads {} ignored\n", opt.threads);
@@ -207,6 +208,7 @@ int bench_command(const BenchOptions& opt) {
   std::uint64_t rays = 0;
   std::int64_t done_steps = 0;
   auto sim = formation::scenario::make_simulation(scn);
+  if (sim->done()) throw UsageError{fmt::format("bench: '{}' is over before its first step", file.string())};
   while (done_steps < opt.steps) {
     if (sim->done()) {
       rays += sim->rays_cast();
@@ -223,11 +225,17 @@ int bench_command(const BenchOptions& opt) {
   const double rps = wall > 0.0 ? robot_steps / wall : 0.0;
   const double rays_ps = wall > 0.0 ? static_cast<double>(rays) / wall : 0.0;
   if (opt.json) {
-    fmt::print(
-        "{{\"robots\": {}, \"steps\": {}, \"threads\": 1, \"world\": \"{}\", \"wall_time\": {:.6f}, "
-        "\"robot_steps_per_s\": {:.1f}, \"rays_per_s\": {:.1f}, \"us_per_robot_step\": {:.3f}, \"peak_rss_bytes\": "
-        "{}}}\n",
-        scn.robots.size(), done_steps, opt.world, wall, rps, rays_ps, rps > 0 ? 1e6 / rps : 0.0, peak_rss_bytes());
+    nlohmann::json j;
+    j["robots"] = scn.robots.size();
+    j["steps"] = done_steps;
+    j["threads"] = 1;
+    j["world"] = opt.world;
+    j["wall_time"] = wall;
+    j["robot_steps_per_s"] = rps;
+    j["rays_per_s"] = rays_ps;
+    j["us_per_robot_step"] = rps > 0 ? 1e6 / rps : 0.0;
+    j["peak_rss_bytes"] = peak_rss_bytes();
+    fmt::print("{}\n", j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   } else {
     fmt::print("robots {}  steps {}  world {}  wall {:.3f} s\n", scn.robots.size(), done_steps, opt.world, wall);
     fmt::print("robot_steps_per_s {:.1f}  ({:.3f} us per robot-step)\n", rps, rps > 0 ? 1e6 / rps : 0.0);
@@ -293,6 +301,9 @@ int main(int argc, char** argv) {
   } catch (const UsageError& e) {
     fmt::print(stderr, "formation: error: {}\n", e.message);
     return kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    fmt::print(stderr, "formation: error: out of memory (is the scenario much larger than intended?)\n");
+    return kExitInternal;
   } catch (const std::exception& e) {
     fmt::print(stderr, "formation: internal error: {}\n", e.what());
     return kExitInternal;

@@ -5,7 +5,9 @@
 namespace formation::control {
 
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
+// Upper bound of gains and distances: far beyond any sensible value, and
+// low enough that products of them stay finite.
+constexpr double kInf = 1e6;
 using VP = VelocityPotentialParams;
 using AP = ApfParams;
 

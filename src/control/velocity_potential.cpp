@@ -55,7 +55,8 @@ Command VelocityPotential::decide(const Observation& obs) {
   } else {
     // Eq. 4.64 leaves the tangent's sign open. Each reading's vortex turns
     // so that its tangent points ahead of the robot: an obstacle on the left
-    // sends it clockwise around, one on the right counter-clockwise. One dead
+    // keeps it on the robot's left (the robot circles it counter-clockwise), one
+    // on the right on its right (clockwise). One dead
     // ahead gives no side of its own: keep the side chosen before
     // (hold_side), or at first sight turn toward the goal's side.
     const double b_near = geometry::wrap_angle(obs.ranges[static_cast<std::size_t>(k)].bearing_rad);

@@ -56,8 +56,10 @@ std::optional<Polygon> make_polygon(std::vector<Vec2> v, std::string* why) {
       if (v[i] == v[j]) return reject("a polygon has a repeated vertex");
     }
   }
-  const double area = signed_area(v);
-  if (std::abs(area) <= 1e-12) return reject("a polygon has zero area");
+  // All vertices on one line: say so, rather than which edges overlap.
+  double spread = 0.0;
+  for (std::size_t i = 1; i + 1 < n; ++i) spread += std::abs(cross(v[i] - v[0], v[i + 1] - v[0]));
+  if (spread <= 2e-12) return reject("a polygon has zero area");
   // Non-adjacent edges must not touch; adjacent ones share only their vertex.
   for (std::size_t i = 0; i < n; ++i) {
     const Segment ei{v[i], v[(i + 1) % n]};
@@ -77,6 +79,10 @@ std::optional<Polygon> make_polygon(std::vector<Vec2> v, std::string* why) {
       }
     }
   }
+  // After the crossing test: a bow-tie can have zero signed area, and
+  // "edges cross" says why.
+  const double area = signed_area(v);
+  if (std::abs(area) <= 1e-12) return reject("a polygon has zero area");
   if (area < 0.0) std::reverse(v.begin(), v.end());
   Polygon poly;
   Rect b{v[0], v[0]};

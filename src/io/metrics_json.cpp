@@ -58,7 +58,9 @@ std::string write_metrics_json(const sim::Simulation& sim, const std::string& sc
   j["robots"] = std::move(robots);
   std::ofstream out(path);
   if (!out) return fmt::format("cannot write '{}'", path);
-  out << j.dump(2) << '\n';
+  // Names are checked UTF-8 at load; replace keeps a stray byte from costing the whole file.
+  const std::string text = j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
+  out << text << '\n';
   if (!out) return fmt::format("cannot write '{}'", path);
   return {};
 }

@@ -9,7 +9,7 @@ RobotModel x80() {
   RobotModel m;
   m.name = "x80";
   m.radius_m = 0.19;
-  m.v_max_mps = 1.0;  // thesis table 5.x: top speed 1 m/s
+  m.v_max_mps = 1.0;  // top speed 1 m/s (thesis section 5.1)
   // The X80's wheels are 0.31 m apart; at 1 m/s wheel speed that is ~6.5 rad/s.
   // Controllers ask for far less (omega_max 0.5 rad/s in appendix H).
   m.omega_max_radps = 6.0;

@@ -28,8 +28,10 @@ using geometry::Rect;
 using geometry::Vec2;
 
 std::string format(const Diagnostic& d, std::string_view severity) {
-  if (d.line > 0) return fmt::format("{}:{}:{}: {}: {}", d.file, d.line, d.column, severity, d.message);
-  return fmt::format("{}: {}: {}", d.file, severity, d.message);
+  // Always FILE:LINE:COLUMN, so every message has the one shape tools parse.
+  const int line = d.line > 0 ? d.line : 1;
+  const int column = d.line > 0 ? std::max(d.column, 1) : 1;
+  return fmt::format("{}:{}:{}: {}: {}", d.file, line, column, severity, d.message);
 }
 
 namespace {
@@ -49,7 +51,7 @@ ScenarioError::ScenarioError(std::vector<Diagnostic> diagnostics)
 std::optional<Override> parse_override(const std::string& text) {
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0) return std::nullopt;
-  return Override{text.substr(0, eq), text.substr(eq + 1)};
+  return Override{text.substr(0, eq), text.substr(eq + 1), {}};
 }
 
 world::World Scenario::make_world() const { return world::World(polygons, circles, bounds, map); }
@@ -62,6 +64,27 @@ std::vector<std::string> split_path(const std::string& key) {
   std::istringstream in(key);
   while (std::getline(in, part, '.')) parts.push_back(part);
   return parts;
+}
+
+// The arena is at most this far from the origin in x and y [m]; beyond it
+// grids, placement and rendering would only spend memory on nothing.
+constexpr double kMaxCoordinate = 1e6;
+// No scenario runs for more steps than this (max_time / dt).
+constexpr double kMaxTicks = 1e9;
+
+bool is_utf8(const std::string& s) {
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    // The lead byte says how many continuation bytes (10xxxxxx) follow.
+    const int extra = c < 0x80 ? 0 : (c >> 5) == 0x6 ? 1 : (c >> 4) == 0xe ? 2 : (c >> 3) == 0x1e ? 3 : -1;
+    if (extra < 0 || i + static_cast<std::size_t>(extra) >= s.size() + (extra == 0 ? 1 : 0)) return false;
+    for (int k = 1; k <= extra; ++k) {
+      if ((static_cast<unsigned char>(s[i + k]) >> 6) != 0x2) return false;
+    }
+    i += static_cast<std::size_t>(extra) + 1;
+  }
+  return true;
 }
 
 bool is_index(const std::string& s) {
@@ -91,7 +114,7 @@ class Reader {
   // one, which is the one in effect); anything else at its place in the file.
   Diagnostic locate(const YAML::Node& node, const std::string& path, const std::string& msg) const {
     const std::string text = path.empty() ? msg : path + ": " + msg;
-    auto where = [](const Override& o) { return "--set " + o.key + "=" + o.value; };
+    auto where = [](const Override& o) { return o.where(); };
     for (auto o = overrides_.rbegin(); o != overrides_.rend(); ++o) {
       if (path == o->key || path.starts_with(o->key + ".")) return {where(*o), 0, 0, text};
     }
@@ -163,6 +186,10 @@ class Reader {
       error(n, path, "expected a string");
       return std::nullopt;
     }
+    if (!is_utf8(n.Scalar())) {
+      error(n, path, "the text is not valid UTF-8");
+      return std::nullopt;
+    }
     return n.Scalar();
   }
   std::optional<std::string> choice(const YAML::Node& n, const std::string& path,
@@ -194,6 +221,10 @@ class Reader {
   std::optional<Vec2> point(const YAML::Node& n, const std::string& path) {
     auto v = numbers(n, path, 2, "a point [x, y] in metres");
     if (!v) return std::nullopt;
+    if (std::abs((*v)[0]) > kMaxCoordinate || std::abs((*v)[1]) > kMaxCoordinate) {
+      error(n, path, fmt::format("coordinates must be within +-{:g} m", kMaxCoordinate));
+      return std::nullopt;
+    }
     return Vec2{(*v)[0], (*v)[1]};
   }
   std::optional<Rect> rect(const YAML::Node& n, const std::string& path) {
@@ -278,7 +309,7 @@ class Reader {
 
 // Applies one override to the document, creating maps on the way as needed.
 bool apply_override(YAML::Node root, const Override& o, std::vector<Diagnostic>& diags) {
-  const std::string where = "--set " + o.key + "=" + o.value;
+  const std::string where = o.where();
   YAML::Node value;
   try {
     value = YAML::Load(o.value);
@@ -287,7 +318,8 @@ bool apply_override(YAML::Node root, const Override& o, std::vector<Diagnostic>&
     return false;
   }
   const auto parts = split_path(o.key);
-  if (parts.empty() || std::any_of(parts.begin(), parts.end(), [](const std::string& p) { return p.empty(); })) {
+  if (parts.empty() || o.key.back() == '.' ||
+      std::any_of(parts.begin(), parts.end(), [](const std::string& p) { return p.empty(); })) {
     diags.push_back({where, 0, 0, "the key must be a dotted path such as controller.params.k_a"});
     return false;
   }
@@ -360,7 +392,17 @@ class Loader {
       return s;
     }
     if (root["name"]) {
-      if (auto v = r_.string(root["name"], "name")) s.name = *v;
+      if (auto v = r_.string(root["name"], "name")) {
+        // The name is also the default output folder, under out/.
+        const fs::path p(*v);
+        const bool escapes =
+            p.is_absolute() || std::any_of(p.begin(), p.end(), [](const fs::path& c) { return c == ".."; });
+        if (v->empty() || escapes) {
+          r_.error(root["name"], "name", "a name is a relative path such as thesis/ch8-concave, without '..'");
+        } else {
+          s.name = *v;
+        }
+      }
     }
     if (root["description"]) {
       if (auto v = r_.string(root["description"], "description")) s.description = *v;
@@ -380,6 +422,7 @@ class Loader {
     read_controller(root["controller"], s);
     if (root["formation"]) read_formation(root["formation"], s);
     read_robots(root["robots"], s);
+    resolve_leader(s);
     return s;
   }
 
@@ -395,6 +438,12 @@ class Loader {
     }
     if (n["max_time"]) {
       if (auto v = r_.number(n["max_time"], "sim.max_time", 0.0, 1e7, true, "> 0 (seconds)")) s.sim.max_time_s = *v;
+    }
+    if (s.sim.max_time_s / s.sim.dt_s > kMaxTicks) {
+      const YAML::Node at = n["max_time"] ? n["max_time"] : n["dt"];
+      r_.error(at, n["max_time"] ? "sim.max_time" : "sim.dt",
+               fmt::format("max_time / dt is {:g} steps; at most {:g} are allowed", s.sim.max_time_s / s.sim.dt_s,
+                           kMaxTicks));
     }
     if (n["stop"]) {
       if (auto v = r_.choice(n["stop"], "sim.stop", {"all_arrived", "first_arrived", "leader_arrived", "max_time"})) {
@@ -453,7 +502,7 @@ class Loader {
         return;
       }
       auto center = r_.point(c["center"], cp + ".center");
-      auto radius = r_.number(c["radius"], cp + ".radius", 0.0, 1e9, true, "> 0 (metres)");
+      auto radius = r_.number(c["radius"], cp + ".radius", 0.0, kMaxCoordinate, true, "> 0 and <= 1e6 (metres)");
       if (center && radius) s.circles.push_back({*center, *radius});
     } else if (auto rc = r_.rect(n["rect"], path + ".rect")) {
       s.polygons.push_back(geometry::rect_polygon(*rc));
@@ -516,6 +565,7 @@ class Loader {
     FormationSpec f;
     if (n["leader"]) {
       if (auto v = r_.string(n["leader"], "formation.leader")) f.leader = *v;
+      leader_node_ = n["leader"];
     }
     if (n["shape"]) {
       if (auto v = r_.choice(n["shape"], "formation.shape", {"platoon", "v", "custom"})) f.shape = *v;
@@ -734,8 +784,26 @@ class Loader {
     }
   }
 
+  // The leader by name, or by id when no robot has that name.
+  void resolve_leader(Scenario& s) {
+    if (!s.formation || s.formation->leader.empty()) return;
+    const std::string& want = s.formation->leader;
+    for (std::size_t id = 0; id < s.robots.size(); ++id) {
+      if (s.robots[id].name == want) {
+        s.sim.leader = id;
+        return;
+      }
+    }
+    if (is_index(want) && std::stoul(want) < s.robots.size()) {
+      s.sim.leader = std::stoul(want);
+      return;
+    }
+    r_.error(leader_node_, "formation.leader", fmt::format("no robot is named '{}' (nor has that id)", want));
+  }
+
   fs::path file_;
   Reader r_;
+  YAML::Node leader_node_;
 };
 
 }  // namespace
@@ -746,11 +814,17 @@ Scenario load(const fs::path& file, const std::vector<Override>& overrides) {
   if (!in) throw ScenarioError({{file.string(), 0, 0, "cannot open the scenario file"}});
   YAML::Node root;
   try {
-    root = YAML::Load(in);
+    std::vector<YAML::Node> docs = YAML::LoadAll(in);
+    if (docs.size() > 1) {
+      const YAML::Mark m = docs[1].Mark();
+      throw ScenarioError(
+          {{file.string(), m.line + 1, m.column + 1, "a scenario file holds one YAML document; this is a second"}});
+    }
+    if (!docs.empty()) root = docs[0];
   } catch (const YAML::Exception& e) {
     throw ScenarioError({{file.string(), e.mark.line + 1, e.mark.column + 1, e.msg}});
   }
-  if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   for (const Override& o : overrides) apply_override(root, o, diags);
   if (!diags.empty()) throw ScenarioError(diags);
   Loader loader(file, overrides);
@@ -787,6 +861,17 @@ std::unique_ptr<sim::Simulation> make_simulation(const Scenario& s) {
 
 fs::path bundled_dir() {
   if (const char* env = std::getenv("FORMATION_SCENARIOS"); env && *env) return env;
+  std::error_code ec;
+  if (fs::is_directory(FORMATION_SCENARIO_DIR, ec)) return FORMATION_SCENARIO_DIR;
+  // A build moved away from its source tree: look beside the executable
+  // (build/bin/formation -> scenarios/, or an install's share/formation/).
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    for (const fs::path& rel : {fs::path("../../scenarios"), fs::path("../share/formation/scenarios")}) {
+      const fs::path dir = (exe.parent_path() / rel).lexically_normal();
+      if (fs::is_directory(dir, ec)) return dir;
+    }
+  }
   return FORMATION_SCENARIO_DIR;
 }
 

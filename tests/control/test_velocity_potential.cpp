@@ -83,7 +83,7 @@ TEST(VelocityPotential, TurnRateIsTheWrappedHeadingErrorOverTurnTimeClamped) {
   EXPECT_NEAR(c.omega, p.k_a * f * deg_to_rad(20.0) / p.turn_time, 1e-9);
 }
 
-TEST(VelocityPotential, AnObstacleOnTheLeftSendsTheRobotClockwiseAroundIt) {
+TEST(VelocityPotential, AnObstacleOnTheLeftTurnsTheRobotRightToKeepItOnTheLeft) {
   VelocityPotentialParams p;
   VelocityPotential vp(p);
   Observation obs = open_field({{0, 0}, 0.0}, {10, 0});
@@ -101,7 +101,7 @@ TEST(VelocityPotential, AnObstacleOnTheLeftSendsTheRobotClockwiseAroundIt) {
   EXPECT_NEAR(c.omega, std::max(-p.omega_max, p.k_o * f_o * err / p.turn_time), 1e-9);
 }
 
-TEST(VelocityPotential, AnObstacleOnTheRightSendsItCounterClockwise) {
+TEST(VelocityPotential, AnObstacleOnTheRightTurnsTheRobotLeft) {
   VelocityPotential vp;
   Observation obs = open_field({{0, 0}, 0.0}, {10, 0});
   obs.ranges[9].range_m = 0.4;  // the -40 deg infrared
@@ -124,7 +124,7 @@ TEST(VelocityPotential, ReadingsBeyondTheObstacleRadiusOrBehindAreIgnored) {
   EXPECT_NEAR(with.omega, without.omega, kTol);
 }
 
-TEST(VelocityPotential, ThePicksTheNearestReadingNotTheLastUnderTheLimit) {
+TEST(VelocityPotential, PicksTheNearestReadingNotTheLastUnderTheLimit) {
   Observation obs = open_field({{0, 0}, 0.0}, {10, 0});
   obs.ranges[0] = {{0, 0}, deg_to_rad(45), 0.3, 2.55, true};
   obs.ranges[2] = {{0, 0}, deg_to_rad(-45), 0.6, 2.55, true};

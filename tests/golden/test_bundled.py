@@ -4,7 +4,12 @@ reaches its goal with no collision, passes the independent re-check
 (../shared/tools/check_run.py), and runs bit-identically twice; the APF
 baseline stays trapped in the concave obstacle.
 
-usage: test_bundled.py FORMATION_CLI SOURCE_DIR
+Each run's step count and final state hash are also compared with
+tests/golden/expected.json, so a change of behaviour that still arrives is
+seen; after a deliberate change, regenerate it with
+    test_bundled.py FORMATION_CLI SOURCE_DIR --update
+
+usage: test_bundled.py FORMATION_CLI SOURCE_DIR [--update]
 """
 import glob
 import json
@@ -15,6 +20,7 @@ import tempfile
 import unittest
 
 CLI = SRC = CHECK = None
+EXPECTED = os.path.join(os.path.dirname(os.path.abspath(__file__)), "expected.json")
 
 
 def run(scenario, out, *extra):
@@ -51,6 +57,16 @@ class Bundled(unittest.TestCase):
                 self.assertTrue(os.path.getsize(os.path.join(out, "final.png")) > 1000)
                 check(scn, out)
 
+    def test_runs_match_the_recorded_golden_results(self):
+        with open(EXPECTED) as f:
+            expected = json.load(f)
+        names = [os.path.relpath(s, SRC) for s in self.scenarios()]
+        self.assertEqual(sorted(expected), sorted(names), "expected.json lists other scenarios (run --update)")
+        for scn, name in zip(self.scenarios(), names):
+            with self.subTest(scenario=name), tempfile.TemporaryDirectory() as out:
+                m = run(scn, out)
+                self.assertEqual({"steps": m["steps"], "state_hash": m["state_hash"]}, expected[name])
+
     def test_runs_are_bit_identical(self):
         for scn in self.scenarios():
             with self.subTest(scenario=os.path.relpath(scn, SRC)), tempfile.TemporaryDirectory() as a, \
@@ -74,20 +90,38 @@ class Bundled(unittest.TestCase):
             self.assertTrue(2.2 < x < 3.8 and abs(y) < 0.9, f"final position ({x:.2f}, {y:.2f})")
             check(scn, out)
 
-    def test_a_thinned_trajectory_still_passes_check_run(self):
+    def test_a_thinned_trajectory_keeps_exactly_every_kth_step(self):
+        # check_run's sideways-motion test assumes consecutive rows one step
+        # apart, so a thinned file is compared with the full one instead.
         scn = os.path.join(SRC, "scenarios", "thesis", "ch8-one-obstacle.yaml")
-        with tempfile.TemporaryDirectory() as out:
-            run(scn, out, "--record-every", "5")
-            with open(os.path.join(out, "trajectory.csv")) as f:
+        with tempfile.TemporaryDirectory() as full, tempfile.TemporaryDirectory() as thin:
+            m = run(scn, full)
+            run(scn, thin, "--record-every", "7")
+            with open(os.path.join(full, "trajectory.csv")) as f:
                 rows = f.read().splitlines()
-            self.assertEqual(rows[0], "t,robot,x,y,theta,v,omega")
-            self.assertEqual(rows[1].split(",")[0], "0")
-            self.assertEqual(rows[2].split(",")[0], "0.5")
-            check(scn, out)
+            with open(os.path.join(thin, "trajectory.csv")) as f:
+                kept = f.read().splitlines()
+            steps = m["steps"]
+            want = [rows[0]] + [rows[1 + k] for k in range(steps) if k % 7 == 0] + [rows[1 + steps]]
+            self.assertEqual(kept, want)
+
+def update():
+    out = {}
+    for scn in sorted(glob.glob(os.path.join(SRC, "scenarios", "**", "*.yaml"), recursive=True)):
+        with tempfile.TemporaryDirectory() as d:
+            m = run(scn, d)
+        out[os.path.relpath(scn, SRC)] = {"steps": m["steps"], "state_hash": m["state_hash"]}
+    with open(EXPECTED, "w") as f:
+        json.dump(out, f, indent=2, sort_keys=True)
+        f.write("\n")
+    print(f"wrote {EXPECTED}")
 
 
 if __name__ == "__main__":
     CLI, SRC = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
+    if "--update" in sys.argv[3:]:
+        update()
+        sys.exit(0)
     CHECK = os.path.join(os.path.dirname(SRC), "shared", "tools", "check_run.py")
     if not os.path.exists(CHECK):
         sys.exit(f"test_bundled: {CHECK} not found (shared/ must sit beside the project)")

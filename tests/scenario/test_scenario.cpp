@@ -131,7 +131,8 @@ TEST(BadScenarioFiles, SeveralErrorsAreAllReported) {
 TEST(Diagnostics, FormatHasFileLineColumn) {
   EXPECT_EQ(sc::format({"a.yaml", 3, 7, "sim.dt: bad"}), "a.yaml:3:7: error: sim.dt: bad");
   EXPECT_EQ(sc::format({"a.yaml", 3, 7, "odd"}, "warning"), "a.yaml:3:7: warning: odd");
-  EXPECT_EQ(sc::format({"--set sim.dt=-1", 0, 0, "sim.dt: bad"}), "--set sim.dt=-1: error: sim.dt: bad");
+  // Without a position (the whole file, or a --set) it is put at 1:1, so every message has one shape.
+  EXPECT_EQ(sc::format({"--set sim.dt=-1", 0, 0, "sim.dt: bad"}), "--set sim.dt=-1:1:1: error: sim.dt: bad");
 }
 
 TEST(Diagnostics, ErrorTextListsEveryDiagnostic) {
@@ -751,3 +752,67 @@ TEST(MakeSimulation, BuildsTheRobotsGoalsAndControllersOfTheScenario) {
 }
 
 }  // namespace
+
+namespace formation::scenario {
+namespace {
+
+// Writes text to a fresh file under the test temp dir and returns its path.
+std::string temp_scenario(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + "/review_" + name + ".yaml";
+  std::ofstream(path) << text;
+  return path;
+}
+
+const char* const kOneRobot =
+    "goal: {position: [3, 0]}\nrobots:\n  - {name: a, pose: [0, 0, 0]}\n  - {name: b, pose: [0, 1, 0]}\n";
+
+std::vector<Diagnostic> errors_of(const std::string& path, const std::vector<Override>& o = {}) {
+  try {
+    load(path, o);
+  } catch (const ScenarioError& e) {
+    return e.diagnostics();
+  }
+  return {};
+}
+
+TEST(Loader, TheFormationLeaderIsResolvedByNameOrId) {
+  const std::string p = temp_scenario("leader", std::string(kOneRobot) + "formation: {leader: b}\n");
+  EXPECT_EQ(load(p).sim.leader, 1u);
+  const std::string by_id = temp_scenario("leader_id", std::string(kOneRobot) + "formation: {leader: '1'}\n");
+  EXPECT_EQ(load(by_id).sim.leader, 1u);
+  const std::string bad = temp_scenario("leader_bad", std::string(kOneRobot) + "formation: {leader: nosuch}\n");
+  const auto errs = errors_of(bad);
+  ASSERT_EQ(errs.size(), 1u);
+  EXPECT_EQ(errs[0].line, 5);
+  EXPECT_NE(errs[0].message.find("nosuch"), std::string::npos);
+}
+
+TEST(Loader, TooManyStepsAreRejected) {
+  const std::string p = temp_scenario("ticks", std::string(kOneRobot) + "sim: {dt: 1e-9, max_time: 100}\n");
+  const auto errs = errors_of(p);
+  ASSERT_EQ(errs.size(), 1u);
+  EXPECT_NE(errs[0].message.find("steps"), std::string::npos);
+}
+
+TEST(Loader, FarCoordinatesAndBadTextAreRejected) {
+  EXPECT_EQ(errors_of(temp_scenario("far", std::string(kOneRobot) + "world: {bounds: {min: [0, 0], max: [1e9, 1]}}\n"))
+                .size(),
+            1u);
+  EXPECT_EQ(errors_of(temp_scenario("utf8", std::string(kOneRobot) + "name: bad\xff\n")).size(), 1u);
+  EXPECT_EQ(errors_of(temp_scenario("abs", std::string(kOneRobot) + "name: /tmp/elsewhere\n")).size(), 1u);
+  EXPECT_EQ(errors_of(temp_scenario("dots", std::string(kOneRobot) + "name: ../up\n")).size(), 1u);
+  EXPECT_EQ(errors_of(temp_scenario("docs", std::string(kOneRobot) + "---\nseed: 2\n")).size(), 1u);
+}
+
+TEST(Loader, OverridesWithATrailingDotOrALabelAreReported) {
+  const std::string p = temp_scenario("trailing", kOneRobot);
+  auto errs = errors_of(p, {{"controller.", "x", {}}});
+  ASSERT_EQ(errs.size(), 1u);
+  EXPECT_EQ(errs[0].file, "--set controller.=x");
+  errs = errors_of(p, {{"seed", "-1", "--seed -1"}});
+  ASSERT_EQ(errs.size(), 1u);
+  EXPECT_EQ(errs[0].file, "--seed -1");
+}
+
+}  // namespace
+}  // namespace formation::scenario

@@ -24,7 +24,8 @@ struct Diagnostic {
   std::string message;
 };
 
-/// "FILE:LINE:COLUMN: error: MESSAGE" (or "warning" for a warning).
+/// "FILE:LINE:COLUMN: error: MESSAGE" (or "warning" for a warning); a
+/// problem of the whole file, or of a --set, is put at 1:1.
 std::string format(const Diagnostic& d, std::string_view severity = "error");
 
 /// Every problem of a scenario that could not be loaded.
@@ -41,6 +42,11 @@ class ScenarioError : public std::runtime_error {
 struct Override {
   std::string key;
   std::string value;
+  /// How errors name it; empty: "--set KEY=VALUE".
+  std::string label;
+
+  /// The name errors in this override are reported under.
+  std::string where() const { return label.empty() ? "--set " + key + "=" + value : label; }
 };
 /// Splits "KEY=VALUE"; nullopt when there is no '=' or the key is empty.
 std::optional<Override> parse_override(const std::string& text);

@@ -1,0 +1,66 @@
+#!/usr/bin/env python3
+"""Each layer includes only the layers DESIGN.md lets it use.
+
+Every include of "formation/<layer>/..." (public headers) or "<layer>/..."
+(a layer's private headers under src/) in include/formation/<L>/ and src/<L>/
+must name L itself or a layer L may use. The build gives every layer the one
+include root, so this check is what makes a forbidden include fail.
+
+usage: check_layers.py SOURCE_DIR
+"""
+import os
+import re
+import sys
+
+# Direct uses; what a layer may include is their transitive closure.
+USES = {
+    "geometry": [],
+    "world": ["geometry"],
+    "robot": ["geometry"],
+    "sensing": ["world", "robot"],
+    "control": ["geometry"],
+    "formation": ["control"],
+    "sim": ["sensing", "control", "formation"],
+    "scenario": ["sim"],
+    "io": ["sim"],
+    "render": ["sim"],
+    "hardware": ["robot", "control", "sim"],
+}
+INCLUDE = re.compile(r'^\s*#\s*include\s+"(?:formation/)?([a-z_]+)/')
+
+
+def allowed(layer):
+    seen, todo = {layer}, list(USES[layer])
+    while todo:
+        dep = todo.pop()
+        if dep not in seen:
+            seen.add(dep)
+            todo.extend(USES[dep])
+    return seen
+
+
+def main(src):
+    problems, checked = [], 0
+    for layer in USES:
+        ok = allowed(layer)
+        for root in (os.path.join(src, "include", "formation", layer), os.path.join(src, "src", layer)):
+            for dirpath, _, files in os.walk(root):
+                for name in files:
+                    path = os.path.join(dirpath, name)
+                    with open(path, encoding="utf-8") as f:
+                        for n, line in enumerate(f, 1):
+                            m = INCLUDE.match(line)
+                            if m and m.group(1) in USES:
+                                checked += 1
+                                if m.group(1) not in ok:
+                                    rel = os.path.relpath(path, src)
+                                    problems.append(f"{rel}:{n}: layer '{layer}' may not include '{m.group(1)}'")
+    for p in problems:
+        print(p)
+    print(f"{checked} includes checked, {len(problems)} forbidden")
+    print(f"{checked - len(problems)} passed, {len(problems)} failed")
+    return 1 if problems else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(os.path.abspath(sys.argv[1])))
