@@ -9,6 +9,7 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <unordered_map>
 
 #include "formation/control/param_table.hpp"
 #include "formation/geometry/angle.hpp"
@@ -370,6 +371,48 @@ struct RobotDecl {
   YAML::Node name;  // its name, if given
 };
 
+// Discs placed so far, hashed by cell so a new one is checked against its
+// neighbours only: placing N robots costs O(N), not O(N^2).
+class PlacedDiscs {
+ public:
+  explicit PlacedDiscs(double cell) : cell_(cell) {}
+
+  void add(Vec2 c, double radius, std::size_t id) {
+    cells_[key(cell_of(c.x), cell_of(c.y))].push_back({c, radius, id});
+    max_radius_ = std::max(max_radius_, radius);
+  }
+
+  // The id of a placed disc the disc (c, radius) would overlap, if any.
+  std::optional<std::size_t> overlapping(Vec2 c, double radius) const {
+    const auto reach = static_cast<std::int64_t>(std::ceil((radius + max_radius_) / cell_));
+    const std::int64_t cx = cell_of(c.x), cy = cell_of(c.y);
+    for (std::int64_t y = cy - reach; y <= cy + reach; ++y) {
+      for (std::int64_t x = cx - reach; x <= cx + reach; ++x) {
+        const auto it = cells_.find(key(x, y));
+        if (it == cells_.end()) continue;
+        for (const Entry& e : it->second) {
+          if (distance(e.center, c) < e.radius + radius) return e.id;
+        }
+      }
+    }
+    return std::nullopt;
+  }
+
+ private:
+  struct Entry {
+    Vec2 center;
+    double radius;
+    std::size_t id;
+  };
+  // Coordinates are within +-kMaxCoordinate, so cells fit easily in 32 bits.
+  std::int64_t cell_of(double v) const { return static_cast<std::int64_t>(std::floor(v / cell_)); }
+  static std::int64_t key(std::int64_t x, std::int64_t y) { return (x << 32) ^ (y & 0xffffffff); }
+
+  double cell_;
+  double max_radius_ = 0.0;
+  std::unordered_map<std::int64_t, std::vector<Entry>> cells_;
+};
+
 struct GroupSpec {
   std::size_t first = 0;
   std::size_t count = 0;
@@ -715,15 +758,11 @@ class Loader {
     for (const GroupSpec& g : groups) {
       for (std::size_t k = 0; k < g.count; ++k) in_group[g.first + k] = true;
     }
-    std::vector<Circle> placed;
-    std::vector<std::size_t> placed_ids;
     const double radius = robot::x80().radius_m;
+    PlacedDiscs placed(2.0 * radius);
     auto fits = [&](Vec2 c) {
       if (has_world && w.clearance({c, radius}, radius) < 0.0) return false;
-      for (const Circle& o : placed) {
-        if (distance(o.center, c) < o.radius + radius) return false;
-      }
-      return true;
+      return !placed.overlapping(c, radius).has_value();
     };
     for (std::size_t id = 0; id < s.robots.size(); ++id) {
       if (in_group[id]) continue;
@@ -734,14 +773,11 @@ class Loader {
                              s.robots[id].name, c.x, c.y));
         continue;
       }
-      for (std::size_t k = 0; k < placed.size(); ++k) {
-        if (distance(placed[k].center, c) < placed[k].radius + radius) {
-          r_.error(decls[id].where, decls[id].where_path,
-                   fmt::format("robot '{}' overlaps robot '{}'", s.robots[id].name, s.robots[placed_ids[k]].name));
-        }
+      if (auto other = placed.overlapping(c, radius)) {
+        r_.error(decls[id].where, decls[id].where_path,
+                 fmt::format("robot '{}' overlaps robot '{}'", s.robots[id].name, s.robots[*other].name));
       }
-      placed.push_back({c, radius});
-      placed_ids.push_back(id);
+      placed.add(c, radius, id);
     }
     sensing::NoiseStream rng(s.seed, 0, static_cast<std::uint64_t>(sensing::StreamPurpose::placement));
     for (const GroupSpec& g : groups) {
@@ -764,8 +800,7 @@ class Loader {
         misses = 0;
         const std::size_t id = g.first + done;
         s.robots[id].pose = {c, yaw};
-        placed.push_back({c, radius});
-        placed_ids.push_back(id);
+        placed.add(c, radius, id);
         ++done;
       }
       if (done < g.count) {
