@@ -213,3 +213,42 @@ TEST(Simulation, RobotsDoNotPassThroughEachOtherAtALargeStep) {
 
 }  // namespace
 }  // namespace formation::sim
+
+#include "formation/sim/recording.hpp"
+
+namespace formation::sim {
+namespace {
+
+TEST(Recorder, KeepsEveryKthStepStartWithItsTwistAndTheFinalStateStill) {
+  std::vector<RobotSetup> robots;
+  robots.push_back(robot_at({{0, 0}, 0.0}, std::make_unique<Constant>(0.5, 0.2)));
+  robots.push_back(robot_at({{0, 2}, 0.0}, std::make_unique<Constant>(0.3, -0.1)));
+  SimConfig cfg;
+  cfg.max_time_s = 1.0;
+  cfg.stop = StopCondition::max_time;
+  Simulation sim(world::World{}, std::move(robots), cfg);
+  Recorder rec(sim, 3);
+  std::vector<Pose2> starts;
+  while (!sim.done()) {
+    starts.push_back(sim.poses()[1]);
+    sim.step();
+    rec.after_step(sim);
+  }
+  rec.finish(sim);
+  const Recording& r = rec.recording();
+  ASSERT_EQ(r.robot_count(), 2u);
+  // Steps 0, 3, 6, 9 of 10, then the end.
+  ASSERT_EQ(r.frame_count(), 5u);
+  EXPECT_NEAR(r.times[1], 0.3, kTol);
+  EXPECT_EQ(r.frame_poses(1)[1].position, starts[3].position);
+  EXPECT_NEAR(r.frame_twists(1)[0].v, 0.5, kTol);
+  EXPECT_NEAR(r.times.back(), 1.0, kTol);
+  EXPECT_EQ(r.frame_twists(4)[1].v, 0.0);
+  EXPECT_EQ(r.frame_poses(4)[0].position, sim.poses()[0].position);
+  EXPECT_EQ(r.frame_at(0.65), 2u);
+  EXPECT_EQ(r.frame_at(-1.0), 0u);
+  EXPECT_EQ(r.frame_at(99.0), 4u);
+}
+
+}  // namespace
+}  // namespace formation::sim

@@ -1,0 +1,77 @@
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "formation/geometry/pose2.hpp"
+#include "formation/robot/kinematics.hpp"
+#include "formation/robot/robot_model.hpp"
+#include "formation/sim/simulation.hpp"
+
+namespace formation::sim {
+
+/// What stays the same about one robot over a run.
+struct RobotInfo {
+  std::string name;
+  std::string role;
+  robot::RobotModel model;
+  std::optional<Goal> goal;
+};
+
+/// A run as a sequence of frames, in memory: what pictures, plots, videos
+/// and replays are drawn from, filled either from a live simulation
+/// (Recorder) or from a run directory's trajectory.csv (io layer).
+/// Frame f holds every robot's pose at times[f] and the twist carried out
+/// over the step that starts there (zero in the last frame), frame-major:
+/// pose of robot id in frame f is poses[f * robot_count() + id].
+struct Recording {
+  double dt_s = 0.1;
+  std::vector<RobotInfo> robots;
+  std::vector<double> times;  ///< [s], increasing
+  std::vector<geometry::Pose2> poses;
+  std::vector<robot::Twist> twists;
+
+  std::size_t robot_count() const { return robots.size(); }
+  std::size_t frame_count() const { return times.size(); }
+  /// Every robot's pose in frame f.
+  std::span<const geometry::Pose2> frame_poses(std::size_t f) const {
+    return std::span<const geometry::Pose2>(poses).subspan(f * robots.size(), robots.size());
+  }
+  /// Every robot's twist in frame f.
+  std::span<const robot::Twist> frame_twists(std::size_t f) const {
+    return std::span<const robot::Twist>(twists).subspan(f * robots.size(), robots.size());
+  }
+  /// The last frame at or before time t (the first for t before the start).
+  std::size_t frame_at(double t) const;
+};
+
+/// Fills a Recording from a running simulation, keeping every k-th step:
+/// construct before the first step, call after_step() after every step and
+/// finish() at the end (which adds the final state with a zero twist).
+class Recorder {
+ public:
+  /// keep_every >= 1; 0 picks one that keeps robots x frames near
+  /// kMaxEntries for the given expected number of steps.
+  Recorder(const Simulation& sim, int keep_every);
+
+  void after_step(const Simulation& sim);
+  void finish(const Simulation& sim);
+
+  const Recording& recording() const { return rec_; }
+  Recording take() { return std::move(rec_); }
+
+  /// An in-memory recording stays below about this many pose entries
+  /// (robots x frames) when keep_every is chosen automatically.
+  static constexpr std::size_t kMaxEntries = 4'000'000;
+
+ private:
+  void add_frame(double t, std::span<const geometry::Pose2> poses, std::span<const robot::Twist> twists);
+
+  Recording rec_;
+  int keep_every_;
+};
+
+}  // namespace formation::sim
