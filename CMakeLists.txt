@@ -13,7 +13,12 @@ option(FORMATION_BUILD_BENCH "Build the benchmarks" ON)
 
 # Determinism: no fused multiply-add contraction, so results do not depend
 # on which instructions the compiler picks.
-add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Werror -ffp-contract=off)
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Wno-missing-field-initializers -Werror -ffp-contract=off)
+# GCC 12 reports -Wrestrict on std::string appends at -O3 that cannot
+# overlap (GCC bug 105329); keep the warning off rather than the build red.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 if(FORMATION_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -24,6 +29,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
+find_package(GIF REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
 # One target per layer; each links only the layers above it (DESIGN.md),
@@ -46,9 +52,18 @@ formation_layer(sim DEPS formation::sensing formation::control)
 formation_layer(scenario DEPS formation::sim yaml-cpp fmt::fmt)
 target_compile_definitions(formation_scenario PRIVATE FORMATION_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios")
 formation_layer(io DEPS formation::sim nlohmann_json::nlohmann_json fmt::fmt)
-formation_layer(render DEPS formation::sim PkgConfig::CAIRO)
+formation_layer(render DEPS formation::sim PkgConfig::CAIRO GIF::GIF)
+# The replay player (src/render/replay/) embedded in the render library as
+# string literals, regenerated whenever one of its files changes.
+set(replay_player ${CMAKE_SOURCE_DIR}/src/render/replay)
+add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/generated/replay_assets.cpp
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${replay_player} -DOUTPUT=${CMAKE_BINARY_DIR}/generated/replay_assets.cpp
+          -P ${replay_player}/embed.cmake
+  DEPENDS ${replay_player}/embed.cmake ${replay_player}/replay.html ${replay_player}/replay.css ${replay_player}/replay.js
+  COMMENT "Embedding the replay player")
+target_sources(formation_render PRIVATE ${CMAKE_BINARY_DIR}/generated/replay_assets.cpp)
 
-add_executable(formation apps/formation/main.cpp)
+add_executable(formation apps/formation/main.cpp apps/formation/outputs.cpp)
 target_link_libraries(formation PRIVATE formation::scenario formation::io formation::render CLI11::CLI11 fmt::fmt)
 target_include_directories(formation PRIVATE ${CMAKE_SOURCE_DIR}/apps)
 

@@ -1,3 +1,5 @@
 find_package(benchmark REQUIRED)
 add_executable(bench_step bench_step.cpp)
 target_link_libraries(bench_step PRIVATE formation::scenario benchmark::benchmark)
+add_executable(bench_render bench_render.cpp)
+target_link_libraries(bench_render PRIVATE formation::render benchmark::benchmark)

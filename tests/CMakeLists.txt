@@ -28,5 +28,18 @@ add_test(NAME golden.bundled_scenarios
   COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/golden/test_bundled.py $<TARGET_FILE:formation> ${CMAKE_SOURCE_DIR})
 add_test(NAME cli.commands
   COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.py $<TARGET_FILE:formation> ${CMAKE_SOURCE_DIR})
-set_tests_properties(golden.bundled_scenarios cli.commands PROPERTIES ENVIRONMENT "${lsan_env}" TIMEOUT 1200)
+add_test(NAME cli.pictures
+  COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_pictures.py $<TARGET_FILE:formation> ${CMAKE_SOURCE_DIR})
+set_tests_properties(golden.bundled_scenarios cli.commands cli.pictures PROPERTIES ENVIRONMENT "${lsan_env}" TIMEOUT 1200)
 add_test(NAME layers.includes COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py ${CMAKE_SOURCE_DIR})
+
+# The replay player in headless Chromium (Debian's /usr/bin/chromium through
+# playwright-core, installed into tests/browser/ by scripts/install-deps.sh):
+# the canvas draws, the slider and play move the robots, no page errors.
+add_executable(write_test_replay render/write_test_replay.cpp)
+target_link_libraries(write_test_replay PRIVATE formation::render)
+find_program(FORMATION_NODE node REQUIRED)
+add_test(NAME browser.replay
+  COMMAND ${FORMATION_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/test_replay.mjs
+          $<TARGET_FILE:formation> ${CMAKE_SOURCE_DIR} $<TARGET_FILE:write_test_replay>)
+set_tests_properties(browser.replay PROPERTIES ENVIRONMENT "${lsan_env}" TIMEOUT 600)

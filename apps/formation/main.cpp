@@ -5,14 +5,19 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "formation/control/param_table.hpp"
+#include "formation/io/trajectory_reader.hpp"
 #include "formation/io/trajectory_writer.hpp"
+#include "formation/outputs.hpp"
 #include "formation/render/final_image.hpp"
 #include "formation/scenario/scenario.hpp"
 
@@ -56,24 +61,6 @@ std::int64_t peak_rss_bytes() {
   return static_cast<std::int64_t>(u.ru_maxrss) * 1024;  // Linux reports KiB
 }
 
-formation::render::Scene make_scene(const formation::sim::Simulation& sim, const std::string& title,
-                                    std::vector<std::vector<formation::geometry::Pose2>> trails) {
-  formation::render::Scene scene;
-  scene.world = &sim.world();
-  scene.time_s = sim.time();
-  scene.title = title;
-  for (std::size_t id = 0; id < sim.robot_count(); ++id) {
-    scene.robots.push_back({sim.name(id), sim.role(id), sim.model(id).radius_m, std::move(trails[id])});
-    if (const auto& g = sim.goal(id)) {
-      const bool seen = std::any_of(scene.goals.begin(), scene.goals.end(), [&](const auto& m) {
-        return m.position == g->position && m.tolerance_m == g->tolerance_m;
-      });
-      if (!seen) scene.goals.push_back({g->position, g->tolerance_m});
-    }
-  }
-  return scene;
-}
-
 struct RunOptions {
   std::string scenario;
   std::string out;
@@ -82,7 +69,41 @@ struct RunOptions {
   int record_every = 1;
   bool no_trajectory = false;
   bool quiet = false;
+  formation::app::OutputOptions outputs;
 };
+
+// The picture and animation options shared by run and render.
+void add_output_options(CLI::App* cmd, formation::app::OutputOptions& o) {
+  cmd->add_option("--snapshots", o.snapshots_every_s, "a picture every S simulated seconds (snap-0010.0s.png, ...)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--video", o.video, "write run.mp4 (needs ffmpeg)");
+  cmd->add_flag("--gif", o.gif, "write an animated run.gif");
+  cmd->add_option("--video-speed", o.video_speed, "simulated seconds per second of video (default: about 20 s in all)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--plots", o.plots, "write plots/ (speed, turn rate, distance to goal, clearance, separation)");
+  cmd->add_flag("--replay", o.replay, "write replay.html, an interactive replay for a browser");
+  cmd->add_option("--width", o.width_px, "picture width [px]")->check(CLI::Range(16, 8000));
+  cmd->add_option("--height", o.height_px, "largest picture height [px]")->check(CLI::Range(16, 8000));
+}
+
+void write_file(const fs::path& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+  if (!out) throw UsageError{fmt::format("cannot write '{}'", path.string())};
+}
+
+void create_dir(const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw UsageError{fmt::format("cannot create output directory '{}': {}", dir.string(), ec.message())};
+}
+
+void print_outputs(const fs::path& dir, const std::vector<std::string>& written,
+                   const std::vector<std::string>& notes) {
+  fmt::print("  outputs in {}/\n", dir.string());
+  for (const std::string& w : written) fmt::print("    {}\n", w);
+  for (const std::string& n : notes) fmt::print("  note: {}\n", n);
+}
 
 int run_command(const RunOptions& opt) {
   const fs::path file = resolve_or_throw(opt.scenario);
@@ -93,9 +114,9 @@ int run_command(const RunOptions& opt) {
     for (const auto& w : scn.warnings) fmt::print(stderr, "{}\n", formation::scenario::format(w, "warning"));
   }
   const fs::path out = opt.out.empty() ? fs::path("out") / scn.name : fs::path(opt.out);
-  std::error_code ec;
-  fs::create_directories(out, ec);
-  if (ec) throw UsageError{fmt::format("cannot create output directory '{}': {}", out.string(), ec.message())};
+  create_dir(out);
+  // The run directory is self-contained: `formation render` redraws it.
+  write_file(out / "scenario.yaml", scn.effective_yaml);
 
   auto sim = formation::scenario::make_simulation(scn);
   std::optional<formation::io::TrajectoryWriter> traj;
@@ -103,21 +124,17 @@ int run_command(const RunOptions& opt) {
     traj.emplace((out / "trajectory.csv").string(), opt.record_every);
     if (!traj->ok()) throw UsageError{traj->error()};
   }
-  // Trails for the picture: every step for small teams, thinned for big ones.
-  const std::size_t n = sim->robot_count();
-  const std::int64_t trail_every = n <= 100 ? 1 : 10;
-  std::vector<std::vector<formation::geometry::Pose2>> trails(n);
-  for (std::size_t id = 0; id < n; ++id) trails[id].push_back(sim->poses()[id]);
+  // Frames for the pictures, thinned automatically for big swarms.
+  formation::sim::Recorder recorder(*sim, 0);
 
   const auto start = std::chrono::steady_clock::now();
   while (!sim->done()) {
     sim->step();
     if (traj) traj->after_step(*sim);
-    if (sim->tick() % trail_every == 0 || sim->done()) {
-      for (std::size_t id = 0; id < n; ++id) trails[id].push_back(sim->poses()[id]);
-    }
+    recorder.after_step(*sim);
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  recorder.finish(*sim);
   if (traj) {
     traj->finish(*sim);
     if (!traj->ok()) throw UsageError{traj->error()};
@@ -126,17 +143,93 @@ int run_command(const RunOptions& opt) {
       !err.empty()) {
     throw UsageError{err};
   }
-  const auto scene = make_scene(*sim, scn.name, std::move(trails));
-  if (auto err = formation::render::write_png(scene, (out / "final.png").string()); !err.empty()) {
+  std::vector<std::string> written = {(out / "metrics.json").string()};
+  if (traj) written.push_back((out / "trajectory.csv").string());
+  std::vector<std::string> notes;
+  if (auto err =
+          formation::app::write_outputs(sim->world(), recorder.recording(), scn.name, out, opt.outputs, written, notes);
+      !err.empty()) {
     throw UsageError{err};
   }
   if (!opt.quiet) {
     const auto& m = sim->metrics();
     fmt::print(
         "{} ({}): {} after {:.1f} s ({} steps, {:.3f} s wall): arrived {}/{}, collisions {} obstacle / {} robot\n",
-        scn.name, sim->controller_type(), *sim->stop_reason(), sim->time(), sim->tick(), wall, m.arrived_count, n,
-        m.obstacle_collisions, m.robot_collisions);
-    fmt::print("  outputs in {}/ (metrics.json{}, final.png)\n", out.string(), traj ? ", trajectory.csv" : "");
+        scn.name, sim->controller_type(), *sim->stop_reason(), sim->time(), sim->tick(), wall, m.arrived_count,
+        sim->robot_count(), m.obstacle_collisions, m.robot_collisions);
+    print_outputs(out, written, notes);
+  }
+  return kExitOk;
+}
+
+struct RenderOptions {
+  std::string run_dir;
+  std::string out;
+  std::string format = "png";
+  std::string layers;
+  bool quiet = false;
+};
+
+formation::render::Layers parse_layers(const std::string& text) {
+  formation::render::Layers l;
+  if (text.empty()) return l;
+  l = {false, false, false, false, false, false};
+  std::stringstream in(text);
+  std::string name;
+  while (std::getline(in, name, ',')) {
+    if (name == "trails")
+      l.trails = true;
+    else if (name == "beams")
+      l.beams = true;
+    else if (name == "links")
+      l.links = true;
+    else if (name == "goals")
+      l.goals = true;
+    else if (name == "scale")
+      l.scale_bar = true;
+    else if (name == "caption")
+      l.caption = true;
+    else if (name == "all")
+      l = {true, true, true, true, true, true};
+    else
+      throw UsageError{
+          fmt::format("--layers: unknown layer '{}' (trails, beams, links, goals, scale, caption, all)", name)};
+  }
+  return l;
+}
+
+int render_command(RenderOptions opt, formation::app::OutputOptions outputs) {
+  const fs::path dir = opt.run_dir;
+  const fs::path scenario = dir / "scenario.yaml";
+  std::error_code ec;
+  if (!fs::is_regular_file(scenario, ec)) {
+    throw UsageError{fmt::format("'{}' is not a run directory (it has no scenario.yaml)", dir.string())};
+  }
+  const auto scn = formation::scenario::load(scenario);
+  // The robots as the run had them: names, roles, models, goals.
+  const auto sim = formation::scenario::make_simulation(scn);
+  formation::sim::Recorder recorder(*sim, 1);
+  formation::sim::Recording rec = recorder.take();
+  if (auto err = formation::io::read_trajectory((dir / "trajectory.csv").string(), rec); !err.empty()) {
+    throw UsageError{err};
+  }
+  const auto format = opt.format == "png"   ? formation::render::ImageFormat::png
+                      : opt.format == "svg" ? formation::render::ImageFormat::svg
+                      : opt.format == "pdf"
+                          ? formation::render::ImageFormat::pdf
+                          : throw UsageError{fmt::format("--format: '{}' is not png, svg or pdf", opt.format)};
+  outputs.format = format;
+  outputs.layers = parse_layers(opt.layers);
+  const fs::path out = opt.out.empty() ? dir : fs::path(opt.out);
+  create_dir(out);
+  std::vector<std::string> written, notes;
+  if (auto err = formation::app::write_outputs(sim->world(), rec, scn.name, out, outputs, written, notes);
+      !err.empty()) {
+    throw UsageError{err};
+  }
+  if (!opt.quiet) {
+    fmt::print("{}: {} frames of {} robots redrawn\n", dir.string(), rec.frame_count(), rec.robot_count());
+    print_outputs(out, written, notes);
   }
   return kExitOk;
 }
@@ -247,6 +340,8 @@ int bench_command(const BenchOptions& opt) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A video encoder that dies must show as a write error, not end us.
+  std::signal(SIGPIPE, SIG_IGN);
   CLI::App app{"formation: navigation, formations and swarms of differential-drive robots"};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "all subcommands' help");
@@ -263,6 +358,22 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1000000));
   run_cmd->add_flag("--no-trajectory", run.no_trajectory, "do not write trajectory.csv");
   run_cmd->add_flag("--quiet", run.quiet, "print nothing on success");
+  add_output_options(run_cmd, run.outputs);
+
+  RenderOptions render_opt;
+  formation::app::OutputOptions render_outputs;
+  auto* render_cmd = app.add_subcommand("render", "redraw a run directory's pictures from its files");
+  render_cmd
+      ->add_option("run_dir", render_opt.run_dir, "a run's output directory (with scenario.yaml and trajectory.csv)")
+      ->required();
+  render_cmd->add_option("--out", render_opt.out, "where to write (default: the run directory)");
+  render_cmd->add_option("--format", render_opt.format, "png | svg | pdf");
+  render_cmd->add_option("--layers", render_opt.layers,
+                         "comma-separated: trails, beams, links, goals, scale, caption, all (default: all but beams)");
+  render_cmd->add_option("--from", render_outputs.from_s, "start of the time window [s]");
+  render_cmd->add_option("--to", render_outputs.to_s, "end of the time window [s]");
+  render_cmd->add_flag("--quiet", render_opt.quiet, "print nothing on success");
+  add_output_options(render_cmd, render_outputs);
 
   std::string validate_arg;
   auto* validate_cmd = app.add_subcommand("validate", "check a scenario file and report every error");
@@ -291,6 +402,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (*run_cmd) return run_command(run);
+    if (*render_cmd) return render_command(render_opt, render_outputs);
     if (*validate_cmd) return validate_command(validate_arg);
     if (*list_cmd) return list_command();
     if (*params_cmd) return params_command(params_type);

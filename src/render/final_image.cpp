@@ -1,10 +1,13 @@
 #include "formation/render/final_image.hpp"
 
+#include <cairo-pdf.h>
+#include <cairo-svg.h>
 #include <cairo.h>
 
 #include <algorithm>
 #include <array>
 #include <cassert>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -66,10 +69,17 @@ struct View {
   Rect box;            // world box shown [m]
   double scale = 1.0;  // [px/m]
   int width_px = 1;
-  int height_px = 1;
+  int height_px = 1;    // the whole image, header band included
+  double top_px = 0.0;  // height of the header band above the world
+  double font_px = 12.0;
 
-  Vec2 to_px(Vec2 p) const { return {(p.x - box.min.x) * scale, (box.max.y - p.y) * scale}; }
+  Vec2 to_px(Vec2 p) const { return {(p.x - box.min.x) * scale, top_px + (box.max.y - p.y) * scale}; }
 };
+
+// Text size from the picture's size limits, so it reads the same at any zoom.
+double font_for(const ImageOptions& opt) {
+  return std::clamp(std::min(opt.width_px, opt.max_height_px) / 40.0, 10.0, 22.0);
+}
 
 struct BoxBuilder {
   Rect box{{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()},
@@ -88,7 +98,8 @@ struct BoxBuilder {
   bool empty() const { return box.min.x > box.max.x; }
 };
 
-Rect content_box(const Scene& scene) {
+Rect content_box(const Scene& scene, const ImageOptions& opt) {
+  if (opt.view_box) return *opt.view_box;
   if (scene.world != nullptr && scene.world->bounds()) return *scene.world->bounds();
   BoxBuilder b;
   if (scene.world != nullptr) {
@@ -105,7 +116,7 @@ Rect content_box(const Scene& scene) {
 }
 
 View make_view(const Scene& scene, const ImageOptions& opt) {
-  Rect box = content_box(scene);
+  Rect box = content_box(scene, opt);
   const double margin = (std::isfinite(opt.margin_m) && opt.margin_m > 0.0) ? opt.margin_m : 0.0;
   box.min -= Vec2{margin, margin};
   box.max += Vec2{margin, margin};
@@ -120,14 +131,17 @@ View make_view(const Scene& scene, const ImageOptions& opt) {
     box.max.y += kMinSideM;
   }
   const int max_w = std::clamp(opt.width_px, 1, kMaxSidePx);
-  const int max_h = std::clamp(opt.max_height_px, 1, kMaxSidePx);
+  const int header = header_height_px(opt);
+  const int max_h = std::max(1, std::clamp(opt.max_height_px, 1, kMaxSidePx) - header);
   const double box_w = box.max.x - box.min.x;
   const double box_h = box.max.y - box.min.y;
   View v;
   v.box = box;
   v.scale = std::min(max_w / box_w, max_h / box_h);
   v.width_px = std::clamp(static_cast<int>(std::lround(box_w * v.scale)), 1, max_w);
-  v.height_px = std::clamp(static_cast<int>(std::lround(box_h * v.scale)), 1, max_h);
+  v.top_px = header;
+  v.height_px = std::clamp(static_cast<int>(std::lround(box_h * v.scale)), 1, max_h) + header;
+  v.font_px = font_for(opt);
   return v;
 }
 
@@ -137,11 +151,39 @@ double world_width_px(const View& v, double width_m, double min_px, double max_p
   return std::clamp(width_m * v.scale, min_px, max_px);
 }
 
+// From HSV with hue in turns [0, 1).
+Rgb from_hsv(double h, double s, double v) {
+  const double i = std::floor(h * 6.0);
+  const double f = h * 6.0 - i;
+  const double p = v * (1.0 - s), q = v * (1.0 - s * f), t = v * (1.0 - s * (1.0 - f));
+  switch (static_cast<int>(i) % 6) {
+    case 0:
+      return {v, t, p};
+    case 1:
+      return {q, v, p};
+    case 2:
+      return {p, v, t};
+    case 3:
+      return {p, q, v};
+    case 4:
+      return {t, p, v};
+    default:
+      return {v, p, q};
+  }
+}
+
 Rgb robot_colour(const std::string& role, int& palette_index) {
   if (role == "leader") return kLeader;
   if (role == "follower") return kFollower;
-  return kPalette[static_cast<std::size_t>(palette_index++) % kPalette.size()];
+  const int k = palette_index++;
+  if (k < static_cast<int>(kPalette.size())) return kPalette[static_cast<std::size_t>(k)];
+  // Past the palette, hues a golden angle apart: every robot of a swarm
+  // differs from its neighbours in the list, however many there are.
+  return from_hsv(std::fmod(0.13 + 0.6180339887498949 * k, 1.0), 0.75, 0.8);
 }
+
+constexpr Rgb kLink{0.1, 0.65, 0.2};
+constexpr Rgb kHit{0.9, 0.1, 0.1};
 
 void draw_map(cairo_t* cr, const View& v, const world::OccupancyMap& map) {
   // One rectangle per run of occupied cells in a row, filled in one go: far
@@ -223,7 +265,11 @@ void draw_goal(cairo_t* cr, const View& v, const GoalMark& goal) {
   cairo_stroke(cr);
 }
 
-void draw_trail(cairo_t* cr, const View& v, const RobotTrack& robot, Rgb colour) {
+// Past this many robots trails and outlines thin out, so a swarm reads as
+// motion rather than a tangle of lines.
+constexpr std::size_t kCrowd = 50;
+
+void draw_trail(cairo_t* cr, const View& v, const RobotTrack& robot, Rgb colour, bool crowded) {
   // Points closer than half a pixel to the last one drawn add nothing but
   // path length; long runs have tens of thousands of poses.
   constexpr double kMinStepPx = 0.5;
@@ -249,29 +295,88 @@ void draw_trail(cairo_t* cr, const View& v, const RobotTrack& robot, Rgb colour)
   }
   if (!started) return;
   if (has_pending) cairo_line_to(cr, pending.x, pending.y);
-  set_colour(cr, colour, 0.85);
-  cairo_set_line_width(cr, world_width_px(v, 0.02, 1.0, 2.5));
+  set_colour(cr, colour, crowded ? 0.45 : 0.85);
+  cairo_set_line_width(cr, crowded ? world_width_px(v, 0.01, 0.6, 1.2) : world_width_px(v, 0.02, 1.0, 2.5));
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
   cairo_stroke(cr);
 }
 
-void draw_robot(cairo_t* cr, const View& v, const RobotTrack& robot, Rgb colour) {
-  const Pose2* last = nullptr;
-  for (const Pose2& pose : robot.poses) {
-    if (is_finite(pose.position) && std::isfinite(pose.theta)) last = &pose;
+void draw_beams(cairo_t* cr, const View& v, const Scene& scene, const std::vector<Rgb>& colours) {
+  // Each reading as the wedge of its field of view, out to what it read:
+  // a sonar's cone is what it can see, not a line.
+  for (const Beam& b : scene.beams) {
+    if (!is_finite(b.from) || !is_finite(b.to) || b.robot >= colours.size()) continue;
+    const Vec2 p = v.to_px(b.from), q = v.to_px(b.to);
+    const double len = geometry::distance(p, q);
+    const double heading = std::atan2(-(q.y - p.y), q.x - p.x);  // pixel y runs down
+    const double half = 0.5 * b.fov_rad;
+    cairo_move_to(cr, p.x, p.y);
+    if (half > 0.0 && len > 0.0) {
+      cairo_arc_negative(cr, p.x, p.y, len, -(heading - half), -(heading + half));
+      cairo_close_path(cr);
+      set_colour(cr, colours[b.robot], b.hit ? 0.22 : 0.08);
+      cairo_fill(cr);
+    } else {
+      cairo_line_to(cr, q.x, q.y);
+      set_colour(cr, colours[b.robot], 0.4);
+      cairo_set_line_width(cr, world_width_px(v, 0.008, 0.6, 1.2));
+      cairo_stroke(cr);
+    }
   }
+  // The thesis marks where the beam meets the obstacle with a red circle.
+  const double r = world_width_px(v, 0.03, 2.5, 5.0);
+  for (const Beam& b : scene.beams) {
+    if (!b.hit || !is_finite(b.to)) continue;
+    const Vec2 q = v.to_px(b.to);
+    cairo_new_sub_path(cr);
+    cairo_arc(cr, q.x, q.y, r, 0.0, geometry::kTwoPi);
+  }
+  set_colour(cr, kHit);
+  cairo_fill_preserve(cr);
+  set_colour(cr, kWhite);
+  cairo_set_line_width(cr, 1.0);
+  cairo_stroke(cr);
+}
+
+const Pose2* last_pose(const RobotTrack& robot) {
+  const Pose2* last = nullptr;
+  for (auto it = robot.poses.rbegin(); it != robot.poses.rend(); ++it) {
+    if (is_finite(it->position) && std::isfinite(it->theta)) return &*it;
+  }
+  return last;
+}
+
+void draw_links(cairo_t* cr, const View& v, const Scene& scene) {
+  for (const auto& [a, b] : scene.links) {
+    if (a >= scene.robots.size() || b >= scene.robots.size()) continue;
+    const Pose2* pa = last_pose(scene.robots[a]);
+    const Pose2* pb = last_pose(scene.robots[b]);
+    if (pa == nullptr || pb == nullptr) continue;
+    const Vec2 p = v.to_px(pa->position), q = v.to_px(pb->position);
+    cairo_move_to(cr, p.x, p.y);
+    cairo_line_to(cr, q.x, q.y);
+  }
+  set_colour(cr, kLink, 0.9);
+  cairo_set_line_width(cr, world_width_px(v, 0.02, 1.0, 2.5));
+  cairo_stroke(cr);
+}
+
+void draw_robot(cairo_t* cr, const View& v, const RobotTrack& robot, Rgb colour, bool crowded) {
+  const Pose2* last = last_pose(robot);
   if (last == nullptr) return;
   const Vec2 c = v.to_px(last->position);
   // Drawn to scale, but never so small that it stops being a visible disc.
-  const double r_px = std::max(robot.radius_m * v.scale, 2.5);
+  const double r_px = std::max(robot.radius_m * v.scale, crowded ? 1.5 : 2.5);
   cairo_new_sub_path(cr);
   cairo_arc(cr, c.x, c.y, r_px, 0.0, geometry::kTwoPi);
   set_colour(cr, colour);
   cairo_fill_preserve(cr);
-  const double outline_px = world_width_px(v, 0.01, 1.0, 1.5);
+  const double outline_px = world_width_px(v, 0.01, crowded ? 0.5 : 1.0, 1.5);
   set_colour(cr, darker(colour));
   cairo_set_line_width(cr, outline_px);
   cairo_stroke(cr);
+  // Below a few pixels a heading line is only noise.
+  if (r_px < 3.0) return;
   // The line stops at the outline: running over it would notch the rim.
   // Pixel y runs down, so the heading's y component flips.
   const double reach_px = r_px - 0.5 * outline_px;
@@ -319,11 +424,12 @@ void draw_scale_bar(cairo_t* cr, const View& v, double font_px) {
   cairo_text_extents_t ext;
   cairo_text_extents(cr, label, &ext);
 
+  // In the header band, right-aligned, clear of the arena's walls.
   const double pad = 0.8 * font_px;
   const double tick_px = 0.4 * font_px;
   const double x1 = v.width_px - pad;
   const double x0 = x1 - length_px;
-  const double y = v.height_px - pad;
+  const double y = v.top_px > 0.0 ? v.top_px - 0.45 * font_px : v.height_px - pad;
   const double bar_px = std::max(2.0, 0.15 * font_px);
   cairo_move_to(cr, x0, y - tick_px);
   cairo_line_to(cr, x0, y);
@@ -343,21 +449,25 @@ void draw_scale_bar(cairo_t* cr, const View& v, double font_px) {
   show_text(cr, label_at, label, font_px);
 }
 
-void draw_caption(cairo_t* cr, const Scene& scene, double font_px) {
+// Title and time stamp on one line in the header band.
+void draw_caption(cairo_t* cr, const Scene& scene, const View& v, double font_px) {
   char stamp[64];
   std::snprintf(stamp, sizeof stamp, "t = %.1f s", scene.time_s);
   const double pad = 0.8 * font_px;
-  double baseline = pad + font_px;
+  const double baseline = v.top_px > 0.0 ? v.top_px - 0.7 * font_px : pad + font_px;
+  double x = pad;
   if (!scene.title.empty()) {
     select_font(cr, CAIRO_FONT_WEIGHT_BOLD, font_px);
-    show_text(cr, {pad, baseline}, scene.title.c_str(), font_px);
-    baseline += 1.35 * font_px;
+    show_text(cr, {x, baseline}, scene.title.c_str(), font_px);
+    cairo_text_extents_t ext;
+    cairo_text_extents(cr, scene.title.c_str(), &ext);
+    x += ext.x_advance + 1.2 * font_px;
   }
   select_font(cr, CAIRO_FONT_WEIGHT_NORMAL, font_px);
-  show_text(cr, {pad, baseline}, stamp, font_px);
+  show_text(cr, {x, baseline}, stamp, font_px);
 }
 
-void draw_scene(cairo_t* cr, const Scene& scene, const View& v) {
+void draw_scene(cairo_t* cr, const Scene& scene, const View& v, const Layers& layers) {
   set_colour(cr, kWhite);
   cairo_paint(cr);
 
@@ -373,13 +483,19 @@ void draw_scene(cairo_t* cr, const Scene& scene, const View& v) {
 
   // Trails first so no trail crosses a robot; goals last so a robot that
   // arrived does not hide where exactly its goal was.
-  for (std::size_t i = 0; i < scene.robots.size(); ++i) draw_trail(cr, v, scene.robots[i], colours[i]);
-  for (std::size_t i = 0; i < scene.robots.size(); ++i) draw_robot(cr, v, scene.robots[i], colours[i]);
-  for (const GoalMark& g : scene.goals) draw_goal(cr, v, g);
+  const bool crowded = scene.robots.size() > kCrowd;
+  if (layers.trails) {
+    for (std::size_t i = 0; i < scene.robots.size(); ++i) draw_trail(cr, v, scene.robots[i], colours[i], crowded);
+  }
+  if (layers.beams) draw_beams(cr, v, scene, colours);
+  if (layers.links) draw_links(cr, v, scene);
+  for (std::size_t i = 0; i < scene.robots.size(); ++i) draw_robot(cr, v, scene.robots[i], colours[i], crowded);
+  if (layers.goals) {
+    for (const GoalMark& g : scene.goals) draw_goal(cr, v, g);
+  }
 
-  const double font_px = std::clamp(std::min(v.width_px, v.height_px) / 40.0, 10.0, 22.0);
-  draw_scale_bar(cr, v, font_px);
-  draw_caption(cr, scene, font_px);
+  if (layers.scale_bar) draw_scale_bar(cr, v, v.font_px);
+  if (layers.caption) draw_caption(cr, scene, v, v.font_px);
 }
 
 }  // namespace
@@ -388,34 +504,98 @@ geometry::Vec2 world_to_pixel(const Scene& scene, const ImageOptions& opt, geome
   return make_view(scene, opt).to_px(world_point);
 }
 
-std::string write_png(const Scene& scene, const std::string& path, const ImageOptions& opt) {
-  const std::string what = "cannot write PNG image '" + path + "': ";
-  assert(scene.world != nullptr);
-  if (scene.world == nullptr) return what + "the scene has no world";
-  if (opt.width_px < 1 || opt.width_px > kMaxSidePx || opt.max_height_px < 1 || opt.max_height_px > kMaxSidePx) {
-    return what + "image width and height must be in [1, " + std::to_string(kMaxSidePx) + "] pixels";
-  }
-  if (!std::isfinite(opt.margin_m) || opt.margin_m < 0.0) return what + "the margin must be finite and >= 0";
+int header_height_px(const ImageOptions& opt) {
+  if (!opt.layers.caption && !opt.layers.scale_bar) return 0;
+  return static_cast<int>(std::lround(2.4 * font_for(opt)));
+}
 
+std::optional<ImageFormat> format_from_extension(const std::string& path) {
+  auto ends_with = [&path](const char* ext) {
+    const std::string e(ext);
+    if (path.size() < e.size()) return false;
+    return std::equal(e.rbegin(), e.rend(), path.rbegin(),
+                      [](char a, char b) { return a == std::tolower(static_cast<unsigned char>(b)); });
+  };
+  if (ends_with(".png")) return ImageFormat::png;
+  if (ends_with(".svg")) return ImageFormat::svg;
+  if (ends_with(".pdf")) return ImageFormat::pdf;
+  return std::nullopt;
+}
+
+namespace {
+
+std::string check_options(const Scene& scene, const ImageOptions& opt) {
+  assert(scene.world != nullptr);
+  if (scene.world == nullptr) return "the scene has no world";
+  if (opt.width_px < 1 || opt.width_px > kMaxSidePx || opt.max_height_px < 1 || opt.max_height_px > kMaxSidePx) {
+    return "image width and height must be in [1, " + std::to_string(kMaxSidePx) + "] pixels";
+  }
+  if (!std::isfinite(opt.margin_m) || opt.margin_m < 0.0) return "the margin must be finite and >= 0";
+  if (opt.view_box && !(opt.view_box->min.x < opt.view_box->max.x && opt.view_box->min.y < opt.view_box->max.y)) {
+    return "the view box must have min below max";
+  }
+  return {};
+}
+
+// Draws onto a fresh surface of the view's size and checks cairo's sticky
+// error status once afterwards.
+std::string draw_on(cairo_surface_t* surface, const Scene& scene, const View& v, const Layers& layers) {
+  if (const cairo_status_t st = cairo_surface_status(surface); st != CAIRO_STATUS_SUCCESS) {
+    return cairo_status_to_string(st);
+  }
+  const ContextPtr cr(cairo_create(surface));
+  if (const cairo_status_t st = cairo_status(cr.get()); st != CAIRO_STATUS_SUCCESS) return cairo_status_to_string(st);
+  draw_scene(cr.get(), scene, v, layers);
+  if (const cairo_status_t st = cairo_status(cr.get()); st != CAIRO_STATUS_SUCCESS) return cairo_status_to_string(st);
+  return {};
+}
+
+}  // namespace
+
+std::string write_image(const Scene& scene, const std::string& path, ImageFormat format, const ImageOptions& opt) {
+  const char* kind = format == ImageFormat::png ? "PNG" : format == ImageFormat::svg ? "SVG" : "PDF";
+  const std::string what = std::string("cannot write ") + kind + " image '" + path + "': ";
+  if (std::string bad = check_options(scene, opt); !bad.empty()) return what + bad;
   const View v = make_view(scene, opt);
-  const SurfacePtr surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, v.width_px, v.height_px));
+  if (format == ImageFormat::png) {
+    const SurfacePtr surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, v.width_px, v.height_px));
+    if (std::string err = draw_on(surface.get(), scene, v, opt.layers); !err.empty()) return what + err;
+    cairo_surface_flush(surface.get());
+    if (const cairo_status_t st = cairo_surface_write_to_png(surface.get(), path.c_str()); st != CAIRO_STATUS_SUCCESS) {
+      return what + cairo_status_to_string(st);
+    }
+    return {};
+  }
+  // Vector surfaces: one point per pixel of the PNG, written when finished.
+  const SurfacePtr surface(format == ImageFormat::svg
+                               ? cairo_svg_surface_create(path.c_str(), v.width_px, v.height_px)
+                               : cairo_pdf_surface_create(path.c_str(), v.width_px, v.height_px));
+  if (std::string err = draw_on(surface.get(), scene, v, opt.layers); !err.empty()) return what + err;
+  cairo_surface_finish(surface.get());
   if (const cairo_status_t st = cairo_surface_status(surface.get()); st != CAIRO_STATUS_SUCCESS) {
     return what + cairo_status_to_string(st);
   }
-  const ContextPtr cr(cairo_create(surface.get()));
-  if (const cairo_status_t st = cairo_status(cr.get()); st != CAIRO_STATUS_SUCCESS) {
-    return what + cairo_status_to_string(st);
-  }
-  draw_scene(cr.get(), scene, v);
-  // Cairo errors are sticky: one check after drawing catches any on the way.
-  if (const cairo_status_t st = cairo_status(cr.get()); st != CAIRO_STATUS_SUCCESS) {
-    return what + cairo_status_to_string(st);
+  return {};
+}
+
+std::string draw_pixels(const Scene& scene, const ImageOptions& opt, PixelBuffer& out) {
+  if (std::string bad = check_options(scene, opt); !bad.empty()) return "cannot draw the picture: " + bad;
+  const View v = make_view(scene, opt);
+  const SurfacePtr surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, v.width_px, v.height_px));
+  if (std::string err = draw_on(surface.get(), scene, v, opt.layers); !err.empty()) {
+    return "cannot draw the picture: " + err;
   }
   cairo_surface_flush(surface.get());
-  if (const cairo_status_t st = cairo_surface_write_to_png(surface.get(), path.c_str()); st != CAIRO_STATUS_SUCCESS) {
-    return what + cairo_status_to_string(st);
-  }
+  out.width = v.width_px;
+  out.height = v.height_px;
+  out.stride = cairo_image_surface_get_stride(surface.get());
+  const unsigned char* data = cairo_image_surface_get_data(surface.get());
+  out.data.assign(data, data + static_cast<std::size_t>(out.stride) * static_cast<std::size_t>(out.height));
   return {};
+}
+
+std::string write_png(const Scene& scene, const std::string& path, const ImageOptions& opt) {
+  return write_image(scene, path, ImageFormat::png, opt);
 }
 
 }  // namespace formation::render

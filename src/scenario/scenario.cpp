@@ -841,6 +841,22 @@ class Loader {
   YAML::Node leader_node_;
 };
 
+// The document as run, overrides applied, with the map image made absolute
+// so the copy works from wherever it is saved.
+std::string effective_yaml(YAML::Node root, const fs::path& file, const std::string& name) {
+  YAML::Node doc = YAML::Clone(root);
+  // Saved as scenario.yaml, the copy must not take its name from that.
+  if (!doc["name"]) doc["name"] = name;
+  if (doc["world"] && doc["world"]["map"] && doc["world"]["map"]["image"]) {
+    const fs::path image = doc["world"]["map"]["image"].Scalar();
+    if (image.is_relative())
+      doc["world"]["map"]["image"] = fs::absolute(file.parent_path() / image).lexically_normal().string();
+  }
+  YAML::Emitter out;
+  out << doc;
+  return std::string("# The scenario as run (overrides applied), from ") + file.string() + "\n" + out.c_str() + "\n";
+}
+
 }  // namespace
 
 Scenario load(const fs::path& file, const std::vector<Override>& overrides) {
@@ -871,6 +887,7 @@ Scenario load(const fs::path& file, const std::vector<Override>& overrides) {
   }
   if (!loader.diagnostics().empty()) throw ScenarioError(loader.diagnostics());
   s.warnings = std::move(loader.reader().warnings());
+  s.effective_yaml = effective_yaml(root, file, s.name);
   return s;
 }
 

@@ -117,22 +117,31 @@ TEST(render_final_image, ImageSizeFollowsTheBoundsMarginAndOptions) {
   const Scene scene = small_scene(world);
   const std::string path = temp_path("render_size.png");
 
-  // The box is 7 m x 5 m with the margin: the width limits first (100 px/m) ...
-  ASSERT_EQ(write_png(scene, path, {700, 1000, 0.5}), "");
+  // The box is 7 m x 5 m with the margin, drawn below the header band:
+  // the width limits first (100 px/m) ...
+  const ImageOptions wide{700, 1000, 0.5};
+  ASSERT_EQ(write_png(scene, path, wide), "");
   {
     const Png png(path);
     ASSERT_TRUE(png.ok());
     EXPECT_EQ(png.width(), 700);
-    EXPECT_EQ(png.height(), 500);
+    EXPECT_EQ(png.height(), 500 + header_height_px(wide));
   }
-  // ... then the height does (50 px/m).
-  ASSERT_EQ(write_png(scene, path, {700, 250, 0.5}), "");
+  // ... then the height does: what is left of 260 px under the header.
+  const ImageOptions low{700, 260, 0.5};
+  const int world_h = 260 - header_height_px(low);
+  ASSERT_EQ(write_png(scene, path, low), "");
   {
     const Png png(path);
     ASSERT_TRUE(png.ok());
-    EXPECT_EQ(png.width(), 350);
-    EXPECT_EQ(png.height(), 250);
+    EXPECT_EQ(png.width(), static_cast<int>(std::lround(7.0 * world_h / 5.0)));
+    EXPECT_EQ(png.height(), 260);
   }
+  // Without caption and scale bar there is no header.
+  ImageOptions bare{700, 1000, 0.5};
+  bare.layers.caption = false;
+  bare.layers.scale_bar = false;
+  EXPECT_EQ(header_height_px(bare), 0);
 }
 
 TEST(render_final_image, WorldToPixelPutsTheViewBoxOnTheImageWithYUp) {
@@ -140,12 +149,13 @@ TEST(render_final_image, WorldToPixelPutsTheViewBoxOnTheImageWithYUp) {
   const Scene scene = small_scene(world);
   const ImageOptions opt{700, 1000, 0.5};
   constexpr double kTolPx = 1e-9;
+  const double top = header_height_px(opt);
   const Vec2 top_left = world_to_pixel(scene, opt, {-0.5, 4.5});
   EXPECT_NEAR(top_left.x, 0.0, kTolPx);
-  EXPECT_NEAR(top_left.y, 0.0, kTolPx);
+  EXPECT_NEAR(top_left.y, top, kTolPx);
   const Vec2 bottom_right = world_to_pixel(scene, opt, {6.5, -0.5});
   EXPECT_NEAR(bottom_right.x, 700.0, kTolPx);
-  EXPECT_NEAR(bottom_right.y, 500.0, kTolPx);
+  EXPECT_NEAR(bottom_right.y, top + 500.0, kTolPx);
 }
 
 TEST(render_final_image, WithoutBoundsTheBoxHoldsObstaclesGoalsAndTrails) {
@@ -160,10 +170,10 @@ TEST(render_final_image, WithoutBoundsTheBoxHoldsObstaclesGoalsAndTrails) {
   const Png png(path);
   ASSERT_TRUE(png.ok());
   EXPECT_EQ(png.width(), 650);
-  EXPECT_EQ(png.height(), 375);
+  EXPECT_EQ(png.height(), 375 + header_height_px(opt));
   const Vec2 corner = world_to_pixel(scene, opt, {-1.5, 1.5});
   EXPECT_NEAR(corner.x, 0.0, 1e-9);
-  EXPECT_NEAR(corner.y, 0.0, 1e-9);
+  EXPECT_NEAR(corner.y, header_height_px(opt), 1e-9);
 }
 
 TEST(render_final_image, ProbesFindObstaclesGoalRobotAndFreeSpace) {

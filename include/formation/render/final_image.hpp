@@ -1,6 +1,8 @@
 #pragma once
 
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "formation/geometry/pose2.hpp"
@@ -31,6 +33,15 @@ struct GoalMark {
   double tolerance_m = 0.0;
 };
 
+/// One sensor ray as drawn: from the sensor to where it read, world frame.
+struct Beam {
+  geometry::Vec2 from;    ///< the sensor [m]
+  geometry::Vec2 to;      ///< the reading's end: the hit, or the max range [m]
+  bool hit = false;       ///< whether something was within range (drawn as a hit point)
+  std::size_t robot = 0;  ///< index into Scene::robots, for its colour
+  double fov_rad = 0.0;   ///< the sensor's opening angle: drawn as a wedge when > 0
+};
+
 /// Everything a picture of a finished run shows, as plain data, so it can be
 /// filled from a live simulation or from recorded files alike.
 struct Scene {
@@ -44,7 +55,27 @@ struct Scene {
   double time_s = 0.0;
   /// Printed in the top-left corner, e.g. the scenario name; may be empty.
   std::string title;
+  /// Sensor rays of the robots' last poses (drawn with the beams layer).
+  std::vector<Beam> beams;
+  /// Formation links as pairs of indices into robots (leader, follower).
+  std::vector<std::pair<std::size_t, std::size_t>> links;
 };
+
+/// Which parts of a scene are drawn.
+struct Layers {
+  bool trails = true;
+  bool beams = false;
+  bool links = true;
+  bool goals = true;
+  bool scale_bar = true;
+  bool caption = true;  ///< title and time stamp
+};
+
+/// The file formats a scene can be written in, all from the same drawing code.
+enum class ImageFormat { png, svg, pdf };
+
+/// The format a file name's extension names (.png, .svg, .pdf), if any.
+std::optional<ImageFormat> format_from_extension(const std::string& path);
 
 /// Picture size and framing.
 struct ImageOptions {
@@ -54,7 +85,34 @@ struct ImageOptions {
   int max_height_px = 1000;
   /// Free space around the view box [m]; >= 0.
   double margin_m = 0.5;
+  /// What to draw.
+  Layers layers;
+  /// Show this box of the world instead of the automatic view box.
+  std::optional<geometry::Rect> view_box;
 };
+
+/// An image in memory: 32-bit pixels as cairo's CAIRO_FORMAT_RGB24 lays them
+/// out (native-endian 0xXXRRGGBB, rows of stride bytes, top row first).
+struct PixelBuffer {
+  int width = 0;
+  int height = 0;
+  int stride = 0;
+  std::vector<unsigned char> data;
+};
+
+/// Height of the band above the world that holds the title, time stamp and
+/// scale bar [px]; 0 when neither the caption nor the scale bar is drawn.
+/// The world is drawn below it, in the rest of max_height_px.
+int header_height_px(const ImageOptions& opt);
+
+/// Writes the scene in the given format; returns an error message naming
+/// the path on failure, an empty string on success. SVG and PDF are vector
+/// pictures with one point per pixel of the PNG.
+std::string write_image(const Scene& scene, const std::string& path, ImageFormat format, const ImageOptions& opt = {});
+
+/// Draws the scene into memory (for video frames); returns an error message
+/// on failure, an empty string on success.
+std::string draw_pixels(const Scene& scene, const ImageOptions& opt, PixelBuffer& out);
 
 /// Writes the scene as a PNG at path; returns an error message naming the
 /// path on failure, an empty string on success.

@@ -97,6 +97,9 @@ struct Scenario {
   /// Things that are not errors but a user should hear of (a parameter of
   /// another controller type, ignored), formatted like errors.
   std::vector<Diagnostic> warnings;
+  /// The YAML document as run: the file with its overrides applied (and a
+  /// map image's path made absolute), for a self-contained run directory.
+  std::string effective_yaml;
 
   /// The static world the scenario describes.
   world::World make_world() const;

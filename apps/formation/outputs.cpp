@@ -1,0 +1,153 @@
+#include "formation/outputs.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "formation/render/plots.hpp"
+#include "formation/render/replay.hpp"
+#include "formation/render/scene_builder.hpp"
+#include "formation/render/video.hpp"
+
+namespace formation::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* extension(render::ImageFormat f) {
+  return f == render::ImageFormat::png ? "png" : f == render::ImageFormat::svg ? "svg" : "pdf";
+}
+
+// The frames of the window [from, to]: first and last index.
+std::pair<std::size_t, std::size_t> window(const sim::Recording& rec, const OutputOptions& opt) {
+  const std::size_t last = rec.frame_at(opt.to_s);
+  std::size_t first = rec.frame_at(opt.from_s);
+  if (rec.times[first] < opt.from_s && first < last) ++first;
+  return {std::min(first, last), last};
+}
+
+render::ImageOptions image_options(const OutputOptions& opt, const render::Layers& layers) {
+  render::ImageOptions io;
+  io.width_px = opt.width_px;
+  io.max_height_px = opt.height_px;
+  io.layers = layers;
+  return io;
+}
+
+std::string write_animation(const world::World& world, const sim::Recording& rec, const std::string& title,
+                            const fs::path& dir, const OutputOptions& opt, std::vector<std::string>& written,
+                            std::vector<std::string>& notes) {
+  const auto [first, last] = window(rec, opt);
+  const double t0 = rec.times[first], t1 = rec.times[last];
+  // By default the whole window plays in about 20 s, never slower than real time.
+  const double speed = opt.video_speed ? *opt.video_speed : std::max(1.0, (t1 - t0) / 20.0);
+  render::Layers layers = opt.layers;
+  layers.beams = true;
+  render::SceneOptions so;
+  so.beams = rec.robot_count() <= 200;  // beams of a big swarm are a grey fog
+  so.trail_window_s = rec.robot_count() > 50 ? 10.0 : so.trail_window_s;
+  std::optional<render::VideoEncoder> video;
+  std::optional<render::GifEncoder> gif;
+  const double video_fps = 25.0, gif_fps = 10.0;
+  if (opt.video) {
+    if (auto ffmpeg = render::find_ffmpeg()) {
+      video.emplace(*ffmpeg, (dir / "run.mp4").string(), video_fps);
+    } else {
+      notes.push_back("no run.mp4: ffmpeg is not installed (Debian package ffmpeg)");
+    }
+  }
+  if (opt.gif) gif.emplace((dir / "run.gif").string(), 1.0 / gif_fps);
+  // One pass over video time; the GIF takes every frame that falls on its slower clock.
+  const double fps = video ? video_fps : gif_fps;
+  const auto n_frames = static_cast<std::size_t>(std::floor((t1 - t0) / speed * fps)) + 1;
+  double next_gif = t0;
+  render::PixelBuffer pixels, small;
+  for (std::size_t k = 0; k < n_frames; ++k) {
+    const double t = std::min(t0 + static_cast<double>(k) * speed / fps, t1);
+    const render::Scene scene = render::scene_at(world, rec, rec.frame_at(t), title, so);
+    if (video) {
+      if (auto err = render::draw_pixels(scene, image_options(opt, layers), pixels); !err.empty()) return err;
+      video->add_frame(pixels);
+      if (!video->error().empty()) return video->error();
+    }
+    if (gif && t + 1e-9 >= next_gif) {
+      render::ImageOptions gopt = image_options(opt, layers);
+      gopt.width_px = std::min(opt.width_px, 640);
+      gopt.max_height_px = std::min(opt.height_px, 640);
+      if (auto err = render::draw_pixels(scene, gopt, small); !err.empty()) return err;
+      gif->add_frame(small);
+      if (!gif->error().empty()) return gif->error();
+      next_gif += speed / gif_fps;
+    }
+  }
+  if (video) {
+    if (const std::string& err = video->finish(); !err.empty()) return err;
+    written.push_back((dir / "run.mp4").string());
+  }
+  if (gif) {
+    if (const std::string& err = gif->finish(); !err.empty()) return err;
+    written.push_back((dir / "run.gif").string());
+  }
+  return {};
+}
+
+}  // namespace
+
+std::string write_outputs(const world::World& world, const sim::Recording& rec, const std::string& title,
+                          const fs::path& dir, const OutputOptions& opt, std::vector<std::string>& written,
+                          std::vector<std::string>& notes) {
+  if (rec.frame_count() == 0) return "nothing was recorded";
+  const auto [first, last] = window(rec, opt);
+  const double trail = rec.times[last] - rec.times[first];
+  if (opt.final_picture) {
+    render::SceneOptions so;
+    so.beams = opt.layers.beams;
+    so.trail_window_s = trail;
+    const render::Scene scene = render::scene_at(world, rec, last, title, so);
+    const fs::path path = dir / fmt::format("final.{}", extension(opt.format));
+    if (auto err = render::write_image(scene, path.string(), opt.format, image_options(opt, opt.layers));
+        !err.empty()) {
+      return err;
+    }
+    written.push_back(path.string());
+  }
+  if (opt.snapshots_every_s > 0.0) {
+    render::Layers layers = opt.layers;
+    layers.beams = true;
+    render::SceneOptions so;
+    so.beams = rec.robot_count() <= 200;
+    std::size_t count = 0;
+    // k * S, not a running sum, so the thousandth snapshot is still on time.
+    const auto k0 = static_cast<long long>(std::ceil(rec.times[first] / opt.snapshots_every_s - 1e-9));
+    for (long long k = k0;; ++k) {
+      const double t = static_cast<double>(k) * opt.snapshots_every_s;
+      if (t > rec.times[last] + 1e-9) break;
+      so.trail_window_s = t - rec.times[first];
+      const render::Scene scene = render::scene_at(world, rec, rec.frame_at(t), title, so);
+      const fs::path path = dir / fmt::format("snap-{:06.1f}s.{}", t, extension(opt.format));
+      if (auto err = render::write_image(scene, path.string(), opt.format, image_options(opt, layers)); !err.empty()) {
+        return err;
+      }
+      ++count;
+    }
+    written.push_back(fmt::format("{}/snap-*.{} ({} pictures)", dir.string(), extension(opt.format), count));
+  }
+  if (opt.video || opt.gif) {
+    if (auto err = write_animation(world, rec, title, dir, opt, written, notes); !err.empty()) return err;
+  }
+  if (opt.plots) {
+    if (auto err = render::write_standard_plots(world, rec, (dir / "plots").string()); !err.empty()) return err;
+    written.push_back((dir / "plots").string() + "/*.png, *.svg");
+  }
+  if (opt.replay) {
+    render::ReplayOptions ro;
+    ro.title = title;
+    if (auto err = render::write_replay(world, rec, (dir / "replay.html").string(), ro); !err.empty()) return err;
+    written.push_back((dir / "replay.html").string());
+  }
+  return {};
+}
+
+}  // namespace formation::app

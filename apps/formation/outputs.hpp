@@ -1,0 +1,41 @@
+#pragma once
+
+// What a run or a `render` writes besides metrics.json and trajectory.csv:
+// the same code for both, so `render` redraws exactly what `run` drew.
+
+#include <filesystem>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "formation/render/final_image.hpp"
+#include "formation/sim/recording.hpp"
+#include "formation/world/world.hpp"
+
+namespace formation::app {
+
+struct OutputOptions {
+  bool final_picture = true;          ///< final.<format>
+  double snapshots_every_s = 0.0;     ///< snap-0010.0s.<format> every this many seconds; 0: none
+  bool video = false;                 ///< run.mp4 through ffmpeg
+  bool gif = false;                   ///< run.gif
+  std::optional<double> video_speed;  ///< simulated seconds per video second; default: about 20 s of video
+  bool plots = false;                 ///< plots/*.png and *.svg
+  bool replay = false;                ///< replay.html
+  render::ImageFormat format = render::ImageFormat::png;
+  int width_px = 1000;
+  int height_px = 1000;
+  render::Layers layers;  ///< for final.* (snapshots and video add beams)
+  double from_s = 0.0;    ///< time window shown
+  double to_s = std::numeric_limits<double>::infinity();
+};
+
+/// Writes the outputs asked for into dir; every file written is appended to
+/// `written` and every remark (ffmpeg missing, say) to `notes`. Returns an
+/// error message, empty on success.
+std::string write_outputs(const world::World& world, const sim::Recording& rec, const std::string& title,
+                          const std::filesystem::path& dir, const OutputOptions& opt, std::vector<std::string>& written,
+                          std::vector<std::string>& notes);
+
+}  // namespace formation::app

@@ -1,0 +1,105 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "formation/sim/recording.hpp"
+#include "formation/world/world.hpp"
+
+namespace formation::render {
+
+/// One line of a plot: a name for the legend and (x, y) points, x[i] with
+/// y[i] (extra entries of the longer vector are ignored). A point with a
+/// non-finite coordinate is not drawn and breaks the line there.
+struct Series {
+  /// Shown in the legend; may be empty.
+  std::string name;
+  /// Abscissae, in the unit of the plot's x_label.
+  std::vector<double> x;
+  /// Ordinates, in the unit of the plot's y_label.
+  std::vector<double> y;
+};
+
+/// A line plot with axes, units and a legend: plain data, so any layer's
+/// numbers (a robot's speed, a formation's error) can be drawn the same way.
+struct Plot {
+  /// Printed above the plot area; may be empty.
+  std::string title;
+  /// Under the x axis, with the unit, e.g. "time [s]".
+  std::string x_label;
+  /// Beside the y axis, with the unit, e.g. "speed [m/s]".
+  std::string y_label;
+  /// The lines, drawn in palette colours by index.
+  std::vector<Series> series;
+  /// Bottom of the y axis; unset: the data's minimum less a margin.
+  std::optional<double> y_min;
+  /// Top of the y axis; unset: the data's maximum plus a margin.
+  std::optional<double> y_max;
+};
+
+/// Picture size; the same numbers serve PNG (pixels) and SVG (user units = px).
+struct PlotOptions {
+  /// Image width [px]; in [kMinPlotWidthPx, 32767].
+  int width_px = 900;
+  /// Image height [px]; in [kMinPlotHeightPx, 32767].
+  int height_px = 500;
+};
+
+/// Narrowest picture write_plot accepts [px]: below it the labels leave no plot area.
+inline constexpr int kMinPlotWidthPx = 200;
+/// Lowest picture write_plot accepts [px].
+inline constexpr int kMinPlotHeightPx = 150;
+
+/// The file format write_plot writes.
+enum class PlotFormat { png, svg };
+
+/// Where data lands on a plot's image: the plot area in pixel units from the
+/// image's top-left corner (x right, y down; a point lies in pixel
+/// (floor(x), floor(y))) and the data range shown at its edges.
+struct PlotFrame {
+  double left_px = 0.0;    ///< x of the plot area's left edge, where x_min is drawn
+  double top_px = 0.0;     ///< y of the plot area's top edge, where y_max is drawn
+  double right_px = 1.0;   ///< x of the plot area's right edge, where x_max is drawn
+  double bottom_px = 1.0;  ///< y of the plot area's bottom edge, where y_min is drawn
+  double x_min = 0.0;      ///< data x at the left edge; < x_max
+  double x_max = 1.0;      ///< data x at the right edge
+  double y_min = 0.0;      ///< data y at the bottom edge; < y_max
+  double y_max = 1.0;      ///< data y at the top edge
+
+  /// The pixel x of data abscissa x.
+  double x_to_px(double x) const { return left_px + (x - x_min) / (x_max - x_min) * (right_px - left_px); }
+  /// The pixel y of data ordinate y (pixel y runs down).
+  double y_to_px(double y) const { return bottom_px - (y - y_min) / (y_max - y_min) * (bottom_px - top_px); }
+};
+
+/// The frame write_plot draws the plot in, for the same plot and options
+/// (sizes out of range are clamped into it, as write_plot would refuse them).
+PlotFrame plot_frame(const Plot& plot, const PlotOptions& opt = {});
+
+/// Draws one plot to a file at path; returns an error message naming the
+/// path on failure, an empty string on success.
+std::string write_plot(const Plot& plot, const std::string& path, PlotFormat format, const PlotOptions& opt = {});
+
+/// Clearance is measured up to this distance [m] and plotted capped there:
+/// beyond the X80's longest range (2.55 m sonar) no controller sees the obstacle anyway.
+inline constexpr double kClearanceCapM = 3.0;
+
+/// The standard plots of a run, each with its key, in this order:
+/// "speed" (twist.v [m/s]) and "turn_rate" (twist.omega [rad/s]) per robot
+/// over time, the twist of a frame drawn at the frame's time (the last
+/// frame, which starts no step, is left out); "distance_to_goal" (centre to
+/// goal [m]) per robot with a goal, when any has one; "clearance" (to the
+/// nearest obstacle or wall [m], capped at kClearanceCapM) per robot, when
+/// the world has any geometry; "min_separation" (centre distance minus
+/// both radii, the minimum over all pairs [m]) for two or more robots.
+std::vector<std::pair<std::string, Plot>> standard_plots(const world::World& world, const sim::Recording& rec);
+
+/// Writes every standard plot as DIR/<key>.png and DIR/<key>.svg, creating
+/// DIR and its parents; returns an error message naming the path that
+/// failed, an empty string on success. Builds one plot at a time, so a
+/// long run's plots are never all in memory at once.
+std::string write_standard_plots(const world::World& world, const sim::Recording& rec, const std::string& dir);
+
+}  // namespace formation::render

@@ -1,0 +1,70 @@
+#pragma once
+
+#include <sys/types.h>
+
+#include <cstdio>
+#include <optional>
+#include <string>
+
+#include "formation/render/final_image.hpp"
+
+namespace formation::render {
+
+/// The ffmpeg on PATH, if there is one.
+std::optional<std::string> find_ffmpeg();
+
+/// Streams frames into an H.264 MP4 through an ffmpeg child process (no
+/// shell: the path reaches ffmpeg as one argument). Every frame must have
+/// the first frame's size. The caller should ignore SIGPIPE, so a failing
+/// ffmpeg shows as an error here rather than ending the program.
+class VideoEncoder {
+ public:
+  /// Starts ffmpeg writing path at fps frames per second; check error().
+  VideoEncoder(const std::string& ffmpeg, const std::string& path, double fps);
+  VideoEncoder(const VideoEncoder&) = delete;
+  VideoEncoder& operator=(const VideoEncoder&) = delete;
+  ~VideoEncoder();
+
+  /// Empty while all is well.
+  const std::string& error() const { return error_; }
+  void add_frame(const PixelBuffer& frame);
+  /// Closes the stream and waits for ffmpeg; returns error().
+  const std::string& finish();
+
+ private:
+  bool start(int width, int height);
+
+  std::string ffmpeg_;
+  std::string path_;
+  double fps_;
+  int width_ = 0;
+  int height_ = 0;
+  int fd_ = -1;
+  pid_t child_ = -1;
+  std::string error_;
+};
+
+/// Writes an animated GIF (looping) with a fixed 6x7x6 colour cube palette.
+class GifEncoder {
+ public:
+  /// Opens path; frames are shown for delay_s each. Check error().
+  GifEncoder(const std::string& path, double delay_s);
+  GifEncoder(const GifEncoder&) = delete;
+  GifEncoder& operator=(const GifEncoder&) = delete;
+  ~GifEncoder();
+
+  const std::string& error() const { return error_; }
+  void add_frame(const PixelBuffer& frame);
+  /// Writes the trailer and closes the file; returns error().
+  const std::string& finish();
+
+ private:
+  void* gif_ = nullptr;  // GifFileType*, kept out of this header
+  std::string path_;
+  int delay_cs_;
+  int width_ = 0;
+  int height_ = 0;
+  std::string error_;
+};
+
+}  // namespace formation::render

@@ -1,0 +1,250 @@
+#include "formation/render/video.hpp"
+
+#include <fcntl.h>
+#include <gif_lib.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <sstream>
+#include <vector>
+
+namespace formation::render {
+
+std::optional<std::string> find_ffmpeg() {
+  const char* path = std::getenv("PATH");
+  if (path == nullptr) return std::nullopt;
+  std::stringstream dirs(path);
+  std::string dir;
+  while (std::getline(dirs, dir, ':')) {
+    if (dir.empty()) continue;
+    const std::string candidate = dir + "/ffmpeg";
+    if (access(candidate.c_str(), X_OK) == 0) return candidate;
+  }
+  return std::nullopt;
+}
+
+namespace {
+
+bool write_all(int fd, const unsigned char* data, std::size_t n) {
+  while (n > 0) {
+    const ssize_t k = ::write(fd, data, n);
+    if (k < 0) {
+      if (errno == EINTR) continue;
+      return false;
+    }
+    data += k;
+    n -= static_cast<std::size_t>(k);
+  }
+  return true;
+}
+
+}  // namespace
+
+VideoEncoder::VideoEncoder(const std::string& ffmpeg, const std::string& path, double fps)
+    : ffmpeg_(ffmpeg), path_(path), fps_(fps) {
+  if (!(fps_ > 0.0)) error_ = "cannot write video '" + path + "': frames per second must be > 0";
+}
+
+VideoEncoder::~VideoEncoder() { finish(); }
+
+bool VideoEncoder::start(int width, int height) {
+  width_ = width;
+  height_ = height;
+  int fds[2];
+  if (pipe(fds) != 0) {
+    error_ = "cannot write video '" + path_ + "': " + std::strerror(errno);
+    return false;
+  }
+  const std::string size = std::to_string(width) + "x" + std::to_string(height);
+  char rate[32];
+  std::snprintf(rate, sizeof rate, "%.6g", fps_);
+  // Cairo's RGB24 is 0xXXRRGGBB in native order: bytes B, G, R, X here.
+  // H.264 in yuv420p wants even sides, hence the pad.
+  std::vector<std::string> args = {ffmpeg_,
+                                   "-hide_banner",
+                                   "-loglevel",
+                                   "error",
+                                   "-y",
+                                   "-f",
+                                   "rawvideo",
+                                   "-pix_fmt",
+                                   "bgr0",
+                                   "-s",
+                                   size,
+                                   "-r",
+                                   rate,
+                                   "-i",
+                                   "-",
+                                   "-vf",
+                                   "pad=ceil(iw/2)*2:ceil(ih/2)*2:color=white",
+                                   "-c:v",
+                                   "libx264",
+                                   "-pix_fmt",
+                                   "yuv420p",
+                                   "-movflags",
+                                   "+faststart",
+                                   path_};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  child_ = fork();
+  if (child_ < 0) {
+    error_ = "cannot write video '" + path_ + "': " + std::strerror(errno);
+    close(fds[0]);
+    close(fds[1]);
+    return false;
+  }
+  if (child_ == 0) {
+    dup2(fds[0], STDIN_FILENO);
+    close(fds[0]);
+    close(fds[1]);
+    const int null = open("/dev/null", O_WRONLY);
+    if (null >= 0) dup2(null, STDOUT_FILENO);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  close(fds[0]);
+  fd_ = fds[1];
+  return true;
+}
+
+void VideoEncoder::add_frame(const PixelBuffer& frame) {
+  if (!error_.empty()) return;
+  if (child_ < 0 && !start(frame.width, frame.height)) return;
+  if (frame.width != width_ || frame.height != height_) {
+    error_ = "cannot write video '" + path_ + "': frames differ in size";
+    return;
+  }
+  for (int y = 0; y < frame.height; ++y) {
+    const unsigned char* row = frame.data.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(frame.stride);
+    if (!write_all(fd_, row, static_cast<std::size_t>(frame.width) * 4)) {
+      error_ = "cannot write video '" + path_ + "': ffmpeg stopped reading (" + std::strerror(errno) + ")";
+      return;
+    }
+  }
+}
+
+const std::string& VideoEncoder::finish() {
+  if (fd_ >= 0) {
+    close(fd_);
+    fd_ = -1;
+  }
+  if (child_ > 0) {
+    int status = 0;
+    while (waitpid(child_, &status, 0) < 0 && errno == EINTR) {
+    }
+    child_ = -1;
+    if (error_.empty() && !(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
+      error_ = "cannot write video '" + path_ + "': ffmpeg failed (exit status " +
+               std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")";
+    }
+  } else if (error_.empty() && width_ == 0) {
+    error_ = "cannot write video '" + path_ + "': no frames";
+  }
+  return error_;
+}
+
+namespace {
+
+constexpr int kLevelsR = 6, kLevelsG = 7, kLevelsB = 6;
+
+int quantize(int value, int levels) { return (value * (levels - 1) + 127) / 255; }
+
+}  // namespace
+
+GifEncoder::GifEncoder(const std::string& path, double delay_s)
+    : path_(path), delay_cs_(std::clamp(static_cast<int>(std::lround(delay_s * 100.0)), 2, 65535)) {
+  // Opened here rather than by giflib, which would make the file private (0600).
+  const int fd = open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd < 0) {
+    error_ = "cannot write GIF '" + path + "': " + std::strerror(errno);
+    return;
+  }
+  int err = 0;
+  GifFileType* gif = EGifOpenFileHandle(fd, &err);
+  if (gif == nullptr) {
+    close(fd);
+    error_ = "cannot write GIF '" + path + "': " + GifErrorString(err);
+    return;
+  }
+  EGifSetGifVersion(gif, true);  // GIF89a: animation needs its extension blocks
+  gif_ = gif;
+}
+
+GifEncoder::~GifEncoder() { finish(); }
+
+void GifEncoder::add_frame(const PixelBuffer& frame) {
+  if (!error_.empty() || gif_ == nullptr) return;
+  auto* gif = static_cast<GifFileType*>(gif_);
+  if (width_ == 0) {
+    width_ = frame.width;
+    height_ = frame.height;
+    GifColorType colours[256] = {};
+    int i = 0;
+    for (int r = 0; r < kLevelsR; ++r) {
+      for (int g = 0; g < kLevelsG; ++g) {
+        for (int b = 0; b < kLevelsB; ++b, ++i) {
+          colours[i] = {static_cast<GifByteType>(r * 255 / (kLevelsR - 1)),
+                        static_cast<GifByteType>(g * 255 / (kLevelsG - 1)),
+                        static_cast<GifByteType>(b * 255 / (kLevelsB - 1))};
+        }
+      }
+    }
+    ColorMapObject* map = GifMakeMapObject(256, colours);
+    const bool ok = map != nullptr && EGifPutScreenDesc(gif, width_, height_, 8, 0, map) == GIF_OK;
+    GifFreeMapObject(map);
+    // NETSCAPE2.0 application block: loop forever.
+    unsigned char app[] = "NETSCAPE2.0";
+    unsigned char loop[] = {1, 0, 0};
+    if (!ok || EGifPutExtensionLeader(gif, APPLICATION_EXT_FUNC_CODE) != GIF_OK ||
+        EGifPutExtensionBlock(gif, 11, app) != GIF_OK || EGifPutExtensionBlock(gif, 3, loop) != GIF_OK ||
+        EGifPutExtensionTrailer(gif) != GIF_OK) {
+      error_ = "cannot write GIF '" + path_ + "': " + GifErrorString(gif->Error);
+      return;
+    }
+  }
+  if (frame.width != width_ || frame.height != height_) {
+    error_ = "cannot write GIF '" + path_ + "': frames differ in size";
+    return;
+  }
+  unsigned char control[4] = {0, static_cast<unsigned char>(delay_cs_ & 0xff),
+                              static_cast<unsigned char>(delay_cs_ >> 8), 0};
+  if (EGifPutExtension(gif, GRAPHICS_EXT_FUNC_CODE, 4, control) != GIF_OK ||
+      EGifPutImageDesc(gif, 0, 0, width_, height_, false, nullptr) != GIF_OK) {
+    error_ = "cannot write GIF '" + path_ + "': " + GifErrorString(gif->Error);
+    return;
+  }
+  std::vector<GifPixelType> line(static_cast<std::size_t>(width_));
+  for (int y = 0; y < height_; ++y) {
+    const unsigned char* row = frame.data.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(frame.stride);
+    for (int x = 0; x < width_; ++x) {
+      const unsigned char* px = row + 4 * x;  // B, G, R, X
+      const int r = quantize(px[2], kLevelsR), g = quantize(px[1], kLevelsG), b = quantize(px[0], kLevelsB);
+      line[static_cast<std::size_t>(x)] = static_cast<GifPixelType>((r * kLevelsG + g) * kLevelsB + b);
+    }
+    if (EGifPutLine(gif, line.data(), width_) != GIF_OK) {
+      error_ = "cannot write GIF '" + path_ + "': " + GifErrorString(gif->Error);
+      return;
+    }
+  }
+}
+
+const std::string& GifEncoder::finish() {
+  if (gif_ != nullptr) {
+    int err = 0;
+    if (EGifCloseFile(static_cast<GifFileType*>(gif_), &err) != GIF_OK && error_.empty()) {
+      error_ = "cannot write GIF '" + path_ + "': " + GifErrorString(err);
+    }
+    gif_ = nullptr;
+    if (error_.empty() && width_ == 0) error_ = "cannot write GIF '" + path_ + "': no frames";
+  }
+  return error_;
+}
+
+}  // namespace formation::render
