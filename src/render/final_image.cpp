@@ -13,6 +13,8 @@
 #include <limits>
 #include <memory>
 
+#include "render/drawing.hpp"
+
 namespace formation::render {
 
 using geometry::Pose2;
@@ -24,27 +26,16 @@ namespace {
 // Cairo refuses image surfaces larger than this on a side.
 constexpr int kMaxSidePx = 32767;
 
-struct SurfaceDeleter {
-  void operator()(cairo_surface_t* s) const { cairo_surface_destroy(s); }
-};
-struct ContextDeleter {
-  void operator()(cairo_t* cr) const { cairo_destroy(cr); }
-};
-using SurfacePtr = std::unique_ptr<cairo_surface_t, SurfaceDeleter>;
-using ContextPtr = std::unique_ptr<cairo_t, ContextDeleter>;
-
-struct Rgb {
-  double r;
-  double g;
-  double b;
-};
-
-constexpr Rgb kWhite{1.0, 1.0, 1.0};
+using detail::ContextPtr;
+using detail::kText;
+using detail::kWhite;
+using detail::Rgb;
+using detail::set_colour;
+using detail::SurfacePtr;
 constexpr Rgb kWall{0.2, 0.2, 0.2};
 constexpr Rgb kObstacleFill{0.5, 0.5, 0.5};
 constexpr Rgb kObstacleEdge{0.3, 0.3, 0.3};
 constexpr Rgb kGoal{0.9, 0.0, 0.9};
-constexpr Rgb kText{0.1, 0.1, 0.1};
 constexpr Rgb kLeader{0.85, 0.1, 0.1};
 constexpr Rgb kFollower{0.15, 0.35, 0.85};
 // For every role but leader and follower; none of them near red, blue,
@@ -56,8 +47,6 @@ constexpr std::array<Rgb, 5> kPalette{{
     {0.55, 0.33, 0.12},  // brown
     {0.50, 0.30, 0.75},  // violet
 }};
-
-void set_colour(cairo_t* cr, Rgb c, double alpha = 1.0) { cairo_set_source_rgba(cr, c.r, c.g, c.b, alpha); }
 
 Rgb darker(Rgb c) { return {0.6 * c.r, 0.6 * c.g, 0.6 * c.b}; }
 

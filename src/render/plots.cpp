@@ -17,6 +17,7 @@
 #include <span>
 
 #include "formation/geometry/angle.hpp"
+#include "render/drawing.hpp"
 
 namespace formation::render {
 
@@ -38,23 +39,13 @@ constexpr std::size_t kLegendRowsWhenMany = 8;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-struct SurfaceDeleter {
-  void operator()(cairo_surface_t* s) const { cairo_surface_destroy(s); }
-};
-struct ContextDeleter {
-  void operator()(cairo_t* cr) const { cairo_destroy(cr); }
-};
-using SurfacePtr = std::unique_ptr<cairo_surface_t, SurfaceDeleter>;
-using ContextPtr = std::unique_ptr<cairo_t, ContextDeleter>;
-
-struct Rgb {
-  double r;
-  double g;
-  double b;
-};
-
-constexpr Rgb kWhite{1.0, 1.0, 1.0};
-constexpr Rgb kText{0.1, 0.1, 0.1};
+using detail::ContextPtr;
+using detail::kText;
+using detail::kWhite;
+using detail::Rgb;
+using detail::set_colour;
+using detail::SurfacePtr;
+using detail::xml_escaped;
 constexpr Rgb kMutedText{0.4, 0.4, 0.4};
 constexpr Rgb kGrid{0.88, 0.88, 0.88};
 constexpr Rgb kAxis{0.3, 0.3, 0.3};
@@ -73,8 +64,6 @@ constexpr std::array<Rgb, 10> kPalette{{
     {0.737, 0.741, 0.133},  // olive
     {0.090, 0.745, 0.812},  // cyan
 }};
-
-void set_colour(cairo_t* cr, Rgb c, double alpha = 1.0) { cairo_set_source_rgba(cr, c.r, c.g, c.b, alpha); }
 
 bool usable(double v) { return std::isfinite(v) && std::abs(v) <= kMaxMagnitude; }
 
@@ -754,29 +743,6 @@ cairo_status_t append_to_string(void* closure, const unsigned char* data, unsign
     return CAIRO_STATUS_NO_MEMORY;
   }
   return CAIRO_STATUS_SUCCESS;
-}
-
-std::string xml_escaped(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
 }
 
 std::string write_png_plot(const Layout& lay, const Plot& plot, const std::string& path, const std::string& what) {

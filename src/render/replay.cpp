@@ -16,6 +16,7 @@
 
 #include "formation/sensing/noise.hpp"
 #include "formation/sensing/range_sensing.hpp"
+#include "render/drawing.hpp"
 
 // The player's sources (src/render/replay/), embedded at build time by
 // src/render/replay/embed.cmake.
@@ -148,29 +149,6 @@ std::string json_string(std::string_view s) {
     }
   }
   out += '"';
-  return out;
-}
-
-std::string html_escape(std::string_view s) {
-  std::string out;
-  for (const char c : s) {
-    switch (c) {
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '&':
-        out += "&amp;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
   return out;
 }
 
@@ -703,7 +681,7 @@ std::string write_replay(const world::World& world, const sim::Recording& rec, c
   }
   const std::string head = "{\"format\":1,\"title\":" + json_string(title) + ",\"dt\":" + num(rec.dt_s, 6) +
                            ",\"world\":" + wj.json + ",\"goals\":" + join(goals) + ",\"robots\":" + robots;
-  replace_marker(page, "{{title}}", html_escape(title));
+  replace_marker(page, "{{title}}", detail::xml_escaped(title));
   const std::size_t data_at = page.find("{{data}}");
   if (data_at == std::string::npos) return path + ": replay player template is missing a marker";
   page.erase(data_at, std::string_view("{{data}}").size());
