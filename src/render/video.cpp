@@ -152,9 +152,22 @@ const std::string& VideoEncoder::finish() {
 
 namespace {
 
-constexpr int kLevelsR = 6, kLevelsG = 7, kLevelsB = 6;
+// The palette: a 6x6x6 colour cube (indices 0-215) and 40 greys (216-255).
+// Greys get their own ramp because the cube's 6 levels would tint a
+// mid-grey obstacle or anti-aliased text with the nearest cube colour.
+constexpr int kLevels = 6;
+constexpr int kCube = kLevels * kLevels * kLevels;
+constexpr int kGreys = 256 - kCube;
 
 int quantize(int value, int levels) { return (value * (levels - 1) + 127) / 255; }
+
+GifPixelType palette_index(int r, int g, int b) {
+  if (std::max({r, g, b}) - std::min({r, g, b}) < 16) {
+    return static_cast<GifPixelType>(kCube + quantize((r + g + b) / 3, kGreys));
+  }
+  return static_cast<GifPixelType>((quantize(r, kLevels) * kLevels + quantize(g, kLevels)) * kLevels +
+                                   quantize(b, kLevels));
+}
 
 }  // namespace
 
@@ -187,14 +200,18 @@ void GifEncoder::add_frame(const PixelBuffer& frame) {
     height_ = frame.height;
     GifColorType colours[256] = {};
     int i = 0;
-    for (int r = 0; r < kLevelsR; ++r) {
-      for (int g = 0; g < kLevelsG; ++g) {
-        for (int b = 0; b < kLevelsB; ++b, ++i) {
-          colours[i] = {static_cast<GifByteType>(r * 255 / (kLevelsR - 1)),
-                        static_cast<GifByteType>(g * 255 / (kLevelsG - 1)),
-                        static_cast<GifByteType>(b * 255 / (kLevelsB - 1))};
+    for (int r = 0; r < kLevels; ++r) {
+      for (int g = 0; g < kLevels; ++g) {
+        for (int b = 0; b < kLevels; ++b, ++i) {
+          colours[i] = {static_cast<GifByteType>(r * 255 / (kLevels - 1)),
+                        static_cast<GifByteType>(g * 255 / (kLevels - 1)),
+                        static_cast<GifByteType>(b * 255 / (kLevels - 1))};
         }
       }
+    }
+    for (int k = 0; k < kGreys; ++k, ++i) {
+      const auto v = static_cast<GifByteType>(k * 255 / (kGreys - 1));
+      colours[i] = {v, v, v};
     }
     ColorMapObject* map = GifMakeMapObject(256, colours);
     const bool ok = map != nullptr && EGifPutScreenDesc(gif, width_, height_, 8, 0, map) == GIF_OK;
@@ -225,8 +242,7 @@ void GifEncoder::add_frame(const PixelBuffer& frame) {
     const unsigned char* row = frame.data.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(frame.stride);
     for (int x = 0; x < width_; ++x) {
       const unsigned char* px = row + 4 * x;  // B, G, R, X
-      const int r = quantize(px[2], kLevelsR), g = quantize(px[1], kLevelsG), b = quantize(px[0], kLevelsB);
-      line[static_cast<std::size_t>(x)] = static_cast<GifPixelType>((r * kLevelsG + g) * kLevelsB + b);
+      line[static_cast<std::size_t>(x)] = palette_index(px[2], px[1], px[0]);
     }
     if (EGifPutLine(gif, line.data(), width_) != GIF_OK) {
       error_ = "cannot write GIF '" + path_ + "': " + GifErrorString(gif->Error);

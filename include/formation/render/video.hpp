@@ -44,7 +44,8 @@ class VideoEncoder {
   std::string error_;
 };
 
-/// Writes an animated GIF (looping) with a fixed 6x7x6 colour cube palette.
+/// Writes an animated GIF (looping) with a fixed palette: a 6x6x6 colour
+/// cube and a ramp of 40 greys.
 class GifEncoder {
  public:
   /// Opens path; frames are shown for delay_s each. Check error().
