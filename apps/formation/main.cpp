@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -82,8 +83,8 @@ void add_output_options(CLI::App* cmd, formation::app::OutputOptions& o) {
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--plots", o.plots, "write plots/ (speed, turn rate, distance to goal, clearance, separation)");
   cmd->add_flag("--replay", o.replay, "write replay.html, an interactive replay for a browser");
-  cmd->add_option("--width", o.width_px, "picture width [px]")->check(CLI::Range(16, 8000));
-  cmd->add_option("--height", o.height_px, "largest picture height [px]")->check(CLI::Range(16, 8000));
+  cmd->add_option("--width", o.width_px, "picture width [px]")->check(CLI::Range(200, 8000));
+  cmd->add_option("--height", o.height_px, "largest picture height [px]")->check(CLI::Range(200, 8000));
 }
 
 void write_file(const fs::path& path, const std::string& text) {
@@ -105,7 +106,18 @@ void print_outputs(const fs::path& dir, const std::vector<std::string>& written,
   for (const std::string& n : notes) fmt::print("  note: {}\n", n);
 }
 
+void check_outputs(const formation::app::OutputOptions& o) {
+  auto finite = [](double v) { return std::isfinite(v); };
+  if (!finite(o.snapshots_every_s) || (o.video_speed && !finite(*o.video_speed))) {
+    throw UsageError{"--snapshots and --video-speed take finite numbers"};
+  }
+  if (std::isnan(o.from_s) || std::isnan(o.to_s) || o.from_s > o.to_s) {
+    throw UsageError{fmt::format("--from {} --to {}: the window must run forward", o.from_s, o.to_s)};
+  }
+}
+
 int run_command(const RunOptions& opt) {
+  check_outputs(opt.outputs);
   const fs::path file = resolve_or_throw(opt.scenario);
   auto overrides = parse_overrides(opt.sets);
   if (opt.seed) overrides.push_back({"seed", *opt.seed, "--seed " + *opt.seed});
@@ -113,10 +125,16 @@ int run_command(const RunOptions& opt) {
   if (!opt.quiet) {
     for (const auto& w : scn.warnings) fmt::print(stderr, "{}\n", formation::scenario::format(w, "warning"));
   }
+  if (opt.outputs.snapshots_every_s > 0.0 && scn.sim.max_time_s / opt.outputs.snapshots_every_s > 10000) {
+    throw UsageError{fmt::format("--snapshots {} could write {:.0f} pictures over max_time; at most 10000 are allowed",
+                                 opt.outputs.snapshots_every_s, scn.sim.max_time_s / opt.outputs.snapshots_every_s)};
+  }
   const fs::path out = opt.out.empty() ? fs::path("out") / scn.name : fs::path(opt.out);
   create_dir(out);
   // The run directory is self-contained: `formation render` redraws it.
-  write_file(out / "scenario.yaml", scn.effective_yaml);
+  // (Never over the scenario file itself, when --out is its folder.)
+  std::error_code same_ec;
+  if (!fs::equivalent(file, out / "scenario.yaml", same_ec)) write_file(out / "scenario.yaml", scn.effective_yaml);
 
   auto sim = formation::scenario::make_simulation(scn);
   std::optional<formation::io::TrajectoryWriter> traj;
@@ -124,8 +142,11 @@ int run_command(const RunOptions& opt) {
     traj.emplace((out / "trajectory.csv").string(), opt.record_every);
     if (!traj->ok()) throw UsageError{traj->error()};
   }
-  // Frames for the pictures, thinned automatically for big swarms.
-  formation::sim::Recorder recorder(*sim, 0);
+  // Frames for the pictures, thinned as the run goes when it grows large;
+  // final.png alone needs far fewer than animations, plots and replays.
+  const auto& o = opt.outputs;
+  const bool animated = o.snapshots_every_s > 0.0 || o.video || o.gif || o.plots || o.replay;
+  formation::sim::Recorder recorder(*sim, animated ? formation::sim::Recorder::kMaxEntries : 400'000);
 
   const auto start = std::chrono::steady_clock::now();
   while (!sim->done()) {
@@ -199,6 +220,7 @@ formation::render::Layers parse_layers(const std::string& text) {
 }
 
 int render_command(RenderOptions opt, formation::app::OutputOptions outputs) {
+  check_outputs(outputs);
   const fs::path dir = opt.run_dir;
   const fs::path scenario = dir / "scenario.yaml";
   std::error_code ec;
@@ -208,7 +230,7 @@ int render_command(RenderOptions opt, formation::app::OutputOptions outputs) {
   const auto scn = formation::scenario::load(scenario);
   // The robots as the run had them: names, roles, models, goals.
   const auto sim = formation::scenario::make_simulation(scn);
-  formation::sim::Recorder recorder(*sim, 1);
+  formation::sim::Recorder recorder(*sim, formation::sim::Recorder::kMaxEntries);
   formation::sim::Recording rec = recorder.take();
   if (auto err = formation::io::read_trajectory((dir / "trajectory.csv").string(), rec); !err.empty()) {
     throw UsageError{err};

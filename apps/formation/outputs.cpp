@@ -61,7 +61,14 @@ std::string write_animation(const world::World& world, const sim::Recording& rec
   if (opt.gif) gif.emplace((dir / "run.gif").string(), 1.0 / gif_fps);
   // One pass over video time; the GIF takes every frame that falls on its slower clock.
   const double fps = video ? video_fps : gif_fps;
-  const auto n_frames = static_cast<std::size_t>(std::floor((t1 - t0) / speed * fps)) + 1;
+  // Counted in double first: a tiny speed must be refused, not overflow the cast.
+  constexpr double kMaxFrames = 1e5;
+  const double frames_wanted = std::floor((t1 - t0) / speed * fps) + 1;
+  if (!(frames_wanted <= kMaxFrames)) {
+    return fmt::format("a video speed of {} gives {:.3g} frames; at most {:.0f} are allowed", speed, frames_wanted,
+                       kMaxFrames);
+  }
+  const auto n_frames = static_cast<std::size_t>(frames_wanted);
   double next_gif = t0;
   render::PixelBuffer pixels, small;
   for (std::size_t k = 0; k < n_frames; ++k) {
@@ -114,10 +121,23 @@ std::string write_outputs(const world::World& world, const sim::Recording& rec, 
     written.push_back(path.string());
   }
   if (opt.snapshots_every_s > 0.0) {
+    constexpr double kMaxSnapshots = 10000;
+    const double count_wanted = (rec.times[last] - rec.times[first]) / opt.snapshots_every_s;
+    if (count_wanted > kMaxSnapshots) {
+      return fmt::format("--snapshots {} would write {:.0f} pictures; at most {:.0f} are allowed",
+                         opt.snapshots_every_s, count_wanted, kMaxSnapshots);
+    }
     render::Layers layers = opt.layers;
     layers.beams = true;
     render::SceneOptions so;
     so.beams = rec.robot_count() <= 200;
+    // Enough decimals that every name differs: 1 for S = 10 (snap-0010.0s),
+    // 2 for S = 0.05, up to 6.
+    int decimals = 1;
+    while (decimals < 6 && std::abs(opt.snapshots_every_s * std::pow(10.0, decimals) -
+                                    std::round(opt.snapshots_every_s * std::pow(10.0, decimals))) > 1e-6) {
+      ++decimals;
+    }
     std::size_t count = 0;
     // k * S, not a running sum, so the thousandth snapshot is still on time.
     const auto k0 = static_cast<long long>(std::ceil(rec.times[first] / opt.snapshots_every_s - 1e-9));
@@ -126,7 +146,7 @@ std::string write_outputs(const world::World& world, const sim::Recording& rec, 
       if (t > rec.times[last] + 1e-9) break;
       so.trail_window_s = t - rec.times[first];
       const render::Scene scene = render::scene_at(world, rec, rec.frame_at(t), title, so);
-      const fs::path path = dir / fmt::format("snap-{:06.1f}s.{}", t, extension(opt.format));
+      const fs::path path = dir / fmt::format("snap-{:0{}.{}f}s.{}", t, 5 + decimals, decimals, extension(opt.format));
       if (auto err = render::write_image(scene, path.string(), opt.format, image_options(opt, layers)); !err.empty()) {
         return err;
       }

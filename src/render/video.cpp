@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <sstream>
@@ -57,7 +58,8 @@ bool VideoEncoder::start(int width, int height) {
   width_ = width;
   height_ = height;
   int fds[2];
-  if (pipe(fds) != 0) {
+  // Close-on-exec: ffmpeg inherits only the read end, as its stdin.
+  if (pipe2(fds, O_CLOEXEC) != 0) {
     error_ = "cannot write video '" + path_ + "': " + std::strerror(errno);
     return false;
   }
@@ -101,6 +103,7 @@ bool VideoEncoder::start(int width, int height) {
     return false;
   }
   if (child_ == 0) {
+    signal(SIGPIPE, SIG_DFL);  // the caller ignores it; ffmpeg need not
     dup2(fds[0], STDIN_FILENO);
     close(fds[0]);
     close(fds[1]);
@@ -174,7 +177,7 @@ GifPixelType palette_index(int r, int g, int b) {
 GifEncoder::GifEncoder(const std::string& path, double delay_s)
     : path_(path), delay_cs_(std::clamp(static_cast<int>(std::lround(delay_s * 100.0)), 2, 65535)) {
   // Opened here rather than by giflib, which would make the file private (0600).
-  const int fd = open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  const int fd = open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) {
     error_ = "cannot write GIF '" + path + "': " + std::strerror(errno);
     return;

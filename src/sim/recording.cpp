@@ -11,16 +11,30 @@ std::size_t Recording::frame_at(double t) const {
   return it == times.begin() ? 0 : static_cast<std::size_t>(it - times.begin()) - 1;
 }
 
-Recorder::Recorder(const Simulation& sim, int keep_every) : keep_every_(keep_every) {
+Recorder::Recorder(const Simulation& sim, std::size_t max_entries)
+    : max_entries_(std::max<std::size_t>(max_entries, 4 * std::max<std::size_t>(sim.robot_count(), 1))) {
   rec_.dt_s = sim.config().dt_s;
   for (std::size_t id = 0; id < sim.robot_count(); ++id) {
     rec_.robots.push_back({sim.name(id), sim.role(id), sim.model(id), sim.goal(id)});
   }
-  if (keep_every_ < 1) {
-    const double steps = std::ceil(sim.config().max_time_s / sim.config().dt_s);
-    const double entries = steps * static_cast<double>(std::max<std::size_t>(sim.robot_count(), 1));
-    keep_every_ = static_cast<int>(std::clamp(std::ceil(entries / static_cast<double>(kMaxEntries)), 1.0, 1e9));
+}
+
+void Recorder::halve() {
+  // Frames sit at multiples of keep_every ticks from tick 0; the even ones
+  // are the multiples of twice that.
+  const std::size_t n = rec_.robot_count();
+  std::size_t kept = 0;
+  for (std::size_t f = 0; f < rec_.frame_count(); f += 2, ++kept) {
+    rec_.times[kept] = rec_.times[f];
+    std::copy_n(rec_.poses.begin() + static_cast<std::ptrdiff_t>(f * n), n,
+                rec_.poses.begin() + static_cast<std::ptrdiff_t>(kept * n));
+    std::copy_n(rec_.twists.begin() + static_cast<std::ptrdiff_t>(f * n), n,
+                rec_.twists.begin() + static_cast<std::ptrdiff_t>(kept * n));
   }
+  rec_.times.resize(kept);
+  rec_.poses.resize(kept * n);
+  rec_.twists.resize(kept * n);
+  keep_every_ *= 2;
 }
 
 void Recorder::add_frame(double t, std::span<const geometry::Pose2> poses, std::span<const robot::Twist> twists) {
@@ -33,6 +47,7 @@ void Recorder::after_step(const Simulation& sim) {
   const std::int64_t started = sim.tick() - 1;
   if (started % keep_every_ != 0) return;
   add_frame(static_cast<double>(started) * sim.config().dt_s, sim.previous_poses(), sim.executed());
+  if (rec_.poses.size() > max_entries_) halve();
 }
 
 void Recorder::finish(const Simulation& sim) {

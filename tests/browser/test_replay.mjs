@@ -325,19 +325,19 @@ async function bigChecks(context, file, size) {
   await page.close();
 }
 
-// When the CLI writes replay.html with a run, that page must pass too.
+// The page `formation run --replay` writes must pass too.
 async function cliChecks(context) {
   const out = path.join(work, 'cli-run');
   const scenario = path.join(sourceDir, 'scenarios', 'thesis', 'ch8-one-obstacle.yaml');
   try {
-    execFileSync(cli, ['run', scenario, '--out', out, '--quiet'], { stdio: ['ignore', 'ignore', 'pipe'] });
+    execFileSync(cli, ['run', scenario, '--out', out, '--quiet', '--replay'], { stdio: ['ignore', 'ignore', 'pipe'] });
   } catch (err) {
     check('formation run succeeds', false, String(err.stderr || err.message));
     return;
   }
   const file = path.join(out, 'replay.html');
   if (!fs.existsSync(file)) {
-    info('the CLI writes no replay.html yet: its page is not checked');
+    check('formation run --replay writes replay.html', false, file);
     return;
   }
   const { page, problems } = await open(context, file);

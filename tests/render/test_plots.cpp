@@ -419,7 +419,7 @@ sim::Recording two_robot_recording(const world::World& world) {
   cfg.max_time_s = 2.0;
   cfg.stop = sim::StopCondition::max_time;
   sim::Simulation sim(world, std::move(robots), cfg);
-  sim::Recorder recorder(sim, 1);
+  sim::Recorder recorder(sim);
   while (!sim.done()) {
     sim.step();
     recorder.after_step(sim);

@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
   config.max_time_s = seconds;
   config.stop = sim::StopCondition::max_time;
   sim::Simulation simulation(std::move(world), std::move(setups), config);
-  sim::Recorder recorder(simulation, 1);
+  sim::Recorder recorder(simulation);
   while (!simulation.done()) {
     simulation.step();
     recorder.after_step(simulation);

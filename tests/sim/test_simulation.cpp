@@ -219,7 +219,7 @@ TEST(Simulation, RobotsDoNotPassThroughEachOtherAtALargeStep) {
 namespace formation::sim {
 namespace {
 
-TEST(Recorder, KeepsEveryKthStepStartWithItsTwistAndTheFinalStateStill) {
+TEST(Recorder, ThinsEvenlyAsTheRunGrowsAndEndsWithTheFinalStateStill) {
   std::vector<RobotSetup> robots;
   robots.push_back(robot_at({{0, 0}, 0.0}, std::make_unique<Constant>(0.5, 0.2)));
   robots.push_back(robot_at({{0, 2}, 0.0}, std::make_unique<Constant>(0.3, -0.1)));
@@ -227,27 +227,29 @@ TEST(Recorder, KeepsEveryKthStepStartWithItsTwistAndTheFinalStateStill) {
   cfg.max_time_s = 1.0;
   cfg.stop = StopCondition::max_time;
   Simulation sim(world::World{}, std::move(robots), cfg);
-  Recorder rec(sim, 3);
+  // Room for 4 frames of 2 robots: it halves at 5 frames, twice over 10 steps.
+  Recorder rec(sim, 8);
   std::vector<Pose2> starts;
   while (!sim.done()) {
     starts.push_back(sim.poses()[1]);
     sim.step();
     rec.after_step(sim);
+    EXPECT_LE(rec.recording().poses.size(), 8u);
   }
   rec.finish(sim);
   const Recording& r = rec.recording();
   ASSERT_EQ(r.robot_count(), 2u);
-  // Steps 0, 3, 6, 9 of 10, then the end.
-  ASSERT_EQ(r.frame_count(), 5u);
-  EXPECT_NEAR(r.times[1], 0.3, kTol);
-  EXPECT_EQ(r.frame_poses(1)[1].position, starts[3].position);
+  ASSERT_EQ(r.frame_count(), 4u);  // steps 0, 4, 8, then the end
+  EXPECT_NEAR(r.times[1], 0.4, kTol);
+  EXPECT_NEAR(r.times[2], 0.8, kTol);
+  EXPECT_EQ(r.frame_poses(1)[1].position, starts[4].position);
   EXPECT_NEAR(r.frame_twists(1)[0].v, 0.5, kTol);
   EXPECT_NEAR(r.times.back(), 1.0, kTol);
-  EXPECT_EQ(r.frame_twists(4)[1].v, 0.0);
-  EXPECT_EQ(r.frame_poses(4)[0].position, sim.poses()[0].position);
-  EXPECT_EQ(r.frame_at(0.65), 2u);
+  EXPECT_EQ(r.frame_twists(3)[1].v, 0.0);
+  EXPECT_EQ(r.frame_poses(3)[0].position, sim.poses()[0].position);
+  EXPECT_EQ(r.frame_at(0.65), 1u);
   EXPECT_EQ(r.frame_at(-1.0), 0u);
-  EXPECT_EQ(r.frame_at(99.0), 4u);
+  EXPECT_EQ(r.frame_at(99.0), 3u);
 }
 
 }  // namespace

@@ -48,14 +48,15 @@ struct Recording {
   std::size_t frame_at(double t) const;
 };
 
-/// Fills a Recording from a running simulation, keeping every k-th step:
-/// construct before the first step, call after_step() after every step and
-/// finish() at the end (which adds the final state with a zero twist).
+/// Fills a Recording from a running simulation: construct before the first
+/// step, call after_step() after every step and finish() at the end (which
+/// adds the final state with a zero twist). It keeps every step until the
+/// recording would pass max_entries poses (robots x frames), then drops
+/// every other frame and keeps every second step from then on, and so on:
+/// a long run ends with evenly spaced frames, however early it stops.
 class Recorder {
  public:
-  /// keep_every >= 1; 0 picks one that keeps robots x frames near
-  /// kMaxEntries for the given expected number of steps.
-  Recorder(const Simulation& sim, int keep_every);
+  Recorder(const Simulation& sim, std::size_t max_entries = kMaxEntries);
 
   void after_step(const Simulation& sim);
   void finish(const Simulation& sim);
@@ -63,15 +64,16 @@ class Recorder {
   const Recording& recording() const { return rec_; }
   Recording take() { return std::move(rec_); }
 
-  /// An in-memory recording stays below about this many pose entries
-  /// (robots x frames) when keep_every is chosen automatically.
+  /// The default bound on pose entries (robots x frames) kept in memory.
   static constexpr std::size_t kMaxEntries = 4'000'000;
 
  private:
   void add_frame(double t, std::span<const geometry::Pose2> poses, std::span<const robot::Twist> twists);
+  void halve();
 
   Recording rec_;
-  int keep_every_;
+  std::size_t max_entries_;
+  std::int64_t keep_every_ = 1;
 };
 
 }  // namespace formation::sim
