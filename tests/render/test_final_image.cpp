@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "formation/render/final_image.hpp"
+#include "support/png_probe.hpp"
 
 // fontconfig 2.14 leaks a little while parsing its configuration the first
 // time cairo picks a font; that is not ours to fix, so LeakSanitizer is told
@@ -22,47 +23,13 @@ extern "C" const char* __lsan_default_suppressions() { return "leak:libfontconfi
 namespace formation::render {
 namespace {
 
+using formation::testing::Rgb8;
+
 using geometry::Pose2;
 using geometry::Rect;
 using geometry::Vec2;
 
-struct Rgb8 {
-  int r = 0;
-  int g = 0;
-  int b = 0;
-};
-
-struct SurfaceDeleter {
-  void operator()(cairo_surface_t* s) const { cairo_surface_destroy(s); }
-};
-
-// A PNG read back through cairo, probed pixel by pixel.
-class Png {
- public:
-  explicit Png(const std::string& path) : surface_(cairo_image_surface_create_from_png(path.c_str())) {}
-  bool ok() const { return cairo_surface_status(surface_.get()) == CAIRO_STATUS_SUCCESS; }
-  int width() const { return cairo_image_surface_get_width(surface_.get()); }
-  int height() const { return cairo_image_surface_get_height(surface_.get()); }
-  // The pixel a continuous pixel coordinate (as world_to_pixel gives) falls in.
-  Rgb8 at(Vec2 px) const {
-    const int x = static_cast<int>(std::floor(px.x));
-    const int y = static_cast<int>(std::floor(px.y));
-    EXPECT_TRUE(x >= 0 && y >= 0 && x < width() && y < height()) << "probe (" << x << ", " << y << ") off the image";
-    if (x < 0 || y < 0 || x >= width() || y >= height()) return {};
-    cairo_surface_flush(surface_.get());
-    const unsigned char* row = cairo_image_surface_get_data(surface_.get()) +
-                               static_cast<std::ptrdiff_t>(y) * cairo_image_surface_get_stride(surface_.get());
-    std::uint32_t v = 0;
-    std::memcpy(&v, row + 4 * x, 4);
-    // Opaque pixels, so premultiplied and straight colour agree.
-    return {static_cast<int>((v >> 16) & 0xff), static_cast<int>((v >> 8) & 0xff), static_cast<int>(v & 0xff)};
-  }
-
- private:
-  std::unique_ptr<cairo_surface_t, SurfaceDeleter> surface_;
-};
-
-std::ostream& operator<<(std::ostream& os, Rgb8 c) { return os << "rgb(" << c.r << ", " << c.g << ", " << c.b << ")"; }
+using Png = formation::testing::PngImage;
 
 // Colour classes, wide enough that antialiasing and palette tweaks pass.
 bool is_white(Rgb8 c) { return c.r >= 245 && c.g >= 245 && c.b >= 245; }

@@ -18,9 +18,13 @@
 #include "formation/render/plots.hpp"
 #include "formation/sim/recording.hpp"
 #include "formation/sim/simulation.hpp"
+#include "support/constant_controller.hpp"
+#include "support/png_probe.hpp"
 
 namespace formation::render {
 namespace {
+
+using formation::testing::Rgb8;
 
 using geometry::Pose2;
 using geometry::Vec2;
@@ -28,14 +32,6 @@ using geometry::Vec2;
 constexpr double kTol = 1e-9;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-struct Rgb8 {
-  int r = 0;
-  int g = 0;
-  int b = 0;
-};
-
-std::ostream& operator<<(std::ostream& os, Rgb8 c) { return os << "rgb(" << c.r << ", " << c.g << ", " << c.b << ")"; }
 
 // The first palette colour (matplotlib's tab10 blue, #1f77b4), with room
 // for antialiasing and rounding.
@@ -45,45 +41,7 @@ bool is_first_series_colour(Rgb8 c) {
 bool is_white(Rgb8 c) { return c.r >= 250 && c.g >= 250 && c.b >= 250; }
 bool is_light(Rgb8 c) { return c.r >= 215 && c.g >= 215 && c.b >= 215; }
 
-struct SurfaceDeleter {
-  void operator()(cairo_surface_t* s) const { cairo_surface_destroy(s); }
-};
-
-// A PNG read back through cairo, probed pixel by pixel.
-class PngImage {
- public:
-  explicit PngImage(const std::string& path) : surface_(cairo_image_surface_create_from_png(path.c_str())) {}
-  bool ok() const { return cairo_surface_status(surface_.get()) == CAIRO_STATUS_SUCCESS; }
-  int width() const { return cairo_image_surface_get_width(surface_.get()); }
-  int height() const { return cairo_image_surface_get_height(surface_.get()); }
-  // The pixel a continuous pixel coordinate (as PlotFrame gives) falls in.
-  Rgb8 at(double px, double py) const {
-    const int x = static_cast<int>(std::floor(px));
-    const int y = static_cast<int>(std::floor(py));
-    EXPECT_TRUE(x >= 0 && y >= 0 && x < width() && y < height()) << "probe (" << x << ", " << y << ") off the image";
-    if (x < 0 || y < 0 || x >= width() || y >= height()) return {};
-    cairo_surface_flush(surface_.get());
-    const unsigned char* row = cairo_image_surface_get_data(surface_.get()) +
-                               static_cast<std::ptrdiff_t>(y) * cairo_image_surface_get_stride(surface_.get());
-    std::uint32_t v = 0;
-    std::memcpy(&v, row + 4 * x, 4);
-    // Opaque pixels, so premultiplied and straight colour agree.
-    return {static_cast<int>((v >> 16) & 0xff), static_cast<int>((v >> 8) & 0xff), static_cast<int>(v & 0xff)};
-  }
-  // True when some pixel within radius_px of (px, py) satisfies pred.
-  template <class Pred>
-  bool any_near(double px, double py, int radius_px, Pred pred) const {
-    for (int dy = -radius_px; dy <= radius_px; ++dy) {
-      for (int dx = -radius_px; dx <= radius_px; ++dx) {
-        if (pred(at(px + dx, py + dy))) return true;
-      }
-    }
-    return false;
-  }
-
- private:
-  std::unique_ptr<cairo_surface_t, SurfaceDeleter> surface_;
-};
+using formation::testing::PngImage;
 
 std::string temp_path(const std::string& name) { return (std::filesystem::path(::testing::TempDir()) / name).string(); }
 
@@ -386,16 +344,7 @@ TEST(render_plots, WritingWhereNoFileCanBeMadeNamesThePath) {
   EXPECT_NE(size_err.find("plots_tiny.png"), std::string::npos) << size_err;
 }
 
-// A controller that always asks for the same twist.
-class Constant final : public control::Controller {
- public:
-  Constant(double v, double omega) : cmd_{v, omega} {}
-  control::Command decide(const control::Observation&) override { return cmd_; }
-  std::string_view type() const override { return "constant"; }
-
- private:
-  control::Command cmd_;
-};
+using formation::testing::Constant;
 
 sim::RobotSetup constant_robot(const std::string& name, Pose2 pose, double v, double omega,
                                std::optional<sim::Goal> goal) {

@@ -6,6 +6,7 @@
 #include "formation/control/velocity_potential.hpp"
 #include "formation/geometry/angle.hpp"
 #include "formation/sim/simulation.hpp"
+#include "support/constant_controller.hpp"
 
 namespace formation::sim {
 namespace {
@@ -15,16 +16,7 @@ using geometry::Vec2;
 
 constexpr double kTol = 1e-9;
 
-// A controller that always asks for the same twist.
-class Constant final : public control::Controller {
- public:
-  Constant(double v, double omega) : cmd_{v, omega} {}
-  control::Command decide(const control::Observation&) override { return cmd_; }
-  std::string_view type() const override { return "constant"; }
-
- private:
-  control::Command cmd_;
-};
+using formation::testing::Constant;
 
 RobotSetup robot_at(Pose2 pose, std::unique_ptr<control::Controller> c, std::optional<Goal> goal = std::nullopt) {
   RobotSetup r;
