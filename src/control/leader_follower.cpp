@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "formation/geometry/angle.hpp"
 
@@ -24,6 +25,16 @@ PolarState polar_rates(const PolarState& s, double v_f, double omega_f, double v
   return {-v_f * std::cos(s.alpha) - v_l * std::cos(s.psi), lateral - omega_f, lateral - omega_l};
 }
 
+namespace {
+// One scale for both components, so the command keeps its direction in
+// (v, omega) at the drive limits.
+Command saturate(Command c, const LeaderFollowerParams& p) {
+  const double scale = std::min(
+      {1.0, p.v_max / std::max(std::abs(c.v), 1e-12), p.omega_max / std::max(std::abs(c.omega), 1e-12)});
+  return {c.v * scale, c.omega * scale};
+}
+}  // namespace
+
 Command follower_command(const PolarState& s, double rho_d, double alpha_d, double v_l, double omega_l,
                          const LeaderFollowerParams& p) {
   (void)omega_l;  // eq. 4.112: rho and alpha do not depend on the leader's turn rate
@@ -37,10 +48,105 @@ Command follower_command(const PolarState& s, double rho_d, double alpha_d, doub
   const double v = (p.k * e_rho - v_l * std::cos(s.psi)) / cos_a;
   const double omega = (std::sin(s.alpha) / cos_a) * (p.k * e_rho - v_l * std::cos(s.psi)) / rho +
                        v_l * std::sin(s.psi) / rho + p.k * e_alpha;
-  // One scale for both, so the command keeps its direction at the limits.
-  const double scale =
-      std::min({1.0, p.v_max / std::max(std::abs(v), 1e-12), p.omega_max / std::max(std::abs(omega), 1e-12)});
-  return {v * scale, omega * scale};
+  return saturate({v, omega}, p);
+}
+
+Command pd_follower_command(const PolarState& s, double rho_d, double alpha_d, double v_l,
+                            const LeaderFollowerParams& p) {
+  const double c = std::cos(s.alpha);
+  const double cos_a = c >= 0.0 ? std::max(c, p.min_cos_alpha) : std::min(c, -p.min_cos_alpha);
+  const double tan_a = std::sin(s.alpha) / cos_a;
+  const double rho = std::max(s.rho, p.min_rho);
+  const double e_rho = s.rho - rho_d;
+  const double e_alpha = wrap_angle(s.alpha - alpha_d);
+  // Appendix J, FollowerVelocity and FollowerAngVelocity; k_d < 1 keeps the
+  // first denominator at least 1 - k_d.
+  const double v = p.k_p / (1.0 + p.k_d * c) * e_rho - std::cos(s.psi) / cos_a * v_l;
+  const double omega = p.k_p * tan_a / rho * e_rho + p.k_p / (1.0 + p.k_d) * e_alpha +
+                       (1.0 + p.k_d) * (-std::cos(s.psi) * tan_a + std::sin(s.psi)) / rho * v_l;
+  return saturate({v, omega}, p);
+}
+
+geometry::Vec2 desired_position(const geometry::Pose2& reference, double rho_d, double alpha_d) {
+  return reference.position - rho_d * geometry::unit(reference.theta + alpha_d);
+}
+
+namespace {
+// Readings this far off the nose are in the way of forward motion, and
+// this far off the tail in the way of reversing [rad].
+constexpr double kWayHalfAngleRad = 50.0 * geometry::kPi / 180.0;
+
+VelocityPotentialParams avoidance_params(VelocityPotentialParams vp, const LeaderFollowerParams& p) {
+  // The follower's own limits and reach: the navigator it blends in sees
+  // only what is nearer than avoid_radius, and brakes as the follower does.
+  vp.v_max = p.v_max;
+  vp.omega_max = p.omega_max;
+  vp.obstacle_radius = p.avoid_radius;
+  vp.brake_distance = p.stop_distance;
+  return vp;
+}
+}  // namespace
+
+FormationFollower::FormationFollower(const LeaderFollowerParams& p, const VelocityPotentialParams& avoidance)
+    : p_(p), avoid_(avoidance_params(avoidance, p)) {}
+
+Command FormationFollower::decide(const Observation& obs) {
+  if (!obs.formation) return {};
+  const FormationTarget& f = *obs.formation;
+  const PolarState s = polar_state(obs.pose, f.reference_pose);
+  // alpha_d is the bearing with both robots heading the same way; while
+  // their headings differ (a turning leader) the slot is where the follower
+  // sees the leader at alpha_d + (theta_L - theta_F), so the law holds the
+  // slot in the leader's frame, not rotated with the follower's heading.
+  const double alpha_d =
+      p_.leader_frame ? wrap_angle(f.alpha_d + f.reference_pose.theta - obs.pose.theta) : f.alpha_d;
+  const Command track = p_.pd ? pd_follower_command(s, f.rho_d, alpha_d, f.reference_v, p_)
+                              : follower_command(s, f.rho_d, alpha_d, f.reference_v, f.reference_omega, p_);
+  // The avoidance navigator heads for the slot too, around what is near;
+  // it runs every period so its turn commitment follows the robot.
+  to_slot_ = obs;
+  to_slot_.formation.reset();
+  to_slot_.goal = desired_position(f.reference_pose, f.rho_d, f.alpha_d);
+  const Command avoid = avoid_.decide(to_slot_);
+  const int k = nearest_obstacle(obs, p_.avoid_radius, geometry::deg_to_rad(avoid_.params().view_half_angle_deg));
+  double beta = 0.0;
+  if (k >= 0) {
+    const double d = obs.ranges[static_cast<std::size_t>(k)].range_m;
+    beta = std::clamp((p_.avoid_radius - d) / std::max(p_.avoid_radius - p_.avoid_full, 1e-9), 0.0, 1.0);
+  }
+  Command c{(1.0 - beta) * track.v + beta * avoid.v, (1.0 - beta) * track.omega + beta * avoid.omega};
+  // Brake for what is in the way: a hit inside the lane the footprint
+  // sweeps ahead (or behind), plus stop_distance, leaves that much room.
+  const double lane = obs.radius_m + p_.stop_distance;
+  double ahead = std::numeric_limits<double>::infinity();
+  double behind = ahead;
+  for (const RangeObservation& r : obs.ranges) {
+    if (!r.hit) continue;
+    const geometry::Vec2 h = r.mount + r.range_m * geometry::unit(r.bearing_rad);
+    // Outside the lane a hit is one sample of something that may cross it
+    // between the rays (a wall met at a slant): keep its distance as room.
+    const double room = std::abs(h.y) < lane ? std::abs(h.x) - std::sqrt(lane * lane - h.y * h.y) : norm(h) - lane;
+    (h.x >= 0.0 ? ahead : behind) = std::min(h.x >= 0.0 ? ahead : behind, std::max(room, 0.0));
+  }
+  // Teammates' footprints, from their communicated poses: seen or not
+  // by the sensors (which have blind sectors), they are in the lane or not.
+  for (const geometry::Circle& m : obs.teammates) {
+    const geometry::Vec2 h = rotate(m.center - obs.pose.position, -obs.pose.theta);
+    const double reach = lane + m.radius;
+    if (std::abs(h.y) >= reach) continue;
+    const double room = std::abs(h.x) - std::sqrt(reach * reach - h.y * h.y);
+    (h.x >= 0.0 ? ahead : behind) = std::min(h.x >= 0.0 ? ahead : behind, std::max(room, 0.0));
+  }
+  const double v_law = c.v;
+  c.v = std::clamp(c.v, -behind / p_.brake_time, ahead / p_.brake_time);
+  // Blocked while the reference is behind (backing toward it, as eq.
+  // 4.112 does for a follower facing away): turn on the spot toward it
+  // instead, the discontinuous move Brockett's theorem calls for.
+  if (std::abs(c.v) < 0.5 * std::abs(v_law) && std::cos(s.alpha) < 0.0) {
+    c.v = 0.0;
+    c.omega = std::copysign(p_.omega_max, s.alpha);
+  }
+  return c;
 }
 
 }  // namespace formation::control

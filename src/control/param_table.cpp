@@ -10,6 +10,7 @@ namespace {
 constexpr double kInf = 1e6;
 using VP = VelocityPotentialParams;
 using AP = ApfParams;
+using LF = LeaderFollowerParams;
 
 const std::array<ParamField<VP>, 16> kVelocityPotential{{
     {"v_max", "m/s", "v_max: speed of the attractive flow and the speed limit (eq. 4.57)", &VP::v_max, 0, kInf, true},
@@ -48,8 +49,29 @@ const std::array<ParamField<AP>, 7> kApf{{
     {"k_v", "s", "speed per unit force: v = min(v_max, k_v |F|)", &AP::k_v, 0, kInf, true},
     {"k_omega", "1/s", "turn rate per radian of heading error", &AP::k_omega, 0, kInf, true},
 }};
+
+const std::array<ParamField<LF>, 12> kFollower{{
+    {"k", "1/s", "k: rho and alpha errors decay as exp(-k t) (eq. 4.105-4.106)", &LF::k, 0, kInf, true},
+    {"v_max", "m/s", "follower speed limit (above the leader's, so it can catch up)", &LF::v_max, 0, kInf, true},
+    {"omega_max", "rad/s", "follower turn-rate limit", &LF::omega_max, 0, kInf, true},
+    {"min_cos_alpha", "", "|cos(alpha)| floor in eq. 4.112 (singular with the leader abeam)", &LF::min_cos_alpha, 0,
+     1, true},
+    {"min_rho", "m", "rho floor where eq. 4.112 divides by it", &LF::min_rho, 0, kInf, true},
+    {"pd", "bool", "use the experimental PD law of appendix J (k_p, k_d) instead of eq. 4.112", &LF::pd},
+    {"k_p", "1/s", "K_p of the PD law (appendix J)", &LF::k_p, 0, kInf, true},
+    {"k_d", "", "K_d of the PD law (appendix J); below 1", &LF::k_d, 0, 0.99, false},
+    {"avoid_radius", "m", "readings nearer than this blend in velocity-potential avoidance", &LF::avoid_radius, 0,
+     kInf, true},
+    {"avoid_full", "m", "at or below this range the command is the avoidance alone", &LF::avoid_full, 0, kInf,
+     false},
+    {"stop_distance", "m", "never drive nearer than this to a reading in the way", &LF::stop_distance, 0, kInf,
+     false},
+    {"brake_time", "s", "speed toward a reading in the way is at most (range - stop_distance) / this",
+     &LF::brake_time, 0, kInf, true},
+}};
 }  // namespace
 
+std::span<const ParamField<LeaderFollowerParams>> leader_follower_fields() { return kFollower; }
 std::span<const ParamField<VelocityPotentialParams>> velocity_potential_fields() { return kVelocityPotential; }
 std::span<const ParamField<ApfParams>> apf_fields() { return kApf; }
 

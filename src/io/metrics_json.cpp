@@ -11,6 +11,35 @@ namespace {
 nlohmann::json optional_number(const std::optional<double>& v) {
   return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
 }
+
+nlohmann::json angle_deg(const formation::ShapeState& s) {
+  return s.kind == formation::ShapeKind::v ? nlohmann::json(s.angle_rad * 180.0 / geometry::kPi)
+                                           : nlohmann::json(nullptr);
+}
+
+nlohmann::json formation_json(const formation::Team& team, const sim::FormationMetrics& m) {
+  nlohmann::json f;
+  const formation::FormationParams& p = team.params();
+  f["shape"] = std::string(to_string(p.shape));
+  f["reference"] = p.reference == formation::Reference::leader ? "leader" : "predecessor";
+  f["leader"] = team.leader();
+  f["settle_time"] = p.settle_time_s;
+  f["rms_error"] = m.rms_error_m();
+  f["max_error"] = m.max_error_m;
+  f["final_error"] = m.final_error_m;
+  f["error_samples"] = m.samples;
+  nlohmann::json events = nlohmann::json::array();
+  for (const formation::Reconfiguration& e : team.reconfigurations()) {
+    events.push_back({{"time", e.time_s},
+                      {"from", std::string(to_string(e.from.kind))},
+                      {"to", std::string(to_string(e.to.kind))},
+                      {"from_angle_deg", angle_deg(e.from)},
+                      {"to_angle_deg", angle_deg(e.to)},
+                      {"why", e.why}});
+  }
+  f["reconfigurations"] = std::move(events);
+  return f;
+}
 }  // namespace
 
 std::string write_metrics_json(const sim::Simulation& sim, const std::string& scenario_name, double wall_time_s,
@@ -56,6 +85,7 @@ std::string write_metrics_json(const sim::Simulation& sim, const std::string& sc
     robots.push_back(std::move(rj));
   }
   j["robots"] = std::move(robots);
+  if (const formation::Team* team = sim.team(); team && m.formation) j["formation"] = formation_json(*team, *m.formation);
   std::ofstream out(path);
   if (!out) return fmt::format("cannot write '{}'", path);
   // Names are checked UTF-8 at load; replace keeps a stray byte from costing the whole file.

@@ -464,8 +464,9 @@ class Loader {
     if (root["goal"]) s.goal = r_.goal(root["goal"], "goal");
     read_controller(root["controller"], s);
     if (root["formation"]) read_formation(root["formation"], s);
+    if (s.controller.type == "leader_follower" && !root["formation"]) formation_node_ = root;
     read_robots(root["robots"], s);
-    resolve_leader(s);
+    if (r_.diagnostics().empty()) resolve_leader(s, root["robots"]);
     return s;
   }
 
@@ -489,6 +490,7 @@ class Loader {
                            kMaxTicks));
     }
     if (n["stop"]) {
+      stop_given_ = true;
       if (auto v = r_.choice(n["stop"], "sim.stop", {"all_arrived", "first_arrived", "leader_arrived", "max_time"})) {
         s.sim.stop = *v == "all_arrived"      ? sim::StopCondition::all_arrived
                      : *v == "first_arrived"  ? sim::StopCondition::first_arrived
@@ -578,13 +580,15 @@ class Loader {
 
   void read_controller(const YAML::Node& n, Scenario& s) {
     if (!n) return;
-    if (!r_.expect_map(n, "controller", {"type", "params"})) return;
+    if (!r_.expect_map(n, "controller", {"type", "params", "follower"})) return;
     if (n["type"]) {
       if (auto t = r_.choice(n["type"], "controller.type",
                              {"velocity_potential", "apf", "leader_follower", "self_organizing"})) {
-        if (*t == "leader_follower" || *t == "self_organizing") {
+        if (*t == "self_organizing") {
           r_.error(n["type"], "controller.type",
-                   fmt::format("'{}' is not available in this version (velocity_potential and apf are)", *t));
+                   fmt::format("'{}' is not available in this version (velocity_potential, apf and "
+                               "leader_follower are)",
+                               *t));
         }
         s.controller.type = *t;
       }
@@ -598,28 +602,49 @@ class Loader {
                   "velocity_potential", s.controller.velocity_potential);
       }
     }
+    if (const YAML::Node f = n["follower"]) {
+      if (s.controller.type != "leader_follower") {
+        r_.warn(f, "controller.follower", "follower parameters are for type leader_follower; ignored");
+      } else {
+        r_.params(f, "controller.follower", control::leader_follower_fields(),
+                  std::span<const control::ParamField<control::LeaderFollowerParams>>(), "leader_follower",
+                  s.controller.follower);
+        const control::LeaderFollowerParams& lf = s.controller.follower;
+        if (lf.avoid_full >= lf.avoid_radius) {
+          r_.error(f, "controller.follower",
+                   fmt::format("avoid_full ({} m) must be below avoid_radius ({} m)", lf.avoid_full, lf.avoid_radius));
+        }
+      }
+    }
+    // A formation runs until its leader arrives, unless told otherwise.
+    if (s.controller.type == "leader_follower" && !stop_given_) s.sim.stop = sim::StopCondition::leader_arrived;
   }
 
   void read_formation(const YAML::Node& n, Scenario& s) {
     if (!r_.expect_map(n, "formation",
-                       {"leader", "shape", "spacing", "angle_deg", "slots", "reconfigure", "leader_motion"})) {
+                       {"leader", "shape", "spacing", "angle_deg", "slots", "reference", "reconfigure",
+                        "min_angle_deg", "reopen_distance", "settle_time", "leader_motion"})) {
       return;
     }
     FormationSpec f;
+    formation::FormationParams& p = f.params;
     if (n["leader"]) {
       if (auto v = r_.string(n["leader"], "formation.leader")) f.leader = *v;
       leader_node_ = n["leader"];
     }
     if (n["shape"]) {
-      if (auto v = r_.choice(n["shape"], "formation.shape", {"platoon", "v", "custom"})) f.shape = *v;
+      if (auto v = r_.choice(n["shape"], "formation.shape", {"platoon", "v", "custom"})) {
+        p.shape = *v == "platoon" ? formation::ShapeKind::platoon
+                  : *v == "v"     ? formation::ShapeKind::v
+                                  : formation::ShapeKind::custom;
+      }
     }
     if (n["spacing"]) {
-      if (auto v = r_.number(n["spacing"], "formation.spacing", 0.0, 1e6, true, "> 0 (metres)")) f.spacing_m = *v;
+      if (auto v = r_.number(n["spacing"], "formation.spacing", 0.0, 1e6, true, "> 0 (metres)")) p.spacing_m = *v;
     }
     if (n["angle_deg"]) {
-      if (auto v =
-              r_.number(n["angle_deg"], "formation.angle_deg", -180.0, 180.0, false, "within [-180, 180] degrees")) {
-        f.angle_deg = *v;
+      if (auto v = r_.number(n["angle_deg"], "formation.angle_deg", 0.0, 89.0, false, "within [0, 89] degrees")) {
+        p.angle_rad = geometry::deg_to_rad(*v);
       }
     }
     if (const YAML::Node sl = n["slots"]) {
@@ -627,23 +652,55 @@ class Loader {
         r_.error(sl, "formation.slots", "expected a list of [rho_d, alpha_d_deg]");
       } else {
         for (std::size_t i = 0; i < sl.size(); ++i) {
-          if (auto v = r_.numbers(sl[i], "formation.slots." + std::to_string(i), 2, "[rho_d m, alpha_d deg]")) {
-            f.slots.emplace_back((*v)[0], (*v)[1]);
+          const std::string path = "formation.slots." + std::to_string(i);
+          if (auto v = r_.numbers(sl[i], path, 2, "[rho_d m, alpha_d deg]")) {
+            if (!((*v)[0] > 0.0) || std::abs((*v)[1]) > 180.0) {
+              r_.error(sl[i], path, "rho_d must be > 0 (metres) and alpha_d within [-180, 180] degrees");
+              continue;
+            }
+            p.custom.push_back({(*v)[0], geometry::deg_to_rad((*v)[1])});
           }
         }
       }
+      if (p.shape != formation::ShapeKind::custom) r_.warn(sl, "formation.slots", "slots are for shape custom; ignored");
+    }
+    if (n["reference"]) {
+      if (auto v = r_.choice(n["reference"], "formation.reference", {"leader", "predecessor"})) {
+        p.reference = *v == "leader" ? formation::Reference::leader : formation::Reference::predecessor;
+      }
     }
     if (n["reconfigure"]) {
-      if (auto v = r_.boolean(n["reconfigure"], "formation.reconfigure")) f.reconfigure = *v;
+      if (auto v = r_.boolean(n["reconfigure"], "formation.reconfigure")) p.reconfigure = *v;
+    }
+    if (n["min_angle_deg"]) {
+      if (auto v = r_.number(n["min_angle_deg"], "formation.min_angle_deg", 0.0, 89.0, false,
+                             "within [0, 89] degrees")) {
+        p.min_angle_rad = geometry::deg_to_rad(*v);
+      }
+    }
+    if (n["reopen_distance"]) {
+      if (auto v = r_.number(n["reopen_distance"], "formation.reopen_distance", 0.0, 1e6, false,
+                             ">= 0 (metres; 0: the team's depth)")) {
+        p.reopen_distance_m = *v;
+      }
+    }
+    if (n["settle_time"]) {
+      if (auto v = r_.number(n["settle_time"], "formation.settle_time", 0.0, 1e7, false, ">= 0 (seconds)")) {
+        p.settle_time_s = *v;
+      }
     }
     if (const YAML::Node lm = n["leader_motion"]) {
       if (r_.expect_map(lm, "formation.leader_motion", {"v", "omega_deg"})) {
-        auto v = lm["v"] ? r_.number(lm["v"], "formation.leader_motion.v") : std::optional<double>(0.0);
-        auto w = lm["omega_deg"] ? r_.number(lm["omega_deg"], "formation.leader_motion.omega_deg")
+        auto v = lm["v"] ? r_.number(lm["v"], "formation.leader_motion.v", -10.0, 10.0, false,
+                                     "within [-10, 10] (m/s)")
+                         : std::optional<double>(0.0);
+        auto w = lm["omega_deg"] ? r_.number(lm["omega_deg"], "formation.leader_motion.omega_deg", -3600.0, 3600.0,
+                                             false, "within [-3600, 3600] (deg/s)")
                                  : std::optional<double>(0.0);
-        if (v && w) f.leader_motion = std::make_pair(*v, *w);
+        if (v && w) f.leader_motion = control::Command{*v, geometry::deg_to_rad(*w)};
       }
     }
+    formation_node_ = n;
     s.formation = f;
   }
 
@@ -819,26 +876,53 @@ class Loader {
     }
   }
 
-  // The leader by name, or by id when no robot has that name.
-  void resolve_leader(Scenario& s) {
-    if (!s.formation || s.formation->leader.empty()) return;
-    const std::string& want = s.formation->leader;
-    for (std::size_t id = 0; id < s.robots.size(); ++id) {
-      if (s.robots[id].name == want) {
-        s.sim.leader = id;
+  // The leader by name, or by id when no robot has that name; then what a
+  // formation needs of the robots.
+  void resolve_leader(Scenario& s, const YAML::Node& robots) {
+    const bool lf = s.controller.type == "leader_follower";
+    if (s.formation && !lf) {
+      r_.warn(formation_node_, "formation", "a formation runs with controller.type leader_follower; ignored");
+      return;
+    }
+    if (!lf) return;
+    if (!s.formation) s.formation = FormationSpec{};
+    if (!s.formation->leader.empty()) {
+      const std::string& want = s.formation->leader;
+      const auto named = std::find_if(s.robots.begin(), s.robots.end(), [&](const RobotSpec& r) { return r.name == want; });
+      if (named != s.robots.end()) {
+        s.sim.leader = static_cast<std::size_t>(named - s.robots.begin());
+      } else if (is_index(want) && std::stoul(want) < s.robots.size()) {
+        s.sim.leader = std::stoul(want);
+      } else {
+        r_.error(leader_node_, "formation.leader", fmt::format("no robot is named '{}' (nor has that id)", want));
         return;
       }
     }
-    if (is_index(want) && std::stoul(want) < s.robots.size()) {
-      s.sim.leader = std::stoul(want);
+    if (s.robots.empty()) return;  // already reported
+    if (s.robots.size() < 2) {
+      r_.error(robots, "robots", "a formation needs a leader and at least one follower");
       return;
     }
-    r_.error(leader_node_, "formation.leader", fmt::format("no robot is named '{}' (nor has that id)", want));
+    const formation::FormationParams& p = s.formation->params;
+    const std::size_t followers = s.robots.size() - 1;
+    if (p.shape == formation::ShapeKind::custom && p.custom.size() < followers) {
+      r_.error(formation_node_ && formation_node_["slots"] ? formation_node_["slots"] : formation_node_,
+               "formation.slots",
+               fmt::format("shape custom needs a slot per follower: {} followers, {} slots", followers,
+                           p.custom.size()));
+    }
+    if (!s.formation->leader_motion && !s.robots[s.sim.leader].goal) {
+      r_.error(robots, "robots",
+               fmt::format("the leader '{}' navigates and needs a goal (or give formation.leader_motion)",
+                           s.robots[s.sim.leader].name));
+    }
   }
 
   fs::path file_;
   Reader r_;
   YAML::Node leader_node_;
+  YAML::Node formation_node_;
+  bool stop_given_ = false;
 };
 
 // The document as run, overrides applied, with the map image made absolute
@@ -901,14 +985,29 @@ std::unique_ptr<sim::Simulation> make_simulation(const Scenario& s) {
     for (robot::RangeSensorSpec& sensor : setup.model.sensors) sensor.noise_sd_m = r.range_noise_sd_m;
     setup.pose = r.pose;
     setup.goal = r.goal;
-    if (s.controller.type == "apf") {
+    const std::size_t id = robots.size();
+    if (s.controller.type == "leader_follower" && s.formation) {
+      const bool leader = id == s.sim.leader;
+      setup.role = leader ? "leader" : "follower";
+      if (!leader) {
+        setup.controller =
+            std::make_unique<control::FormationFollower>(s.controller.follower, s.controller.velocity_potential);
+      } else if (s.formation->leader_motion) {
+        setup.controller =
+            std::make_unique<control::PrescribedMotion>(s.formation->leader_motion->v, s.formation->leader_motion->omega);
+      } else {
+        setup.controller = std::make_unique<control::VelocityPotential>(s.controller.velocity_potential);
+      }
+    } else if (s.controller.type == "apf") {
       setup.controller = std::make_unique<control::Apf>(s.controller.apf);
     } else {
       setup.controller = std::make_unique<control::VelocityPotential>(s.controller.velocity_potential);
     }
     robots.push_back(std::move(setup));
   }
-  return std::make_unique<sim::Simulation>(s.make_world(), std::move(robots), s.sim);
+  sim::SimConfig config = s.sim;
+  if (s.controller.type == "leader_follower" && s.formation) config.formation = s.formation->params;
+  return std::make_unique<sim::Simulation>(s.make_world(), std::move(robots), config);
 }
 
 fs::path bundled_dir() {

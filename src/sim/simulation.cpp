@@ -12,6 +12,11 @@ using geometry::Circle;
 using geometry::Pose2;
 using geometry::Vec2;
 
+namespace {
+// A leader's reading this near a follower's footprint is taken as a hit on it [m].
+constexpr double kMemberHitMargin = 0.05;
+}  // namespace
+
 std::string_view to_string(StopCondition s) {
   switch (s) {
     case StopCondition::all_arrived:
@@ -44,6 +49,7 @@ Simulation::Simulation(world::World world, std::vector<RobotSetup> robots, const
     offset += r.model.sensors.size();
     control::Observation obs;
     obs.dt_s = config_.dt_s;
+    obs.radius_m = r.model.radius_m;
     for (const auto& s : r.model.sensors) {
       obs.ranges.push_back({s.mount.position, s.mount.theta, s.max_range_m, s.max_range_m, false});
     }
@@ -61,11 +67,20 @@ Simulation::Simulation(world::World world, std::vector<RobotSetup> robots, const
   obstacle_contact_.assign(n, 0);
   robot_contact_.assign(n, 0);
   metrics_.robots.assign(n, {});
+  if (config_.formation && config_.leader < n) {
+    std::vector<std::size_t> followers;
+    for (std::size_t id = 0; id < n; ++id)
+      if (id != config_.leader) followers.push_back(id);
+    team_.emplace(*config_.formation, config_.leader, std::move(followers), poses_);
+    leader_hits_.reserve(static_[config_.leader].model.sensors.size());
+    metrics_.formation.emplace();
+  }
   measure();
   update_stop();
 }
 
 std::string_view Simulation::controller_type() const {
+  if (team_) return "leader_follower";
   for (const Static& s : static_) {
     if (s.controller) return s.controller->type();
   }
@@ -79,23 +94,28 @@ std::span<const sensing::RangeReading> Simulation::readings(std::size_t id) cons
 
 void Simulation::step() {
   assert(!done());
-  sense_and_decide();
+  sense();
+  reshape();
+  decide();
   act();
   ++tick_;
   measure();
   update_stop();
 }
 
-void Simulation::sense_and_decide() {
+bool Simulation::active(std::size_t id) const {
+  // An arrived robot stops, unless it is a follower: the formation goes on.
+  const bool follower = team_ && id != team_->leader();
+  return static_[id].controller && (follower || !metrics_.robots[id].arrived);
+}
+
+void Simulation::sense() {
   // Every robot senses the same snapshot: discs_ holds the poses at the step's start.
   for (std::size_t id = 0; id < poses_.size(); ++id) discs_[id].center = poses_[id].position;
   const sensing::RobotDiscs others{discs_, 0};
   for (std::size_t id = 0; id < poses_.size(); ++id) {
-    Static& s = static_[id];
-    if (!s.controller || metrics_.robots[id].arrived) {
-      commands_[id] = {};
-      continue;
-    }
+    if (!active(id)) continue;
+    const Static& s = static_[id];
     const auto out = std::span<sensing::RangeReading>(readings_).subspan(reading_offset_[id], s.model.sensors.size());
     rays_cast_ += sensing::read_sensors(world_, {others.discs, id}, poses_[id], s.model, noise_[id], out);
     control::Observation& obs = observations_[id];
@@ -105,7 +125,51 @@ void Simulation::sense_and_decide() {
       obs.ranges[k].range_m = out[k].range_m;
       obs.ranges[k].hit = out[k].hit;
     }
-    const control::Command c = s.controller->decide(obs);
+  }
+}
+
+void Simulation::reshape() {
+  if (!team_) return;
+  // The leader's hit points in its own frame: it measures the corridor
+  // across its heading (section 9.2, without the thesis' world-y fault).
+  const std::size_t leader = team_->leader();
+  // Hits on its own followers, whose poses it is told, are not terrain.
+  const Pose2& lp = poses_[leader];
+  leader_hits_.clear();
+  for (const control::RangeObservation& r : observations_[leader].ranges) {
+    if (!r.hit) continue;
+    const Vec2 local = r.mount + r.range_m * geometry::unit(r.bearing_rad);
+    const Vec2 world = lp.position + rotate(local, lp.theta);
+    const bool on_member = std::any_of(team_->followers().begin(), team_->followers().end(), [&](std::size_t id) {
+      const double reach = static_[id].model.radius_m + kMemberHitMargin;
+      return norm2(world - poses_[id].position) <= reach * reach;
+    });
+    if (!on_member) leader_hits_.push_back(local);
+  }
+  team_->update(time(), metrics_.robots[leader].path_length_m, leader_hits_);
+  for (std::size_t id : team_->followers()) {
+    // Every member's pose is shared with the followers, as the thesis'
+    // central controller knew them all.
+    std::vector<Circle>& mates = observations_[id].teammates;
+    mates.clear();
+    mates.push_back({poses_[leader].position, static_[leader].model.radius_m});
+    for (std::size_t other : team_->followers()) {
+      if (other != id) mates.push_back({poses_[other].position, static_[other].model.radius_m});
+    }
+    const formation::FollowerTarget t = team_->target(id);
+    observations_[id].formation = control::FormationTarget{poses_[t.reference], executed_[t.reference].v,
+                                                           executed_[t.reference].omega, t.rho_d_m, t.alpha_d_rad};
+  }
+}
+
+void Simulation::decide() {
+  for (std::size_t id = 0; id < poses_.size(); ++id) {
+    if (!active(id)) {
+      commands_[id] = {};
+      continue;
+    }
+    const Static& s = static_[id];
+    const control::Command c = s.controller->decide(observations_[id]);
     const bool finite = std::isfinite(c.v) && std::isfinite(c.omega);
     assert(finite);
     commands_[id] =
@@ -176,6 +240,19 @@ void Simulation::act() {
 
 void Simulation::measure() {
   const double t = time();
+  if (team_) {
+    FormationMetrics& f = *metrics_.formation;
+    const bool settled = t >= team_->params().settle_time_s - 1e-9;
+    f.final_error_m = 0.0;
+    for (std::size_t id : team_->followers()) {
+      const double e = distance(poses_[id].position, team_->slot_point(id, poses_));
+      f.final_error_m = std::max(f.final_error_m, e);
+      if (!settled) continue;
+      f.sum_squared_error_m2 += e * e;
+      ++f.samples;
+      f.max_error_m = std::max(f.max_error_m, e);
+    }
+  }
   const world::World& w = world_;
   const bool has_geometry = !w.polygons().empty() || !w.circles().empty() || w.bounds() || w.map();
   const geometry::Rect ext = w.extent();
@@ -207,6 +284,10 @@ void Simulation::measure() {
         metrics_.min_robot_separation_m = sep;
     }
   }
+}
+
+double FormationMetrics::rms_error_m() const {
+  return samples > 0 ? std::sqrt(sum_squared_error_m2 / static_cast<double>(samples)) : 0.0;
 }
 
 void Simulation::update_stop() {

@@ -18,7 +18,7 @@ namespace {
 constexpr double kTol = 1e-9;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-using formation::testing::random_star;
+using ::formation::testing::random_star;
 
 // Where the full line of the ray crosses segment ab, solved by Cramer's rule
 // in the test: t along the ray (any sign), u along the segment.

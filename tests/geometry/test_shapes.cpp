@@ -19,7 +19,7 @@ constexpr double kTol = 1e-9;
 // comparison: the two crossing counts may then disagree by rounding alone.
 constexpr double kBoundaryMargin = 1e-7;
 
-using formation::testing::random_star;
+using ::formation::testing::random_star;
 
 // Distance from p to segment ab, written out independently of the library.
 double brute_segment_distance(Vec2 a, Vec2 b, Vec2 p) {

@@ -23,13 +23,13 @@ extern "C" const char* __lsan_default_suppressions() { return "leak:libfontconfi
 namespace formation::render {
 namespace {
 
-using formation::testing::Rgb8;
+using ::formation::testing::Rgb8;
 
 using geometry::Pose2;
 using geometry::Rect;
 using geometry::Vec2;
 
-using Png = formation::testing::PngImage;
+using Png = ::formation::testing::PngImage;
 
 // Colour classes, wide enough that antialiasing and palette tweaks pass.
 bool is_white(Rgb8 c) { return c.r >= 245 && c.g >= 245 && c.b >= 245; }

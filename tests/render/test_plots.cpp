@@ -24,7 +24,7 @@
 namespace formation::render {
 namespace {
 
-using formation::testing::Rgb8;
+using ::formation::testing::Rgb8;
 
 using geometry::Pose2;
 using geometry::Vec2;
@@ -41,7 +41,7 @@ bool is_first_series_colour(Rgb8 c) {
 bool is_white(Rgb8 c) { return c.r >= 250 && c.g >= 250 && c.b >= 250; }
 bool is_light(Rgb8 c) { return c.r >= 215 && c.g >= 215 && c.b >= 215; }
 
-using formation::testing::PngImage;
+using ::formation::testing::PngImage;
 
 std::string temp_path(const std::string& name) { return (std::filesystem::path(::testing::TempDir()) / name).string(); }
 
@@ -344,7 +344,7 @@ TEST(render_plots, WritingWhereNoFileCanBeMadeNamesThePath) {
   EXPECT_NE(size_err.find("plots_tiny.png"), std::string::npos) << size_err;
 }
 
-using formation::testing::Constant;
+using ::formation::testing::Constant;
 
 sim::RobotSetup constant_robot(const std::string& name, Pose2 pose, double v, double omega,
                                std::optional<sim::Goal> goal) {

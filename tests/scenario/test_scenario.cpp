@@ -776,14 +776,14 @@ std::vector<Diagnostic> errors_of(const std::string& path, const std::vector<Ove
 }
 
 TEST(Loader, TheFormationLeaderIsResolvedByNameOrId) {
-  const std::string p = temp_scenario("leader", std::string(kOneRobot) + "formation: {leader: b}\n");
+  const std::string p = temp_scenario("leader", std::string(kOneRobot) + "controller: {type: leader_follower}\nformation: {leader: b}\n");
   EXPECT_EQ(load(p).sim.leader, 1u);
-  const std::string by_id = temp_scenario("leader_id", std::string(kOneRobot) + "formation: {leader: '1'}\n");
+  const std::string by_id = temp_scenario("leader_id", std::string(kOneRobot) + "controller: {type: leader_follower}\nformation: {leader: '1'}\n");
   EXPECT_EQ(load(by_id).sim.leader, 1u);
-  const std::string bad = temp_scenario("leader_bad", std::string(kOneRobot) + "formation: {leader: nosuch}\n");
+  const std::string bad = temp_scenario("leader_bad", std::string(kOneRobot) + "controller: {type: leader_follower}\nformation: {leader: nosuch}\n");
   const auto errs = errors_of(bad);
   ASSERT_EQ(errs.size(), 1u);
-  EXPECT_EQ(errs[0].line, 5);
+  EXPECT_EQ(errs[0].line, 6);
   EXPECT_NE(errs[0].message.find("nosuch"), std::string::npos);
 }
 

@@ -16,7 +16,7 @@ using geometry::Vec2;
 
 constexpr double kTol = 1e-9;
 
-using formation::testing::Constant;
+using ::formation::testing::Constant;
 
 RobotSetup robot_at(Pose2 pose, std::unique_ptr<control::Controller> c, std::optional<Goal> goal = std::nullopt) {
   RobotSetup r;

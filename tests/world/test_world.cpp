@@ -35,7 +35,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // A random simple polygon (tests/support/random_star.hpp), validated.
 Polygon random_star(std::mt19937_64& rng, Vec2 centre, double r_min, double r_max) {
-  std::vector<Vec2> v = formation::testing::random_star(rng, centre, r_min, r_max, 10);
+  std::vector<Vec2> v = ::formation::testing::random_star(rng, centre, r_min, r_max, 10);
   auto poly = geometry::make_polygon(std::move(v));
   EXPECT_TRUE(poly.has_value());
   return *poly;

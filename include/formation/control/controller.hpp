@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "formation/geometry/pose2.hpp"
+#include "formation/geometry/shapes.hpp"
 
 namespace formation::control {
 
@@ -18,6 +19,17 @@ struct RangeObservation {
   bool hit = false;          ///< false: nothing within max range
 };
 
+/// What a formation follower is told each period: the robot it keeps its
+/// place from (the leader, or its predecessor in the chain), as that robot
+/// communicates it, and the place to keep (thesis section 4.2).
+struct FormationTarget {
+  geometry::Pose2 reference_pose;  ///< the reference robot's pose, world frame
+  double reference_v = 0.0;        ///< its last forward speed [m/s] (v_L of eq. 4.104)
+  double reference_omega = 0.0;    ///< its last turn rate [rad/s] (omega_L)
+  double rho_d = 1.0;              ///< desired distance to it [m]; > 0
+  double alpha_d = 0.0;            ///< desired bearing of it in the follower's frame [rad]
+};
+
 /// Everything a controller may know, as plain data: the simulator fills it
 /// from its sensors, the hardware backend from its packets.
 struct Observation {
@@ -26,7 +38,11 @@ struct Observation {
   geometry::Pose2 pose;                  ///< the robot's pose in the world frame
   std::optional<geometry::Vec2> goal;    ///< goal position [m], if it has one
   double goal_tolerance_m = 0.1;         ///< arrival distance [m]
+  double radius_m = 0.19;                ///< the robot's footprint radius [m]
   std::vector<RangeObservation> ranges;  ///< one per sensor
+  std::optional<FormationTarget> formation;  ///< set for formation followers
+  /// Footprints of the teammates whose poses are communicated (world frame).
+  std::vector<geometry::Circle> teammates;
 };
 
 /// A unicycle command: forward speed [m/s] and turn rate [rad/s, CCW].

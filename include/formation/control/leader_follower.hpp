@@ -1,6 +1,7 @@
 #pragma once
 
 #include "formation/control/controller.hpp"
+#include "formation/control/velocity_potential.hpp"
 #include "formation/geometry/pose2.hpp"
 
 namespace formation::control {
@@ -22,17 +23,38 @@ PolarState polar_state(const geometry::Pose2& follower, const geometry::Pose2& l
 /// kinematic model of eq. 4.104. Precondition: rho > 0.
 PolarState polar_rates(const PolarState& s, double v_f, double omega_f, double v_l, double omega_l);
 
-/// Parameters of the follower law (eq. 4.105-4.112); defaults from the
-/// thesis' MATLAB code (appendix I: k = 1).
+/// Parameters of the formation follower: its law (eq. 4.105-4.112, or the
+/// PD variant of appendix J) and the safety layer around it. Defaults from
+/// the thesis' MATLAB code (appendix I: k = 1) and Player code (appendix J:
+/// K_p = K_d = 0.3); the safety distances are ours (docs/controllers.md).
 struct LeaderFollowerParams {
   double k = 1.0;          ///< k, the rate rho and alpha errors decay at [1/s], eq. 4.105-4.106; > 0
-  double v_max = 0.6;      ///< follower speed limit [m/s]; > 0
+  double v_max = 0.8;      ///< follower speed limit [m/s]; > 0 (above the leader's, to catch up)
   double omega_max = 1.5;  ///< follower turn-rate limit [rad/s]; > 0
   /// |cos(alpha)| is kept at least this in eq. 4.112, whose 1/cos(alpha)
   /// is singular with the leader straight abeam; > 0.
   double min_cos_alpha = 0.2;
   /// rho is kept at least this [m] where eq. 4.112 divides by it; > 0.
   double min_rho = 0.05;
+  /// Hold the slot in the leader's frame: alpha_d + (theta_L - theta_F) is
+  /// the bearing tracked, so behind a turning leader the follower keeps the
+  /// slot's place instead of lagging with its own heading (false: alpha_d
+  /// as it is, the thesis).
+  bool leader_frame = true;
+  /// Use the experimental PD law of appendix J instead of eq. 4.112.
+  bool pd = false;
+  double k_p = 0.3;  ///< K_p of appendix J [1/s]; > 0
+  double k_d = 0.3;  ///< K_d of appendix J; in [0, 1) so 1 + K_d cos(alpha) stays > 0
+  /// Readings nearer than this blend in velocity-potential avoidance [m]
+  /// (kept below the gap between neighbours in a formation); > avoid_full.
+  double avoid_radius = 0.3;
+  /// At or below this the command is the avoidance alone [m]; >= 0.
+  double avoid_full = 0.1;
+  /// The follower never drives nearer than this to what is in its way [m].
+  double stop_distance = 0.05;
+  /// Speed toward the nearest reading in the way is capped at
+  /// (range - stop_distance) / brake_time [s]; > 0.
+  double brake_time = 0.4;
 };
 
 /// The follower command of eq. 4.112 for desired (rho_d, alpha_d) and the
@@ -43,5 +65,47 @@ struct LeaderFollowerParams {
 /// follower reverses, the only smooth way to a slot behind it (Brockett).
 Command follower_command(const PolarState& s, double rho_d, double alpha_d, double v_l, double omega_l,
                          const LeaderFollowerParams& p);
+
+/// The experimental PD law of appendix J (K_p, K_d; K_d = 0 is eq. 4.112
+/// with k = K_p but v's gain term not divided by cos(alpha)), with the same
+/// guards and direction-keeping saturation as follower_command.
+Command pd_follower_command(const PolarState& s, double rho_d, double alpha_d, double v_l,
+                            const LeaderFollowerParams& p);
+
+/// Where a follower should be to see its reference robot at distance rho_d
+/// and bearing alpha_d with both heading the same way: rho_d back from the
+/// reference along theta_ref + alpha_d (the inverse of polar_state at the
+/// desired values).
+geometry::Vec2 desired_position(const geometry::Pose2& reference, double rho_d, double alpha_d);
+
+/// A formation follower: the tracking law toward its FormationTarget,
+/// blended with velocity-potential avoidance of whatever its sensors see
+/// nearer than avoid_radius (obstacles and teammates alike), and braked so
+/// it never drives into a reading in its way. Without a target it stands.
+class FormationFollower final : public Controller {
+ public:
+  FormationFollower(const LeaderFollowerParams& p, const VelocityPotentialParams& avoidance);
+  Command decide(const Observation& obs) override;
+  std::string_view type() const override { return "leader_follower"; }
+  const LeaderFollowerParams& params() const { return p_; }
+
+ private:
+  LeaderFollowerParams p_;
+  VelocityPotential avoid_;
+  Observation to_slot_;  // the observation with the slot as goal, reused each period
+};
+
+/// A prescribed leader: constant forward speed and turn rate (the thesis'
+/// straight-line and circling leaders, sections 9.1.2 and 9.1.4), until it
+/// reaches its goal if it has one.
+class PrescribedMotion final : public Controller {
+ public:
+  PrescribedMotion(double v, double omega) : cmd_{v, omega} {}
+  Command decide(const Observation&) override { return cmd_; }
+  std::string_view type() const override { return "prescribed"; }
+
+ private:
+  Command cmd_;
+};
 
 }  // namespace formation::control

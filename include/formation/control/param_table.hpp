@@ -6,6 +6,7 @@
 #include <variant>
 
 #include "formation/control/apf.hpp"
+#include "formation/control/leader_follower.hpp"
 #include "formation/control/velocity_potential.hpp"
 
 namespace formation::control {
@@ -28,5 +29,7 @@ struct ParamField {
 std::span<const ParamField<VelocityPotentialParams>> velocity_potential_fields();
 /// The keys of `controller.params` for type apf.
 std::span<const ParamField<ApfParams>> apf_fields();
+/// The keys of `controller.follower` for type leader_follower.
+std::span<const ParamField<LeaderFollowerParams>> leader_follower_fields();
 
 }  // namespace formation::control

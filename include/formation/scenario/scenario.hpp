@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "formation/control/apf.hpp"
+#include "formation/control/leader_follower.hpp"
+#include "formation/formation/team.hpp"
 #include "formation/control/velocity_potential.hpp"
 #include "formation/geometry/pose2.hpp"
 #include "formation/sim/simulation.hpp"
@@ -54,20 +56,19 @@ std::optional<Override> parse_override(const std::string& text);
 /// The controller section, with every type's parameters (defaults where unset).
 struct ControllerSpec {
   std::string type = "velocity_potential";
+  /// The navigator's: the robots' with velocity_potential, the leader's
+  /// (and the followers' avoidance) with leader_follower.
   control::VelocityPotentialParams velocity_potential;
   control::ApfParams apf;
+  /// `controller.follower`: the followers' law and safety (leader_follower).
+  control::LeaderFollowerParams follower;
 };
 
-/// The formation section (leader-follower), validated and kept for the
-/// formation layer.
+/// The formation section (leader-follower), validated.
 struct FormationSpec {
   std::string leader;  ///< robot name, or an id as text; empty: the first robot
-  std::string shape = "v";
-  double spacing_m = 0.75;
-  double angle_deg = 30.0;
-  std::vector<std::pair<double, double>> slots;  ///< [rho_d m, alpha_d deg]
-  bool reconfigure = true;
-  std::optional<std::pair<double, double>> leader_motion;  ///< v [m/s], omega [deg/s]
+  formation::FormationParams params;
+  std::optional<control::Command> leader_motion;  ///< prescribed v [m/s], omega [rad/s]
 };
 
 /// One robot, groups already expanded and placed.

@@ -15,6 +15,18 @@ struct RobotMetrics {
   std::int64_t robot_collisions = 0;     ///< contacts with other robots that began
 };
 
+/// How well the followers held their slots: a follower's error is its
+/// distance to its slot now (from its reference robot's pose), sampled
+/// every step from the formation's settle time on.
+struct FormationMetrics {
+  double sum_squared_error_m2 = 0.0;
+  std::int64_t samples = 0;
+  double max_error_m = 0.0;    ///< over followers and steps since the settle time
+  double final_error_m = 0.0;  ///< the largest follower error at the last step
+  /// Root mean square over followers and steps since the settle time; 0 before any.
+  double rms_error_m() const;
+};
+
 /// What the simulation measured of a run, updated after every step.
 struct RunMetrics {
   std::vector<RobotMetrics> robots;
@@ -26,6 +38,8 @@ struct RunMetrics {
   std::optional<double> min_obstacle_clearance_m;
   /// Least centre distance minus both radii over all pairs [m]; nullopt with one robot.
   std::optional<double> min_robot_separation_m;
+  /// Set when a formation runs.
+  std::optional<FormationMetrics> formation;
 };
 
 }  // namespace formation::sim

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "formation/control/controller.hpp"
+#include "formation/formation/team.hpp"
 #include "formation/geometry/pose2.hpp"
 #include "formation/robot/kinematics.hpp"
 #include "formation/robot/robot_model.hpp"
@@ -46,7 +47,9 @@ struct SimConfig {
   double max_time_s = 300;  ///< [s]; > 0
   StopCondition stop = StopCondition::all_arrived;
   std::uint64_t seed = 1;  ///< seeds every random stream
-  std::size_t leader = 0;  ///< robot id of the leader (for leader_arrived)
+  std::size_t leader = 0;  ///< robot id of the leader (for leader_arrived, and of the formation)
+  /// A leader-follower formation: every robot but the leader follows.
+  std::optional<formation::FormationParams> formation;
 };
 
 /// The fixed-step simulation of DESIGN.md: each step every robot senses the
@@ -55,7 +58,11 @@ struct SimConfig {
 /// and any that would overlap an obstacle, a wall or another robot is not:
 /// the robot only turns on the spot (a disc turning overlaps nothing new)
 /// and a collision event is counted when such a contact begins.
-/// Robot state is kept in arrays by id; nothing in step() allocates.
+/// With a formation, the leader's readings reshape it each step before the
+/// followers decide, and each follower is told its reference robot's pose
+/// and last twist (as communicated) and its slot. A follower that reaches a
+/// goal keeps following. Robot state is kept in arrays by id; nothing in
+/// step() allocates.
 class Simulation {
  public:
   Simulation(world::World world, std::vector<RobotSetup> robots, const SimConfig& config);
@@ -89,6 +96,9 @@ class Simulation {
   /// The last readings of robot id's sensors.
   std::span<const sensing::RangeReading> readings(std::size_t id) const;
 
+  /// The formation, if one runs.
+  const formation::Team* team() const { return team_ ? &*team_ : nullptr; }
+
   /// What has been measured so far.
   const RunMetrics& metrics() const { return metrics_; }
   /// Rays cast so far (for benchmarks).
@@ -105,7 +115,10 @@ class Simulation {
     std::optional<Goal> goal;
     std::unique_ptr<control::Controller> controller;
   };
-  void sense_and_decide();
+  void sense();
+  void reshape();
+  void decide();
+  bool active(std::size_t id) const;
   void act();
   void measure();
   void update_stop();
@@ -126,6 +139,8 @@ class Simulation {
   std::vector<std::size_t> reading_offset_;
   std::vector<sensing::RangeReading> readings_;
   std::vector<control::Observation> observations_;
+  std::optional<formation::Team> team_;
+  std::vector<geometry::Vec2> leader_hits_;
   std::vector<std::uint8_t> obstacle_contact_;
   std::vector<std::uint8_t> robot_contact_;
   RunMetrics metrics_;

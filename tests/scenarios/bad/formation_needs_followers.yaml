@@ -1,4 +1,4 @@
-# expect: 6:9: 'leader_follower' is not available in this version
+# expect: 4:3: robots: a formation needs a leader and at least one follower
 goal: {position: [5, 5]}
 robots:
   - pose: [0, 0, 0]

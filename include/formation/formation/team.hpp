@@ -1,0 +1,140 @@
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "formation/formation/shapes.hpp"
+#include "formation/geometry/angle.hpp"
+#include "formation/geometry/pose2.hpp"
+
+namespace formation::formation {
+
+enum class ShapeKind { platoon, v, custom };
+/// The scenario name of a shape.
+std::string_view to_string(ShapeKind k);
+
+/// Whom a follower keeps its place from: the leader (the thesis) or the
+/// robot ahead of it in its arm of the shape.
+enum class Reference { leader, predecessor };
+
+/// Parameters of a formation (thesis chapter 9); a scenario's `formation`
+/// section maps onto them one to one.
+struct FormationParams {
+  ShapeKind shape = ShapeKind::v;
+  double spacing_m = 0.75;                       ///< rho_d between neighbours [m] (9.1.4: 0.75 m); > 0
+  double angle_rad = geometry::deg_to_rad(30.0);  ///< alpha_d of the V [rad] (9.2.4: 30 deg); in [0, 90 deg)
+  /// custom: one slot per follower. With Reference::leader each is relative
+  /// to the leader; with predecessor, to the previous slot's robot.
+  std::vector<Slot> custom;
+  Reference reference = Reference::leader;
+  /// Adapt the shape to the corridor the leader measures (section 9.2).
+  bool reconfigure = true;
+  /// Below this V angle the team becomes a platoon [rad] (appendix I.4.5's
+  /// min_alpha). 20 deg keeps the first pair of X80s at 0.75 m spacing
+  /// 1.5 sin(20 deg) = 0.51 m apart, more than their 0.38 m diameter.
+  double min_angle_rad = geometry::deg_to_rad(20.0);
+  /// The V angle only narrows by at least this much at a time [rad], so a
+  /// width measured a little differently each step is not an event each step.
+  double angle_step_rad = geometry::deg_to_rad(5.0);
+  /// The leader's hits this far ahead of it and behind it count toward the
+  /// corridor [m] (X80 sonars reach 2.55 m).
+  double view_ahead_m = 2.0;
+  double view_behind_m = 0.5;
+  /// Hits farther than this to the side are not part of the corridor [m].
+  double view_side_m = 2.0;
+  /// The shape widens again only after the leader has travelled this far
+  /// with a wider corridor [m]; <= 0: the depth of the team in single file,
+  /// (followers) * spacing, so the last robot is clear of what narrowed it.
+  double reopen_distance_m = 0.0;
+  /// Formation errors count from this time [s]; >= 0.
+  double settle_time_s = 0.0;
+};
+
+/// The free corridor around the leader, in its own frame (x ahead, y left):
+/// the least lateral distance of the hits on each side within the window.
+struct Corridor {
+  std::optional<double> left_m;   ///< nearest hit with y >= 0, as y
+  std::optional<double> right_m;  ///< nearest hit with y < 0, as -y
+  /// Both sides seen: left + right. One: twice that side (the leader is
+  /// taken as centred). None: nullopt, open terrain.
+  std::optional<double> width() const;
+};
+
+/// The corridor from hit points in the robot's frame: those with x in
+/// [-behind, ahead] and |y| <= side count.
+Corridor measure_corridor(std::span<const geometry::Vec2> hits, double ahead_m, double behind_m, double side_m);
+
+/// A shape as it stands: a V's angle, or a platoon, or the custom slots.
+struct ShapeState {
+  ShapeKind kind = ShapeKind::v;
+  double angle_rad = 0.0;  ///< V only
+  bool operator==(const ShapeState&) const = default;
+};
+
+/// One change of shape, for metrics.json.
+struct Reconfiguration {
+  double time_s = 0.0;
+  ShapeState from;
+  ShapeState to;
+  std::string why;
+};
+
+/// What one follower is to do now: keep rho_d, alpha_d from `reference`
+/// (a robot id).
+struct FollowerTarget {
+  std::size_t reference = 0;
+  double rho_d_m = 0.0;
+  double alpha_d_rad = 0.0;
+};
+
+/// A leader and its followers: who holds which slot, the shape as the
+/// terrain allows it, and the changes of shape. Pure decisions, no sensing:
+/// the caller hands in the leader's hit points.
+class Team {
+ public:
+  /// Slots are given out nearest first from the robots' starting poses.
+  /// Precondition: followers are distinct ids < poses.size(), none the
+  /// leader; custom shapes have a slot per follower.
+  Team(const FormationParams& p, std::size_t leader, std::vector<std::size_t> followers,
+       std::span<const geometry::Pose2> poses);
+
+  /// Reconsiders the shape at time t from the leader's hit points (its own
+  /// frame) and its odometer (distance travelled so far, for reopening).
+  void update(double time_s, double leader_travel_m, std::span<const geometry::Vec2> leader_hits);
+
+  std::size_t leader() const { return leader_; }
+  const std::vector<std::size_t>& followers() const { return followers_; }
+  const FormationParams& params() const { return p_; }
+  /// The shape now.
+  const ShapeState& shape() const { return shape_; }
+  /// Follower `robot`'s target now. Precondition: it is a follower.
+  FollowerTarget target(std::size_t robot) const;
+  /// Where follower `robot` should be, given every robot's pose.
+  geometry::Vec2 slot_point(std::size_t robot, std::span<const geometry::Pose2> poses) const;
+  /// The corridor measured at the last update.
+  const Corridor& corridor() const { return corridor_; }
+  const std::vector<Reconfiguration>& reconfigurations() const { return events_; }
+
+ private:
+  ShapeState nominal() const;
+  /// The shape a corridor of this width allows, and why.
+  ShapeState fit(std::optional<double> width) const;
+  /// True when `a` is narrower than `b` (platoon narrowest).
+  static bool narrower(const ShapeState& a, const ShapeState& b);
+
+  FormationParams p_;
+  std::size_t leader_;
+  std::vector<std::size_t> followers_;
+  std::vector<std::size_t> rank_;           // by robot id: 1-based slot rank, 0 for non-members
+  std::vector<std::size_t> robot_of_rank_;  // by rank: the robot holding it (0: the leader)
+  ShapeState shape_;
+  Corridor corridor_;
+  double wider_since_m_ = -1.0;  // leader odometer when the corridor first allowed a wider shape; < 0: not
+  double custom_half_width_m_ = 0.0;
+  std::vector<Reconfiguration> events_;
+};
+
+}  // namespace formation::formation

@@ -1,0 +1,180 @@
+#include "formation/formation/team.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <limits>
+
+namespace formation::formation {
+
+using geometry::Pose2;
+using geometry::Vec2;
+
+std::string_view to_string(ShapeKind k) {
+  switch (k) {
+    case ShapeKind::platoon:
+      return "platoon";
+    case ShapeKind::v:
+      return "v";
+    case ShapeKind::custom:
+      return "custom";
+  }
+  return "custom";
+}
+
+std::optional<double> Corridor::width() const {
+  if (left_m && right_m) return *left_m + *right_m;
+  if (left_m) return 2.0 * *left_m;
+  if (right_m) return 2.0 * *right_m;
+  return std::nullopt;
+}
+
+Corridor measure_corridor(std::span<const Vec2> hits, double ahead_m, double behind_m, double side_m) {
+  Corridor c;
+  for (const Vec2& h : hits) {
+    if (h.x < -behind_m || h.x > ahead_m || std::abs(h.y) > side_m) continue;
+    // Measured across the leader's own heading, not along a world axis
+    // (the thesis' passage width was a difference of world y).
+    if (h.y >= 0.0) {
+      c.left_m = c.left_m ? std::min(*c.left_m, h.y) : h.y;
+    } else {
+      c.right_m = c.right_m ? std::min(*c.right_m, -h.y) : -h.y;
+    }
+  }
+  return c;
+}
+
+namespace {
+// A follower's slot in the leader's frame when every robot heads the same
+// way: rho back along alpha (the inverse of the polar state).
+Vec2 offset(const Slot& s) { return {-s.rho_d_m * std::cos(s.alpha_d_rad), -s.rho_d_m * std::sin(s.alpha_d_rad)}; }
+}  // namespace
+
+Team::Team(const FormationParams& p, std::size_t leader, std::vector<std::size_t> followers,
+           std::span<const Pose2> poses)
+    : p_(p), leader_(leader), followers_(std::move(followers)), rank_(poses.size(), 0) {
+  assert(leader_ < poses.size());
+  assert(p_.shape != ShapeKind::custom || p_.custom.size() >= followers_.size());
+  const std::size_t n = followers_.size();
+  // The nominal slots' places in the leader's frame, chained for custom
+  // slots kept from the predecessor.
+  std::vector<Slot> slots;
+  if (p_.shape == ShapeKind::platoon) slots = platoon_slots(n, p_.spacing_m);
+  if (p_.shape == ShapeKind::v) slots = v_slots(n, p_.spacing_m, p_.angle_rad);
+  if (p_.shape == ShapeKind::custom) {
+    Vec2 at{};
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec2 o = offset(p_.custom[i]);
+      at = p_.reference == Reference::predecessor ? at + o : o;
+      custom_half_width_m_ = std::max(custom_half_width_m_, std::abs(at.y));
+      slots.push_back({norm(at), std::atan2(-at.y, -at.x)});
+    }
+  }
+  std::vector<Vec2> starts;
+  for (std::size_t id : followers_) starts.push_back(poses[id].position);
+  const std::vector<std::size_t> slot_of = assign_slots(poses[leader_], starts, slots);
+  robot_of_rank_.assign(n + 1, leader_);
+  for (std::size_t f = 0; f < n; ++f) {
+    rank_[followers_[f]] = slot_of[f] + 1;
+    robot_of_rank_[slot_of[f] + 1] = followers_[f];
+  }
+  shape_ = nominal();
+}
+
+ShapeState Team::nominal() const { return {p_.shape, p_.shape == ShapeKind::v ? p_.angle_rad : 0.0}; }
+
+ShapeState Team::fit(std::optional<double> width) const {
+  if (!width) return nominal();
+  switch (p_.shape) {
+    case ShapeKind::platoon:
+      return nominal();
+    case ShapeKind::v: {
+      const auto a = v_angle_for_width(*width, followers_.size() + 1, p_.spacing_m, p_.angle_rad, p_.min_angle_rad);
+      return a ? ShapeState{ShapeKind::v, *a} : ShapeState{ShapeKind::platoon, 0.0};
+    }
+    case ShapeKind::custom:
+      // The V rule's margin: a quarter of the corridor per side of the shape.
+      return *width >= 4.0 * custom_half_width_m_ ? nominal() : ShapeState{ShapeKind::platoon, 0.0};
+  }
+  return nominal();
+}
+
+bool Team::narrower(const ShapeState& a, const ShapeState& b) {
+  auto extent = [](const ShapeState& s) {
+    if (s.kind == ShapeKind::platoon) return 0.0;
+    if (s.kind == ShapeKind::v) return s.angle_rad;
+    return std::numeric_limits<double>::infinity();
+  };
+  return extent(a) < extent(b);
+}
+
+void Team::update(double time_s, double leader_travel_m, std::span<const Vec2> leader_hits) {
+  corridor_ = measure_corridor(leader_hits, p_.view_ahead_m, p_.view_behind_m, p_.view_side_m);
+  if (!p_.reconfigure) return;
+  const ShapeState want = fit(corridor_.width());
+  // A change of angle smaller than a step is no change; a change of kind,
+  // or back to the nominal shape, always is.
+  const bool differs = (want.kind != shape_.kind || want == nominal())
+                           ? !(want == shape_)
+                           : std::abs(want.angle_rad - shape_.angle_rad) >= p_.angle_step_rad - 1e-12;
+  auto change = [&](std::string why) {
+    events_.push_back({time_s, shape_, want, std::move(why)});
+    shape_ = want;
+    wider_since_m_ = -1.0;
+  };
+  if (differs && narrower(want, shape_)) {
+    // Narrowing is for safety: at once.
+    const Corridor& c = corridor_;
+    std::string why = c.left_m && c.right_m ? fmt::format("passage {:.2f} m wide", *c.width())
+                      : c.left_m            ? fmt::format("obstacle {:.2f} m to the left", *c.left_m)
+                                            : fmt::format("obstacle {:.2f} m to the right", *c.right_m);
+    change(std::move(why));
+    return;
+  }
+  if (differs && narrower(shape_, want)) {
+    // Widening waits until the leader has gone far enough with room, so
+    // the whole team is past what narrowed it and a flickering reading
+    // does not open and close the shape.
+    const double reopen = p_.reopen_distance_m > 0.0 ? p_.reopen_distance_m
+                                                     : static_cast<double>(followers_.size()) * p_.spacing_m;
+    if (wider_since_m_ < 0.0) wider_since_m_ = leader_travel_m;
+    if (leader_travel_m - wider_since_m_ >= reopen) {
+      const std::optional<double> w = corridor_.width();
+      change(w ? fmt::format("corridor {:.2f} m wide for {:.2f} m", *w, reopen)
+               : fmt::format("clear for {:.2f} m", reopen));
+    }
+    return;
+  }
+  wider_since_m_ = -1.0;
+}
+
+FollowerTarget Team::target(std::size_t robot) const {
+  assert(robot < rank_.size() && rank_[robot] > 0);
+  const std::size_t r = rank_[robot];
+  const bool chained = p_.reference == Reference::predecessor;
+  auto robot_of = [&](std::size_t rank) { return robot_of_rank_[rank]; };
+  switch (shape_.kind) {
+    case ShapeKind::platoon:
+      if (chained) return {robot_of(r - 1), p_.spacing_m, 0.0};
+      return {leader_, static_cast<double>(r) * p_.spacing_m, 0.0};
+    case ShapeKind::v: {
+      const double alpha = r % 2 == 0 ? shape_.angle_rad : -shape_.angle_rad;  // appendix I.4.5
+      if (chained) return {robot_of(r > 2 ? r - 2 : 0), p_.spacing_m, alpha};
+      return {leader_, p_.spacing_m * (1.0 + static_cast<double>((r - 1) / 2)), alpha};
+    }
+    case ShapeKind::custom: {
+      const Slot& s = p_.custom[r - 1];
+      return {chained ? robot_of(r - 1) : leader_, s.rho_d_m, s.alpha_d_rad};
+    }
+  }
+  return {leader_, p_.spacing_m, 0.0};
+}
+
+Vec2 Team::slot_point(std::size_t robot, std::span<const Pose2> poses) const {
+  const FollowerTarget t = target(robot);
+  return slot_position(poses[t.reference], {t.rho_d_m, t.alpha_d_rad});
+}
+
+}  // namespace formation::formation
