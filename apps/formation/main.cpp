@@ -290,8 +290,13 @@ int params_command(const std::string& type) {
     print_fields(formation::control::velocity_potential_fields());
   } else if (type == "apf") {
     print_fields(formation::control::apf_fields());
+  } else if (type == "leader_follower") {
+    fmt::print("controller.params (the leader's navigation, and the followers' avoidance):\n");
+    print_fields(formation::control::velocity_potential_fields());
+    fmt::print("controller.follower:\n");
+    print_fields(formation::control::leader_follower_fields());
   } else {
-    throw UsageError{fmt::format("unknown controller '{}' (velocity_potential | apf)", type)};
+    throw UsageError{fmt::format("unknown controller '{}' (velocity_potential | apf | leader_follower)", type)};
   }
   return kExitOk;
 }
@@ -405,7 +410,7 @@ int main(int argc, char** argv) {
 
   std::string params_type;
   auto* params_cmd = app.add_subcommand("params", "list a controller's parameters with units and defaults");
-  params_cmd->add_option("controller", params_type, "velocity_potential | apf")->required();
+  params_cmd->add_option("controller", params_type, "velocity_potential | apf | leader_follower")->required();
 
   BenchOptions bench;
   auto* bench_cmd = app.add_subcommand("bench", "time the sense-decide-act step");

@@ -114,6 +114,26 @@ class Cli(unittest.TestCase):
         for key, default in (("v_max", "0.4"), ("omega_max", "0.5"), ("k_a", "0.8"), ("goal_radius", "1")):
             self.assertRegex(p.stdout, rf"\b{key}\s+{re.escape(default)}\b")
         self.assertEqual(formation("params", "nonsense").returncode, 2)
+        lf = formation("params", "leader_follower")
+        self.assertEqual(lf.returncode, 0)
+        for key, default in (("k", "1"), ("k_p", "0.3"), ("k_d", "0.3"), ("avoid_radius", "0.3"), ("v_max", "0.4")):
+            self.assertRegex(lf.stdout, rf"\b{key}\s+{re.escape(default)}\b")
+
+    def test_a_formation_run_reports_its_errors_and_reshaping(self):
+        with tempfile.TemporaryDirectory() as d:
+            p = formation("run", "thesis/ch9-x80-v-narrow-passage", "--out", d, "--quiet")
+            self.assertEqual(p.returncode, 0, p.stderr)
+            with open(os.path.join(d, "metrics.json")) as f:
+                m = json.load(f)
+        self.assertEqual(m["controller"], "leader_follower")
+        self.assertEqual(m["stop_reason"], "leader_arrived")
+        self.assertEqual([r["role"] for r in m["robots"]], ["leader", "follower", "follower"])
+        f = m["formation"]
+        for key in ("rms_error", "max_error", "final_error", "reconfigurations"):
+            self.assertIn(key, f)
+        self.assertGreaterEqual(f["max_error"], f["rms_error"])
+        for e in f["reconfigurations"]:
+            self.assertEqual(sorted(e), ["from", "from_angle_deg", "time", "to", "to_angle_deg", "why"])
 
     def test_bench_json(self):
         p = formation("bench", "--steps", "50", "--json")

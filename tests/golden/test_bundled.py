@@ -51,7 +51,13 @@ class Bundled(unittest.TestCase):
         for scn in self.scenarios():
             with self.subTest(scenario=os.path.relpath(scn, SRC)), tempfile.TemporaryDirectory() as out:
                 m = run(scn, out)
-                self.assertTrue(m["all_arrived"], f"stop_reason {m['stop_reason']} at t={m['sim_time']}")
+                if "formation" in m:
+                    # A formation's run ends when its leader arrives.
+                    self.assertEqual(m["stop_reason"], "leader_arrived", f"at t={m['sim_time']}")
+                    leader = m["robots"][m["formation"]["leader"]]
+                    self.assertTrue(leader["arrived"])
+                else:
+                    self.assertTrue(m["all_arrived"], f"stop_reason {m['stop_reason']} at t={m['sim_time']}")
                 self.assertEqual(m["obstacle_collisions"], 0)
                 self.assertEqual(m["robot_collisions"], 0)
                 self.assertTrue(os.path.getsize(os.path.join(out, "final.png")) > 1000)
@@ -66,6 +72,36 @@ class Bundled(unittest.TestCase):
             with self.subTest(scenario=name), tempfile.TemporaryDirectory() as out:
                 m = run(scn, out)
                 self.assertEqual({"steps": m["steps"], "state_hash": m["state_hash"]}, expected[name])
+
+    def test_formations_in_open_terrain_settle_in_their_slots(self):
+        open_terrain = [s for s in self.scenarios() if os.path.basename(s).startswith("ch9-")
+                        and "obstacles" not in open(s).read()]
+        self.assertGreaterEqual(len(open_terrain), 6)
+        for scn in open_terrain:
+            with self.subTest(scenario=os.path.relpath(scn, SRC)), tempfile.TemporaryDirectory() as out:
+                f = run(scn, out)["formation"]
+                self.assertGreater(f["error_samples"], 0)
+                self.assertLess(f["rms_error"], 0.15)
+                self.assertLess(f["final_error"], 0.15)
+
+    def test_passages_reshape_the_v_as_the_thesis_describes(self):
+        def events(name):
+            with tempfile.TemporaryDirectory() as out:
+                return run(os.path.join(SRC, "scenarios", "thesis", name + ".yaml"), out)["formation"]["reconfigurations"]
+        self.assertEqual(events("ch9-v-wide-passage"), [])
+        for name in ("ch9-v-narrow-passage", "ch9-x80-v-narrow-passage"):
+            with self.subTest(scenario=name):
+                ev = events(name)
+                self.assertEqual(ev[0]["to"], "v")
+                self.assertLess(ev[0]["to_angle_deg"], 29.0)
+                self.assertIn("passage", ev[0]["why"])
+                self.assertNotIn("platoon", [e["to"] for e in ev])
+                self.assertEqual((ev[-1]["to"], round(ev[-1]["to_angle_deg"])), ("v", 30))
+        for name in ("ch9-v-very-narrow-passage", "ch9-x80-v-very-narrow-passage"):
+            with self.subTest(scenario=name):
+                ev = events(name)
+                self.assertIn("platoon", [e["to"] for e in ev])
+                self.assertEqual((ev[-1]["to"], round(ev[-1]["to_angle_deg"])), ("v", 30))
 
     def test_runs_are_bit_identical(self):
         for scn in self.scenarios():
