@@ -14,6 +14,8 @@ foreach(layer geometry world robot sensing control formation sim scenario io ren
       PROPERTIES ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
   endif()
 endforeach()
+# Closed-loop follower tests move robots with the robot layer's exact arcs.
+target_link_libraries(test_control PRIVATE formation::robot)
 
 # End-to-end tests through the CLI, in Python (Debian's python3 has PyYAML
 # for ../shared/tools/check_run.py).
