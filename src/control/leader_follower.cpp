@@ -33,17 +33,26 @@ Command saturate(Command c, const LeaderFollowerParams& p) {
       {1.0, p.v_max / std::max(std::abs(c.v), 1e-12), p.omega_max / std::max(std::abs(c.omega), 1e-12)});
   return {c.v * scale, c.omega * scale};
 }
+
+// The state both laws use, guarded at their singular set: cos(alpha) = 0
+// keeps its sign at a floor, rho a floor of its own.
+struct Guarded {
+  double cos_a;
+  double rho;
+  double e_rho;
+  double e_alpha;
+};
+Guarded guarded(const PolarState& s, double rho_d, double alpha_d, const LeaderFollowerParams& p) {
+  const double c = std::cos(s.alpha);
+  return {c >= 0.0 ? std::max(c, p.min_cos_alpha) : std::min(c, -p.min_cos_alpha), std::max(s.rho, p.min_rho),
+          s.rho - rho_d, wrap_angle(s.alpha - alpha_d)};
+}
 }  // namespace
 
 Command follower_command(const PolarState& s, double rho_d, double alpha_d, double v_l, double omega_l,
                          const LeaderFollowerParams& p) {
   (void)omega_l;  // eq. 4.112: rho and alpha do not depend on the leader's turn rate
-  // Guards for the singular set: cos(alpha) = 0 keeps its sign, rho its floor.
-  const double c = std::cos(s.alpha);
-  const double cos_a = c >= 0.0 ? std::max(c, p.min_cos_alpha) : std::min(c, -p.min_cos_alpha);
-  const double rho = std::max(s.rho, p.min_rho);
-  const double e_rho = s.rho - rho_d;
-  const double e_alpha = wrap_angle(s.alpha - alpha_d);
+  const auto [cos_a, rho, e_rho, e_alpha] = guarded(s, rho_d, alpha_d, p);
   // eq. 4.112
   const double v = (p.k * e_rho - v_l * std::cos(s.psi)) / cos_a;
   const double omega = (std::sin(s.alpha) / cos_a) * (p.k * e_rho - v_l * std::cos(s.psi)) / rho +
@@ -53,12 +62,9 @@ Command follower_command(const PolarState& s, double rho_d, double alpha_d, doub
 
 Command pd_follower_command(const PolarState& s, double rho_d, double alpha_d, double v_l,
                             const LeaderFollowerParams& p) {
+  const auto [cos_a, rho, e_rho, e_alpha] = guarded(s, rho_d, alpha_d, p);
   const double c = std::cos(s.alpha);
-  const double cos_a = c >= 0.0 ? std::max(c, p.min_cos_alpha) : std::min(c, -p.min_cos_alpha);
   const double tan_a = std::sin(s.alpha) / cos_a;
-  const double rho = std::max(s.rho, p.min_rho);
-  const double e_rho = s.rho - rho_d;
-  const double e_alpha = wrap_angle(s.alpha - alpha_d);
   // Appendix J, FollowerVelocity and FollowerAngVelocity; k_d < 1 keeps the
   // first denominator at least 1 - k_d.
   const double v = p.k_p / (1.0 + p.k_d * c) * e_rho - std::cos(s.psi) / cos_a * v_l;
@@ -72,10 +78,6 @@ geometry::Vec2 desired_position(const geometry::Pose2& reference, double rho_d, 
 }
 
 namespace {
-// Readings this far off the nose are in the way of forward motion, and
-// this far off the tail in the way of reversing [rad].
-constexpr double kWayHalfAngleRad = 50.0 * geometry::kPi / 180.0;
-
 VelocityPotentialParams avoidance_params(VelocityPotentialParams vp, const LeaderFollowerParams& p) {
   // The follower's own limits and reach: the navigator it blends in sees
   // only what is nearer than avoid_radius, and brakes as the follower does.
@@ -120,13 +122,18 @@ Command FormationFollower::decide(const Observation& obs) {
   const double lane = obs.radius_m + p_.stop_distance;
   double ahead = std::numeric_limits<double>::infinity();
   double behind = ahead;
+  // The least room ahead (x >= 0) or behind, never below zero.
+  auto keep_room = [&](double x, double room) {
+    double& side = x >= 0.0 ? ahead : behind;
+    side = std::min(side, std::max(room, 0.0));
+  };
   for (const RangeObservation& r : obs.ranges) {
     if (!r.hit) continue;
     const geometry::Vec2 h = r.mount + r.range_m * geometry::unit(r.bearing_rad);
     // Outside the lane a hit is one sample of something that may cross it
     // between the rays (a wall met at a slant): keep its distance as room.
     const double room = std::abs(h.y) < lane ? std::abs(h.x) - std::sqrt(lane * lane - h.y * h.y) : norm(h) - lane;
-    (h.x >= 0.0 ? ahead : behind) = std::min(h.x >= 0.0 ? ahead : behind, std::max(room, 0.0));
+    keep_room(h.x, room);
   }
   // Teammates' footprints, from their communicated poses: seen or not
   // by the sensors (which have blind sectors), they are in the lane or not.
@@ -134,8 +141,7 @@ Command FormationFollower::decide(const Observation& obs) {
     const geometry::Vec2 h = rotate(m.center - obs.pose.position, -obs.pose.theta);
     const double reach = lane + m.radius;
     if (std::abs(h.y) >= reach) continue;
-    const double room = std::abs(h.x) - std::sqrt(reach * reach - h.y * h.y);
-    (h.x >= 0.0 ? ahead : behind) = std::min(h.x >= 0.0 ? ahead : behind, std::max(room, 0.0));
+    keep_room(h.x, std::abs(h.x) - std::sqrt(reach * reach - h.y * h.y));
   }
   const double v_law = c.v;
   c.v = std::clamp(c.v, -behind / p_.brake_time, ahead / p_.brake_time);
