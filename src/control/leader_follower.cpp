@@ -78,6 +78,29 @@ geometry::Vec2 desired_position(const geometry::Pose2& reference, double rho_d, 
 }
 
 namespace {
+// Remembered hits farther than this from the robot are forgotten [m].
+constexpr double kMemoryReach = 1.0;
+
+// A reading within this of the range at which its beam meets a teammate's
+// footprint is taken as a reading of that teammate [m].
+constexpr double kMateRangeTolerance = 0.05;
+
+// True when a teammate explains reading r: its footprint lies in the beam
+// (the axis within half the opening, widened by the disc's own angle) and
+// at the range read.
+bool on_teammate(const Observation& obs, const RangeObservation& r) {
+  const geometry::Vec2 sensor = obs.pose.position + rotate(r.mount, obs.pose.theta);
+  const double axis = obs.pose.theta + r.bearing_rad;
+  return std::any_of(obs.teammates.begin(), obs.teammates.end(), [&](const geometry::Circle& m) {
+    const geometry::Vec2 d = m.center - sensor;
+    const double dist = norm(d);
+    if (dist <= m.radius) return true;
+    const double off = std::abs(geometry::angle_diff(std::atan2(d.y, d.x), axis));
+    if (off > 0.5 * r.fov_rad + std::asin(m.radius / dist)) return false;
+    return r.range_m >= dist - m.radius - kMateRangeTolerance && r.range_m <= dist + m.radius;
+  });
+}
+
 VelocityPotentialParams avoidance_params(VelocityPotentialParams vp, const LeaderFollowerParams& p) {
   // The follower's own limits and reach: the navigator it blends in sees
   // only what is nearer than avoid_radius, and brakes as the follower does.
@@ -127,13 +150,34 @@ Command FormationFollower::decide(const Observation& obs) {
     double& side = x >= 0.0 ? ahead : behind;
     side = std::min(side, std::max(room, 0.0));
   };
+  // A point in the robot's frame: inside the lane its room is exact; outside
+  // it, it is one sample of something that may cross the lane between the
+  // rays (a wall met at a slant), so its own distance is kept as room.
+  auto brake_for = [&](geometry::Vec2 h) {
+    keep_room(h.x, std::abs(h.y) < lane ? std::abs(h.x) - std::sqrt(lane * lane - h.y * h.y) : norm(h) - lane);
+  };
+  // Hits of earlier periods, in the world frame: an obstacle that has
+  // passed into a blind sector between the sensors stays in the lane.
+  // Points left farther behind than kMemoryReach are dropped too: the
+  // robot cannot reach them within a braking horizon, and static ones are
+  // seen again on the way back.
+  std::erase_if(memory_, [&](const Remembered& m) {
+    return m.time_s < obs.time_s - p_.hit_memory - 1e-9 || m.time_s >= obs.time_s ||
+           norm2(m.point - obs.pose.position) > kMemoryReach * kMemoryReach;
+  });
+  for (const Remembered& m : memory_) brake_for(rotate(m.point - obs.pose.position, -obs.pose.theta));
   for (const RangeObservation& r : obs.ranges) {
     if (!r.hit) continue;
-    const geometry::Vec2 h = r.mount + r.range_m * geometry::unit(r.bearing_rad);
-    // Outside the lane a hit is one sample of something that may cross it
-    // between the rays (a wall met at a slant): keep its distance as room.
-    const double room = std::abs(h.y) < lane ? std::abs(h.x) - std::sqrt(lane * lane - h.y * h.y) : norm(h) - lane;
-    keep_room(h.x, room);
+    // A reading at the sensor's minimum may be of something nearer still
+    // (the X80's infrared reads 0.1 m for anything closer): brake as if
+    // it were at the sensor.
+    const double range = r.range_m <= r.min_range_m + 1e-9 ? 0.0 : r.range_m;
+    const geometry::Vec2 h = r.mount + range * geometry::unit(r.bearing_rad);
+    brake_for(h);
+    // Teammates move, so a reading they explain is not remembered.
+    if (p_.hit_memory > 0.0 && !on_teammate(obs, r)) {
+      memory_.push_back({obs.pose.position + rotate(h, obs.pose.theta), obs.time_s});
+    }
   }
   // Teammates' footprints, from their communicated poses: seen or not
   // by the sensors (which have blind sectors), they are in the lane or not.
@@ -148,9 +192,14 @@ Command FormationFollower::decide(const Observation& obs) {
   // Blocked while the reference is behind (backing toward it, as eq.
   // 4.112 does for a follower facing away): turn on the spot toward it
   // instead, the discontinuous move Brockett's theorem calls for.
+  // The turn keeps its direction while it lasts, or a reference straight
+  // behind (alpha near +-pi) would flip it every period.
   if (std::abs(c.v) < 0.5 * std::abs(v_law) && std::cos(s.alpha) < 0.0) {
+    if (blocked_turn_ == 0) blocked_turn_ = s.alpha >= 0.0 ? 1 : -1;
     c.v = 0.0;
-    c.omega = std::copysign(p_.omega_max, s.alpha);
+    c.omega = blocked_turn_ * p_.omega_max;
+  } else {
+    blocked_turn_ = 0;
   }
   return c;
 }

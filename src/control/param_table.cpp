@@ -50,7 +50,7 @@ const std::array<ParamField<AP>, 7> kApf{{
     {"k_omega", "1/s", "turn rate per radian of heading error", &AP::k_omega, 0, kInf, true},
 }};
 
-const std::array<ParamField<LF>, 12> kFollower{{
+const std::array<ParamField<LF>, 13> kFollower{{
     {"k", "1/s", "k: rho and alpha errors decay as exp(-k t) (eq. 4.105-4.106)", &LF::k, 0, kInf, true},
     {"v_max", "m/s", "follower speed limit (above the leader's, so it can catch up)", &LF::v_max, 0, kInf, true},
     {"omega_max", "rad/s", "follower turn-rate limit", &LF::omega_max, 0, kInf, true},
@@ -68,6 +68,8 @@ const std::array<ParamField<LF>, 12> kFollower{{
      false},
     {"brake_time", "s", "speed toward a reading in the way is at most (range - stop_distance) / this",
      &LF::brake_time, 0, kInf, true},
+    {"hit_memory", "s", "hits are remembered (world frame) and braked for this long; 0: live hits only",
+     &LF::hit_memory, 0, 60, false},
 }};
 }  // namespace
 

@@ -51,7 +51,8 @@ Simulation::Simulation(world::World world, std::vector<RobotSetup> robots, const
     obs.dt_s = config_.dt_s;
     obs.radius_m = r.model.radius_m;
     for (const auto& s : r.model.sensors) {
-      obs.ranges.push_back({s.mount.position, s.mount.theta, s.max_range_m, s.max_range_m, false});
+      obs.ranges.push_back({s.mount.position, s.mount.theta, s.max_range_m, s.max_range_m, false, s.fov_rad,
+                            s.min_range_m});
     }
     if (r.goal) {
       obs.goal = r.goal->position;

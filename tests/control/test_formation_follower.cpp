@@ -133,6 +133,53 @@ TEST(FormationFollower, ARangeReadingAheadStopsIt) {
   EXPECT_NEAR(f.decide(o).v, p.v_max, 1e-9);
 }
 
+TEST(FormationFollower, RemembersAnObstacleThatLeavesItsSensorsView) {
+  // An obstacle 0.1 m off the nose at t = 0; at t = 0.1 s no sensor reads
+  // it (it could have passed into a blind sector). With hit_memory the
+  // follower still brakes for it; without, it drives on at full speed.
+  auto second_v = [](double memory) {
+    LeaderFollowerParams p;
+    p.hit_memory = memory;
+    FormationFollower f(p, {});
+    Observation o = wants_forward();
+    o.ranges = {RangeObservation{{0.19, 0.0}, 0.0, 0.1, 2.55, true, 0.17, 0.08}};
+    f.decide(o);
+    o.time_s = 0.1;
+    o.ranges[0].hit = false;
+    o.ranges[0].range_m = 2.55;
+    return f.decide(o).v;
+  };
+  const LeaderFollowerParams p;
+  EXPECT_LE(second_v(p.hit_memory), (0.1 - p.stop_distance) / p.brake_time + 1e-12);
+  EXPECT_NEAR(second_v(0.0), p.v_max, 1e-9);
+}
+
+TEST(FormationFollower, DoesNotRememberAReadingOfATeammate) {
+  // A teammate 0.4 m ahead is read by the nose sonar; a period later it has
+  // gone (its footprint is elsewhere). Nothing is left in the lane.
+  const LeaderFollowerParams p;
+  FormationFollower f(p, {});
+  Observation o = wants_forward();
+  o.ranges = {RangeObservation{{0.19, 0.0}, 0.0, 0.21, 2.55, true, 0.17, 0.08}};
+  o.teammates = {{{0.59, 0.0}, 0.19}};
+  f.decide(o);
+  o.time_s = 0.1;
+  o.ranges[0].hit = false;
+  o.ranges[0].range_m = 2.55;
+  o.teammates = {{{0.0, 3.0}, 0.19}};
+  EXPECT_NEAR(f.decide(o).v, p.v_max, 1e-9);
+}
+
+TEST(FormationFollower, AReadingAtTheSensorsMinimumIsTakenAsTouching) {
+  // The infrared reads its minimum (0.1 m) for anything nearer: the
+  // follower must not creep on as if it had 0.1 m of room.
+  const LeaderFollowerParams p;
+  FormationFollower f(p, {});
+  Observation o = wants_forward();
+  o.ranges = {RangeObservation{{0.17, 0.04}, 0.17, 0.1, 0.8, true, 0.087, 0.1}};
+  EXPECT_LE(f.decide(o).v, 0.0);
+}
+
 TEST(FormationFollower, ArrivesAndHoldsItsSlotBehindACirclingLeader) {
   // A leader on a circle (v 0.4, omega 0.1: radius 4 m) and one follower
   // told rho_d 1, alpha_d 0.5 rad, starting near its slot. In the leader's

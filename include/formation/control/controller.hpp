@@ -17,6 +17,8 @@ struct RangeObservation {
   double range_m = 0.0;      ///< measured range from the sensor [m]
   double max_range_m = 0.0;  ///< the sensor's maximum range [m]
   bool hit = false;          ///< false: nothing within max range
+  double fov_rad = 0.0;      ///< the beam's full opening angle [rad]
+  double min_range_m = 0.0;  ///< readings of anything nearer read as this [m]
 };
 
 /// What a formation follower is told each period: the robot it keeps its

@@ -55,6 +55,11 @@ struct LeaderFollowerParams {
   /// Speed toward the nearest reading in the way is capped at
   /// (range - stop_distance) / brake_time [s]; > 0.
   double brake_time = 0.4;
+  /// Hits are remembered this long [s] (in the world frame, within 1 m of
+  /// the robot, readings of teammates left out) and braked for like live
+  /// ones, so an obstacle that passes into a blind sector between the
+  /// sensors stays in the lane; 0: live hits only.
+  double hit_memory = 10.0;
 };
 
 /// The follower command of eq. 4.112 for desired (rho_d, alpha_d) and the
@@ -93,6 +98,12 @@ class FormationFollower final : public Controller {
   LeaderFollowerParams p_;
   VelocityPotential avoid_;
   Observation to_slot_;  // the observation with the slot as goal, reused each period
+  struct Remembered {
+    geometry::Vec2 point;  // world frame
+    double time_s;
+  };
+  std::vector<Remembered> memory_;
+  int blocked_turn_ = 0;  // +1/-1 while turning on the spot toward a reference behind; else 0
 };
 
 /// A prescribed leader: constant forward speed and turn rate (the thesis'
