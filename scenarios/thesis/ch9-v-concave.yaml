@@ -1,6 +1,9 @@
 # Thesis 9.2.2.3: the leader drives into a C-shaped obstacle and escapes with
 # the velocity potential; the followers fall into single file while the C is
-# in view, back up to make room, and form the V again behind it.
+# in view, back up to make room, and form the V again behind it. The C is
+# 2.6 m wide and 2.0 m deep inside (ch8's is 1.8 m, room for one X80 to
+# turn): the team must turn round in it. Followers chain from their
+# predecessor, so the file goes where the robot ahead went.
 name: thesis/ch9-v-concave
 description: "5-robot V at a concave (C-shaped) obstacle (thesis 9.2.2.3)"
 seed: 1
@@ -8,8 +11,8 @@ sim: {dt: 0.1, max_time: 300}
 world:
   bounds: {min: [-2, -5], max: [13, 5]}
   obstacles:
-    - polygon: [[5.2, 1.1], [7.0, 1.1], [7.0, -1.1], [5.2, -1.1], [5.2, -0.9], [6.8, -0.9],
-                [6.8, 0.9], [5.2, 0.9]]
+    - polygon: [[5.0, 1.5], [7.2, 1.5], [7.2, -1.5], [5.0, -1.5], [5.0, -1.3], [7.0, -1.3],
+                [7.0, 1.3], [5.0, 1.3]]
 robots:
   - name: leader
     pose: [3.0, 0, 0]
@@ -29,5 +32,5 @@ controller:
 formation:
   shape: v
   spacing: 0.75
-  reference: leader
+  reference: predecessor
   angle_deg: 30

@@ -78,6 +78,15 @@ geometry::Vec2 desired_position(const geometry::Pose2& reference, double rho_d, 
 }
 
 namespace {
+// Hits outside the lane but within this of its axis (ahead or behind)
+// may be of something that crosses it between the rays [rad].
+constexpr double kSlantRad = 60.0 * geometry::kPi / 180.0;
+
+// A blocked follower turns to face its slot when it is farther off the
+// nose than kFacingRad, until it is within kFacedRad [rad].
+constexpr double kFacingRad = 20.0 * geometry::kPi / 180.0;
+constexpr double kFacedRad = 10.0 * geometry::kPi / 180.0;
+
 // Remembered hits farther than this from the robot are forgotten [m].
 constexpr double kMemoryReach = 1.0;
 
@@ -145,16 +154,28 @@ Command FormationFollower::decide(const Observation& obs) {
   const double lane = obs.radius_m + p_.stop_distance;
   double ahead = std::numeric_limits<double>::infinity();
   double behind = ahead;
-  // The least room ahead (x >= 0) or behind, never below zero.
-  auto keep_room = [&](double x, double room) {
-    double& side = x >= 0.0 ? ahead : behind;
-    side = std::min(side, std::max(room, 0.0));
+  // The least room ahead (x >= 0) or behind, never below zero, and the
+  // side (+1 left, -1 right) of the point that leaves it.
+  int ahead_side = 0;
+  int behind_side = 0;
+  auto keep_room = [&](double x, double room, double y) {
+    double& least = x >= 0.0 ? ahead : behind;
+    if (std::max(room, 0.0) < least) {
+      least = std::max(room, 0.0);
+      (x >= 0.0 ? ahead_side : behind_side) = y >= 0.0 ? 1 : -1;
+    }
   };
-  // A point in the robot's frame: inside the lane its room is exact; outside
-  // it, it is one sample of something that may cross the lane between the
-  // rays (a wall met at a slant), so its own distance is kept as room.
+  // A point in the robot's frame: inside the lane its room is exact. Outside
+  // it but within kSlantRad of the lane's axis it is one sample of something
+  // that may cross the lane between the rays (a wall met at a slant), so its
+  // own distance is kept as room; a point more abeam (a wall alongside) is
+  // not in the way.
   auto brake_for = [&](geometry::Vec2 h) {
-    keep_room(h.x, std::abs(h.y) < lane ? std::abs(h.x) - std::sqrt(lane * lane - h.y * h.y) : norm(h) - lane);
+    if (std::abs(h.y) < lane) {
+      keep_room(h.x, std::abs(h.x) - std::sqrt(lane * lane - h.y * h.y), h.y);
+    } else if (std::atan2(std::abs(h.y), std::abs(h.x)) < kSlantRad) {
+      keep_room(h.x, norm(h) - lane, h.y);
+    }
   };
   // Hits of earlier periods, in the world frame: an obstacle that has
   // passed into a blind sector between the sensors stays in the lane.
@@ -165,17 +186,22 @@ Command FormationFollower::decide(const Observation& obs) {
     return m.time_s < obs.time_s - p_.hit_memory - 1e-9 || m.time_s >= obs.time_s ||
            norm2(m.point - obs.pose.position) > kMemoryReach * kMemoryReach;
   });
-  for (const Remembered& m : memory_) brake_for(rotate(m.point - obs.pose.position, -obs.pose.theta));
+  for (const Remembered& m : memory_) {
+    // One under the robot's own footprint is stale (it has moved there).
+    const geometry::Vec2 h = rotate(m.point - obs.pose.position, -obs.pose.theta);
+    if (norm2(h) > obs.radius_m * obs.radius_m) brake_for(h);
+  }
   for (const RangeObservation& r : obs.ranges) {
     if (!r.hit) continue;
     // A reading at the sensor's minimum may be of something nearer still
     // (the X80's infrared reads 0.1 m for anything closer): brake as if
     // it were at the sensor.
-    const double range = r.range_m <= r.min_range_m + 1e-9 ? 0.0 : r.range_m;
-    const geometry::Vec2 h = r.mount + range * geometry::unit(r.bearing_rad);
-    brake_for(h);
-    // Teammates move, so a reading they explain is not remembered.
-    if (p_.hit_memory > 0.0 && !on_teammate(obs, r)) {
+    const bool at_minimum = r.range_m <= r.min_range_m + 1e-9;
+    const geometry::Vec2 h = r.mount + r.range_m * geometry::unit(r.bearing_rad);
+    brake_for(at_minimum ? r.mount : h);
+    // Teammates move, so a reading they explain is not remembered; nor is
+    // one at the minimum, which says only that something is near.
+    if (p_.hit_memory > 0.0 && !at_minimum && !on_teammate(obs, r)) {
       memory_.push_back({obs.pose.position + rotate(h, obs.pose.theta), obs.time_s});
     }
   }
@@ -185,21 +211,30 @@ Command FormationFollower::decide(const Observation& obs) {
     const geometry::Vec2 h = rotate(m.center - obs.pose.position, -obs.pose.theta);
     const double reach = lane + m.radius;
     if (std::abs(h.y) >= reach) continue;
-    keep_room(h.x, std::abs(h.x) - std::sqrt(reach * reach - h.y * h.y));
+    keep_room(h.x, std::abs(h.x) - std::sqrt(reach * reach - h.y * h.y), h.y);
   }
   const double v_law = c.v;
   c.v = std::clamp(c.v, -behind / p_.brake_time, ahead / p_.brake_time);
   // Blocked while the reference is behind (backing toward it, as eq.
   // 4.112 does for a follower facing away): turn on the spot toward it
   // instead, the discontinuous move Brockett's theorem calls for.
-  // The turn keeps its direction while it lasts, or a reference straight
-  // behind (alpha near +-pi) would flip it every period.
-  if (std::abs(c.v) < 0.5 * std::abs(v_law) && std::cos(s.alpha) < 0.0) {
-    if (blocked_turn_ == 0) blocked_turn_ = s.alpha >= 0.0 ? 1 : -1;
+  // Blocked: turn on the spot (the discontinuous move Brockett's theorem
+  // calls for). Not facing the slot, turn to face it; facing it, turn away
+  // from what blocks the way, until the lane is clear. Either turn keeps
+  // its direction while it lasts, or the readings' sweep would flip it
+  // every period.
+  const geometry::Vec2 to_slot = *to_slot_.goal - obs.pose.position;
+  const double facing = geometry::angle_diff(std::atan2(to_slot.y, to_slot.x), obs.pose.theta);
+  const bool blocked = std::abs(c.v) < 0.5 * std::abs(v_law);
+  if (!blocked || (!turning_away_ && std::abs(facing) < kFacedRad)) blocked_turn_ = 0;
+  if (blocked_turn_ == 0 && blocked) {
+    turning_away_ = std::abs(facing) <= kFacingRad;
+    const int side = v_law >= 0.0 ? ahead_side : behind_side;
+    blocked_turn_ = !turning_away_ ? (facing >= 0.0 ? 1 : -1) : (side > 0 ? -1 : 1);
+  }
+  if (blocked_turn_ != 0) {
     c.v = 0.0;
     c.omega = blocked_turn_ * p_.omega_max;
-  } else {
-    blocked_turn_ = 0;
   }
   return c;
 }

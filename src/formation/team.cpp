@@ -47,6 +47,9 @@ Corridor measure_corridor(std::span<const Vec2> hits, double ahead_m, double beh
 }
 
 namespace {
+// A trail gains a point each time its robot has moved this far [m].
+constexpr double kTrailStep = 0.02;
+
 // A follower's slot in the leader's frame when every robot heads the same
 // way: rho back along alpha (the inverse of the polar state).
 Vec2 offset(const Slot& s) { return {-s.rho_d_m * std::cos(s.alpha_d_rad), -s.rho_d_m * std::sin(s.alpha_d_rad)}; }
@@ -54,7 +57,12 @@ Vec2 offset(const Slot& s) { return {-s.rho_d_m * std::cos(s.alpha_d_rad), -s.rh
 
 Team::Team(const FormationParams& p, std::size_t leader, std::vector<std::size_t> followers,
            std::span<const Pose2> poses)
-    : p_(p), leader_(leader), followers_(std::move(followers)), rank_(poses.size(), 0) {
+    : p_(p),
+      leader_(leader),
+      followers_(std::move(followers)),
+      rank_(poses.size(), 0),
+      poses_(poses.begin(), poses.end()),
+      trails_(poses.size()) {
   assert(leader_ < poses.size());
   assert(p_.shape != ShapeKind::custom || p_.custom.size() >= followers_.size());
   const std::size_t n = followers_.size();
@@ -81,6 +89,21 @@ Team::Team(const FormationParams& p, std::size_t leader, std::vector<std::size_t
     robot_of_rank_[slot_of[f] + 1] = followers_[f];
   }
   shape_ = nominal();
+  trails_[leader_].push_back(poses[leader_].position);
+  for (std::size_t id : followers_) trails_[id].push_back(poses[id].position);
+}
+
+void Team::record(std::span<const Pose2> poses) {
+  assert(poses.size() == poses_.size());
+  std::copy(poses.begin(), poses.end(), poses_.begin());
+  // Enough of each trail for a spacing and then some; older points go.
+  const auto keep = static_cast<std::size_t>(std::ceil(2.0 * p_.spacing_m / kTrailStep)) + 2;
+  for (std::size_t id = 0; id < trails_.size(); ++id) {
+    std::vector<Vec2>& t = trails_[id];
+    if (t.empty() || distance(t.back(), poses[id].position) < kTrailStep) continue;
+    t.push_back(poses[id].position);
+    if (t.size() > keep) t.erase(t.begin(), t.begin() + static_cast<std::ptrdiff_t>(t.size() - keep));
+  }
 }
 
 ShapeState Team::nominal() const { return {p_.shape, p_.shape == ShapeKind::v ? p_.angle_rad : 0.0}; }
@@ -157,7 +180,7 @@ FollowerTarget Team::target(std::size_t robot) const {
   auto robot_of = [&](std::size_t rank) { return robot_of_rank_[rank]; };
   switch (shape_.kind) {
     case ShapeKind::platoon:
-      if (chained) return {robot_of(r - 1), p_.spacing_m, 0.0};
+      if (chained) return on_trail(robot_of(r - 1));
       return {leader_, static_cast<double>(r) * p_.spacing_m, 0.0};
     case ShapeKind::v: {
       const double alpha = r % 2 == 0 ? shape_.angle_rad : -shape_.angle_rad;  // appendix I.4.5
@@ -170,6 +193,34 @@ FollowerTarget Team::target(std::size_t robot) const {
     }
   }
   return {leader_, p_.spacing_m, 0.0};
+}
+
+FollowerTarget Team::on_trail(std::size_t ahead) const {
+  // Walk back along the trail from where the robot ahead is now until a
+  // spacing of path is behind; a trail too short (the start) goes on
+  // straight back from its oldest point, along the robot's heading.
+  const Pose2& a = poses_[ahead];
+  const std::vector<Vec2>& t = trails_[ahead];
+  double left = p_.spacing_m;
+  Vec2 at = a.position;
+  for (auto it = t.rbegin(); it != t.rend(); ++it) {
+    const double d = distance(at, *it);
+    if (d >= left) {
+      at = at + (*it - at) * (left / d);
+      left = 0.0;
+      break;
+    }
+    left -= d;
+    at = *it;
+  }
+  if (left > 0.0) at = at - left * geometry::unit(a.theta);
+  // As (rho_d, alpha_d) from the robot ahead: slot = a - rho unit(theta + alpha).
+  const Vec2 chord = a.position - at;
+  const double rho = norm(chord);
+  // A trail that loops back on itself leaves no clear place: keep the
+  // spacing straight behind.
+  if (rho < 0.5 * p_.spacing_m) return {ahead, p_.spacing_m, 0.0};
+  return {ahead, rho, geometry::wrap_angle(std::atan2(chord.y, chord.x) - a.theta)};
 }
 
 Vec2 Team::slot_point(std::size_t robot, std::span<const Pose2> poses) const {

@@ -242,6 +242,8 @@ void Simulation::act() {
 void Simulation::measure() {
   const double t = time();
   if (team_) {
+    // The poses after the step: trails and the targets reshape() reads next.
+    team_->record(poses_);
     FormationMetrics& f = *metrics_.formation;
     const bool settled = t >= team_->params().settle_time_s - 1e-9;
     f.final_error_m = 0.0;

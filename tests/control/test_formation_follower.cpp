@@ -74,7 +74,12 @@ TEST(FormationFollower, UnhinderedItDrivesAtItsSpeedLimit) {
 }
 
 TEST(FormationFollower, BrakesForATeammateAhead) {
-  const LeaderFollowerParams p;
+  // The distances below are laid out for a 0.05 m stop distance.
+  const LeaderFollowerParams p = [] {
+    LeaderFollowerParams q;
+    q.stop_distance = 0.05;
+    return q;
+  }();
   FormationFollower f(p, {});
   Observation o = wants_forward();
   o.teammates = {{{0.45, 0.0}, 0.19}};
@@ -96,7 +101,12 @@ TEST(FormationFollower, BrakesForATeammateAhead) {
 }
 
 TEST(FormationFollower, BrakesForATeammateBehindWhileReversing) {
-  const LeaderFollowerParams p;
+  // The distances below are laid out for a 0.05 m stop distance.
+  const LeaderFollowerParams p = [] {
+    LeaderFollowerParams q;
+    q.stop_distance = 0.05;
+    return q;
+  }();
   FormationFollower f(p, {});
   Observation o = wants_reverse();
   o.teammates = {{{-0.45, 0.0}, 0.19}};
@@ -117,7 +127,12 @@ TEST(FormationFollower, BrakesForATeammateBehindWhileReversing) {
 }
 
 TEST(FormationFollower, ARangeReadingAheadStopsIt) {
-  const LeaderFollowerParams p;
+  // The distances below are laid out for a 0.05 m stop distance.
+  const LeaderFollowerParams p = [] {
+    LeaderFollowerParams q;
+    q.stop_distance = 0.05;
+    return q;
+  }();
   FormationFollower f(p, {});
   Observation o = wants_forward();
   // A sonar on the nose sees something 0.04 m off the footprint: inside
@@ -131,6 +146,34 @@ TEST(FormationFollower, ARangeReadingAheadStopsIt) {
   o.ranges[0].hit = false;
   o.ranges[0].range_m = 2.55;
   EXPECT_NEAR(f.decide(o).v, p.v_max, 1e-9);
+}
+
+TEST(FormationFollower, BlockedFacingItsSlotItTurnsAwayFromWhatBlocks) {
+  // The slot straight ahead, a teammate in the lane ahead and to the right:
+  // it stops and turns left on the spot; mirrored, it turns right. The
+  // turn keeps its direction while it is blocked.
+  const LeaderFollowerParams p;
+  for (double side : {1.0, -1.0}) {
+    FormationFollower f(p, {});
+    Observation o = wants_forward();
+    o.teammates = {{{0.3, -0.2 * side}, 0.19}};
+    const Command c = f.decide(o);
+    EXPECT_EQ(c.v, 0.0);
+    EXPECT_DOUBLE_EQ(c.omega, side * p.omega_max);
+    o.teammates = {{{0.3, 0.2 * side}, 0.19}};  // now on the other side, still blocking
+    EXPECT_DOUBLE_EQ(f.decide(o).omega, side * p.omega_max);
+  }
+}
+
+TEST(FormationFollower, BlockedNotFacingItsSlotItTurnsToFaceIt) {
+  // Slot to its left (90 deg), something touching ahead: it turns left.
+  const LeaderFollowerParams p;
+  FormationFollower f(p, {});
+  Observation o = follower_at({{0, 0}, 0.0}, {{0.0, 5.0}, geometry::kPi / 2}, 0.0, 0.0, 1.0, 0.0);
+  o.teammates = {{{0.39, 0.0}, 0.19}};
+  const Command c = f.decide(o);
+  EXPECT_EQ(c.v, 0.0);
+  EXPECT_DOUBLE_EQ(c.omega, p.omega_max);
 }
 
 TEST(FormationFollower, RemembersAnObstacleThatLeavesItsSensorsView) {

@@ -382,6 +382,59 @@ struct PlatoonTeam {
   Team team() const { return Team(p, 0, {1, 2, 3}, poses); }
 };
 
+// A two-robot platoon whose leader drives 1 m along +x from the origin and
+// then turns on the spot and drives 0.5 m along +y, recorded every 1 cm.
+Team after_an_l_turn(Reference r) {
+  FormationParams p;
+  p.shape = ShapeKind::platoon;
+  p.spacing_m = 0.75;
+  p.reference = r;
+  std::vector<Pose2> poses = {{{0.0, 0.0}, 0.0}, {{-0.75, 0.0}, 0.0}};
+  Team t(p, 0, {1}, poses);
+  for (int k = 1; k <= 100; ++k) {
+    poses[0] = {{0.01 * k, 0.0}, 0.0};
+    t.record(poses);
+  }
+  for (int k = 1; k <= 50; ++k) {
+    poses[0] = {{1.0, 0.01 * k}, geometry::kPi / 2};
+    t.record(poses);
+  }
+  return t;
+}
+
+TEST(Team, AChainedPlatoonFollowsTheTrailOfTheRobotAhead) {
+  // The place 0.75 m back along the leader's path: 0.5 m back down +y,
+  // then 0.25 m back along x, at (0.75, 0), not straight behind its
+  // present heading.
+  std::vector<Pose2> now = {{{1.0, 0.5}, geometry::kPi / 2}, {{0.0, 0.0}, 0.0}};
+  const Vec2 chained = after_an_l_turn(Reference::predecessor).slot_point(1, now);
+  EXPECT_NEAR(chained.x, 0.75, 0.02);
+  EXPECT_NEAR(chained.y, 0.0, 0.02);
+  // The thesis' reference: straight back from the leader's heading.
+  const Vec2 straight = after_an_l_turn(Reference::leader).slot_point(1, now);
+  EXPECT_NEAR(straight.x, 1.0, 1e-9);
+  EXPECT_NEAR(straight.y, -0.25, 1e-9);
+}
+
+TEST(Team, ATrailIsNotMovedByTurningOnTheSpot) {
+  FormationParams p;
+  p.shape = ShapeKind::platoon;
+  p.reference = Reference::predecessor;
+  std::vector<Pose2> poses = {{{0.0, 0.0}, 0.0}, {{-0.75, 0.0}, 0.0}};
+  Team t(p, 0, {1}, poses);
+  for (int k = 1; k <= 100; ++k) {
+    poses[0] = {{0.01 * k, 0.0}, 0.0};
+    t.record(poses);
+  }
+  const Vec2 before = t.slot_point(1, poses);
+  for (double theta : {0.5, 1.5, 3.0, -2.0}) {
+    poses[0].theta = theta;
+    t.record(poses);
+    const Vec2 at = t.slot_point(1, poses);
+    EXPECT_NEAR(distance(at, before), 0.0, 1e-9) << theta;
+  }
+}
+
 TEST(Team, APredecessorReferenceChainsThePlatoon) {
   const PlatoonTeam pt(Reference::predecessor);
   const Team t = pt.team();
@@ -392,8 +445,8 @@ TEST(Team, APredecessorReferenceChainsThePlatoon) {
   EXPECT_EQ(r2.reference, 3u);
   EXPECT_EQ(r3.reference, 1u);
   for (const FollowerTarget& f : {r1, r2, r3}) {
-    EXPECT_DOUBLE_EQ(f.rho_d_m, 0.75);
-    EXPECT_DOUBLE_EQ(f.alpha_d_rad, 0.0);
+    EXPECT_NEAR(f.rho_d_m, 0.75, 1e-12);
+    EXPECT_NEAR(f.alpha_d_rad, 0.0, 1e-12);
   }
   for (std::size_t id : {1u, 2u, 3u}) {
     const Vec2 at = t.slot_point(id, pt.poses);

@@ -51,7 +51,7 @@ struct LeaderFollowerParams {
   /// At or below this the command is the avoidance alone [m]; >= 0.
   double avoid_full = 0.1;
   /// The follower never drives nearer than this to what is in its way [m].
-  double stop_distance = 0.05;
+  double stop_distance = 0.08;
   /// Speed toward the nearest reading in the way is capped at
   /// (range - stop_distance) / brake_time [s]; > 0.
   double brake_time = 0.4;
@@ -103,7 +103,8 @@ class FormationFollower final : public Controller {
     double time_s;
   };
   std::vector<Remembered> memory_;
-  int blocked_turn_ = 0;  // +1/-1 while turning on the spot toward a reference behind; else 0
+  int blocked_turn_ = 0;       // +1/-1 while blocked and turning on the spot; else 0
+  bool turning_away_ = false;  // that turn is away from what blocks (true) or to face the slot
 };
 
 /// A prescribed leader: constant forward speed and turn rate (the thesis'

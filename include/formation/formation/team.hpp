@@ -101,6 +101,10 @@ class Team {
   Team(const FormationParams& p, std::size_t leader, std::vector<std::size_t> followers,
        std::span<const geometry::Pose2> poses);
 
+  /// Takes the robots' poses now: the trails a chained platoon follows
+  /// grow from them. Call once per step, before target().
+  void record(std::span<const geometry::Pose2> poses);
+
   /// Reconsiders the shape at time t from the leader's hit points (its own
   /// frame) and its odometer (distance travelled so far, for reopening).
   void update(double time_s, double leader_travel_m, std::span<const geometry::Vec2> leader_hits);
@@ -110,7 +114,11 @@ class Team {
   const FormationParams& params() const { return p_; }
   /// The shape now.
   const ShapeState& shape() const { return shape_; }
-  /// Follower `robot`'s target now. Precondition: it is a follower.
+  /// Follower `robot`'s target now, from the poses last recorded (or the
+  /// starting ones). In a platoon with Reference::predecessor it is the
+  /// point of the predecessor's trail spacing back along its path, so the
+  /// chain goes where the robot ahead went, not where it now faces.
+  /// Precondition: it is a follower.
   FollowerTarget target(std::size_t robot) const;
   /// Where follower `robot` should be, given every robot's pose.
   geometry::Vec2 slot_point(std::size_t robot, std::span<const geometry::Pose2> poses) const;
@@ -124,6 +132,8 @@ class Team {
   ShapeState fit(std::optional<double> width) const;
   /// True when `a` is narrower than `b` (platoon narrowest).
   static bool narrower(const ShapeState& a, const ShapeState& b);
+  /// The place spacing back along robot `ahead`'s trail, as a target.
+  FollowerTarget on_trail(std::size_t ahead) const;
 
   FormationParams p_;
   std::size_t leader_;
@@ -135,6 +145,8 @@ class Team {
   double wider_since_m_ = -1.0;  // leader odometer when the corridor first allowed a wider shape; < 0: not
   double custom_half_width_m_ = 0.0;
   std::vector<Reconfiguration> events_;
+  std::vector<geometry::Pose2> poses_;            // as last recorded, by robot id
+  std::vector<std::vector<geometry::Vec2>> trails_;  // by robot id, oldest first; members only
 };
 
 }  // namespace formation::formation
