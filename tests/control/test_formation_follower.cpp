@@ -28,6 +28,13 @@ Observation follower_at(const Pose2& pose, const Pose2& reference, double v_ref,
   return o;
 }
 
+// Default parameters but for the stop distance [m].
+LeaderFollowerParams stopping_at(double stop_distance) {
+  LeaderFollowerParams p;
+  p.stop_distance = stop_distance;
+  return p;
+}
+
 // A follower at the origin heading +x whose target lies far ahead (a law
 // that wants full speed forward), or far behind it (full speed reversing).
 Observation wants_forward() { return follower_at({{0, 0}, 0.0}, {{5.0, 0.0}, 0.0}, 0.5, 0.0, 1.0, 0.0); }
@@ -74,12 +81,7 @@ TEST(FormationFollower, UnhinderedItDrivesAtItsSpeedLimit) {
 }
 
 TEST(FormationFollower, BrakesForATeammateAhead) {
-  // The distances below are laid out for a 0.05 m stop distance.
-  const LeaderFollowerParams p = [] {
-    LeaderFollowerParams q;
-    q.stop_distance = 0.05;
-    return q;
-  }();
+  const LeaderFollowerParams p = stopping_at(0.05);  // the distances below are laid out for it
   FormationFollower f(p, {});
   Observation o = wants_forward();
   o.teammates = {{{0.45, 0.0}, 0.19}};
@@ -101,12 +103,7 @@ TEST(FormationFollower, BrakesForATeammateAhead) {
 }
 
 TEST(FormationFollower, BrakesForATeammateBehindWhileReversing) {
-  // The distances below are laid out for a 0.05 m stop distance.
-  const LeaderFollowerParams p = [] {
-    LeaderFollowerParams q;
-    q.stop_distance = 0.05;
-    return q;
-  }();
+  const LeaderFollowerParams p = stopping_at(0.05);  // the distances below are laid out for it
   FormationFollower f(p, {});
   Observation o = wants_reverse();
   o.teammates = {{{-0.45, 0.0}, 0.19}};
@@ -127,12 +124,7 @@ TEST(FormationFollower, BrakesForATeammateBehindWhileReversing) {
 }
 
 TEST(FormationFollower, ARangeReadingAheadStopsIt) {
-  // The distances below are laid out for a 0.05 m stop distance.
-  const LeaderFollowerParams p = [] {
-    LeaderFollowerParams q;
-    q.stop_distance = 0.05;
-    return q;
-  }();
+  const LeaderFollowerParams p = stopping_at(0.05);  // the distances below are laid out for it
   FormationFollower f(p, {});
   Observation o = wants_forward();
   // A sonar on the nose sees something 0.04 m off the footprint: inside
