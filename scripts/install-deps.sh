@@ -9,7 +9,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libyaml-cpp-dev libcli11-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libcairo2-dev nlohmann-json3-dev libgif-dev
+  libcairo2-dev nlohmann-json3-dev libgif-dev libtbb-dev
   ffmpeg
   python3 python3-yaml
   chromium

@@ -68,6 +68,7 @@ struct RunOptions {
   std::optional<std::string> seed;  // checked by the loader, like the file's seed
   std::vector<std::string> sets;
   int record_every = 1;
+  int threads = 1;
   bool no_trajectory = false;
   bool quiet = false;
   formation::app::OutputOptions outputs;
@@ -121,7 +122,8 @@ int run_command(const RunOptions& opt) {
   const fs::path file = resolve_or_throw(opt.scenario);
   auto overrides = parse_overrides(opt.sets);
   if (opt.seed) overrides.push_back({"seed", *opt.seed, "--seed " + *opt.seed});
-  const formation::scenario::Scenario scn = formation::scenario::load(file, overrides);
+  formation::scenario::Scenario scn = formation::scenario::load(file, overrides);
+  scn.sim.threads = opt.threads;
   if (!opt.quiet) {
     for (const auto& w : scn.warnings) fmt::print(stderr, "{}\n", formation::scenario::format(w, "warning"));
   }
@@ -321,8 +323,7 @@ int bench_command(const BenchOptions& opt) {
     scn = formation::scenario::load(
         file, {{"robots", fmt::format("[{{count: {}, region: {}, yaw: random}}]", opt.robots, region), {}}});
   }
-  if (opt.threads != 1)
-    fmt::print(stderr, "bench: stepping is single-threaded in this version; --threads {} ignored\n", opt.threads);
+  scn.sim.threads = opt.threads;
   // Step time only: a finished run is rebuilt outside the timed part.
   double wall = 0.0;
   std::uint64_t rays = 0;
@@ -348,7 +349,7 @@ int bench_command(const BenchOptions& opt) {
     nlohmann::json j;
     j["robots"] = scn.robots.size();
     j["steps"] = done_steps;
-    j["threads"] = 1;
+    j["threads"] = opt.threads;
     j["world"] = opt.world;
     j["wall_time"] = wall;
     j["robot_steps_per_s"] = rps;
@@ -357,7 +358,8 @@ int bench_command(const BenchOptions& opt) {
     j["peak_rss_bytes"] = peak_rss_bytes();
     fmt::print("{}\n", j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   } else {
-    fmt::print("robots {}  steps {}  world {}  wall {:.3f} s\n", scn.robots.size(), done_steps, opt.world, wall);
+    fmt::print("robots {}  steps {}  threads {}  world {}  wall {:.3f} s\n", scn.robots.size(), done_steps, opt.threads,
+               opt.world, wall);
     fmt::print("robot_steps_per_s {:.1f}  ({:.3f} us per robot-step)\n", rps, rps > 0 ? 1e6 / rps : 0.0);
     fmt::print("rays_per_s {:.1f}\npeak_rss_bytes {}\n", rays_ps, peak_rss_bytes());
   }
@@ -383,6 +385,8 @@ int main(int argc, char** argv) {
       ->allow_extra_args(false);
   run_cmd->add_option("--record-every", run.record_every, "keep every K-th step in trajectory.csv")
       ->check(CLI::Range(1, 1000000));
+  run_cmd->add_option("--threads", run.threads, "threads that sense and decide (results do not depend on it)")
+      ->check(CLI::Range(1, 1024));
   run_cmd->add_flag("--no-trajectory", run.no_trajectory, "do not write trajectory.csv");
   run_cmd->add_flag("--quiet", run.quiet, "print nothing on success");
   add_output_options(run_cmd, run.outputs);

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include "sim/worker_pool.hpp"
+
 namespace formation::sim {
 
 using geometry::Circle;
@@ -15,6 +17,12 @@ using geometry::Vec2;
 namespace {
 // A leader's reading this near a follower's footprint is taken as a hit on it [m].
 constexpr double kMemberHitMargin = 0.05;
+// Robots a worker takes at a time: enough to outweigh the hand-over.
+constexpr std::size_t kGrain = 256;
+// The robot index's cells [m]: about a robot's sensing reach in three.
+constexpr double kIndexCell = 1.0;
+// Before any separation is known, pairs are first sought this near [m].
+constexpr double kFirstSeparationCap = 4.0;
 }  // namespace
 
 std::string_view to_string(StopCondition s) {
@@ -32,52 +40,63 @@ std::string_view to_string(StopCondition s) {
 }
 
 Simulation::Simulation(world::World world, std::vector<RobotSetup> robots, const SimConfig& config)
-    : world_(std::move(world)), config_(config) {
-  assert(config_.dt_s > 0.0 && config_.max_time_s > 0.0);
+    : world_(std::move(world)), config_(config), pool_(std::make_unique<detail::WorkerPool>(config.threads)) {
+  assert(config_.dt_s > 0.0 && config_.max_time_s > 0.0 && config_.communication_radius_m >= 0.0);
   // Compare ticks, not accumulated times: max_time / dt steps, rounded
   // (clamped in double first, so the cast cannot overflow).
   max_ticks_ = static_cast<std::int64_t>(std::clamp(std::round(config_.max_time_s / config_.dt_s), 0.0, 4.0e18));
   const std::size_t n = robots.size();
   static_.reserve(n);
-  std::size_t offset = 0;
+  poses_.reserve(n);
+  noise_.reserve(n);
+  std::uint32_t offset = 0;
   for (std::size_t id = 0; id < n; ++id) {
     RobotSetup& r = robots[id];
     poses_.push_back({r.pose.position, geometry::wrap_angle(r.pose.theta)});
-    discs_.push_back({r.pose.position, r.model.radius_m});
     noise_.emplace_back(config_.seed, id, static_cast<std::uint64_t>(sensing::StreamPurpose::range_noise));
     reading_offset_.push_back(offset);
-    offset += r.model.sensors.size();
-    control::Observation obs;
-    obs.dt_s = config_.dt_s;
-    obs.radius_m = r.model.radius_m;
-    for (const auto& s : r.model.sensors) {
-      obs.ranges.push_back({s.mount.position, s.mount.theta, s.max_range_m, s.max_range_m, false, s.fov_rad,
-                            s.min_range_m});
-    }
-    if (r.goal) {
-      obs.goal = r.goal->position;
-      obs.goal_tolerance_m = r.goal->tolerance_m;
-    }
-    observations_.push_back(std::move(obs));
-    static_.push_back({std::move(r.name), std::move(r.role), std::move(r.model), r.goal, std::move(r.controller)});
+    offset += static_cast<std::uint32_t>(r.model.sensors.size());
+    max_radius_ = std::max(max_radius_, r.model.radius_m);
+    model_of_.push_back(static_cast<std::uint32_t>(model_index(r.model)));
+    static_.push_back({std::move(r.name), std::move(r.role), r.goal, std::move(r.controller)});
   }
   readings_.resize(offset);
+  for (std::size_t id = 0; id < n; ++id) {
+    const robot::RobotModel& m = model(id);
+    for (std::size_t k = 0; k < m.sensors.size(); ++k) readings_[reading_offset_[id] + k] = {m.sensors[k].max_range_m, false};
+  }
   previous_poses_ = poses_;
   commands_.assign(n, {});
   executed_.assign(n, {});
+  proposed_.assign(n, {});
+  proposed_blocked_.assign(n, 0);
+  centers_.resize(n);
   obstacle_contact_.assign(n, 0);
   robot_contact_.assign(n, 0);
   metrics_.robots.assign(n, {});
+  scratch_.resize(static_cast<std::size_t>(pool_->threads()));
   if (config_.formation && config_.leader < n) {
     std::vector<std::size_t> followers;
     for (std::size_t id = 0; id < n; ++id)
       if (id != config_.leader) followers.push_back(id);
     team_.emplace(*config_.formation, config_.leader, std::move(followers), poses_);
-    leader_hits_.reserve(static_[config_.leader].model.sensors.size());
+    targets_.assign(n, {});
+    leader_hits_.reserve(model(config_.leader).sensors.size());
     metrics_.formation.emplace();
   }
   measure();
   update_stop();
+}
+
+Simulation::~Simulation() = default;
+
+std::size_t Simulation::model_index(const robot::RobotModel& m) {
+  for (std::size_t i = 0; i < models_.size(); ++i) {
+    if (models_[i] == m) return i;
+  }
+  models_.push_back(m);
+  rigs_.emplace_back(m);
+  return models_.size() - 1;
 }
 
 std::string_view Simulation::controller_type() const {
@@ -89,15 +108,33 @@ std::string_view Simulation::controller_type() const {
 }
 
 std::span<const sensing::RangeReading> Simulation::readings(std::size_t id) const {
-  return std::span<const sensing::RangeReading>(readings_).subspan(reading_offset_[id],
-                                                                   static_[id].model.sensors.size());
+  return std::span<const sensing::RangeReading>(readings_).subspan(reading_offset_[id], model(id).sensors.size());
 }
 
 void Simulation::step() {
   assert(!done());
-  sense();
-  reshape();
-  decide();
+  // Every robot senses the same snapshot: the poses at the step's start,
+  // indexed by the last measure().
+  for (Scratch& s : scratch_) s.rays = 0;
+  if (team_) {
+    // The leader's readings reshape the team before the followers decide.
+    pool_->for_chunks(poses_.size(), kGrain, [this](std::size_t b, std::size_t e, int slot) {
+      for (std::size_t id = b; id < e; ++id) sense_robot(id, scratch_[static_cast<std::size_t>(slot)]);
+    });
+    reshape();
+    pool_->for_chunks(poses_.size(), kGrain, [this](std::size_t b, std::size_t e, int slot) {
+      for (std::size_t id = b; id < e; ++id) decide_robot(id, scratch_[static_cast<std::size_t>(slot)]);
+    });
+  } else {
+    pool_->for_chunks(poses_.size(), kGrain, [this](std::size_t b, std::size_t e, int slot) {
+      Scratch& s = scratch_[static_cast<std::size_t>(slot)];
+      for (std::size_t id = b; id < e; ++id) {
+        sense_robot(id, s);
+        decide_robot(id, s);
+      }
+    });
+  }
+  for (const Scratch& s : scratch_) rays_cast_ += s.rays;
   act();
   ++tick_;
   measure();
@@ -110,72 +147,94 @@ bool Simulation::active(std::size_t id) const {
   return static_[id].controller && (follower || !metrics_.robots[id].arrived);
 }
 
-void Simulation::sense() {
-  // Every robot senses the same snapshot: discs_ holds the poses at the step's start.
-  for (std::size_t id = 0; id < poses_.size(); ++id) discs_[id].center = poses_[id].position;
-  const sensing::RobotDiscs others{discs_, 0};
-  for (std::size_t id = 0; id < poses_.size(); ++id) {
-    if (!active(id)) continue;
-    const Static& s = static_[id];
-    const auto out = std::span<sensing::RangeReading>(readings_).subspan(reading_offset_[id], s.model.sensors.size());
-    rays_cast_ += sensing::read_sensors(world_, {others.discs, id}, poses_[id], s.model, noise_[id], out);
-    control::Observation& obs = observations_[id];
-    obs.time_s = time();
-    obs.pose = poses_[id];
-    for (std::size_t k = 0; k < out.size(); ++k) {
-      obs.ranges[k].range_m = out[k].range_m;
-      obs.ranges[k].hit = out[k].hit;
-    }
-  }
+void Simulation::sense_robot(std::size_t id, Scratch& s) {
+  if (!active(id)) return;
+  const sensing::SensorRig& rig = rigs_[model_of_[id]];
+  const Pose2& pose = poses_[id];
+  s.nearby.clear();
+  index_.visit_near(pose.position, rig.reach() + max_radius_, [&](const world::DiscIndex::Entry& e) {
+    if (e.id != id) s.nearby.push_back({e.center, models_[model_of_[e.id]].radius_m});
+  });
+  const auto out = std::span<sensing::RangeReading>(readings_).subspan(reading_offset_[id], rig.sensor_count());
+  s.rays += sensing::read_sensors(world_, rig, s.nearby, static_cast<std::size_t>(-1), pose, noise_[id], s.sensing,
+                                  out);
 }
 
 void Simulation::reshape() {
-  if (!team_) return;
   // The leader's hit points in its own frame: it measures the corridor
   // across its heading (section 9.2, without the thesis' world-y fault).
   const std::size_t leader = team_->leader();
   // Hits on its own followers, whose poses it is told, are not terrain.
   const Pose2& lp = poses_[leader];
+  const robot::RobotModel& lm = model(leader);
+  const auto lr = readings(leader);
   leader_hits_.clear();
-  for (const control::RangeObservation& r : observations_[leader].ranges) {
-    if (!r.hit) continue;
-    const Vec2 local = r.mount + r.range_m * geometry::unit(r.bearing_rad);
+  for (std::size_t k = 0; k < lr.size(); ++k) {
+    if (!lr[k].hit) continue;
+    const Pose2& mount = lm.sensors[k].mount;
+    const Vec2 local = mount.position + lr[k].range_m * geometry::unit(mount.theta);
     const Vec2 world = lp.position + rotate(local, lp.theta);
     const bool on_member = std::any_of(team_->followers().begin(), team_->followers().end(), [&](std::size_t id) {
-      const double reach = static_[id].model.radius_m + kMemberHitMargin;
+      const double reach = model(id).radius_m + kMemberHitMargin;
       return norm2(world - poses_[id].position) <= reach * reach;
     });
     if (!on_member) leader_hits_.push_back(local);
   }
   team_->update(time(), metrics_.robots[leader].path_length_m, leader_hits_);
   for (std::size_t id : team_->followers()) {
-    // Every member's pose is shared with the followers, as the thesis'
-    // central controller knew them all.
-    std::vector<Circle>& mates = observations_[id].teammates;
-    mates.clear();
-    mates.push_back({poses_[leader].position, static_[leader].model.radius_m});
-    for (std::size_t other : team_->followers()) {
-      if (other != id) mates.push_back({poses_[other].position, static_[other].model.radius_m});
-    }
     const formation::FollowerTarget t = team_->target(id);
-    observations_[id].formation = control::FormationTarget{poses_[t.reference], executed_[t.reference].v,
-                                                           executed_[t.reference].omega, t.rho_d_m, t.alpha_d_rad};
+    targets_[id] = control::FormationTarget{poses_[t.reference], executed_[t.reference].v,
+                                            executed_[t.reference].omega, t.rho_d_m, t.alpha_d_rad};
   }
 }
 
-void Simulation::decide() {
-  for (std::size_t id = 0; id < poses_.size(); ++id) {
-    if (!active(id)) {
-      commands_[id] = {};
-      continue;
-    }
-    const Static& s = static_[id];
-    const control::Command c = s.controller->decide(observations_[id]);
-    const bool finite = std::isfinite(c.v) && std::isfinite(c.omega);
-    assert(finite);
-    commands_[id] =
-        finite ? robot::clamp_twist({c.v, c.omega}, s.model.v_max_mps, s.model.omega_max_radps) : robot::Twist{};
+void Simulation::decide_robot(std::size_t id, Scratch& s) {
+  if (!active(id)) {
+    commands_[id] = {};
+    return;
   }
+  const robot::RobotModel& m = model(id);
+  const Static& st = static_[id];
+  control::Observation& obs = s.obs;
+  obs.time_s = time();
+  obs.dt_s = config_.dt_s;
+  obs.pose = poses_[id];
+  obs.radius_m = m.radius_m;
+  obs.goal.reset();
+  if (st.goal) {
+    obs.goal = st.goal->position;
+    obs.goal_tolerance_m = st.goal->tolerance_m;
+  }
+  const auto r = readings(id);
+  obs.ranges.resize(r.size());
+  for (std::size_t k = 0; k < r.size(); ++k) {
+    const robot::RangeSensorSpec& spec = m.sensors[k];
+    obs.ranges[k] = {spec.mount.position, spec.mount.theta, r[k].range_m, spec.max_range_m, r[k].hit, spec.fov_rad,
+                     spec.min_range_m};
+  }
+  obs.formation.reset();
+  obs.teammates.clear();
+  const std::size_t leader = team_ ? team_->leader() : 0;
+  if (team_ && id != leader) {
+    // Every member's pose is shared with the followers, as the thesis'
+    // central controller knew them all.
+    obs.formation = targets_[id];
+    obs.teammates.push_back({poses_[leader].position, model(leader).radius_m});
+    for (std::size_t other : team_->followers()) {
+      if (other != id) obs.teammates.push_back({poses_[other].position, model(other).radius_m});
+    }
+  } else if (config_.communication_radius_m > 0.0) {
+    const double radius = config_.communication_radius_m;
+    const Vec2 p = poses_[id].position;
+    index_.visit_near(p, radius, [&](const world::DiscIndex::Entry& e) {
+      if (e.id != id && norm2(e.center - p) <= radius * radius)
+        obs.teammates.push_back({e.center, models_[model_of_[e.id]].radius_m});
+    });
+  }
+  const control::Command c = st.controller->decide(obs);
+  const bool finite = std::isfinite(c.v) && std::isfinite(c.omega);
+  assert(finite);
+  commands_[id] = finite ? robot::clamp_twist({c.v, c.omega}, m.v_max_mps, m.omega_max_radps) : robot::Twist{};
 }
 
 bool Simulation::blocked_by_world(const Circle& disc, Vec2 from) const {
@@ -190,32 +249,51 @@ bool Simulation::blocked_by_world(const Circle& disc, Vec2 from) const {
   return false;
 }
 
-std::optional<std::size_t> Simulation::blocking_robot(std::size_t id, const Circle& disc, Vec2 from) const {
+bool Simulation::blocked_by_robot(std::size_t id, const Circle& disc, Vec2 from, double reach) const {
   // The whole way, not just the end: two robots meeting head-on at a large
   // dt must not pass through each other. The arc is taken as its chord.
+  // The index holds the poses at the step's start; `reach` covers how far
+  // any robot can have moved since.
   const geometry::Segment path{from, disc.center};
-  for (std::size_t j = 0; j < poses_.size(); ++j) {
-    if (j == id) continue;
-    const double reach = disc.radius + static_[j].model.radius_m;
-    if (norm2(geometry::closest_point(path, poses_[j].position) - poses_[j].position) < reach * reach) return j;
-  }
-  return std::nullopt;
+  bool blocked = false;
+  index_.visit_near(from, reach, [&](const world::DiscIndex::Entry& e) {
+    if (blocked || e.id == id) return;
+    const Vec2 q = poses_[e.id].position;
+    const double r = disc.radius + models_[model_of_[e.id]].radius_m;
+    if (norm2(geometry::closest_point(path, q) - q) < r * r) blocked = true;
+  });
+  return blocked;
 }
 
 void Simulation::act() {
   previous_poses_ = poses_;
-  // Sequential in id order against the poses already carried out, so no two
-  // footprints ever overlap and the outcome does not depend on threads.
-  for (std::size_t id = 0; id < poses_.size(); ++id) {
+  const std::size_t n = poses_.size();
+  // Where each robot would go, and whether the static world lets it: each
+  // robot on its own, in parallel.
+  pool_->for_chunks(n, kGrain, [this](std::size_t b, std::size_t e, int) {
+    for (std::size_t id = b; id < e; ++id) {
+      const robot::Twist cmd = commands_[id];
+      const Pose2& from = poses_[id];
+      proposed_[id] = robot::integrate_arc(from, cmd, config_.dt_s);
+      proposed_blocked_[id] =
+          cmd.v != 0.0 && blocked_by_world({proposed_[id].position, model(id).radius_m}, from.position);
+    }
+  });
+  double max_move = 0.0;
+  for (std::size_t id = 0; id < n; ++id) max_move = std::max(max_move, norm2(proposed_[id].position - poses_[id].position));
+  max_move = std::sqrt(max_move);
+  // Then sequentially in id order against the poses already carried out, so
+  // no two footprints ever overlap and the outcome does not depend on threads.
+  for (std::size_t id = 0; id < n; ++id) {
     const robot::Twist cmd = commands_[id];
     const Pose2 from = poses_[id];
-    Pose2 to = robot::integrate_arc(from, cmd, config_.dt_s);
-    const Circle disc{to.position, static_[id].model.radius_m};
-    bool hit_obstacle = false;
+    Pose2 to = proposed_[id];
+    const Circle disc{to.position, model(id).radius_m};
+    const bool hit_obstacle = proposed_blocked_[id] != 0;
     bool hit_robot = false;
-    if (cmd.v != 0.0) {
-      hit_obstacle = blocked_by_world(disc, from.position);
-      hit_robot = !hit_obstacle && blocking_robot(id, disc, from.position).has_value();
+    if (cmd.v != 0.0 && !hit_obstacle) {
+      const double reach = 2.0 * max_move + disc.radius + max_radius_;
+      hit_robot = blocked_by_robot(id, disc, from.position, reach);
     }
     if (hit_obstacle || hit_robot) {
       // Stalled, as in Stage: the translation is not carried out.
@@ -239,8 +317,23 @@ void Simulation::act() {
   }
 }
 
+double Simulation::nearest_separation(std::size_t id, double cap) const {
+  // Pairs are counted from their lower id, and only nearer than cap matter.
+  const Vec2 p = poses_[id].position;
+  const double r = model(id).radius_m;
+  double best = cap;
+  index_.visit_near(p, cap + r + max_radius_, [&](const world::DiscIndex::Entry& e) {
+    if (e.id <= id) return;
+    best = std::min(best, std::sqrt(norm2(e.center - p)) - r - models_[model_of_[e.id]].radius_m);
+  });
+  return best;
+}
+
 void Simulation::measure() {
+  const std::size_t n = poses_.size();
   const double t = time();
+  for (std::size_t id = 0; id < n; ++id) centers_[id] = poses_[id].position;
+  index_.rebuild(centers_, kIndexCell);
   if (team_) {
     // The poses after the step: trails and the targets reshape() reads next.
     team_->record(poses_);
@@ -256,12 +349,7 @@ void Simulation::measure() {
       f.max_error_m = std::max(f.max_error_m, e);
     }
   }
-  const world::World& w = world_;
-  const bool has_geometry = !w.polygons().empty() || !w.circles().empty() || w.bounds() || w.map();
-  const geometry::Rect ext = w.extent();
-  const double diag = distance(ext.min, ext.max);
-  const Vec2 mid = (ext.min + ext.max) * 0.5;
-  for (std::size_t id = 0; id < poses_.size(); ++id) {
+  for (std::size_t id = 0; id < n; ++id) {
     RobotMetrics& m = metrics_.robots[id];
     m.path_length_m += distance(previous_poses_[id].position, poses_[id].position);
     const Static& s = static_[id];
@@ -270,22 +358,58 @@ void Simulation::measure() {
       m.arrival_time_s = t;
       ++metrics_.arrived_count;
     }
-    if (has_geometry) {
-      // Only the least clearance is reported, so search no farther than it.
-      const double cap = metrics_.min_obstacle_clearance_m ? *metrics_.min_obstacle_clearance_m
-                                                           : distance(poses_[id].position, mid) + diag + 1.0;
-      const double c = w.clearance({poses_[id].position, s.model.radius_m}, cap);
-      if (!metrics_.min_obstacle_clearance_m || c < *metrics_.min_obstacle_clearance_m)
-        metrics_.min_obstacle_clearance_m = c;
-    }
   }
-  for (std::size_t i = 0; i < poses_.size(); ++i) {
-    for (std::size_t j = i + 1; j < poses_.size(); ++j) {
-      const double sep =
-          distance(poses_[i].position, poses_[j].position) - static_[i].model.radius_m - static_[j].model.radius_m;
-      if (!metrics_.min_robot_separation_m || sep < *metrics_.min_robot_separation_m)
-        metrics_.min_robot_separation_m = sep;
+  // The least clearance and separation: each robot searches no farther than
+  // the least found so far, so the cost is that of its neighbourhood. Mins
+  // are exact whatever the order, so the threads cannot change them.
+  const world::World& w = world_;
+  const bool has_geometry = !w.polygons().empty() || !w.circles().empty() || w.bounds() || w.map();
+  const geometry::Rect ext = w.extent();
+  const double diag = distance(ext.min, ext.max);
+  const Vec2 mid = (ext.min + ext.max) * 0.5;
+  const std::optional<double> clearance0 = metrics_.min_obstacle_clearance_m;
+  const double separation_cap = metrics_.min_robot_separation_m.value_or(kFirstSeparationCap);
+  for (Scratch& s : scratch_) {
+    s.clearance = std::numeric_limits<double>::infinity();
+    s.separation = std::numeric_limits<double>::infinity();
+  }
+  pool_->for_chunks(n, kGrain, [&](std::size_t b, std::size_t e, int slot) {
+    Scratch& s = scratch_[static_cast<std::size_t>(slot)];
+    for (std::size_t id = b; id < e; ++id) {
+      const double r = model(id).radius_m;
+      if (has_geometry) {
+        const double cap = clearance0 ? *clearance0 : distance(poses_[id].position, mid) + diag + 1.0;
+        // Only a distance found below the cap is a measurement; the cap
+        // itself, less a rounding, is not.
+        const double d = w.signed_distance(poses_[id].position, cap + r);
+        if (d < cap + r) s.clearance = std::min(s.clearance, d - r);
+      }
+      s.separation = std::min(s.separation, nearest_separation(id, separation_cap));
     }
+  });
+  double clearance = std::numeric_limits<double>::infinity();
+  double separation = std::numeric_limits<double>::infinity();
+  for (const Scratch& s : scratch_) {
+    clearance = std::min(clearance, s.clearance);
+    separation = std::min(separation, s.separation);
+  }
+  if (clearance < std::numeric_limits<double>::infinity() &&
+      (!metrics_.min_obstacle_clearance_m || clearance < *metrics_.min_obstacle_clearance_m))
+    metrics_.min_obstacle_clearance_m = clearance;
+  if (n >= 2) {
+    if (!metrics_.min_robot_separation_m && !(separation < separation_cap)) {
+      // No two robots within the first cap of each other: they are sparse,
+      // and the exact least separation needs every pair, this once.
+      separation = std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i < n; ++i) {
+        for (std::size_t j = i + 1; j < n; ++j) {
+          separation = std::min(separation, distance(poses_[i].position, poses_[j].position) - model(i).radius_m -
+                                                model(j).radius_m);
+        }
+      }
+    }
+    if (!metrics_.min_robot_separation_m || separation < *metrics_.min_robot_separation_m)
+      metrics_.min_robot_separation_m = separation;
   }
 }
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <limits>
 #include <memory>
 
 #include "world/grid_walk.hpp"
@@ -19,6 +20,49 @@ OccupancyMap::OccupancyMap(int cols, int rows, std::vector<std::uint8_t> occupie
   assert(cols_ > 0 && rows_ > 0 && size_.x > 0.0 && size_.y > 0.0);
   assert(cells_.size() == static_cast<std::size_t>(cols_) * rows_);
   cell_ = {size_.x / cols_, size_.y / rows_};
+  build_clearance();
+}
+
+void OccupancyMap::build_clearance() {
+  // The chessboard distance transform in two raster passes (Rosenfeld and
+  // Pfaltz): exact for the 8-neighbourhood, saturating at 255.
+  const std::size_t w = static_cast<std::size_t>(cols_);
+  clear_.resize(cells_.size());
+  for (std::size_t i = 0; i < cells_.size(); ++i) clear_[i] = cells_[i] != 0 ? 0 : 255;
+  auto relax = [this, w](std::size_t i, int c, int r, int dc, int dr) {
+    const int nc = c + dc;
+    const int nr = r + dr;
+    if (nc < 0 || nr < 0 || nc >= cols_ || nr >= rows_) return;
+    const int via = clear_[static_cast<std::size_t>(nr) * w + static_cast<std::size_t>(nc)] + 1;
+    if (via < clear_[i]) clear_[i] = static_cast<std::uint8_t>(via);
+  };
+  for (int r = 0; r < rows_; ++r) {
+    for (int c = 0; c < cols_; ++c) {
+      const std::size_t i = static_cast<std::size_t>(r) * w + static_cast<std::size_t>(c);
+      relax(i, c, r, -1, 0);
+      relax(i, c, r, -1, -1);
+      relax(i, c, r, 0, -1);
+      relax(i, c, r, 1, -1);
+    }
+  }
+  for (int r = rows_ - 1; r >= 0; --r) {
+    for (int c = cols_ - 1; c >= 0; --c) {
+      const std::size_t i = static_cast<std::size_t>(r) * w + static_cast<std::size_t>(c);
+      relax(i, c, r, 1, 0);
+      relax(i, c, r, 1, 1);
+      relax(i, c, r, 0, 1);
+      relax(i, c, r, -1, 1);
+    }
+  }
+}
+
+int OccupancyMap::col_of(double x) const {
+  // Clamped in double before the int cast, so a far point cannot overflow it.
+  return static_cast<int>(std::clamp(std::floor((x - origin_.x) / cell_.x), 0.0, static_cast<double>(cols_ - 1)));
+}
+
+int OccupancyMap::row_of(double y) const {
+  return static_cast<int>(std::clamp(std::floor((y - origin_.y) / cell_.y), 0.0, static_cast<double>(rows_ - 1)));
 }
 
 std::optional<OccupancyMap> OccupancyMap::load_png(const std::string& path, Vec2 origin, Vec2 size, std::string* why) {
@@ -76,18 +120,70 @@ Rect OccupancyMap::cell_rect(int col, int row) const {
 }
 
 std::optional<double> OccupancyMap::cast_ray(const geometry::Ray& ray) const {
-  std::optional<double> hit;
-  detail::walk_grid(ray, origin_, cell_.x, cell_.y, cols_, rows_, [&](int c, int r, double t_enter, double) {
-    if (occupied(c, r)) {
-      hit = std::max(0.0, t_enter);
-      return false;
+  double t = 0.0;
+  double t_end = 0.0;
+  if (!detail::clip_to_box(ray, {origin_, origin_ + size_}, t, t_end)) return std::nullopt;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  // The ray parameter that moves the point by one cell along x or y,
+  // whichever comes first.
+  const double ax = std::abs(ray.direction.x);
+  const double ay = std::abs(ray.direction.y);
+  const double per_cell = std::min(ax > 0.0 ? cell_.x / ax : kInf, ay > 0.0 ? cell_.y / ay : kInf);
+  while (t <= t_end) {
+    const geometry::Vec2 p = ray.at(t);
+    const int k = clear_cells(col_of(p.x), row_of(p.y));
+    if (k == 0) return std::max(0.0, t);
+    if (k >= 2) {
+      // Every cell within k - 1 of this one is free, and a move of at most
+      // k - 1 cells along each axis cannot leave them.
+      t += (k - 1) * per_cell;
+      continue;
     }
-    return true;
-  });
-  return hit;
+    // An occupied cell is next door: walk cell by cell until one is hit,
+    // or until a cell with room to leap again is entered.
+    const geometry::Ray rest{p, ray.direction, t_end - t};
+    std::optional<double> hit;
+    double resume = kInf;
+    detail::walk_grid(rest, origin_, cell_.x, cell_.y, cols_, rows_, [&](int c, int r, double t_enter, double) {
+      if (cells_[static_cast<std::size_t>(r) * cols_ + c] != 0) {
+        hit = t + std::max(0.0, t_enter);
+        return false;
+      }
+      if (const int room = clear_cells(c, r); t_enter > 0.0 && room >= 2) {
+        // Leap from where the ray enters that cell: from a point on its
+        // boundary the free cells around it still hold room - 1 cells of
+        // travel, and the leap always moves on (rounding could otherwise
+        // put the entry point back in the cell just walked).
+        resume = t + t_enter + (room - 1) * per_cell;
+        return false;
+      }
+      return true;
+    });
+    if (hit) return hit;
+    if (resume == kInf) return std::nullopt;
+    t = resume;
+  }
+  return std::nullopt;
+}
+
+double OccupancyMap::free_radius(Vec2 p) const {
+  const Rect whole{origin_, origin_ + size_};
+  // Outside the image everything is free up to the image itself.
+  if (!whole.contains(p)) return detail::distance_to_box(whole, p);
+  const int k = clear_cells(col_of(p.x), row_of(p.y));
+  return k >= 1 ? (k - 1) * std::min(cell_.x, cell_.y) : 0.0;
 }
 
 double OccupancyMap::signed_distance(Vec2 p, double max_dist) const {
+  const Rect whole{origin_, origin_ + size_};
+  if (whole.contains(p)) {
+    // Nothing occupied lies within k - 1 whole cells of p's cell, and the
+    // cell k away is occupied (unless k saturated): search no farther.
+    const int k = clear_cells(col_of(p.x), row_of(p.y));
+    const double near = (k - 1) * std::min(cell_.x, cell_.y);
+    if (k >= 1 && near >= max_dist) return max_dist;
+    if (k < 255) max_dist = std::min(max_dist, (k + 1) * std::hypot(cell_.x, cell_.y));
+  }
   // Cell ranges clamped in double before the int cast, so a far point or a
   // huge max_dist cannot overflow it; an empty range is then lo > hi.
   auto index = [](double v, double lo, double size, int n) {

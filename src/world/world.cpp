@@ -103,6 +103,55 @@ void World::build_grid() {
       poly_items_[cell.first + cell.count++] = static_cast<std::uint32_t>(i);
     });
   }
+  build_clearance();
+}
+
+void World::build_clearance() {
+  // The chessboard distance transform of the non-empty cells, in two raster
+  // passes (Rosenfeld and Pfaltz), as OccupancyMap does for its cells.
+  const std::size_t w = static_cast<std::size_t>(grid_cols_);
+  clear_.assign(cells_.size(), 255);
+  for (std::size_t i = 0; i < cells_.size(); ++i) {
+    if (cells_[i].count > 0 || poly_cells_[i].count > 0) clear_[i] = 0;
+  }
+  auto relax = [this, w](std::size_t i, int c, int r, int dc, int dr) {
+    const int nc = c + dc;
+    const int nr = r + dr;
+    if (nc < 0 || nr < 0 || nc >= grid_cols_ || nr >= grid_rows_) return;
+    const int via = clear_[static_cast<std::size_t>(nr) * w + static_cast<std::size_t>(nc)] + 1;
+    if (via < clear_[i]) clear_[i] = static_cast<std::uint8_t>(via);
+  };
+  for (int r = 0; r < grid_rows_; ++r) {
+    for (int c = 0; c < grid_cols_; ++c) {
+      const std::size_t i = static_cast<std::size_t>(r) * w + static_cast<std::size_t>(c);
+      relax(i, c, r, -1, 0);
+      relax(i, c, r, -1, -1);
+      relax(i, c, r, 0, -1);
+      relax(i, c, r, 1, -1);
+    }
+  }
+  for (int r = grid_rows_ - 1; r >= 0; --r) {
+    for (int c = grid_cols_ - 1; c >= 0; --c) {
+      const std::size_t i = static_cast<std::size_t>(r) * w + static_cast<std::size_t>(c);
+      relax(i, c, r, 1, 0);
+      relax(i, c, r, 1, 1);
+      relax(i, c, r, 0, 1);
+      relax(i, c, r, -1, 1);
+    }
+  }
+}
+
+double World::items_free_radius(Vec2 p) const {
+  // Every cell within k - 1 of p's cell is empty, and p is inside its cell.
+  if (!extent_.contains(p)) return 0.0;
+  const int k = clear_[cell_index(p)];
+  return k >= 1 ? (k - 1) * cell_size_ : 0.0;
+}
+
+double World::free_radius(Vec2 p) const {
+  if (bounds_ && !bounds_->contains(p)) return 0.0;
+  const double items = items_free_radius(p);
+  return map_ ? std::min(items, map_->free_radius(p)) : items;
 }
 
 template <class Visit>
@@ -146,6 +195,13 @@ std::optional<RayHit> World::cast_ray(const Ray& ray) const {
   // nothing, beyond the walls); circles and occupied cells answer 0 there,
   // and so must polygons and the outside of the bounds.
   if (bounds_ && !bounds_->contains(ray.origin)) return RayHit{0.0, ray.origin};
+  // Most rays in open space end before any edge: skip the walk for them.
+  const bool near_items = items_free_radius(ray.origin) < ray.max_range;
+  if (!near_items) {
+    if (!map_) return std::nullopt;
+    if (auto t = map_->cast_ray(ray)) return RayHit{*t, ray.at(*t)};
+    return std::nullopt;
+  }
   bool inside = false;
   visit_polygons_containing(ray.origin, [&inside](const Polygon&) { inside = true; });
   if (inside) return RayHit{0.0, ray.origin};

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "formation/control/velocity_potential.hpp"
@@ -242,6 +243,118 @@ TEST(Recorder, ThinsEvenlyAsTheRunGrowsAndEndsWithTheFinalStateStill) {
   EXPECT_EQ(r.frame_at(0.65), 1u);
   EXPECT_EQ(r.frame_at(-1.0), 0u);
   EXPECT_EQ(r.frame_at(99.0), 3u);
+}
+
+}  // namespace
+}  // namespace formation::sim
+
+namespace formation::sim {
+namespace {
+
+// A swarm big enough to be split among threads: robots on a jittered
+// lattice in a walled square with obstacles, each bound for the point
+// mirrored through the centre, so they cross.
+Simulation swarm(int threads, std::size_t n, double communication_radius = 0.0) {
+  const double pitch = 1.6;
+  const auto per_row = static_cast<std::size_t>(std::ceil(std::sqrt(static_cast<double>(n))));
+  const double side = pitch * static_cast<double>(per_row);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> jitter(-0.3, 0.3);
+  std::vector<RobotSetup> robots;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 p{(static_cast<double>(i % per_row) + 0.5) * pitch + jitter(rng),
+                 (static_cast<double>(i / per_row) + 0.5) * pitch + jitter(rng)};
+    const Vec2 goal = Vec2{side, side} - p;
+    control::VelocityPotentialParams vp;
+    vp.sum_readings = true;
+    robots.push_back(robot_at({p, geometry::kPi * jitter(rng)}, std::make_unique<control::VelocityPotential>(vp),
+                              Goal{goal, 0.2}));
+  }
+  std::vector<geometry::Circle> circles;
+  for (int k = 0; k < 6; ++k) circles.push_back({{side * (0.15 + 0.14 * k), side * 0.5 + 0.02}, 0.35});
+  SimConfig cfg;
+  cfg.threads = threads;
+  cfg.max_time_s = 1000.0;
+  cfg.communication_radius_m = communication_radius;
+  return Simulation(world::World({}, std::move(circles), geometry::Rect{{-0.5, -0.5}, {side + 0.5, side + 0.5}},
+                                 std::nullopt),
+                    std::move(robots), cfg);
+}
+
+TEST(SimulationThreads, TwoThreadsGiveBitIdenticalRunsToOne) {
+  Simulation one = swarm(1, 700);
+  Simulation two = swarm(2, 700);
+  for (int step = 0; step < 40; ++step) {
+    one.step();
+    two.step();
+    ASSERT_EQ(one.state_hash(), two.state_hash()) << "step " << step;
+  }
+  EXPECT_EQ(one.rays_cast(), two.rays_cast());
+  EXPECT_EQ(one.metrics().min_robot_separation_m, two.metrics().min_robot_separation_m);
+  EXPECT_EQ(one.metrics().min_obstacle_clearance_m, two.metrics().min_obstacle_clearance_m);
+  EXPECT_EQ(one.metrics().robot_collisions, two.metrics().robot_collisions);
+  for (std::size_t id = 0; id < one.robot_count(); ++id) {
+    ASSERT_EQ(one.executed()[id].v, two.executed()[id].v);
+    ASSERT_EQ(one.readings(id)[1].range_m, two.readings(id)[1].range_m);
+  }
+}
+
+TEST(SimulationMetrics, LeastSeparationAndClearanceMatchBruteForceEveryStep) {
+  Simulation sim = swarm(2, 300);
+  auto brute = [&sim] {
+    double sep = std::numeric_limits<double>::infinity();
+    double clear = std::numeric_limits<double>::infinity();
+    const auto p = sim.poses();
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      clear = std::min(clear, sim.world().clearance({p[i].position, 0.19}, 100.0));
+      for (std::size_t j = i + 1; j < p.size(); ++j) sep = std::min(sep, distance(p[i].position, p[j].position) - 0.38);
+    }
+    return std::pair{sep, clear};
+  };
+  double sep = std::numeric_limits<double>::infinity();
+  double clear = std::numeric_limits<double>::infinity();
+  for (int step = 0; step <= 30; ++step) {
+    if (step > 0) sim.step();
+    const auto [s, c] = brute();
+    sep = std::min(sep, s);
+    clear = std::min(clear, c);
+    ASSERT_NEAR(*sim.metrics().min_robot_separation_m, sep, 1e-9) << "step " << step;
+    ASSERT_NEAR(*sim.metrics().min_obstacle_clearance_m, clear, 1e-9) << "step " << step;
+  }
+}
+
+TEST(SimulationMetrics, SparseRobotsStillGetTheirExactSeparation) {
+  std::vector<RobotSetup> robots;
+  for (int i = 0; i < 300; ++i)
+    robots.push_back(robot_at({{40.0 * i, 25.0 * (i % 7)}, 0.0}, std::make_unique<Constant>(0.0, 0.0)));
+  Simulation sim(world::World{}, std::move(robots), SimConfig{});
+  // The nearest pair: ids 0 and 7 are 280 m apart along x and 0 in y; ids i
+  // and i+1 are 40 m along x and 25 m in y (or 150 m back): 47.17 m.
+  EXPECT_NEAR(*sim.metrics().min_robot_separation_m, std::hypot(40.0, 25.0) - 0.38, 1e-9);
+}
+
+TEST(SimulationCommunication, RobotsWithinTheRadiusAreToldEachOthersFootprints) {
+  struct Spy final : control::Controller {
+    std::vector<geometry::Circle>* seen;
+    explicit Spy(std::vector<geometry::Circle>* s) : seen(s) {}
+    control::Command decide(const control::Observation& obs) override {
+      *seen = obs.teammates;
+      return {};
+    }
+    std::string_view type() const override { return "spy"; }
+  };
+  std::vector<geometry::Circle> seen;
+  std::vector<RobotSetup> robots;
+  robots.push_back(robot_at({{0, 0}, 0.0}, std::make_unique<Spy>(&seen)));
+  robots.push_back(robot_at({{1.5, 0}, 0.0}, std::make_unique<Constant>(0.0, 0.0)));
+  robots.push_back(robot_at({{0, 2.5}, 0.0}, std::make_unique<Constant>(0.0, 0.0)));
+  SimConfig cfg;
+  cfg.communication_radius_m = 2.0;
+  Simulation sim(world::World{}, std::move(robots), cfg);
+  sim.step();
+  ASSERT_EQ(seen.size(), 1u);
+  EXPECT_EQ(seen[0].center, (Vec2{1.5, 0}));
+  EXPECT_DOUBLE_EQ(seen[0].radius, 0.19);
 }
 
 }  // namespace

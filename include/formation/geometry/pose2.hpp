@@ -16,6 +16,8 @@ struct Pose2 {
   Vec2 to_local(Vec2 world) const { return rotate(world - position, -theta); }
   /// A pose given in this pose's frame, expressed in the parent frame.
   Pose2 compose(const Pose2& local) const { return {to_world(local.position), wrap_angle(theta + local.theta)}; }
+
+  friend bool operator==(const Pose2&, const Pose2&) = default;
 };
 
 }  // namespace formation::geometry

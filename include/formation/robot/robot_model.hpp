@@ -20,6 +20,8 @@ struct RangeSensorSpec {
   double fov_rad = 0.0;      ///< full opening angle of the beam [rad]
   int rays = 1;              ///< rays sampling the field of view (>= 1)
   double noise_sd_m = 0.0;   ///< standard deviation of Gaussian range noise [m]
+
+  friend bool operator==(const RangeSensorSpec&, const RangeSensorSpec&) = default;
 };
 
 /// A differential-drive robot: disc footprint, drive limits, sensors.
@@ -29,6 +31,8 @@ struct RobotModel {
   double v_max_mps = 1.0;        ///< forward/backward speed limit [m/s]; > 0
   double omega_max_radps = 3.0;  ///< turn-rate limit [rad/s]; > 0
   std::vector<RangeSensorSpec> sensors;
+
+  friend bool operator==(const RobotModel&, const RobotModel&) = default;
 };
 
 /// The Dr Robot X80 (thesis tables 7.3-7.6, appendix M): a 0.38 m disc with

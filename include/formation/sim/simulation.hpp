@@ -15,6 +15,7 @@
 #include "formation/sensing/noise.hpp"
 #include "formation/sensing/range_sensing.hpp"
 #include "formation/sim/metrics.hpp"
+#include "formation/world/disc_index.hpp"
 #include "formation/world/world.hpp"
 
 namespace formation::sim {
@@ -50,7 +51,18 @@ struct SimConfig {
   std::size_t leader = 0;  ///< robot id of the leader (for leader_arrived, and of the formation)
   /// A leader-follower formation: every robot but the leader follows.
   std::optional<formation::FormationParams> formation;
+  /// Robots whose centres are within this distance are told each other's
+  /// footprints (Observation::teammates), as over a radio [m]; 0: none
+  /// (formation members always know each other's).
+  double communication_radius_m = 0.0;
+  /// Threads that sense and decide (>= 1). Motion and contacts are carried
+  /// out in id order, so results are the same whatever the count.
+  int threads = 1;
 };
+
+namespace detail {
+class WorkerPool;
+}
 
 /// The fixed-step simulation of DESIGN.md: each step every robot senses the
 /// world as it is at the step's start, every controller decides, then the
@@ -61,11 +73,17 @@ struct SimConfig {
 /// With a formation, the leader's readings reshape it each step before the
 /// followers decide, and each follower is told its reference robot's pose
 /// and last twist (as communicated) and its slot. A follower that reaches a
-/// goal keeps following. Robot state is kept in arrays by id; nothing in
-/// step() allocates.
+/// goal keeps following. Robot state is kept in arrays by id; robots of
+/// one model share it; the robots are indexed in a grid rebuilt every step,
+/// so sensing, contacts and metrics look only at neighbours; sensing and
+/// deciding run on config.threads threads. Once its buffers have grown,
+/// step() allocates nothing.
 class Simulation {
  public:
   Simulation(world::World world, std::vector<RobotSetup> robots, const SimConfig& config);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
 
   /// Advances one step of dt. Precondition: !done().
   void step();
@@ -83,7 +101,7 @@ class Simulation {
   std::size_t robot_count() const { return poses_.size(); }
   const std::string& name(std::size_t id) const { return static_[id].name; }
   const std::string& role(std::size_t id) const { return static_[id].role; }
-  const robot::RobotModel& model(std::size_t id) const { return static_[id].model; }
+  const robot::RobotModel& model(std::size_t id) const { return models_[model_of_[id]]; }
   const std::optional<Goal>& goal(std::size_t id) const { return static_[id].goal; }
   std::string_view controller_type() const;
 
@@ -93,7 +111,7 @@ class Simulation {
   std::span<const geometry::Pose2> previous_poses() const { return previous_poses_; }
   /// The twists carried out over the last step (zero before the first).
   std::span<const robot::Twist> executed() const { return executed_; }
-  /// The last readings of robot id's sensors.
+  /// The last readings of robot id's sensors (max range before the first step).
   std::span<const sensing::RangeReading> readings(std::size_t id) const;
 
   /// The formation, if one runs.
@@ -111,35 +129,54 @@ class Simulation {
   struct Static {
     std::string name;
     std::string role;
-    robot::RobotModel model;
     std::optional<Goal> goal;
     std::unique_ptr<control::Controller> controller;
   };
-  void sense();
+  // One worker thread's buffers, reused every step.
+  struct Scratch {
+    control::Observation obs;
+    sensing::SensingScratch sensing;
+    std::vector<geometry::Circle> nearby;
+    std::uint64_t rays = 0;   // cast this step
+    double clearance = 0.0;   // least found this step [m]
+    double separation = 0.0;  // least found this step [m]
+  };
+  void sense_robot(std::size_t id, Scratch& s);
+  void decide_robot(std::size_t id, Scratch& s);
   void reshape();
-  void decide();
   bool active(std::size_t id) const;
   void act();
   void measure();
   void update_stop();
   bool blocked_by_world(const geometry::Circle& disc, geometry::Vec2 from) const;
-  std::optional<std::size_t> blocking_robot(std::size_t id, const geometry::Circle& disc, geometry::Vec2 from) const;
+  bool blocked_by_robot(std::size_t id, const geometry::Circle& disc, geometry::Vec2 from, double reach) const;
+  double nearest_separation(std::size_t id, double cap) const;
+  std::size_t model_index(const robot::RobotModel& m);
 
   world::World world_;
   SimConfig config_;
   std::int64_t tick_ = 0;
   std::int64_t max_ticks_ = 0;
   std::vector<Static> static_;
+  std::vector<robot::RobotModel> models_;  // distinct models
+  std::vector<sensing::SensorRig> rigs_;   // by model
+  std::vector<std::uint32_t> model_of_;    // by robot
+  double max_radius_ = 0.0;                // of any robot [m]
   std::vector<geometry::Pose2> poses_;
   std::vector<geometry::Pose2> previous_poses_;
   std::vector<robot::Twist> commands_;
   std::vector<robot::Twist> executed_;
-  std::vector<geometry::Circle> discs_;
+  std::vector<geometry::Vec2> centers_;  // at the step's start, indexed
+  std::vector<geometry::Pose2> proposed_;
+  std::vector<std::uint8_t> proposed_blocked_;
+  world::DiscIndex index_;
   std::vector<sensing::NoiseStream> noise_;
-  std::vector<std::size_t> reading_offset_;
+  std::vector<std::uint32_t> reading_offset_;
   std::vector<sensing::RangeReading> readings_;
-  std::vector<control::Observation> observations_;
+  std::vector<Scratch> scratch_;  // by worker slot
+  std::unique_ptr<detail::WorkerPool> pool_;
   std::optional<formation::Team> team_;
+  std::vector<control::FormationTarget> targets_;  // by robot, for followers
   std::vector<geometry::Vec2> leader_hits_;
   std::vector<std::uint8_t> obstacle_contact_;
   std::vector<std::uint8_t> robot_contact_;

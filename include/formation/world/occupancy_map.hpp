@@ -36,8 +36,18 @@ class OccupancyMap {
   }
   /// The rectangle a cell covers.
   geometry::Rect cell_rect(int col, int row) const;
-  /// Distance along the ray to the first occupied cell (grid traversal), if in range.
+  /// Distance along the ray to the first occupied cell, if in range: a
+  /// cell-by-cell grid traversal next to occupied cells, and leaps across
+  /// the free space the clearance field vouches for elsewhere.
   std::optional<double> cast_ray(const geometry::Ray& ray) const;
+  /// How many cells a cell is from the nearest occupied one in the
+  /// chessboard metric (0: occupied; 1: an occupied cell touches it; capped
+  /// at 255); every cell closer than that is free.
+  int clear_cells(int col, int row) const { return clear_[static_cast<std::size_t>(row) * cols_ + col]; }
+  /// A distance within which no cell around p is occupied (a lower bound
+  /// of signed_distance from the clearance field; outside the image it
+  /// counts only to the image's edge) [m].
+  double free_radius(geometry::Vec2 p) const;
   /// Distance from p to the nearest occupied cell, negative inside one,
   /// capped at max_dist [m].
   double signed_distance(geometry::Vec2 p, double max_dist) const;
@@ -46,9 +56,15 @@ class OccupancyMap {
   int cols_;
   int rows_;
   std::vector<std::uint8_t> cells_;
+  std::vector<std::uint8_t> clear_;  // clear_cells() of every cell
   geometry::Vec2 origin_;
   geometry::Vec2 size_;
   geometry::Vec2 cell_;
+
+  void build_clearance();
+  // The cell holding p, clamped to the image.
+  int col_of(double x) const;
+  int row_of(double y) const;
 };
 
 }  // namespace formation::world

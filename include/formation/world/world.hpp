@@ -46,6 +46,12 @@ class World {
   /// inside an obstacle or outside the bounds; capped at max_dist.
   double signed_distance(geometry::Vec2 p, double max_dist) const;
 
+  /// A distance within which nothing static lies around p (no obstacle,
+  /// wall or occupied cell): a cheap lower bound of signed_distance, from
+  /// per-cell distance fields, for skipping casts that cannot hit [m]; 0
+  /// when p is in or next to something, or outside the bounds.
+  double free_radius(geometry::Vec2 p) const;
+
   /// Clearance of a disc: signed_distance(center) - radius, capped [m].
   double clearance(const geometry::Circle& disc, double max_dist) const {
     return signed_distance(disc.center, max_dist + disc.radius) - disc.radius;
@@ -78,6 +84,12 @@ class World {
   std::vector<std::uint32_t> items_;
   std::vector<Cell> poly_cells_;
   std::vector<std::uint32_t> poly_items_;
+  // Per cell: how many cells away the nearest cell holding an edge, a
+  // circle or a polygon is, in the chessboard metric, capped at 255.
+  std::vector<std::uint8_t> clear_;
+  void build_clearance();
+  // As free_radius, for the edges, circles and polygons alone.
+  double items_free_radius(geometry::Vec2 p) const;
 };
 
 }  // namespace formation::world
