@@ -297,8 +297,18 @@ int params_command(const std::string& type) {
     print_fields(formation::control::velocity_potential_fields());
     fmt::print("controller.follower:\n");
     print_fields(formation::control::leader_follower_fields());
+  } else if (type == "self_organizing") {
+    fmt::print("controller.params (every member's navigation; its neighbours are obstacles):\n");
+    print_fields(formation::control::velocity_potential_fields());
+    const formation::control::SelfOrganizingParams so;
+    fmt::print("controller:\n");
+    fmt::print("  {:<26} {:>6}  {:<8} {}\n", "neighbours", "sensed", "",
+               "sensed (range sensors only, the thesis) | communicated (also footprints within the radius)");
+    fmt::print("  {:<26} {:>6}  {:<8} {}\n", "communication_radius", so.communication_radius, "m",
+               "with communicated: robots this near are told each other's footprints");
   } else {
-    throw UsageError{fmt::format("unknown controller '{}' (velocity_potential | apf | leader_follower)", type)};
+    throw UsageError{
+        fmt::format("unknown controller '{}' (velocity_potential | apf | leader_follower | self_organizing)", type)};
   }
   return kExitOk;
 }
@@ -414,7 +424,8 @@ int main(int argc, char** argv) {
 
   std::string params_type;
   auto* params_cmd = app.add_subcommand("params", "list a controller's parameters with units and defaults");
-  params_cmd->add_option("controller", params_type, "velocity_potential | apf | leader_follower")->required();
+  params_cmd->add_option("controller", params_type, "velocity_potential | apf | leader_follower | self_organizing")
+      ->required();
 
   BenchOptions bench;
   auto* bench_cmd = app.add_subcommand("bench", "time the sense-decide-act step");

@@ -22,11 +22,13 @@ constexpr double kAheadHalfAngleRad = 50.0 * kPi / 180.0;
 constexpr double kReleaseTurnRad = kPi / 4.0;
 }  // namespace
 
-int nearest_obstacle(const Observation& obs, double max_range_m, double view_half_angle_rad) {
+namespace {
+// The index of the nearest reading among `ranges` that counts as an
+// obstacle and is nearer than best_range (which it lowers), or -1.
+int nearest_in(std::span<const RangeObservation> ranges, double view_half_angle_rad, double& best_range) {
   int best = -1;
-  double best_range = max_range_m;
-  for (std::size_t i = 0; i < obs.ranges.size(); ++i) {
-    const RangeObservation& r = obs.ranges[i];
+  for (std::size_t i = 0; i < ranges.size(); ++i) {
+    const RangeObservation& r = ranges[i];
     if (!r.hit || std::abs(geometry::wrap_angle(r.bearing_rad)) > view_half_angle_rad + 1e-9) continue;
     // The nearest, not the last one under the limit (a fault of appendix L).
     if (r.range_m < best_range) {
@@ -36,8 +38,14 @@ int nearest_obstacle(const Observation& obs, double max_range_m, double view_hal
   }
   return best;
 }
+}  // namespace
 
-Command VelocityPotential::decide(const Observation& obs) {
+int nearest_obstacle(const Observation& obs, double max_range_m, double view_half_angle_rad) {
+  double best_range = max_range_m;
+  return nearest_in(obs.ranges, view_half_angle_rad, best_range);
+}
+
+Command VelocityPotential::decide(const Observation& obs, std::span<const RangeObservation> extra) {
   if (!obs.goal) return {};
   const Vec2 to_goal = *obs.goal - obs.pose.position;
   const double theta = obs.pose.theta;
@@ -49,8 +57,14 @@ Command VelocityPotential::decide(const Observation& obs) {
 
   Vec2 resultant = v_a;
   double turn_gain = p_.k_a * (1.0 - f_g);  // eq. 4.60
-  const int k = nearest_obstacle(obs, p_.obstacle_radius, view_half_angle_rad_);
-  if (k < 0) {
+  // The nearest obstacle among the sensed readings, then the extra ones.
+  double nearest_range = p_.obstacle_radius;
+  const int k_sensed = nearest_in(obs.ranges, view_half_angle_rad_, nearest_range);
+  const int k_extra = nearest_in(extra, view_half_angle_rad_, nearest_range);
+  const RangeObservation* nearest = k_extra >= 0    ? &extra[static_cast<std::size_t>(k_extra)]
+                                    : k_sensed >= 0 ? &obs.ranges[static_cast<std::size_t>(k_sensed)]
+                                                    : nullptr;
+  if (!nearest) {
     side_ = 0;
   } else {
     // Eq. 4.64 leaves the tangent's sign open. Each reading's vortex turns
@@ -59,7 +73,7 @@ Command VelocityPotential::decide(const Observation& obs) {
     // on the right on its right (clockwise). One dead
     // ahead gives no side of its own: keep the side chosen before
     // (hold_side), or at first sight turn toward the goal's side.
-    const double b_near = geometry::wrap_angle(obs.ranges[static_cast<std::size_t>(k)].bearing_rad);
+    const double b_near = geometry::wrap_angle(nearest->bearing_rad);
     const bool frontal = std::abs(b_near) <= front_half_angle_rad_;
     if (!frontal || side_ == 0 || !p_.hold_side) {
       if (b_near != 0.0 && !(frontal && p_.hold_side)) {
@@ -73,11 +87,10 @@ Command VelocityPotential::decide(const Observation& obs) {
     if (p_.ignore_goal_near_obstacle) resultant = {};
     // Potential flows superpose: with sum_readings every reading in range
     // adds its spiral vortex; otherwise only the nearest does (the thesis).
-    for (std::size_t i = 0; i < obs.ranges.size(); ++i) {
-      if (!p_.sum_readings && static_cast<int>(i) != k) continue;
-      const RangeObservation& r = obs.ranges[i];
+    auto add_vortex = [&](const RangeObservation& r) {
+      if (!p_.sum_readings && &r != nearest) return;
       const double b = geometry::wrap_angle(r.bearing_rad);
-      if (!r.hit || r.range_m >= p_.obstacle_radius || std::abs(b) > view_half_angle_rad_ + 1e-9) continue;
+      if (!r.hit || r.range_m >= p_.obstacle_radius || std::abs(b) > view_half_angle_rad_ + 1e-9) return;
       // A reading of 0 would make 1/rho infinite; sensors' floors are far above this.
       const double rho_o = std::max(r.range_m, 1e-3);
       const double theta_o = theta + b;                          // bearing from the sensor's mounting
@@ -89,8 +102,10 @@ Command VelocityPotential::decide(const Observation& obs) {
       const Vec2 u_n = mag * unit(theta_n);               // eq. 4.65
       const Vec2 u_t = mag * unit(theta_t);               // eq. 4.66
       resultant += f_o * (p_.k_n * u_n + p_.k_t * u_t);   // eq. 4.69-4.70 (without 4.70's stray '=')
-    }
-    const double rho_near = std::max(obs.ranges[static_cast<std::size_t>(k)].range_m, 1e-3);
+    };
+    for (const RangeObservation& r : obs.ranges) add_vortex(r);
+    for (const RangeObservation& r : extra) add_vortex(r);
+    const double rho_near = std::max(nearest->range_m, 1e-3);
     turn_gain = p_.k_o * std::exp(-rho_near / p_.obstacle_radius);  // eq. 4.71, with the obstacle relation
   }
   const double desired = std::atan2(resultant.y, resultant.x);  // eq. 4.54 / 4.67, atan2 for every quadrant
@@ -110,10 +125,12 @@ Command VelocityPotential::decide(const Observation& obs) {
   // Never drive faster than lets it stop short of what is ahead.
   if (p_.brake_distance > 0.0) {
     double ahead = std::numeric_limits<double>::infinity();
-    for (const RangeObservation& r : obs.ranges) {
+    auto note_ahead = [&ahead](const RangeObservation& r) {
       if (r.hit && std::abs(geometry::wrap_angle(r.bearing_rad)) <= kAheadHalfAngleRad)
         ahead = std::min(ahead, r.range_m);
-    }
+    };
+    for (const RangeObservation& r : obs.ranges) note_ahead(r);
+    for (const RangeObservation& r : extra) note_ahead(r);
     v = std::min(v, std::max(0.0, ahead - p_.brake_distance) / p_.turn_time);
   }
   const double omega = std::clamp(turn_gain * heading_error / p_.turn_time, -p_.omega_max, p_.omega_max);

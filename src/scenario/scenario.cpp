@@ -580,17 +580,29 @@ class Loader {
 
   void read_controller(const YAML::Node& n, Scenario& s) {
     if (!n) return;
-    if (!r_.expect_map(n, "controller", {"type", "params", "follower"})) return;
+    if (!r_.expect_map(n, "controller", {"type", "params", "follower", "neighbours", "communication_radius"})) return;
     if (n["type"]) {
       if (auto t = r_.choice(n["type"], "controller.type",
                              {"velocity_potential", "apf", "leader_follower", "self_organizing"})) {
-        if (*t == "self_organizing") {
-          r_.error(n["type"], "controller.type",
-                   fmt::format("'{}' is not available in this version (velocity_potential, apf and "
-                               "leader_follower are)",
-                               *t));
-        }
         s.controller.type = *t;
+      }
+    }
+    // How a swarm member knows its neighbours (self_organizing only).
+    for (const char* key : {"neighbours", "communication_radius"}) {
+      if (n[key] && s.controller.type != "self_organizing") {
+        r_.warn(n[key], std::string("controller.") + key, "is for type self_organizing; ignored");
+      }
+    }
+    control::SelfOrganizingParams& so = s.controller.self_organizing;
+    if (n["neighbours"]) {
+      if (auto v = r_.choice(n["neighbours"], "controller.neighbours", {"sensed", "communicated"})) {
+        so.neighbours = *v == "sensed" ? control::NeighbourSource::sensed : control::NeighbourSource::communicated;
+      }
+    }
+    if (n["communication_radius"]) {
+      if (auto v = r_.number(n["communication_radius"], "controller.communication_radius", 0.0, 1.0e6, true,
+                             "> 0 (metres)")) {
+        so.communication_radius = *v;
       }
     }
     if (const YAML::Node p = n["params"]) {
@@ -865,7 +877,8 @@ class Loader {
                  fmt::format("cannot place {} robots in the region without overlap (placed {})", g.count, done));
       }
     }
-    if (s.controller.type == "velocity_potential" || s.controller.type == "apf") {
+    if (s.controller.type == "velocity_potential" || s.controller.type == "apf" ||
+        s.controller.type == "self_organizing") {
       for (std::size_t id = 0; id < s.robots.size(); ++id) {
         if (!s.robots[id].goal) {
           r_.error(decls[id].item, decls[id].path,
@@ -1000,6 +1013,10 @@ std::unique_ptr<sim::Simulation> make_simulation(const Scenario& s) {
       }
     } else if (s.controller.type == "apf") {
       setup.controller = std::make_unique<control::Apf>(s.controller.apf);
+    } else if (s.controller.type == "self_organizing") {
+      setup.role = "member";
+      setup.controller =
+          std::make_unique<control::SelfOrganizing>(s.controller.velocity_potential, s.controller.self_organizing);
     } else {
       setup.controller = std::make_unique<control::VelocityPotential>(s.controller.velocity_potential);
     }
@@ -1007,6 +1024,10 @@ std::unique_ptr<sim::Simulation> make_simulation(const Scenario& s) {
   }
   sim::SimConfig config = s.sim;
   if (s.controller.type == "leader_follower" && s.formation) config.formation = s.formation->params;
+  if (s.controller.type == "self_organizing" &&
+      s.controller.self_organizing.neighbours == control::NeighbourSource::communicated) {
+    config.communication_radius_m = s.controller.self_organizing.communication_radius;
+  }
   return std::make_unique<sim::Simulation>(s.make_world(), std::move(robots), config);
 }
 

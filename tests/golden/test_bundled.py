@@ -19,6 +19,8 @@ import sys
 import tempfile
 import unittest
 
+import yaml
+
 CLI = SRC = CHECK = None
 EXPECTED = os.path.join(os.path.dirname(os.path.abspath(__file__)), "expected.json")
 
@@ -30,6 +32,11 @@ def run(scenario, out, *extra):
         raise AssertionError(f"formation run {scenario} exited {proc.returncode}: {proc.stderr}")
     with open(os.path.join(out, "metrics.json")) as f:
         return json.load(f)
+
+
+def stop_of(scenario):
+    with open(scenario) as f:
+        return (yaml.safe_load(f).get("sim") or {}).get("stop", "all_arrived")
 
 
 def check(scenario, out):
@@ -56,6 +63,10 @@ class Bundled(unittest.TestCase):
                     self.assertEqual(m["stop_reason"], "leader_arrived", f"at t={m['sim_time']}")
                     leader = m["robots"][m["formation"]["leader"]]
                     self.assertTrue(leader["arrived"])
+                elif stop_of(scn) == "first_arrived":
+                    # The thesis' swarm runs end at their first arrival.
+                    self.assertEqual(m["stop_reason"], "first_arrived", f"at t={m['sim_time']}")
+                    self.assertGreaterEqual(m["arrived_count"], 1)
                 else:
                     self.assertTrue(m["all_arrived"], f"stop_reason {m['stop_reason']} at t={m['sim_time']}")
                 self.assertEqual(m["obstacle_collisions"], 0)

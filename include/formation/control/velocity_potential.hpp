@@ -1,5 +1,7 @@
 #pragma once
 
+#include <span>
+
 #include "formation/control/controller.hpp"
 #include "formation/geometry/angle.hpp"
 
@@ -53,7 +55,10 @@ class VelocityPotential final : public Controller {
       : p_(p),
         view_half_angle_rad_(geometry::deg_to_rad(p.view_half_angle_deg)),
         front_half_angle_rad_(geometry::deg_to_rad(p.front_half_angle_deg)) {}
-  Command decide(const Observation& obs) override;
+  Command decide(const Observation& obs) override { return decide(obs, {}); }
+  /// As decide(obs), with `extra` readings taken as if sensed (the
+  /// neighbours a self-organizing robot is told of, say).
+  Command decide(const Observation& obs, std::span<const RangeObservation> extra);
   std::string_view type() const override { return "velocity_potential"; }
   const VelocityPotentialParams& params() const { return p_; }
 

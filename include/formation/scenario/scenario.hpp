@@ -10,6 +10,7 @@
 
 #include "formation/control/apf.hpp"
 #include "formation/control/leader_follower.hpp"
+#include "formation/control/self_organizing.hpp"
 #include "formation/formation/team.hpp"
 #include "formation/control/velocity_potential.hpp"
 #include "formation/geometry/pose2.hpp"
@@ -62,6 +63,8 @@ struct ControllerSpec {
   control::ApfParams apf;
   /// `controller.follower`: the followers' law and safety (leader_follower).
   control::LeaderFollowerParams follower;
+  /// `controller.neighbours` and `controller.communication_radius` (self_organizing).
+  control::SelfOrganizingParams self_organizing;
 };
 
 /// The formation section (leader-follower), validated.
