@@ -9,12 +9,12 @@
 #include <fstream>
 #include <set>
 #include <sstream>
-#include <unordered_map>
 
 #include "formation/control/param_table.hpp"
 #include "formation/geometry/angle.hpp"
 #include "formation/robot/robot_model.hpp"
 #include "formation/sensing/noise.hpp"
+#include "scenario/placed_discs.hpp"
 
 #ifndef FORMATION_SCENARIO_DIR
 #define FORMATION_SCENARIO_DIR "scenarios"
@@ -27,6 +27,7 @@ using geometry::Circle;
 using geometry::Pose2;
 using geometry::Rect;
 using geometry::Vec2;
+using detail::PlacedDiscs;
 
 std::string format(const Diagnostic& d, std::string_view severity) {
   // Always FILE:LINE:COLUMN, so every message has the one shape tools parse.
@@ -369,48 +370,6 @@ struct RobotDecl {
   YAML::Node where;  // its pose, or the group's count
   std::string where_path;
   YAML::Node name;  // its name, if given
-};
-
-// Discs placed so far, hashed by cell so a new one is checked against its
-// neighbours only: placing N robots costs O(N), not O(N^2).
-class PlacedDiscs {
- public:
-  explicit PlacedDiscs(double cell) : cell_(cell) {}
-
-  void add(Vec2 c, double radius, std::size_t id) {
-    cells_[key(cell_of(c.x), cell_of(c.y))].push_back({c, radius, id});
-    max_radius_ = std::max(max_radius_, radius);
-  }
-
-  // The id of a placed disc the disc (c, radius) would overlap, if any.
-  std::optional<std::size_t> overlapping(Vec2 c, double radius) const {
-    const auto reach = static_cast<std::int64_t>(std::ceil((radius + max_radius_) / cell_));
-    const std::int64_t cx = cell_of(c.x), cy = cell_of(c.y);
-    for (std::int64_t y = cy - reach; y <= cy + reach; ++y) {
-      for (std::int64_t x = cx - reach; x <= cx + reach; ++x) {
-        const auto it = cells_.find(key(x, y));
-        if (it == cells_.end()) continue;
-        for (const Entry& e : it->second) {
-          if (distance(e.center, c) < e.radius + radius) return e.id;
-        }
-      }
-    }
-    return std::nullopt;
-  }
-
- private:
-  struct Entry {
-    Vec2 center;
-    double radius;
-    std::size_t id;
-  };
-  // Coordinates are within +-kMaxCoordinate, so cells fit easily in 32 bits.
-  std::int64_t cell_of(double v) const { return static_cast<std::int64_t>(std::floor(v / cell_)); }
-  static std::int64_t key(std::int64_t x, std::int64_t y) { return (x << 32) ^ (y & 0xffffffff); }
-
-  double cell_;
-  double max_radius_ = 0.0;
-  std::unordered_map<std::int64_t, std::vector<Entry>> cells_;
 };
 
 struct GroupSpec {
