@@ -1,0 +1,36 @@
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "formation/scenario/scenario.hpp"
+#include "formation/world/occupancy_map.hpp"
+
+namespace formation::scenario {
+
+/// How to_yaml writes a scenario.
+struct YamlOptions {
+  /// world.map.image as written: the map's PNG, relative to the scenario
+  /// file; must be set when the scenario has a map.
+  std::string map_image;
+  /// Comment lines at the top of the file, each without its '#'.
+  std::vector<std::string> comments;
+};
+
+/// The scenario as a scenario file (CONTRACT.md) that load() reads back to
+/// the same scenario: every number in its shortest exact decimal, robots
+/// listed one a line by pose [x m, y m, yaw deg] with their own goals,
+/// controller parameters only where they differ from the defaults, the
+/// name only when not empty (else the file's stem names it). A yaw reads
+/// back exactly when it is a whole number of millionths of a degree.
+/// Throws std::invalid_argument for what it does not write (a formation,
+/// a map without options.map_image).
+std::string to_yaml(const Scenario& s, const YamlOptions& options = {});
+
+/// Writes an occupancy map as a PNG that OccupancyMap::load_png reads back
+/// cell for cell: black occupied, white free, the top row first. False
+/// with *why set when the file cannot be written.
+bool write_map_png(const world::OccupancyMap& map, const std::filesystem::path& file, std::string* why);
+
+}  // namespace formation::scenario
