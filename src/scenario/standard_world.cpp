@@ -48,18 +48,22 @@ constexpr int kMaxAttempts = 30;
 constexpr double kMaxFreeArea = 2.5e6;
 
 // The cave: a cellular automaton on a coarse grid, upsampled to the bitmap.
-constexpr double kCaveCell = 0.2;         // bitmap cell [m]
-constexpr double kCavePerMetre = 5.0;     // 1 / kCaveCell, exactly
-constexpr int kCoarse = 6;                // bitmap cells per automaton cell: 1.2 m
-constexpr double kRockFill = 0.45;        // chance an automaton cell starts as rock
-constexpr int kCaveRounds = 4;            // smoothing rounds
-constexpr int kRockFrom = 5;              // a cell becomes rock with this many rock cells in its 3 x 3
-constexpr double kCaveFreeGuess = 0.6;    // free fraction before trimming (docs/worlds.md)
-constexpr double kCaveHeadroom = 1.04;    // aim at this much more free area than asked, then trim
-constexpr int kCaveMinCells = 24;         // smallest side [cells]: 4.8 m, four automaton cells
+constexpr double kCaveCell = 0.2;        // bitmap cell [m]
+constexpr double kCavePerMetre = 5.0;    // 1 / kCaveCell, exactly
+constexpr int kCoarse = 6;               // bitmap cells per automaton cell: 1.2 m
+constexpr double kRockFill = 0.45;       // chance an automaton cell starts as rock
+constexpr int kCaveRounds = 4;           // smoothing rounds
+constexpr int kRockFrom = 5;             // a cell becomes rock with this many rock cells in its 3 x 3
+constexpr int kBlurRadius = 2;           // of the box blur that rounds the walls [cells]
+constexpr int kNoiseCells = 4;           // bitmap cells per cell of the walls' value noise: 0.8 m
+constexpr double kWallNoise = 0.45;      // its amplitude, against the automaton's 0 (free) to 1 (rock)
+constexpr double kCaveFree = 0.58;       // free fraction the arena is sized for (docs/worlds.md)
+constexpr double kCaveHeadroom = 1.005;  // the threshold aims this much over the area asked; the rest is trimmed
+constexpr int kCaveThresholdRounds = 4;
+constexpr int kCaveMinCells = 24;  // smallest side [cells]: 4.8 m, four automaton cells
 constexpr int kCaveMaxTries = 100;
-constexpr int kCaveDrawsPerSize = 4;      // draws at one size before it grows
-constexpr double kCaveGrowth = 1.05;       // per side
+constexpr int kCaveDrawsPerSize = 4;  // draws at one size before it grows
+constexpr double kCaveGrowth = 1.05;  // per side
 
 // The clutter: random convex polygons, kept apart.
 constexpr double kClutterCover = 0.16;  // fraction of the arena they cover (see fill_clutter)
@@ -71,9 +75,9 @@ constexpr double kMinAcross = 0.3;  // circumscribed diameter [m]
 constexpr double kMaxAcross = 1.5;
 constexpr int kMinVertices = 3;
 constexpr int kMaxVertices = 6;
-constexpr double kClutterMinArea = 0.01;    // coverage closer than this [m^2] to its target is done
+constexpr double kClutterMinArea = 0.01;  // coverage closer than this [m^2] to its target is done
 constexpr std::size_t kClutterMaxMisses = 2000;
-constexpr int kClutterSizings = 12;               // arena sizes tried for a small clutter world
+constexpr int kClutterSizings = 12;                 // arena sizes tried for a small clutter world
 constexpr double kClutterDensityTolerance = 0.005;  // free area this much over the target will do
 
 double to_mm(double v) { return std::round(v * kPerMetre) / kPerMetre; }
@@ -112,7 +116,8 @@ bool place_starts(const FreeSpace& free, std::size_t n, double radius, sensing::
   robots.reserve(n);
   std::size_t misses = 0;
   while (robots.size() < n) {
-    const Vec2 c = to_mm(Vec2{uniform(rng, free.box.min.x, free.box.max.x), uniform(rng, free.box.min.y, free.box.max.y)});
+    const Vec2 c =
+        to_mm(Vec2{uniform(rng, free.box.min.x, free.box.max.x), uniform(rng, free.box.min.y, free.box.max.y)});
     // (-179.9, ..., 180.0] degrees, drawn every time so each draw uses two numbers.
     const double yaw_deg = (std::floor(rng.uniform() * 3600.0) - 1799.0) / kPerDegree;
     if (placed.any_overlapping(c, disc) || !free.fits(c)) {
@@ -133,8 +138,7 @@ bool place_starts(const FreeSpace& free, std::size_t n, double radius, sensing::
 // ring by ring: ring k is at least k steps away) where a footprint fits the
 // world and overlaps no disc in `taken`; nullopt when none is within reach.
 // With free.toward, the search is around the free point it gives instead.
-std::optional<Vec2> nearest_free(Vec2 target, const FreeSpace& free, const DiscGrid* taken, double disc,
-                                 double reach) {
+std::optional<Vec2> nearest_free(Vec2 target, const FreeSpace& free, const DiscGrid* taken, double disc, double reach) {
   auto ok = [&](Vec2 p) { return free.fits(p) && (taken == nullptr || !taken->any_overlapping(p, disc)); };
   const Vec2 t = to_mm(free.toward && !free.fits(target) ? free.toward(target) : target);
   if (ok(t)) return t;
@@ -308,7 +312,7 @@ struct Clutter {
     double d = cap + kClutterGap;
     index.for_each_near(p, d, [&](Vec2 oc, double orad, std::size_t id) {
       const double to_centre = std::sqrt(norm2(oc - p));  // not hypot: this runs millions of times
-      if (d <= 0.0 || to_centre - orad >= d) return;  // its circle is farther than the nearest so far
+      if (d <= 0.0 || to_centre - orad >= d) return;      // its circle is farther than the nearest so far
       const Polygon& poly = polygons[id];
       if (to_centre <= orad && inside_convex(poly, p)) {
         d = 0.0;
@@ -466,9 +470,9 @@ Built build_clutter(Scenario& s, double free_area, double radius, sensing::Noise
 
 // A square bitmap, row-major from the bottom row (OccupancyMap's layout).
 struct Cave {
-  int n = 0;                        // cells per side
-  std::vector<std::uint8_t> rock;   // 1: occupied
-  std::vector<std::uint8_t> centre; // 1: a footprint centred anywhere in the cell is clear
+  int n = 0;                         // cells per side
+  std::vector<std::uint8_t> rock;    // 1: occupied
+  std::vector<std::uint8_t> centre;  // 1: a footprint centred anywhere in the cell is clear
   std::size_t free_cells = 0;
 };
 
@@ -519,39 +523,128 @@ std::vector<std::uint8_t> coarse_cave(int m, sensing::NoiseStream& rng) {
   return g;
 }
 
-// Builds an n x n cave and trims it to about target_cells free cells; the
-// free cells it could offer when that is fewer (the caller grows it).
-std::size_t make_cave(int n, std::size_t target_cells, sensing::NoiseStream& rng, Cave& out) {
+// Two passes of a box blur of kBlurRadius cells, across then along (about
+// a Gaussian of 0.35 m), outside counting as rock. Running sums: O(cells).
+void blur(std::vector<float>& field, int n) {
+  std::vector<float> line(static_cast<std::size_t>(n));
+  const int r = kBlurRadius;
+  const float scale = 1.0f / static_cast<float>(2 * r + 1);
+  auto pass = [&](auto&& at) {  // at(i, k): the k-th value of line i
+    for (int i = 0; i < n; ++i) {
+      auto value = [&](int k) { return k < 0 || k >= n ? 1.0f : at(i, k); };
+      float sum = 0.0f;
+      for (int k = -r; k <= r; ++k) sum += value(k);
+      for (int k = 0; k < n; ++k) {
+        line[static_cast<std::size_t>(k)] = sum * scale;
+        sum += value(k + r + 1) - value(k - r);
+      }
+      for (int k = 0; k < n; ++k) at(i, k) = line[static_cast<std::size_t>(k)];
+    }
+  };
+  for (int round = 0; round < 2; ++round) {
+    pass([&](int row, int col) -> float& { return field[idx(n, col, row)]; });
+    pass([&](int col, int row) -> float& { return field[idx(n, col, row)]; });
+  }
+}
+
+// The cave's field on an n x n bitmap: the automaton (0 free, 1 rock)
+// upsampled bilinearly between its cells' centres, value noise on a finer
+// grid (kNoiseCells) added so walls wander instead of running along rows of
+// automaton cells, then blurred: thresholded, it gives smooth walls instead
+// of 1.2 m steps or bilinear's octagons.
+std::vector<float> cave_field(int n, sensing::NoiseStream& rng) {
   const int m = (n + kCoarse - 1) / kCoarse;
   const std::vector<std::uint8_t> g = coarse_cave(m, rng);
   auto coarse = [&](int x, int y) -> double {
     return (x < 0 || y < 0 || x >= m || y >= m) ? 1.0 : static_cast<double>(g[idx(m, x, y)]);
   };
-  // Bilinear upsampling between the automaton cells' centres, thresholded
-  // at one half: the walls become smooth curves instead of 1.2 m steps.
-  std::vector<std::uint8_t> rock(static_cast<std::size_t>(n) * n, 1);
-  for (int row = 1; row + 1 < n; ++row) {
+  const int nm = n / kNoiseCells + 2;
+  std::vector<float> noise(static_cast<std::size_t>(nm) * nm);
+  for (auto& v : noise) v = static_cast<float>(kWallNoise * (2.0 * rng.uniform() - 1.0));
+  std::vector<float> field(static_cast<std::size_t>(n) * n);
+  for (int row = 0; row < n; ++row) {
     const double v = (row + 0.5) / kCoarse - 0.5;
     const int y0 = static_cast<int>(std::floor(v));
     const double ty = v - y0;
-    for (int col = 1; col + 1 < n; ++col) {
+    const double b = static_cast<double>(row) / kNoiseCells;
+    const int j0 = static_cast<int>(b);
+    const double fb = b - j0;
+    for (int col = 0; col < n; ++col) {
       const double u = (col + 0.5) / kCoarse - 0.5;
       const int x0 = static_cast<int>(std::floor(u));
       const double tx = u - x0;
-      const double value = (1 - ty) * ((1 - tx) * coarse(x0, y0) + tx * coarse(x0 + 1, y0)) +
-                           ty * ((1 - tx) * coarse(x0, y0 + 1) + tx * coarse(x0 + 1, y0 + 1));
-      rock[idx(n, col, row)] = value >= 0.5 ? 1 : 0;  // the outermost ring stays rock: the cave's own wall
+      const double a = static_cast<double>(col) / kNoiseCells;
+      const int i0 = static_cast<int>(a);
+      const double fa = a - i0;
+      const double wobble = (1 - fb) * ((1 - fa) * noise[idx(nm, i0, j0)] + fa * noise[idx(nm, i0 + 1, j0)]) +
+                            fb * ((1 - fa) * noise[idx(nm, i0, j0 + 1)] + fa * noise[idx(nm, i0 + 1, j0 + 1)]);
+      field[idx(n, col, row)] =
+          static_cast<float>((1 - ty) * ((1 - tx) * coarse(x0, y0) + tx * coarse(x0 + 1, y0)) +
+                             ty * ((1 - tx) * coarse(x0, y0 + 1) + tx * coarse(x0 + 1, y0 + 1)) + wobble);
     }
   }
-  // The largest region of centre cells (8-connected), and the cell of it
-  // nearest the middle.
-  const std::vector<std::uint8_t> centre = centre_cells(n, rock);
-  std::vector<std::int32_t> label(rock.size(), -1);
-  std::vector<std::int32_t> queue;
-  queue.reserve(rock.size() / 2);
-  std::int32_t best_label = -1;
-  std::size_t best_size = 0;
-  std::int32_t labels = 0;
+  blur(field, n);
+  return field;
+}
+
+// The field's values in kBins bins over their range, for thresholds by count.
+struct FieldHistogram {
+  static constexpr int kBins = 1 << 16;
+  float lo = 0.0f;
+  float width = 1.0f;
+  std::vector<std::size_t> below;  // below[i]: cells under bin i's upper edge
+
+  explicit FieldHistogram(const std::vector<float>& field) {
+    const auto [mn, mx] = std::minmax_element(field.begin(), field.end());
+    lo = *mn;
+    width = std::max((*mx - *mn) / static_cast<float>(kBins), 1e-9f);
+    below.assign(kBins, 0);
+    for (const float v : field) ++below[static_cast<std::size_t>(bin(v))];
+    for (int i = 1; i < kBins; ++i) below[i] += below[i - 1];
+  }
+  int bin(float v) const { return std::clamp(static_cast<int>((v - lo) / width), 0, kBins - 1); }
+  // The lowest bin edge with at least `cells` values under it.
+  float threshold_for(std::size_t cells) const {
+    const auto it = std::lower_bound(below.begin(), below.end(), cells);
+    return lo + width * static_cast<float>(std::min<std::ptrdiff_t>(it - below.begin() + 1, kBins));
+  }
+  std::size_t cells_under(float theta) const {
+    const int i = static_cast<int>((theta - lo) / width) - 1;
+    return i < 0 ? 0 : below[static_cast<std::size_t>(std::min(i, kBins - 1))];
+  }
+};
+
+// The cave at one threshold: rock where the field is at least theta (and
+// the outermost ring, the cave's own wall), the largest region of centre
+// cells (8-connected) in breadth-first order from its cell nearest the
+// middle, and the free cells it covers: its 3 x 3 dilation, the footprints
+// centred in it. Everything else is to be filled, pockets and slivers alike.
+struct CaveRegion {
+  std::vector<std::uint8_t> rock;
+  std::vector<std::int32_t> order;
+  std::size_t free_cells = 0;
+};
+
+CaveRegion largest_region(const std::vector<float>& field, int n, float theta) {
+  CaveRegion out;
+  std::vector<std::uint8_t> raw(field.size());
+  for (std::size_t k = 0; k < field.size(); ++k) raw[k] = field[k] >= theta ? 1 : 0;
+  // One majority round (rock with 5 of its 3 x 3 rock): the noise leaves
+  // specks of rock a cell or two wide where the field is near the threshold.
+  out.rock.assign(field.size(), 1);
+  for (int row = 1; row + 1 < n; ++row) {
+    for (int col = 1; col + 1 < n; ++col) {
+      int rock = 0;
+      for (int dr = -1; dr <= 1; ++dr) {
+        for (int dc = -1; dc <= 1; ++dc) rock += raw[idx(n, col + dc, row + dr)];
+      }
+      out.rock[idx(n, col, row)] = rock >= 5 ? 1 : 0;
+    }
+  }
+  const std::vector<std::uint8_t> centre = centre_cells(n, out.rock);
+  std::vector<std::int32_t> label(field.size(), -1);
+  std::vector<std::int32_t>& queue = out.order;
+  queue.reserve(field.size() / 2);
   auto flood = [&](std::size_t seed_cell, std::int32_t l) {
     // Breadth first, so `queue` ends up in order of steps from the seed.
     queue.clear();
@@ -570,7 +663,9 @@ std::size_t make_cave(int n, std::size_t target_cells, sensing::NoiseStream& rng
       }
     }
   };
-  for (std::size_t k = 0; k < rock.size(); ++k) {
+  std::int32_t best_label = -1, labels = 0;
+  std::size_t best_size = 0;
+  for (std::size_t k = 0; k < field.size(); ++k) {
     if (!centre[k] || label[k] >= 0) continue;
     flood(k, labels);
     if (queue.size() > best_size) {
@@ -579,10 +674,11 @@ std::size_t make_cave(int n, std::size_t target_cells, sensing::NoiseStream& rng
     }
     ++labels;
   }
-  if (best_label < 0) return 0;
+  queue.clear();
+  if (best_label < 0) return out;
   std::size_t root = 0;
   double root_d = std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k < rock.size(); ++k) {
+  for (std::size_t k = 0; k < field.size(); ++k) {
     if (label[k] != best_label) continue;
     const double dc = static_cast<double>(k % n) - 0.5 * n, dr = static_cast<double>(k / n) - 0.5 * n;
     if (dc * dc + dr * dr < root_d) {
@@ -590,47 +686,74 @@ std::size_t make_cave(int n, std::size_t target_cells, sensing::NoiseStream& rng
       root = k;
     }
   }
-  // Free space is what footprints centred in that region cover: its 3 x 3
-  // dilation (everything else is filled, pockets and slivers alike). Cells
-  // join in order of steps from the root, and the walk stops at the target,
-  // so the trimmed cave is the part nearest the middle, still connected
-  // (each cell joins after the neighbour it was reached from).
   flood(root, labels);  // a fresh label: the same region, now in breadth-first order
-  std::vector<std::uint8_t> covered(rock.size(), 0);
-  std::size_t free_cells = 0;
+  std::vector<std::uint8_t> covered(field.size(), 0);
   for (const std::int32_t k : queue) {
+    const int col = k % n, row = k / n;
+    for (int dr = -1; dr <= 1; ++dr) {
+      for (int dc = -1; dc <= 1; ++dc) {
+        std::uint8_t& c = covered[idx(n, col + dc, row + dr)];
+        out.free_cells += c ? 0 : 1;
+        c = 1;
+      }
+    }
+  }
+  return out;
+}
+
+// Builds an n x n cave with target_cells free cells: the threshold is set
+// from the field's histogram so that the walls thicken or thin evenly to
+// the area asked for (a couple of rounds, since filling pockets and
+// slivers takes some), and the small excess is trimmed from the region's
+// far end in breadth-first order, which keeps it connected (each cell
+// joins after the neighbour it was reached from). Returns the free cells
+// it could offer when fewer than asked (the caller draws again, or grows).
+std::size_t make_cave(int n, std::size_t target_cells, sensing::NoiseStream& rng, Cave& out) {
+  const std::vector<float> field = cave_field(n, rng);
+  const FieldHistogram hist(field);
+  const auto aim = [&](double cells) {
+    return hist.threshold_for(static_cast<std::size_t>(std::min(cells, static_cast<double>(field.size()))));
+  };
+  float theta = aim(static_cast<double>(target_cells) * kCaveHeadroom);
+  CaveRegion region;
+  for (int round = 0; round < kCaveThresholdRounds; ++round) {
+    region = largest_region(field, n, theta);
+    if (region.free_cells >= target_cells || region.free_cells == 0) break;
+    // Ask the threshold for as much more as was lost to pockets and slivers.
+    const double kept = static_cast<double>(region.free_cells) / static_cast<double>(hist.cells_under(theta));
+    theta = aim(static_cast<double>(target_cells) * kCaveHeadroom / kept);
+  }
+  if (region.free_cells < target_cells) return region.free_cells;
+  std::vector<std::uint8_t> covered(field.size(), 0);
+  std::size_t free_cells = 0;
+  for (const std::int32_t k : region.order) {
     if (free_cells >= target_cells) break;
     const int col = k % n, row = k / n;
     for (int dr = -1; dr <= 1; ++dr) {
       for (int dc = -1; dc <= 1; ++dc) {
         std::uint8_t& c = covered[idx(n, col + dc, row + dr)];
-        if (!c) {
-          c = 1;
-          ++free_cells;
-        }
+        free_cells += c ? 0 : 1;
+        c = 1;
       }
     }
   }
-  if (free_cells < target_cells) return free_cells;
-  for (std::size_t k = 0; k < rock.size(); ++k) rock[k] = covered[k] ? 0 : 1;
+  for (std::size_t k = 0; k < field.size(); ++k) region.rock[k] = covered[k] ? 0 : 1;
   out.n = n;
-  out.centre = centre_cells(n, rock);
-  out.rock = std::move(rock);
+  out.centre = centre_cells(n, region.rock);
+  out.rock = std::move(region.rock);
   out.free_cells = free_cells;
   return free_cells;
 }
 
 Built build_cave(Scenario& s, double free_area, sensing::NoiseStream& rng) {
   const auto target = static_cast<std::size_t>(std::ceil(free_area / (kCaveCell * kCaveCell) - 1e-9));
-  int n = std::max(kCaveMinCells,
-                   static_cast<int>(std::ceil(std::sqrt(static_cast<double>(target) * kCaveHeadroom / kCaveFreeGuess))));
+  int n = std::max(kCaveMinCells, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(target) / kCaveFree))));
   auto cave = std::make_shared<Cave>();
   for (int tries = 0;; ++tries) {
-    const std::size_t got = make_cave(n, target, rng, *cave);
-    if (got >= target) break;
+    if (make_cave(n, target, rng, *cave) >= target) break;
     if (tries + 1 >= kCaveMaxTries) throw std::logic_error("standard_world: the cave never grew large enough");
-    // Too little connected free space: at this size another draw may have
-    // it; after a few, grow.
+    // Too little connected free space at any threshold (a small arena):
+    // another draw at this size may have it; after a few, grow.
     if ((tries + 1) % kCaveDrawsPerSize == 0) n = std::max(n + 1, static_cast<int>(std::ceil(n * kCaveGrowth)));
   }
   // n / 5.0 and n / 10.0 are the doubles nearest their decimals, which to_yaml writes.
@@ -651,7 +774,8 @@ Built build_cave(Scenario& s, double free_area, sensing::NoiseStream& rng) {
   // reads, not millions of lattice tests.
   b.free.toward = [cave, half, cell](Vec2 p) {
     const int cells = cave->n;
-    const double u = std::clamp((p.x + half) / cell, 0.0, cells - 1e-9), v = std::clamp((p.y + half) / cell, 0.0, cells - 1e-9);
+    const double u = std::clamp((p.x + half) / cell, 0.0, cells - 1e-9),
+                 v = std::clamp((p.y + half) / cell, 0.0, cells - 1e-9);
     const int c0 = static_cast<int>(u), r0 = static_cast<int>(v);
     double best_d2 = std::numeric_limits<double>::infinity();
     Vec2 best = p;
@@ -715,7 +839,7 @@ Scenario standard_world(const StandardWorldOptions& o) {
     s.name = fmt::format("bench/{}-{}", o.world, o.robots);
     set_standard_run(s, o.seed);
     sensing::NoiseStream world_rng = stream(o.seed, attempt, Use::world);
-    const Built b = o.world == "open"    ? build_open(s, free_area, radius)
+    const Built b = o.world == "open"   ? build_open(s, free_area, radius)
                     : o.world == "cave" ? build_cave(s, free_area, world_rng)
                                         : build_clutter(s, free_area, radius, world_rng);
     if (o.goal) check_common_goal(*o.goal, b.free, radius, o.world + " world");
@@ -732,8 +856,8 @@ Scenario standard_world(const StandardWorldOptions& o) {
     s.description = fmt::format(
         "{} world: {:g} m x {:g} m, {:.1f} % free ({:.1f} m^2), {} robot{} at {:.3g} m^2 of free area each, "
         "{}, seed {}",
-        o.world, box.max.x - box.min.x, box.max.y - box.min.y, 100.0 * b.free_area_m2 / area, b.free_area_m2,
-        o.robots, o.robots == 1 ? "" : "s", b.free_area_m2 / static_cast<double>(o.robots),
+        o.world, box.max.x - box.min.x, box.max.y - box.min.y, 100.0 * b.free_area_m2 / area, b.free_area_m2, o.robots,
+        o.robots == 1 ? "" : "s", b.free_area_m2 / static_cast<double>(o.robots),
         o.goal ? "a common goal" : "goals mirrored through the centre", o.seed);
     return s;
   }
@@ -749,8 +873,8 @@ void place_robots(Scenario& s, const PlacementOptions& o) {
   const std::string where = s.file.empty() ? std::string("world") : "world of " + s.file.string();
   // Footprints with the gap cannot be packed denser than hexagonally.
   const double disc = radius + 0.5 * kGap;
-  const double most = (region.max.x - region.min.x) * (region.max.y - region.min.y) /
-                      (2.0 * std::sqrt(3.0) * disc * disc);
+  const double most =
+      (region.max.x - region.min.x) * (region.max.y - region.min.y) / (2.0 * std::sqrt(3.0) * disc * disc);
   if (static_cast<double>(o.robots) > most) {
     throw PlacementError(fmt::format("the {} ({} m x {} m) cannot take {} robots: at most {} footprints fit in it",
                                      where, region.max.x - region.min.x, region.max.y - region.min.y, o.robots,
@@ -765,8 +889,8 @@ void place_robots(Scenario& s, const PlacementOptions& o) {
   sensing::NoiseStream rng = stream(o.seed, 0, Use::starts);
   std::vector<RobotSpec> robots;
   if (!place_starts(free, o.robots, radius, rng, robots)) {
-    throw PlacementError(fmt::format("the {} cannot take {} robots: its free space was full after {}", where, o.robots,
-                                     robots.size()));
+    throw PlacementError(
+        fmt::format("the {} cannot take {} robots: its free space was full after {}", where, o.robots, robots.size()));
   }
   if (common) {
     set_goals(robots, common);
