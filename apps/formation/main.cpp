@@ -4,6 +4,7 @@
 #include <sys/resource.h>
 
 #include <CLI/CLI.hpp>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -21,6 +22,8 @@
 #include "formation/outputs.hpp"
 #include "formation/render/final_image.hpp"
 #include "formation/scenario/scenario.hpp"
+#include "formation/scenario/standard_world.hpp"
+#include "formation/scenario/writer.hpp"
 
 namespace fs = std::filesystem;
 using formation::scenario::Override;
@@ -364,6 +367,88 @@ int bench_command(const BenchOptions& opt) {
   return kExitOk;
 }
 
+struct NewOptions {
+  std::size_t robots = 0;
+  std::string world = "open";  // a standard world, or a scenario file
+  std::string goal;            // "x,y"; empty: each robot its own
+  std::uint64_t seed = 1;
+  std::optional<double> area_per_robot;
+  std::string out;
+};
+
+// "x,y" in metres, as --goal takes it.
+formation::geometry::Vec2 parse_point(const std::string& text, const char* option) {
+  const UsageError bad{fmt::format("{} '{}': expected x,y in metres, e.g. {} 12.5,-3", option, text, option)};
+  auto number = [&](std::string_view part) {
+    double v = 0.0;
+    const auto [end, ec] = std::from_chars(part.data(), part.data() + part.size(), v);
+    if (part.empty() || ec != std::errc() || end != part.data() + part.size() || !std::isfinite(v)) throw bad;
+    return v;
+  };
+  const auto comma = text.find(',');
+  if (comma == std::string::npos) throw bad;
+  const std::string_view all(text);
+  return {number(all.substr(0, comma)), number(all.substr(comma + 1))};
+}
+
+// Writes a scenario of N robots, as the thesis' AutoConfig wrote Stage
+// world files: a standard world built for them, or an existing scenario's
+// world with them placed in it; the robots listed one by one.
+int new_command(const NewOptions& opt) {
+  namespace sc = formation::scenario;
+  std::optional<formation::geometry::Vec2> goal;
+  if (!opt.goal.empty()) goal = parse_point(opt.goal, "--goal");
+  sc::Scenario scn;
+  const bool standard = sc::is_standard_world(opt.world);
+  try {
+    if (standard) {
+      sc::StandardWorldOptions o;
+      o.world = opt.world;
+      o.robots = opt.robots;
+      o.seed = opt.seed;
+      if (opt.area_per_robot) o.area_per_robot_m2 = *opt.area_per_robot;
+      o.goal = goal;
+      scn = sc::standard_world(o);
+    } else {
+      if (opt.area_per_robot) {
+        throw UsageError{
+            "--area-per-robot sizes a standard world (open, cave, clutter); a scenario file's world keeps its size"};
+      }
+      const auto file = sc::resolve(opt.world);
+      if (!file) {
+        throw UsageError{
+            fmt::format("--world '{}': not a standard world (open, cave, clutter) nor a scenario file", opt.world)};
+      }
+      scn = sc::load(*file);
+      sc::place_robots(scn, {opt.robots, opt.seed, goal});
+    }
+  } catch (const std::invalid_argument& e) {
+    throw UsageError{e.what()};
+  } catch (const sc::PlacementError& e) {
+    throw UsageError{e.what()};
+  }
+  scn.name.clear();  // named by the file's stem, as any scenario file without a name
+  const fs::path out = opt.out;
+  if (out.has_parent_path()) create_dir(out.parent_path());
+  sc::YamlOptions yaml;
+  yaml.comments = {
+      fmt::format("Written by formation new --robots {} --world {} --seed {}: robots listed by pose "
+                  "[x m, y m, yaw deg], each with its goal unless they share the scenario's.",
+                  opt.robots, opt.world, opt.seed)};
+  std::string also;
+  if (scn.map) {
+    // Beside the scenario, named after it; the file refers to it relatively.
+    const fs::path png = out.parent_path() / (out.stem().string() + (standard ? "-" + opt.world : "-map") + ".png");
+    std::string why;
+    if (!sc::write_map_png(*scn.map, png, &why)) throw UsageError{why};
+    yaml.map_image = png.filename().string();
+    also = fmt::format(" and {}", png.string());
+  }
+  write_file(out, sc::to_yaml(scn, yaml));
+  fmt::print("wrote {}{}: {}\n", out.string(), also, scn.description);
+  return kExitOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -421,6 +506,18 @@ int main(int argc, char** argv) {
                         "a ch8 world (no-obstacles, one-obstacle, concave, narrow-passage) or a scenario file");
   bench_cmd->add_flag("--json", bench.json, "print a JSON object");
 
+  NewOptions new_opt;
+  auto* new_cmd = app.add_subcommand("new", "write a scenario of N robots in a standard world or a scenario's world");
+  new_cmd->add_option("--robots", new_opt.robots, "robots to place")->required()->check(CLI::Range(1, 10000000));
+  new_cmd->add_option("--world", new_opt.world,
+                      "open | cave | clutter (docs/worlds.md), or a scenario file whose world to use");
+  new_cmd->add_option("--goal", new_opt.goal,
+                      "x,y: one goal for every robot [m] (default: each its start mirrored through the centre)");
+  new_cmd->add_option("--seed", new_opt.seed, "seed for the world and the placement");
+  new_cmd->add_option("--area-per-robot", new_opt.area_per_robot,
+                      "free area per robot in a standard world [m^2] (default 2.5)");
+  new_cmd->add_option("--out", new_opt.out, "the scenario file to write (a cave's bitmap goes beside it)")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -434,6 +531,7 @@ int main(int argc, char** argv) {
     if (*list_cmd) return list_command();
     if (*params_cmd) return params_command(params_type);
     if (*bench_cmd) return bench_command(bench);
+    if (*new_cmd) return new_command(new_opt);
   } catch (const ScenarioError& e) {
     for (const auto& d : e.diagnostics()) fmt::print(stderr, "{}\n", formation::scenario::format(d));
     return kExitBadInput;
