@@ -513,7 +513,15 @@ int main(int argc, char** argv) {
                       "open | cave | clutter (docs/worlds.md), or a scenario file whose world to use");
   new_cmd->add_option("--goal", new_opt.goal,
                       "x,y: one goal for every robot [m] (default: each its start mirrored through the centre)");
-  new_cmd->add_option("--seed", new_opt.seed, "seed for the world and the placement");
+  // Checked as text: parsed, "-1" would wrap to 2^64 - 1.
+  const CLI::Validator whole_number(
+      [](std::string& text) {
+        return text.find_first_not_of("0123456789") == std::string::npos && !text.empty()
+                   ? std::string()
+                   : "expected a whole number >= 0, got '" + text + "'";
+      },
+      "UINT");
+  new_cmd->add_option("--seed", new_opt.seed, "seed for the world and the placement")->check(whole_number);
   new_cmd->add_option("--area-per-robot", new_opt.area_per_robot,
                       "free area per robot in a standard world [m^2] (default 2.5)");
   new_cmd->add_option("--out", new_opt.out, "the scenario file to write (a cave's bitmap goes beside it)")->required();

@@ -140,7 +140,10 @@ bool place_starts(const FreeSpace& free, std::size_t n, double radius, sensing::
 // With free.toward, the search is around the free point it gives instead.
 std::optional<Vec2> nearest_free(Vec2 target, const FreeSpace& free, const DiscGrid* taken, double disc, double reach) {
   auto ok = [&](Vec2 p) { return free.fits(p) && (taken == nullptr || !taken->any_overlapping(p, disc)); };
-  const Vec2 t = to_mm(free.toward && !free.fits(target) ? free.toward(target) : target);
+  // From outside the box, the nearest free points are near where it enters.
+  const Vec2 in{std::clamp(target.x, free.box.min.x, free.box.max.x),
+                std::clamp(target.y, free.box.min.y, free.box.max.y)};
+  const Vec2 t = to_mm(free.toward && !free.fits(in) ? free.toward(in) : in);
   if (ok(t)) return t;
   std::optional<Vec2> best;
   long long best_d2 = std::numeric_limits<long long>::max();  // in steps squared
@@ -193,8 +196,10 @@ void check_common_goal(Vec2 goal, const FreeSpace& free, double radius, const st
   if (free.fits(goal)) return;
   const auto near = nearest_free(goal, free, nullptr, radius, diagonal(free.box));
   throw PlacementError(fmt::format(
-      "the goal ({}, {}) is not a free point of the {} (a robot there would touch an obstacle or a wall){}", goal.x,
-      goal.y, world, near ? fmt::format("; the nearest free point is ({}, {})", near->x, near->y) : ""));
+      "the goal ({}, {}) is not a free point of the {}, which spans x {} to {} m, y {} to {} m (a robot there would "
+      "touch an obstacle or a wall){}",
+      goal.x, goal.y, world, free.box.min.x, free.box.max.x, free.box.min.y, free.box.max.y,
+      near ? fmt::format("; the nearest free point is ({}, {})", near->x, near->y) : ""));
 }
 
 void set_goals(std::vector<RobotSpec>& robots, const std::optional<sim::Goal>& common) {
