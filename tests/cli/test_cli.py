@@ -144,6 +144,96 @@ class Cli(unittest.TestCase):
         self.assertEqual(b["steps"], 50)
         self.assertGreater(b["robot_steps_per_s"], 0)
 
+    def new(self, d, name, *args):
+        """formation new ... --out d/name; the written path and the process."""
+        path = os.path.join(d, name)
+        return path, formation("new", *args, "--out", path)
+
+    def test_new_writes_scenarios_that_validate_and_run(self):
+        check = os.path.join(os.path.dirname(SRC), "shared", "tools", "check_run.py")
+        with tempfile.TemporaryDirectory() as d:
+            for world in ("open", "cave", "clutter"):
+                path, p = self.new(d, world + ".yaml", "--robots", "20", "--world", world, "--seed", "3")
+                self.assertEqual(p.returncode, 0, p.stderr)
+                self.assertEqual(len(p.stdout.splitlines()), 1, p.stdout)  # one line saying what was written
+                self.assertIn(path, p.stdout)
+                with open(path) as f:
+                    text = f.read()
+                self.assertEqual(len(re.findall(r"pose: \[", text)), 20)  # every robot listed by pose
+                if world == "cave":
+                    png = os.path.join(d, "cave-cave.png")
+                    self.assertTrue(os.path.exists(png))
+                    self.assertIn('image: "cave-cave.png"', text)  # relative to the YAML
+                    with open(png, "rb") as f:
+                        self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
+                v = formation("validate", path)
+                self.assertEqual(v.returncode, 0, v.stderr)
+                self.assertIn("20 robots", v.stdout)
+                out = os.path.join(d, "run-" + world)
+                r = formation("run", path, "--out", out, "--quiet", "--set", "sim.max_time=2")
+                self.assertEqual(r.returncode, 0, r.stderr)
+                with open(os.path.join(out, "metrics.json")) as f:
+                    m = json.load(f)
+                self.assertEqual(m["steps"], 20)
+                self.assertEqual(len(m["robots"]), 20)
+                if os.path.exists(check):
+                    c = subprocess.run([sys.executable, check, path, out], capture_output=True, text=True, cwd=SRC,
+                                       timeout=300)
+                    self.assertEqual(c.returncode, 0, c.stdout + c.stderr)
+
+    def test_new_in_a_scenario_files_world(self):
+        with tempfile.TemporaryDirectory() as d:
+            path, p = self.new(d, "concave.yaml", "--robots", "12", "--world", "thesis/ch8-concave")
+            self.assertEqual(p.returncode, 0, p.stderr)
+            with open(path) as f:
+                text = f.read()
+            self.assertIn("goal: {position: [6, 0]", text)  # the file's goal, common to all
+            self.assertIn("polygon:", text)  # and its obstacle
+            self.assertEqual(len(re.findall(r"pose: \[", text)), 12)
+            self.assertEqual(formation("validate", path).returncode, 0)
+            r = formation("run", path, "--out", os.path.join(d, "run"), "--quiet", "--set", "sim.max_time=2")
+            self.assertEqual(r.returncode, 0, r.stderr)
+            path, p = self.new(d, "goal.yaml", "--robots", "12", "--world", "thesis/ch8-concave", "--goal", "7,2")
+            self.assertEqual(p.returncode, 0, p.stderr)
+            with open(path) as f:
+                self.assertIn("goal: {position: [7, 2]", f.read())
+
+    def test_new_is_deterministic_in_its_seed(self):
+        with tempfile.TemporaryDirectory() as d:
+            texts = []
+            for name, seed in (("a.yaml", "5"), ("b.yaml", "5"), ("c.yaml", "6")):
+                path, p = self.new(d, name, "--robots", "30", "--world", "clutter", "--seed", seed)
+                self.assertEqual(p.returncode, 0, p.stderr)
+                with open(path) as f:
+                    texts.append(f.read())
+            self.assertEqual(texts[0], texts[1])
+            self.assertNotEqual(texts[0], texts[2])
+
+    def test_new_bad_input_is_exit_2(self):
+        with tempfile.TemporaryDirectory() as d:
+            blocker = os.path.join(d, "file")
+            with open(blocker, "w") as f:
+                f.write("not a directory")
+            cases = [
+                ("--robots", "0", "--out", os.path.join(d, "x.yaml")),
+                ("--robots", "many", "--out", os.path.join(d, "x.yaml")),
+                ("--robots", "5", "--world", "moon", "--out", os.path.join(d, "x.yaml")),
+                ("--robots", "5", "--out", os.path.join(blocker, "x.yaml")),  # unwritable
+                ("--robots", "100000", "--world", "thesis/ch8-narrow-passage", "--out", os.path.join(d, "x.yaml")),
+                ("--robots", "5", "--goal", "north", "--out", os.path.join(d, "x.yaml")),
+                ("--robots", "5", "--goal", "50,50", "--out", os.path.join(d, "x.yaml")),  # outside the arena
+                ("--robots", "5", "--area-per-robot", "0.1", "--out", os.path.join(d, "x.yaml")),
+                ("--robots", "5", "--world", "thesis/ch8-concave", "--area-per-robot", "3", "--out",
+                 os.path.join(d, "x.yaml")),
+                ("--robots", "5", "--seed", "-1", "--out", os.path.join(d, "x.yaml")),
+                ("--robots", "5"),  # no --out
+            ]
+            for args in cases:
+                p = formation("new", *args)
+                self.assertEqual(p.returncode, 2, f"{args}: {p.stdout} {p.stderr}")
+                self.assertTrue(p.stderr.strip(), args)
+            self.assertFalse(os.path.exists(os.path.join(d, "x.yaml")))
+
     def test_unknown_verbs_and_options_are_bad_input(self):
         self.assertEqual(formation("fly").returncode, 2)
         self.assertEqual(formation("run", "thesis/ch8-concave", "--warp").returncode, 2)
