@@ -74,7 +74,8 @@ std::string to_yaml(const Scenario& s, const YamlOptions& options) {
   if (!s.name.empty()) out += fmt::format("name: {}\n", quoted(s.name));
   if (!s.description.empty()) out += fmt::format("description: {}\n", quoted(s.description));
   out += fmt::format("seed: {}\n", s.seed);
-  out += fmt::format("sim: {{dt: {}, max_time: {}, stop: {}}}\n", s.sim.dt_s, s.sim.max_time_s, sim::to_string(s.sim.stop));
+  out += fmt::format("sim: {{dt: {}, max_time: {}, stop: {}}}\n", s.sim.dt_s, s.sim.max_time_s,
+                     sim::to_string(s.sim.stop));
   if (s.bounds || !s.polygons.empty() || !s.circles.empty() || s.map) {
     out += "world:\n";
     if (s.bounds) out += fmt::format("  bounds: {{min: {}, max: {}}}\n", point(s.bounds->min), point(s.bounds->max));
@@ -109,10 +110,9 @@ std::string to_yaml(const Scenario& s, const YamlOptions& options) {
     out += "  - {" + item + "}\n";
   }
   out += fmt::format("controller:\n  type: {}\n", s.controller.type);
-  const std::string params =
-      s.controller.type == "apf"
-          ? changed_params(s.controller.apf, control::apf_fields())
-          : changed_params(s.controller.velocity_potential, control::velocity_potential_fields());
+  const std::string params = s.controller.type == "apf" ? changed_params(s.controller.apf, control::apf_fields())
+                                                        : changed_params(s.controller.velocity_potential,
+                                                                         control::velocity_potential_fields());
   if (!params.empty()) out += "  params: {" + params + "}\n";
   return out;
 }
@@ -124,8 +124,9 @@ bool write_map_png(const world::OccupancyMap& map, const std::filesystem::path& 
       cairo_image_surface_create(CAIRO_FORMAT_A1, map.cols(), map.rows()), &cairo_surface_destroy);
   cairo_surface_t* s = surface.get();
   if (cairo_surface_status(s) != CAIRO_STATUS_SUCCESS) {
-    if (why) *why = fmt::format("cannot make a {} x {} image: {}", map.cols(), map.rows(),
-                                cairo_status_to_string(cairo_surface_status(s)));
+    if (why)
+      *why = fmt::format("cannot make a {} x {} image: {}", map.cols(), map.rows(),
+                         cairo_status_to_string(cairo_surface_status(s)));
     return false;
   }
   cairo_surface_flush(s);
