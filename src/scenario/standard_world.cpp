@@ -529,7 +529,7 @@ std::vector<std::uint8_t> coarse_cave(int m, sensing::NoiseStream& rng) {
 }
 
 // Two passes of a box blur of kBlurRadius cells, across then along (about
-// a Gaussian of 0.35 m), outside counting as rock. Running sums: O(cells).
+// a Gaussian of 0.4 m), outside counting as rock. Running sums: O(cells).
 void blur(std::vector<float>& field, int n) {
   std::vector<float> line(static_cast<std::size_t>(n));
   const int r = kBlurRadius;
