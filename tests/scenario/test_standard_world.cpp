@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <ostream>
 #include <queue>
 #include <string>
 #include <vector>
@@ -95,6 +96,8 @@ struct Case {
   std::string world;
   std::size_t robots;
 };
+// How gtest (and so ctest's test list) shows a case.
+void PrintTo(const Case& c, std::ostream* os) { *os << c.world << " world, " << c.robots << " robots"; }
 std::string case_name(const ::testing::TestParamInfo<Case>& i) {
   return i.param.world + "_" + std::to_string(i.param.robots);
 }
