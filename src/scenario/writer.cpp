@@ -118,8 +118,8 @@ std::string to_yaml(const Scenario& s, const YamlOptions& options) {
 }
 
 bool write_map_png(const world::OccupancyMap& map, const std::filesystem::path& file, std::string* why) {
-  // One bit a pixel: cairo writes A1 as a 1-bit grey PNG, set bits white,
-  // which load_png reads back as free.
+  // One bit a pixel in memory: cairo writes an A1 surface as a grey PNG,
+  // set bits white, which load_png reads back as free.
   std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface(
       cairo_image_surface_create(CAIRO_FORMAT_A1, map.cols(), map.rows()), &cairo_surface_destroy);
   cairo_surface_t* s = surface.get();
