@@ -431,10 +431,13 @@ int new_command(const NewOptions& opt) {
   const fs::path out = opt.out;
   if (out.has_parent_path()) create_dir(out.parent_path());
   sc::YamlOptions yaml;
+  std::string made = fmt::format("formation new --robots {} --world {} --seed {}", opt.robots, opt.world, opt.seed);
+  if (goal) made += fmt::format(" --goal {},{}", goal->x, goal->y);
+  if (opt.area_per_robot) made += fmt::format(" --area-per-robot {}", *opt.area_per_robot);
   yaml.comments = {
-      fmt::format("Written by formation new --robots {} --world {} --seed {}: robots listed by pose "
-                  "[x m, y m, yaw deg], each with its goal unless they share the scenario's.",
-                  opt.robots, opt.world, opt.seed)};
+      fmt::format("Written by {}: robots listed by pose [x m, y m, yaw deg], each with its goal "
+                  "unless they share the scenario's.",
+                  made)};
   std::string also;
   if (scn.map) {
     // Beside the scenario, named after it; the file refers to it relatively.
