@@ -317,26 +317,49 @@ int params_command(const std::string& type) {
 }
 
 struct BenchOptions {
-  std::size_t robots = 0;  // 0: the scenario's own
-  std::int64_t steps = 2000;
+  std::size_t robots = 0;  // 0: 1000 in a standard world, the scenario's own otherwise
+  std::int64_t steps = 100;
   int threads = 1;
-  std::string world = "concave";
+  std::string world = "cave";
+  std::uint64_t seed = 1;
   bool json = false;
 };
 
-int bench_command(const BenchOptions& opt) {
-  const std::string name = "thesis/ch8-" + opt.world;
-  const auto resolved = formation::scenario::resolve(name);
+// The scenario a bench steps: a standard world (docs/worlds.md) of the
+// robots asked for, or a scenario file (or bundled name, or a ch8 world by
+// its short name) with its robots, or that many placed in its world.
+formation::scenario::Scenario bench_scenario(const BenchOptions& opt) {
+  if (formation::scenario::is_standard_world(opt.world)) {
+    formation::scenario::StandardWorldOptions w;
+    w.world = opt.world;
+    w.robots = opt.robots == 0 ? 1000 : opt.robots;
+    w.seed = opt.seed;
+    try {
+      return formation::scenario::standard_world(w);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError{fmt::format("bench: {}", e.what())};
+    }
+  }
+  const auto resolved = formation::scenario::resolve("thesis/ch8-" + opt.world);
   const fs::path file = resolved ? *resolved : resolve_or_throw(opt.world);
   auto scn = formation::scenario::load(file);
   if (opt.robots != 0 && opt.robots != scn.robots.size()) {
-    const auto ext = scn.make_world().extent();
-    const std::string region =
-        fmt::format("{{min: [{}, {}], max: [{}, {}]}}", ext.min.x, ext.min.y, ext.max.x, ext.max.y);
-    scn = formation::scenario::load(
-        file, {{"robots", fmt::format("[{{count: {}, region: {}, yaw: random}}]", opt.robots, region), {}}});
+    formation::scenario::PlacementOptions p;
+    p.robots = opt.robots;
+    p.seed = opt.seed;
+    try {
+      formation::scenario::place_robots(scn, p);
+    } catch (const formation::scenario::PlacementError& e) {
+      throw UsageError{fmt::format("bench: {}: {}", file.string(), e.what())};
+    }
   }
+  return scn;
+}
+
+int bench_command(const BenchOptions& opt) {
+  auto scn = bench_scenario(opt);
   scn.sim.threads = opt.threads;
+  const fs::path file = scn.file.empty() ? fs::path(scn.name) : scn.file;
   // Step time only: a finished run is rebuilt outside the timed part.
   double wall = 0.0;
   std::uint64_t rays = 0;
@@ -517,11 +540,14 @@ int main(int argc, char** argv) {
 
   BenchOptions bench;
   auto* bench_cmd = app.add_subcommand("bench", "time the sense-decide-act step");
-  bench_cmd->add_option("--robots", bench.robots, "robots (default: the scenario's)")->check(CLI::Range(1, 10000000));
+  bench_cmd->add_option("--robots", bench.robots, "robots (default: 1000 in a standard world, else the scenario's)")
+      ->check(CLI::Range(1, 10000000));
   bench_cmd->add_option("--steps", bench.steps, "steps to time")->check(CLI::Range(1, 100000000));
   bench_cmd->add_option("--threads", bench.threads, "worker threads")->check(CLI::Range(1, 1024));
   bench_cmd->add_option("--world", bench.world,
-                        "a ch8 world (no-obstacles, one-obstacle, concave, narrow-passage) or a scenario file");
+                        "open | cave | clutter (docs/worlds.md; default cave), a ch8 world (no-obstacles, "
+                        "one-obstacle, concave, narrow-passage) or a scenario file");
+  bench_cmd->add_option("--seed", bench.seed, "seed of the standard world and the placement");
   bench_cmd->add_flag("--json", bench.json, "print a JSON object");
 
   NewOptions new_opt;

@@ -215,7 +215,7 @@ void set_standard_run(Scenario& s, std::uint64_t seed) {
   s.sim.stop = sim::StopCondition::all_arrived;
   s.sim.seed = seed;
   s.controller = ControllerSpec{};
-  s.controller.type = "velocity_potential";
+  s.controller.type = "self_organizing";
   s.formation.reset();
 }
 

@@ -110,6 +110,12 @@ std::string to_yaml(const Scenario& s, const YamlOptions& options) {
     out += "  - {" + item + "}\n";
   }
   out += fmt::format("controller:\n  type: {}\n", s.controller.type);
+  if (s.controller.type == "self_organizing") {
+    const control::SelfOrganizingParams& so = s.controller.self_organizing;
+    out += fmt::format("  neighbours: {}\n", so.neighbours == control::NeighbourSource::sensed ? "sensed" : "communicated");
+    if (so.neighbours == control::NeighbourSource::communicated)
+      out += fmt::format("  communication_radius: {}\n", so.communication_radius);
+  }
   const std::string params = s.controller.type == "apf" ? changed_params(s.controller.apf, control::apf_fields())
                                                         : changed_params(s.controller.velocity_potential,
                                                                          control::velocity_potential_fields());

@@ -228,20 +228,25 @@ std::optional<RayHit> World::cast_ray(const Ray& ray) const {
 
 double World::signed_distance(Vec2 p, double max_dist) const {
   double best = max_dist;
+  // Far from everything the fields vouch for, nothing needs looking at.
+  if (max_dist <= free_radius(p)) return max_dist;
   const std::size_t n_poly_edges = edges_.size() - (bounds_ ? 4 : 0);
   const std::size_t n_edges = edges_.size();
   const Rect box{{p.x - max_dist, p.y - max_dist}, {p.x + max_dist, p.y + max_dist}};
+  // Edges compared by squared distance, one square root at the end.
+  double best_edge2 = max_dist * max_dist;
   visit_cells_in_box(box, [&](std::size_t cell_index) {
     const Cell& cell = cells_[cell_index];
     for (std::uint32_t k = 0; k < cell.count; ++k) {
       const std::uint32_t item = items_[cell.first + k];
       if (item < n_poly_edges) {
-        best = std::min(best, geometry::distance(edges_[item], p));
+        best_edge2 = std::min(best_edge2, norm2(p - geometry::closest_point(edges_[item], p)));
       } else if (item >= n_edges) {
         best = std::min(best, geometry::signed_distance(circles_[item - n_edges], p));
       }
     }
   });
+  best = std::min(best, std::sqrt(best_edge2));
   // Inside a polygon the distance to its boundary counts as negative.
   visit_polygons_containing(p, [&](const Polygon& poly) { best = std::min(best, geometry::signed_distance(poly, p)); });
   if (bounds_) {

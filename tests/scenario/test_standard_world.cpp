@@ -170,7 +170,7 @@ TEST_P(StandardWorld, SameSeedSameScenarioAnotherSeedAnother) {
 TEST_P(StandardWorld, RunsTheStandardNavigation) {
   const sc::Scenario s = make(GetParam().world, GetParam().robots);
   EXPECT_EQ(s.name, "bench/" + GetParam().world + "-" + std::to_string(GetParam().robots));
-  EXPECT_EQ(s.controller.type, "velocity_potential");
+  EXPECT_EQ(s.controller.type, "self_organizing");
   EXPECT_NEAR(s.sim.dt_s, 0.1, 1e-12);
   EXPECT_NEAR(s.sim.max_time_s, 300.0, 1e-9);
   EXPECT_EQ(s.sim.stop, formation::sim::StopCondition::all_arrived);
@@ -419,7 +419,7 @@ TEST(PlaceRobots, NewRobotsInABundledScenariosWorld) {
   sc::place_robots(s, {40, 3, std::nullopt});
   ASSERT_EQ(s.robots.size(), 40u);
   EXPECT_FALSE(s.formation);
-  EXPECT_EQ(s.controller.type, "velocity_potential");
+  EXPECT_EQ(s.controller.type, "self_organizing");
   const auto w = s.make_world();
   for (std::size_t i = 0; i < s.robots.size(); ++i) {
     const Vec2 p = s.robots[i].pose.position;

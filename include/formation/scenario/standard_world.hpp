@@ -60,7 +60,7 @@ class PlacementError : public std::runtime_error {
 /// Builds a complete scenario in memory: one of the standard worlds sized
 /// for o.robots X80s at o.area_per_robot_m2 of free area each, the robots
 /// placed uniformly over the free space (footprints clear of each other and
-/// of every obstacle) with random yaws, and goals; velocity_potential with
+/// of every obstacle) with random yaws, and goals; self_organizing (neighbours sensed) with
 /// its default parameters, dt 0.1 s, max_time 300 s, stop all_arrived; named
 /// "bench/<world>-<robots>". Deterministic in o. Every position is a whole
 /// number of millimetres and every yaw of tenths of a degree, so to_yaml
@@ -71,7 +71,7 @@ Scenario standard_world(const StandardWorldOptions& o);
 /// Replaces the robots of a scenario by o.robots new X80s placed uniformly
 /// over the free space of its world (within its bounds, else the extent of
 /// its obstacles and map), and sets the goals; the world and the scenario's
-/// goal are kept. The controller becomes velocity_potential with default
+/// goal are kept. The controller becomes self_organizing with default
 /// parameters and sim the standard one (as standard_world), since a file's
 /// own may be for a formation. Throws PlacementError when the robots do not
 /// fit or the goal is not a free point, std::invalid_argument when o.robots is 0.

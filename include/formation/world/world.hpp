@@ -22,8 +22,8 @@ struct RayHit {
 /// queries touch only nearby geometry. Immutable once built.
 class World {
  public:
-  /// Side of a grid cell [m]; 1 m holds a handful of edges in typical arenas.
-  static constexpr double kCellSize = 1.0;
+  /// Side of a grid cell [m]: a ray in clutter meets a few edges per cell.
+  static constexpr double kCellSize = 0.5;
   /// The grid never has more cells than this; huge arenas get larger cells.
   static constexpr double kMaxCells = 4.0e6;
 
