@@ -5,7 +5,10 @@
 # where ffmpeg is installed, a video), and the concave one again with the
 # APF baseline, which stays trapped; then chapter-9 formations: a V of five
 # that narrows through a passage, one that falls into single file at a
-# very narrow one, and three X80s at their real scale.
+# very narrow one, and three X80s at their real scale; then chapter-10
+# swarms: the thesis' twenty robots, an antipodal swap through the middle,
+# the swarm round a concave obstacle, 2000 robots generated into a cave
+# (formation new) run on two threads, and a short benchmark.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cli=./build/bin/formation
@@ -16,5 +19,12 @@ done
 for s in v-narrow-passage v-very-narrow-passage v-circle x80-v-narrow-passage; do
   "$cli" run "thesis/ch9-$s" --out "out/thesis/ch9-$s" --snapshots 5 --plots --replay --gif
 done
+for s in swarm-20 circle-swap-20 swarm-concave; do
+  "$cli" run "thesis/ch10-$s" --out "out/thesis/ch10-$s" --snapshots 20 --plots --replay --gif
+done
+mkdir -p out/swarm
+"$cli" new --robots 2000 --world cave --seed 1 --out out/swarm/cave-2000.yaml
+"$cli" run out/swarm/cave-2000.yaml --out out/swarm/cave-2000 --threads 2 --set sim.max_time=60 --replay
+"$cli" bench --world cave --robots 1000 --steps 50 --threads 2
 echo
 echo "Open out/thesis/*/replay.html in a browser; pictures are out/thesis/*/final.png"

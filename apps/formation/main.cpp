@@ -34,6 +34,8 @@ namespace {
 constexpr int kExitOk = 0;
 constexpr int kExitInternal = 1;
 constexpr int kExitBadInput = 2;
+// Runs of up to this many robots record every step by default.
+constexpr std::size_t kFullTrajectoryRobots = 1000;
 
 // Errors at the command line boundary: reported on stderr, exit 2.
 struct UsageError {
@@ -70,7 +72,7 @@ struct RunOptions {
   std::string out;
   std::optional<std::string> seed;  // checked by the loader, like the file's seed
   std::vector<std::string> sets;
-  int record_every = 1;
+  int record_every = 0;  // 0: every step up to kFullTrajectoryRobots robots, thinned above
   int threads = 1;
   bool no_trajectory = false;
   bool quiet = false;
@@ -144,7 +146,18 @@ int run_command(const RunOptions& opt) {
   auto sim = formation::scenario::make_simulation(scn);
   std::optional<formation::io::TrajectoryWriter> traj;
   if (!opt.no_trajectory) {
-    traj.emplace((out / "trajectory.csv").string(), opt.record_every);
+    // A big swarm writes a row per robot per recorded step: unless asked,
+    // keep about as many rows per step as kFullTrajectoryRobots robots do.
+    int every = opt.record_every;
+    if (every == 0) {
+      const std::size_t n = scn.robots.size();
+      every = static_cast<int>(std::max<std::size_t>(1, (n + kFullTrajectoryRobots - 1) / kFullTrajectoryRobots));
+      if (every > 1 && !opt.quiet) {
+        fmt::print(stderr, "note: {} robots: trajectory.csv keeps one step in {} (--record-every 1 for all)\n", n,
+                   every);
+      }
+    }
+    traj.emplace((out / "trajectory.csv").string(), every);
     if (!traj->ok()) throw UsageError{traj->error()};
   }
   // Frames for the pictures, thinned as the run goes when it grows large;
@@ -504,7 +517,9 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--seed", run.seed, "seed for every random choice (overrides the scenario's)");
   run_cmd->add_option("--set", run.sets, "override a scenario key: KEY=VALUE, the value read as YAML")
       ->allow_extra_args(false);
-  run_cmd->add_option("--record-every", run.record_every, "keep every K-th step in trajectory.csv")
+  run_cmd->add_option("--record-every", run.record_every,
+                      "keep every K-th step in trajectory.csv (default 1; above 1000 robots, about 1000 robots' "
+                      "worth of rows per step)")
       ->check(CLI::Range(1, 1000000));
   run_cmd->add_option("--threads", run.threads, "threads that sense and decide (results do not depend on it)")
       ->check(CLI::Range(1, 1024));

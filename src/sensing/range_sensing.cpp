@@ -86,7 +86,8 @@ SensorRig::SensorRig(const robot::RobotModel& model) {
     s.min_range_m = spec.min_range_m;
     s.max_range_m = spec.max_range_m;
     s.noise_sd_m = spec.noise_sd_m;
-    s.reach_m = norm(s.mount) + spec.max_range_m;
+    s.mount_offset_m = norm(s.mount);
+    s.reach_m = s.mount_offset_m + spec.max_range_m;
     s.first_ray = static_cast<std::uint32_t>(directions_.size());
     s.ray_count = static_cast<std::uint32_t>(spec.rays);
     for (int k = 0; k < spec.rays; ++k) {
@@ -155,7 +156,6 @@ std::size_t read_sensors(const world::World& world, const SensorRig& rig, std::s
     const SensorRig::Sensor& s = rig.sensor(i);
     const Vec2 origin = pose.position + rotate_by(s.mount, c, sn);
     const Vec2 axis = rotate_by(s.axis, c, sn);
-    const double mount_offset = norm(s.mount);
     scratch.directions.resize(s.ray_count);
     scratch.nearest.assign(s.ray_count, std::numeric_limits<double>::infinity());
     for (std::uint32_t k = 0; k < s.ray_count; ++k) scratch.directions[k] = rotate_by(rig.direction(i, k), c, sn);
@@ -164,7 +164,7 @@ std::size_t read_sensors(const world::World& world, const SensorRig& rig, std::s
     for (std::size_t band = 0; band < kBands; ++band) {
       // A disc in this band is at least band_near from the robot's centre,
       // so at least that less the mount's offset from the sensor.
-      if (band_near[band] - mount_offset > farthest + kCullMargin) break;
+      if (band_near[band] - s.mount_offset_m > farthest + kCullMargin) break;
       for (std::uint32_t k = scratch.band_start[band]; k < scratch.band_start[band + 1]; ++k) {
         const SensingScratch::Near& d = scratch.near[k];
         // Can it meet one of the rays: within range of the mount, not
@@ -187,17 +187,20 @@ std::size_t read_sensors(const world::World& world, const SensorRig& rig, std::s
         }
       }
     }
-    const bool cast_world = !clear_of_world && world.free_radius(origin) < s.max_range_m;
+    // The static world only up to the nearest robot: shorter walks.
+    if (!clear_of_world) {
+      scratch.limits.resize(s.ray_count);
+      for (std::uint32_t ray = 0; ray < s.ray_count; ++ray)
+        scratch.limits[ray] = std::min(scratch.nearest[ray], s.max_range_m);
+      world.cast_fan(origin, scratch.directions, scratch.limits);
+      for (std::uint32_t ray = 0; ray < s.ray_count; ++ray)
+        scratch.nearest[ray] = std::min(scratch.nearest[ray], scratch.limits[ray]);
+    }
     std::optional<double> nearest;
     for (std::uint32_t ray = 0; ray < s.ray_count; ++ray) {
-      std::optional<double> best;
-      if (scratch.nearest[ray] <= s.max_range_m) best = scratch.nearest[ray];
-      // The static world only up to the nearest robot: a shorter walk.
-      if (cast_world) {
-        const Ray rest{origin, scratch.directions[ray], best ? *best : s.max_range_m};
-        if (auto hit = world.cast_ray(rest); hit && (!best || hit->distance < *best)) best = hit->distance;
-      }
-      if (best && (!nearest || *best < *nearest)) nearest = best;
+      // A hit exactly at max range still counts as seen.
+      if (scratch.nearest[ray] <= s.max_range_m && (!nearest || scratch.nearest[ray] < *nearest))
+        nearest = scratch.nearest[ray];
     }
     out[i] = finish_reading(nearest, s.min_range_m, s.max_range_m, s.noise_sd_m, noise);
     rays += s.ray_count;

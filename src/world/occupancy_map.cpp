@@ -120,50 +120,59 @@ Rect OccupancyMap::cell_rect(int col, int row) const {
 }
 
 std::optional<double> OccupancyMap::cast_ray(const geometry::Ray& ray) const {
-  double t = 0.0;
+  double t_enter = 0.0;
   double t_end = 0.0;
-  if (!detail::clip_to_box(ray, {origin_, origin_ + size_}, t, t_end)) return std::nullopt;
+  if (!detail::clip_to_box(ray, {origin_, origin_ + size_}, t_enter, t_end)) return std::nullopt;
+  // A grid traversal (Amanatides and Woo) that leaps wherever the
+  // clearance field vouches for free cells around the current one.
   constexpr double kInf = std::numeric_limits<double>::infinity();
+  const double dx = ray.direction.x;
+  const double dy = ray.direction.y;
+  const int step_x = dx > 0.0 ? 1 : -1;
+  const int step_y = dy > 0.0 ? 1 : -1;
+  const double delta_x = dx != 0.0 ? cell_.x / std::abs(dx) : kInf;
+  const double delta_y = dy != 0.0 ? cell_.y / std::abs(dy) : kInf;
   // The ray parameter that moves the point by one cell along x or y,
   // whichever comes first.
-  const double ax = std::abs(ray.direction.x);
-  const double ay = std::abs(ray.direction.y);
-  const double per_cell = std::min(ax > 0.0 ? cell_.x / ax : kInf, ay > 0.0 ? cell_.y / ay : kInf);
-  while (t <= t_end) {
-    const geometry::Vec2 p = ray.at(t);
-    const int k = clear_cells(col_of(p.x), row_of(p.y));
-    if (k == 0) return std::max(0.0, t);
-    if (k >= 2) {
-      // Every cell within k - 1 of this one is free, and a move of at most
-      // k - 1 cells along each axis cannot leave them.
-      t += (k - 1) * per_cell;
+  const double per_cell = std::min(delta_x, delta_y);
+  int cx = 0;
+  int cy = 0;
+  double next_x = kInf;  // where the ray leaves the current column
+  double next_y = kInf;  // ... and row
+  auto start = [&](double t) {
+    const Vec2 p = ray.at(t);
+    cx = col_of(p.x);
+    cy = row_of(p.y);
+    if (dx != 0.0) next_x = (origin_.x + (cx + (step_x > 0 ? 1 : 0)) * cell_.x - ray.origin.x) / dx;
+    if (dy != 0.0) next_y = (origin_.y + (cy + (step_y > 0 ? 1 : 0)) * cell_.y - ray.origin.y) / dy;
+  };
+  start(t_enter);
+  while (true) {
+    const int room = clear_[static_cast<std::size_t>(cy) * cols_ + cx];
+    if (room == 0) return std::max(0.0, t_enter);
+    if (room >= 3) {
+      // Every cell within room - 1 of this one is free, and from its
+      // boundary a move of room - 1 cells along each axis cannot leave them.
+      t_enter += (room - 1) * per_cell;
+      if (t_enter > t_end) return std::nullopt;
+      start(t_enter);
       continue;
     }
-    // An occupied cell is next door: walk cell by cell until one is hit,
-    // or until a cell with room to leap again is entered.
-    const geometry::Ray rest{p, ray.direction, t_end - t};
-    std::optional<double> hit;
-    double resume = kInf;
-    detail::walk_grid(rest, origin_, cell_.x, cell_.y, cols_, rows_, [&](int c, int r, double t_enter, double) {
-      if (cells_[static_cast<std::size_t>(r) * cols_ + c] != 0) {
-        hit = t + std::max(0.0, t_enter);
-        return false;
-      }
-      if (const int room = clear_cells(c, r); t_enter > 0.0 && room >= 2) {
-        // Leap from where the ray enters that cell: from a point on its
-        // boundary the free cells around it still hold room - 1 cells of
-        // travel, and the leap always moves on (rounding could otherwise
-        // put the entry point back in the cell just walked).
-        resume = t + t_enter + (room - 1) * per_cell;
-        return false;
-      }
-      return true;
-    });
-    if (hit) return hit;
-    if (resume == kInf) return std::nullopt;
-    t = resume;
+    // A cell entered exactly at max range is still visited: hits at
+    // max range count.
+    if (next_x < next_y) {
+      if (next_x > t_end) return std::nullopt;
+      t_enter = next_x;
+      cx += step_x;
+      next_x += delta_x;
+    } else {
+      if (next_y > t_end) return std::nullopt;
+      t_enter = next_y;
+      cy += step_y;
+      next_y += delta_y;
+    }
+    if (cx < 0 || cy < 0 || cx >= cols_ || cy >= rows_) return std::nullopt;
   }
-  return std::nullopt;
 }
 
 double OccupancyMap::free_radius(Vec2 p) const {

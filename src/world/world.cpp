@@ -1,6 +1,7 @@
 #include "formation/world/world.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <limits>
 
@@ -190,21 +191,18 @@ void World::visit_cells_in_box(const Rect& box, Visit&& visit) const {
   }
 }
 
-std::optional<RayHit> World::cast_ray(const Ray& ray) const {
+bool World::inside_solid(Vec2 p) const {
   // From inside solid the edges alone would show only its far side (or
   // nothing, beyond the walls); circles and occupied cells answer 0 there,
   // and so must polygons and the outside of the bounds.
-  if (bounds_ && !bounds_->contains(ray.origin)) return RayHit{0.0, ray.origin};
-  // Most rays in open space end before any edge: skip the walk for them.
-  const bool near_items = items_free_radius(ray.origin) < ray.max_range;
-  if (!near_items) {
-    if (!map_) return std::nullopt;
-    if (auto t = map_->cast_ray(ray)) return RayHit{*t, ray.at(*t)};
-    return std::nullopt;
-  }
+  if (bounds_ && !bounds_->contains(p)) return true;
+  if (items_free_radius(p) > 0.0) return false;
   bool inside = false;
-  visit_polygons_containing(ray.origin, [&inside](const Polygon&) { inside = true; });
-  if (inside) return RayHit{0.0, ray.origin};
+  visit_polygons_containing(p, [&inside](const Polygon&) { inside = true; });
+  return inside;
+}
+
+double World::walk_items(const Ray& ray) const {
   double best = std::numeric_limits<double>::infinity();
   const std::size_t n_edges = edges_.size();
   detail::walk_grid(
@@ -219,11 +217,36 @@ std::optional<RayHit> World::cast_ray(const Ray& ray) const {
         // A hit before this cell's exit cannot be beaten by later cells.
         return best > t_exit;
       });
-  if (map_) {
-    if (auto t = map_->cast_ray(ray); t && *t < best) best = *t;
+  return best;
+}
+
+std::optional<RayHit> World::cast_ray(const Ray& ray) const {
+  double t = ray.max_range;
+  cast_fan(ray.origin, std::span<const Vec2>(&ray.direction, 1), std::span<double>(&t, 1));
+  if (t == kNoHit) return std::nullopt;
+  return RayHit{t, ray.at(t)};
+}
+
+void World::cast_fan(Vec2 origin, std::span<const Vec2> directions, std::span<double> ranges) const {
+  assert(directions.size() == ranges.size());
+  if (inside_solid(origin)) {
+    std::fill(ranges.begin(), ranges.end(), 0.0);
+    return;
   }
-  if (best > ray.max_range) return std::nullopt;
-  return RayHit{best, ray.at(best)};
+  // What holds for the origin holds for every ray: in open space most rays
+  // end before any edge or occupied cell, and skip the walks.
+  const double items_free = items_free_radius(origin);
+  const double map_free = map_ ? map_->free_radius(origin) : std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < directions.size(); ++k) {
+    const double limit = ranges[k];
+    double best = kNoHit;
+    if (items_free < limit) best = walk_items({origin, directions[k], limit});
+    const double within = std::min(limit, best);
+    if (map_ && map_free < within) {
+      if (auto t = map_->cast_ray({origin, directions[k], within}); t && *t < best) best = *t;
+    }
+    ranges[k] = best <= limit ? best : kNoHit;
+  }
 }
 
 double World::signed_distance(Vec2 p, double max_dist) const {

@@ -64,7 +64,8 @@ class SensorRig {
     double min_range_m = 0.0;
     double max_range_m = 0.0;
     double noise_sd_m = 0.0;
-    double reach_m = 0.0;      // from the robot's centre
+    double mount_offset_m = 0.0;  // of the mount from the robot's centre
+    double reach_m = 0.0;         // from the robot's centre
     std::uint32_t first_ray = 0;
     std::uint32_t ray_count = 0;
   };
@@ -91,6 +92,7 @@ struct SensingScratch {
   std::vector<std::uint32_t> band_start;  // into near, one more than bands
   std::vector<geometry::Vec2> directions;  // one sensor's rays, world frame
   std::vector<double> nearest;             // per ray of that sensor, so far
+  std::vector<double> limits;              // per ray, for the static world
 };
 
 /// Reads every sensor of a robot at `pose` against the world and the discs

@@ -1,6 +1,8 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
+#include <span>
 #include <optional>
 #include <vector>
 
@@ -41,6 +43,14 @@ class World {
   /// The nearest hit of the ray on any static obstacle, wall or occupied
   /// cell, within ray.max_range.
   std::optional<RayHit> cast_ray(const geometry::Ray& ray) const;
+
+  /// What cast_fan writes for a ray that meets nothing within its range.
+  static constexpr double kNoHit = std::numeric_limits<double>::infinity();
+  /// Casts rays from one origin (a sensor's beam): ray k runs along
+  /// directions[k] (unit) up to ranges[k], and ranges[k] becomes the
+  /// distance of its nearest hit, or kNoHit; as cast_ray would, with the
+  /// checks that depend on the origin alone made once.
+  void cast_fan(geometry::Vec2 origin, std::span<const geometry::Vec2> directions, std::span<double> ranges) const;
 
   /// Signed distance from p to the nearest obstacle or wall [m], negative
   /// inside an obstacle or outside the bounds; capped at max_dist.
@@ -90,6 +100,10 @@ class World {
   void build_clearance();
   // As free_radius, for the edges, circles and polygons alone.
   double items_free_radius(geometry::Vec2 p) const;
+  // Whether p is outside the bounds or inside a polygon.
+  bool inside_solid(geometry::Vec2 p) const;
+  // The nearest edge or circle along the ray (kNoHit when none).
+  double walk_items(const geometry::Ray& ray) const;
 };
 
 }  // namespace formation::world
