@@ -950,11 +950,22 @@ Scenario load(const fs::path& file, const std::vector<Override>& overrides) {
 std::unique_ptr<sim::Simulation> make_simulation(const Scenario& s) {
   std::vector<sim::RobotSetup> robots;
   robots.reserve(s.robots.size());
+  // One model per noise level, shared by the robots that have it.
+  std::vector<std::shared_ptr<const robot::RobotModel>> models;
+  auto model_for = [&models](double noise_sd) {
+    for (const auto& m : models) {
+      if (!m->sensors.empty() && m->sensors.front().noise_sd_m == noise_sd) return m;
+    }
+    robot::RobotModel m = robot::x80();
+    for (robot::RangeSensorSpec& sensor : m.sensors) sensor.noise_sd_m = noise_sd;
+    models.push_back(std::make_shared<const robot::RobotModel>(std::move(m)));
+    return models.back();
+  };
   for (const RobotSpec& r : s.robots) {
     sim::RobotSetup setup;
     setup.name = r.name;
-    setup.model = robot::x80();
-    for (robot::RangeSensorSpec& sensor : setup.model.sensors) sensor.noise_sd_m = r.range_noise_sd_m;
+    setup.model = {};
+    setup.shared_model = model_for(r.range_noise_sd_m);
     setup.pose = r.pose;
     setup.goal = r.goal;
     const std::size_t id = robots.size();

@@ -52,12 +52,13 @@ Simulation::Simulation(world::World world, std::vector<RobotSetup> robots, const
   std::uint32_t offset = 0;
   for (std::size_t id = 0; id < n; ++id) {
     RobotSetup& r = robots[id];
+    const robot::RobotModel& m = r.shared_model ? *r.shared_model : r.model;
     poses_.push_back({r.pose.position, geometry::wrap_angle(r.pose.theta)});
     noise_.emplace_back(config_.seed, id, static_cast<std::uint64_t>(sensing::StreamPurpose::range_noise));
     reading_offset_.push_back(offset);
-    offset += static_cast<std::uint32_t>(r.model.sensors.size());
-    max_radius_ = std::max(max_radius_, r.model.radius_m);
-    model_of_.push_back(static_cast<std::uint32_t>(model_index(r.model)));
+    offset += static_cast<std::uint32_t>(m.sensors.size());
+    max_radius_ = std::max(max_radius_, m.radius_m);
+    model_of_.push_back(static_cast<std::uint32_t>(model_index(m)));
     static_.push_back({std::move(r.name), std::move(r.role), r.goal, std::move(r.controller)});
   }
   readings_.resize(offset);
@@ -367,7 +368,15 @@ void Simulation::measure() {
   const geometry::Rect ext = w.extent();
   const double diag = distance(ext.min, ext.max);
   const Vec2 mid = (ext.min + ext.max) * 0.5;
-  const std::optional<double> clearance0 = metrics_.min_obstacle_clearance_m;
+  std::optional<double> clearance0 = metrics_.min_obstacle_clearance_m;
+  if (has_geometry && !clearance0 && n > 0) {
+    // The first measure: one robot's clearance, found the long way, caps
+    // everyone else's search (else each would search the whole world).
+    const double r = model(0).radius_m;
+    const double cap = distance(poses_[0].position, mid) + diag + 1.0;
+    const double d = w.signed_distance(poses_[0].position, cap + r);
+    if (d < cap + r) clearance0 = d - r;
+  }
   const double separation_cap = metrics_.min_robot_separation_m.value_or(kFirstSeparationCap);
   for (Scratch& s : scratch_) {
     s.clearance = std::numeric_limits<double>::infinity();
@@ -387,7 +396,9 @@ void Simulation::measure() {
       s.separation = std::min(s.separation, nearest_separation(id, separation_cap));
     }
   });
-  double clearance = std::numeric_limits<double>::infinity();
+  // The first robot's own clearance is the cap, and found by no search below it.
+  double clearance = clearance0 && !metrics_.min_obstacle_clearance_m ? *clearance0
+                                                                      : std::numeric_limits<double>::infinity();
   double separation = std::numeric_limits<double>::infinity();
   for (const Scratch& s : scratch_) {
     clearance = std::min(clearance, s.clearance);

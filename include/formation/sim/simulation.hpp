@@ -37,6 +37,10 @@ struct RobotSetup {
   std::string name;
   std::string role = "navigator";
   robot::RobotModel model = robot::x80();
+  /// When set, the robot's model instead of `model`: robots that share one
+  /// need not each carry a copy of its sensor list while the simulation is
+  /// built (a swarm of 100,000 would hold 100 MB of them).
+  std::shared_ptr<const robot::RobotModel> shared_model;
   geometry::Pose2 pose;
   std::optional<Goal> goal;
   std::unique_ptr<control::Controller> controller;  ///< null: the robot stands still
