@@ -20,6 +20,7 @@ OccupancyMap::OccupancyMap(int cols, int rows, std::vector<std::uint8_t> occupie
   assert(cols_ > 0 && rows_ > 0 && size_.x > 0.0 && size_.y > 0.0);
   assert(cells_.size() == static_cast<std::size_t>(cols_) * rows_);
   cell_ = {size_.x / cols_, size_.y / rows_};
+  inv_cell_ = {cols_ / size_.x, rows_ / size_.y};
   build_clearance();
 }
 
@@ -57,12 +58,13 @@ void OccupancyMap::build_clearance() {
 }
 
 int OccupancyMap::col_of(double x) const {
-  // Clamped in double before the int cast, so a far point cannot overflow it.
-  return static_cast<int>(std::clamp(std::floor((x - origin_.x) / cell_.x), 0.0, static_cast<double>(cols_ - 1)));
+  // Clamped in double before the int cast, so a far point cannot overflow
+  // it; then non-negative, so truncation is the floor.
+  return static_cast<int>(std::clamp((x - origin_.x) * inv_cell_.x, 0.0, static_cast<double>(cols_ - 1)));
 }
 
 int OccupancyMap::row_of(double y) const {
-  return static_cast<int>(std::clamp(std::floor((y - origin_.y) / cell_.y), 0.0, static_cast<double>(rows_ - 1)));
+  return static_cast<int>(std::clamp((y - origin_.y) * inv_cell_.y, 0.0, static_cast<double>(rows_ - 1)));
 }
 
 std::optional<OccupancyMap> OccupancyMap::load_png(const std::string& path, Vec2 origin, Vec2 size, std::string* why) {

@@ -53,6 +53,7 @@ void World::build_grid() {
   const double h = ext.max.y - ext.min.y;
   cell_size_ = std::max({kCellSize, std::sqrt(w) * std::sqrt(h / kMaxCells), w / kMaxCells, h / kMaxCells});
   if (!std::isfinite(cell_size_)) cell_size_ = std::numeric_limits<double>::max();
+  inv_cell_size_ = 1.0 / cell_size_;
   auto cells_along = [this](double len) {
     return static_cast<int>(std::clamp(std::ceil(len / cell_size_), 1.0, static_cast<double>(kMaxCells)));
   };
@@ -167,8 +168,9 @@ void World::visit_polygons_containing(Vec2 p, Visit&& visit) const {
 
 std::size_t World::cell_index(Vec2 p) const {
   auto index = [this](double v, double lo, int n) {
-    // Clamped in double first: a far point must not overflow the int cast.
-    return static_cast<int>(std::clamp(std::floor((v - lo) / cell_size_), 0.0, static_cast<double>(n - 1)));
+    // Clamped in double first: a far point must not overflow the int cast;
+    // then non-negative, so truncation is the floor.
+    return static_cast<int>(std::clamp((v - lo) * inv_cell_size_, 0.0, static_cast<double>(n - 1)));
   };
   return static_cast<std::size_t>(index(p.y, extent_.min.y, grid_rows_)) * grid_cols_ +
          index(p.x, extent_.min.x, grid_cols_);
@@ -177,13 +179,13 @@ std::size_t World::cell_index(Vec2 p) const {
 template <class Visit>
 void World::visit_cells_in_box(const Rect& box, Visit&& visit) const {
   // Clamped in double first: a far box must not overflow the int cast.
+  // The same cell arithmetic as cell_index, so a point on a cell boundary
+  // is looked up where it was filed.
   auto col = [&](double x) {
-    return static_cast<int>(
-        std::clamp(std::floor((x - extent_.min.x) / cell_size_), 0.0, static_cast<double>(grid_cols_ - 1)));
+    return static_cast<int>(std::clamp((x - extent_.min.x) * inv_cell_size_, 0.0, static_cast<double>(grid_cols_ - 1)));
   };
   auto row = [&](double y) {
-    return static_cast<int>(
-        std::clamp(std::floor((y - extent_.min.y) / cell_size_), 0.0, static_cast<double>(grid_rows_ - 1)));
+    return static_cast<int>(std::clamp((y - extent_.min.y) * inv_cell_size_, 0.0, static_cast<double>(grid_rows_ - 1)));
   };
   const int c0 = col(box.min.x), c1 = col(box.max.x), r0 = row(box.min.y), r1 = row(box.max.y);
   for (int r = r0; r <= r1; ++r) {
@@ -191,12 +193,12 @@ void World::visit_cells_in_box(const Rect& box, Visit&& visit) const {
   }
 }
 
-bool World::inside_solid(Vec2 p) const {
+bool World::inside_solid(Vec2 p, double items_free) const {
   // From inside solid the edges alone would show only its far side (or
   // nothing, beyond the walls); circles and occupied cells answer 0 there,
   // and so must polygons and the outside of the bounds.
   if (bounds_ && !bounds_->contains(p)) return true;
-  if (items_free_radius(p) > 0.0) return false;
+  if (items_free > 0.0) return false;
   bool inside = false;
   visit_polygons_containing(p, [&inside](const Polygon&) { inside = true; });
   return inside;
@@ -229,13 +231,13 @@ std::optional<RayHit> World::cast_ray(const Ray& ray) const {
 
 void World::cast_fan(Vec2 origin, std::span<const Vec2> directions, std::span<double> ranges) const {
   assert(directions.size() == ranges.size());
-  if (inside_solid(origin)) {
-    std::fill(ranges.begin(), ranges.end(), 0.0);
-    return;
-  }
   // What holds for the origin holds for every ray: in open space most rays
   // end before any edge or occupied cell, and skip the walks.
   const double items_free = items_free_radius(origin);
+  if (inside_solid(origin, items_free)) {
+    std::fill(ranges.begin(), ranges.end(), 0.0);
+    return;
+  }
   const double map_free = map_ ? map_->free_radius(origin) : std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < directions.size(); ++k) {
     const double limit = ranges[k];

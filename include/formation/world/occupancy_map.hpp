@@ -60,6 +60,7 @@ class OccupancyMap {
   geometry::Vec2 origin_;
   geometry::Vec2 size_;
   geometry::Vec2 cell_;
+  geometry::Vec2 inv_cell_;  // cells per metre
 
   void build_clearance();
   // The cell holding p, clamped to the image.

@@ -88,6 +88,7 @@ class World {
   std::vector<geometry::Segment> edges_;  // polygon edges, then wall edges
   geometry::Rect extent_;
   double cell_size_ = kCellSize;
+  double inv_cell_size_ = 1.0 / kCellSize;
   int grid_cols_ = 0;
   int grid_rows_ = 0;
   std::vector<Cell> cells_;
@@ -100,8 +101,9 @@ class World {
   void build_clearance();
   // As free_radius, for the edges, circles and polygons alone.
   double items_free_radius(geometry::Vec2 p) const;
-  // Whether p is outside the bounds or inside a polygon.
-  bool inside_solid(geometry::Vec2 p) const;
+  // Whether p is outside the bounds or inside a polygon; items_free is
+  // items_free_radius(p).
+  bool inside_solid(geometry::Vec2 p, double items_free) const;
   // The nearest edge or circle along the ray (kNoHit when none).
   double walk_items(const geometry::Ray& ray) const;
 };
