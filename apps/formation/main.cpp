@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <charconv>
@@ -59,6 +60,15 @@ std::vector<Override> parse_overrides(const std::vector<std::string>& sets) {
     out.push_back(*o);
   }
   return out;
+}
+
+// Resident memory now (Linux /proc/self/statm), or -1 when unknown.
+std::int64_t rss_bytes() {
+  std::ifstream statm("/proc/self/statm");
+  std::int64_t pages = 0;
+  std::int64_t resident = 0;
+  if (!(statm >> pages >> resident)) return -1;
+  return resident * static_cast<std::int64_t>(sysconf(_SC_PAGESIZE));
 }
 
 std::int64_t peak_rss_bytes() {
@@ -391,6 +401,9 @@ int bench_command(const BenchOptions& opt) {
     done_steps += k;
   }
   rays += sim->rays_cast();
+  // What the run holds (the scenario, the world, the simulation), apart
+  // from the peak, which for a generated world is its generation's.
+  const std::int64_t resident = rss_bytes();
   const double robot_steps = static_cast<double>(done_steps) * static_cast<double>(scn.robots.size());
   const double rps = wall > 0.0 ? robot_steps / wall : 0.0;
   const double rays_ps = wall > 0.0 ? static_cast<double>(rays) / wall : 0.0;
@@ -405,12 +418,16 @@ int bench_command(const BenchOptions& opt) {
     j["rays_per_s"] = rays_ps;
     j["us_per_robot_step"] = rps > 0 ? 1e6 / rps : 0.0;
     j["peak_rss_bytes"] = peak_rss_bytes();
+    j["rss_bytes"] = resident;
+    j["rss_bytes_per_robot"] = resident / static_cast<std::int64_t>(std::max<std::size_t>(1, scn.robots.size()));
     fmt::print("{}\n", j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   } else {
     fmt::print("robots {}  steps {}  threads {}  world {}  wall {:.3f} s\n", scn.robots.size(), done_steps, opt.threads,
                opt.world, wall);
     fmt::print("robot_steps_per_s {:.1f}  ({:.3f} us per robot-step)\n", rps, rps > 0 ? 1e6 / rps : 0.0);
-    fmt::print("rays_per_s {:.1f}\npeak_rss_bytes {}\n", rays_ps, peak_rss_bytes());
+    fmt::print("rays_per_s {:.1f}\npeak_rss_bytes {}\nrss_bytes {} ({} per robot, after the steps)\n", rays_ps,
+               peak_rss_bytes(), resident,
+               resident / static_cast<std::int64_t>(std::max<std::size_t>(1, scn.robots.size())));
   }
   return kExitOk;
 }

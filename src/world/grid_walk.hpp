@@ -1,11 +1,14 @@
 #pragma once
 
-// Cell-by-cell traversal of a ray through a uniform grid (Amanatides & Woo),
-// shared by the obstacle index and the occupancy bitmap.
+// Cell-by-cell traversal of a ray through a uniform grid (Amanatides & Woo)
+// and the chessboard distance field, shared by the obstacle index and the
+// occupancy bitmap.
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <vector>
 
 #include "formation/geometry/ray.hpp"
 
@@ -83,6 +86,39 @@ void walk_grid(const geometry::Ray& ray, geometry::Vec2 origin, double cell_w, d
       t_max_y += t_delta_y;
     }
     if (cx < 0 || cy < 0 || cx >= cols || cy >= rows) return;
+  }
+}
+
+/// Turns a grid of 0 (a filled cell) and 255 (empty) in place into each
+/// cell's chessboard distance to the nearest filled cell, saturating at
+/// 255: two raster passes (Rosenfeld and Pfaltz), exact for the
+/// 8-neighbourhood. field is row-major, cols x rows.
+inline void chessboard_distance(std::vector<std::uint8_t>& field, int cols, int rows) {
+  const auto w = static_cast<std::size_t>(cols);
+  auto relax = [&](std::size_t i, int c, int r, int dc, int dr) {
+    const int nc = c + dc;
+    const int nr = r + dr;
+    if (nc < 0 || nr < 0 || nc >= cols || nr >= rows) return;
+    const int via = field[static_cast<std::size_t>(nr) * w + static_cast<std::size_t>(nc)] + 1;
+    if (via < field[i]) field[i] = static_cast<std::uint8_t>(via);
+  };
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      const std::size_t i = static_cast<std::size_t>(r) * w + static_cast<std::size_t>(c);
+      relax(i, c, r, -1, 0);
+      relax(i, c, r, -1, -1);
+      relax(i, c, r, 0, -1);
+      relax(i, c, r, 1, -1);
+    }
+  }
+  for (int r = rows - 1; r >= 0; --r) {
+    for (int c = cols - 1; c >= 0; --c) {
+      const std::size_t i = static_cast<std::size_t>(r) * w + static_cast<std::size_t>(c);
+      relax(i, c, r, 1, 0);
+      relax(i, c, r, 1, 1);
+      relax(i, c, r, 0, 1);
+      relax(i, c, r, -1, 1);
+    }
   }
 }
 

@@ -25,36 +25,9 @@ OccupancyMap::OccupancyMap(int cols, int rows, std::vector<std::uint8_t> occupie
 }
 
 void OccupancyMap::build_clearance() {
-  // The chessboard distance transform in two raster passes (Rosenfeld and
-  // Pfaltz): exact for the 8-neighbourhood, saturating at 255.
-  const std::size_t w = static_cast<std::size_t>(cols_);
   clear_.resize(cells_.size());
   for (std::size_t i = 0; i < cells_.size(); ++i) clear_[i] = cells_[i] != 0 ? 0 : 255;
-  auto relax = [this, w](std::size_t i, int c, int r, int dc, int dr) {
-    const int nc = c + dc;
-    const int nr = r + dr;
-    if (nc < 0 || nr < 0 || nc >= cols_ || nr >= rows_) return;
-    const int via = clear_[static_cast<std::size_t>(nr) * w + static_cast<std::size_t>(nc)] + 1;
-    if (via < clear_[i]) clear_[i] = static_cast<std::uint8_t>(via);
-  };
-  for (int r = 0; r < rows_; ++r) {
-    for (int c = 0; c < cols_; ++c) {
-      const std::size_t i = static_cast<std::size_t>(r) * w + static_cast<std::size_t>(c);
-      relax(i, c, r, -1, 0);
-      relax(i, c, r, -1, -1);
-      relax(i, c, r, 0, -1);
-      relax(i, c, r, 1, -1);
-    }
-  }
-  for (int r = rows_ - 1; r >= 0; --r) {
-    for (int c = cols_ - 1; c >= 0; --c) {
-      const std::size_t i = static_cast<std::size_t>(r) * w + static_cast<std::size_t>(c);
-      relax(i, c, r, 1, 0);
-      relax(i, c, r, 1, 1);
-      relax(i, c, r, 0, 1);
-      relax(i, c, r, -1, 1);
-    }
-  }
+  detail::chessboard_distance(clear_, cols_, rows_);
 }
 
 int OccupancyMap::col_of(double x) const {

@@ -48,10 +48,15 @@ void World::build_grid() {
   if (map_) grow({map_->origin(), map_->origin() + map_->size()});
   if (ext.min.x > ext.max.x) ext = {{0.0, 0.0}, {kCellSize, kCellSize}};
   extent_ = ext;
-  // 1 m cells, or larger ones where 1 m would make more than kMaxCells.
+  // kCellSize cells, or larger ones where those would be more than
+  // kMaxCells, or more than kCellsPerItem per edge and circle: a big arena
+  // with a few walls (a bitmap cave's bounds) needs no fine grid of empty
+  // cells, which would cost more memory than its robots.
   const double w = ext.max.x - ext.min.x;
   const double h = ext.max.y - ext.min.y;
-  cell_size_ = std::max({kCellSize, std::sqrt(w) * std::sqrt(h / kMaxCells), w / kMaxCells, h / kMaxCells});
+  const double cells_wanted =
+      std::min(kMaxCells, kCellsPerItem * static_cast<double>(edges_.size() + circles_.size()) + 1024.0);
+  cell_size_ = std::max({kCellSize, std::sqrt(w) * std::sqrt(h / cells_wanted), w / kMaxCells, h / kMaxCells});
   if (!std::isfinite(cell_size_)) cell_size_ = std::numeric_limits<double>::max();
   inv_cell_size_ = 1.0 / cell_size_;
   auto cells_along = [this](double len) {
@@ -109,38 +114,11 @@ void World::build_grid() {
 }
 
 void World::build_clearance() {
-  // The chessboard distance transform of the non-empty cells, in two raster
-  // passes (Rosenfeld and Pfaltz), as OccupancyMap does for its cells.
-  const std::size_t w = static_cast<std::size_t>(grid_cols_);
   clear_.assign(cells_.size(), 255);
   for (std::size_t i = 0; i < cells_.size(); ++i) {
     if (cells_[i].count > 0 || poly_cells_[i].count > 0) clear_[i] = 0;
   }
-  auto relax = [this, w](std::size_t i, int c, int r, int dc, int dr) {
-    const int nc = c + dc;
-    const int nr = r + dr;
-    if (nc < 0 || nr < 0 || nc >= grid_cols_ || nr >= grid_rows_) return;
-    const int via = clear_[static_cast<std::size_t>(nr) * w + static_cast<std::size_t>(nc)] + 1;
-    if (via < clear_[i]) clear_[i] = static_cast<std::uint8_t>(via);
-  };
-  for (int r = 0; r < grid_rows_; ++r) {
-    for (int c = 0; c < grid_cols_; ++c) {
-      const std::size_t i = static_cast<std::size_t>(r) * w + static_cast<std::size_t>(c);
-      relax(i, c, r, -1, 0);
-      relax(i, c, r, -1, -1);
-      relax(i, c, r, 0, -1);
-      relax(i, c, r, 1, -1);
-    }
-  }
-  for (int r = grid_rows_ - 1; r >= 0; --r) {
-    for (int c = grid_cols_ - 1; c >= 0; --c) {
-      const std::size_t i = static_cast<std::size_t>(r) * w + static_cast<std::size_t>(c);
-      relax(i, c, r, 1, 0);
-      relax(i, c, r, 1, 1);
-      relax(i, c, r, 0, 1);
-      relax(i, c, r, -1, 1);
-    }
-  }
+  detail::chessboard_distance(clear_, grid_cols_, grid_rows_);
 }
 
 double World::items_free_radius(Vec2 p) const {

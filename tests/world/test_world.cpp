@@ -458,6 +458,25 @@ TEST(OccupancyMap, CastRayMatchesBruteForceOverCells) {
   EXPECT_GT(misses, 800);
 }
 
+TEST(OccupancyMap, ClearanceFieldIsTheChessboardDistanceToTheNearestOccupiedCell) {
+  std::mt19937_64 rng(9);
+  for (int m = 0; m < 30; ++m) {
+    const RandomMap rm = random_map(rng);
+    const OccupancyMap& map = rm.map;
+    for (int r = 0; r < map.rows(); ++r) {
+      for (int c = 0; c < map.cols(); ++c) {
+        int want = 255;
+        for (int rr = 0; rr < map.rows(); ++rr) {
+          for (int cc = 0; cc < map.cols(); ++cc) {
+            if (map.occupied(cc, rr)) want = std::min(want, std::max(std::abs(cc - c), std::abs(rr - r)));
+          }
+        }
+        ASSERT_EQ(map.clear_cells(c, r), want) << "map " << m << " cell " << c << "," << r;
+      }
+    }
+  }
+}
+
 TEST(OccupancyMap, SignedDistanceMatchesBruteForceOverCells) {
   std::mt19937_64 rng(8);
   const double caps[] = {0.1, 1.0, 5.0, 50.0};

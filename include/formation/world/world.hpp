@@ -28,6 +28,8 @@ class World {
   static constexpr double kCellSize = 0.5;
   /// The grid never has more cells than this; huge arenas get larger cells.
   static constexpr double kMaxCells = 4.0e6;
+  /// Nor many more cells than this per edge and circle (plus a thousand).
+  static constexpr double kCellsPerItem = 16.0;
 
   World() : World({}, {}, std::nullopt, std::nullopt) {}
   World(std::vector<geometry::Polygon> polygons, std::vector<geometry::Circle> circles,
