@@ -144,6 +144,41 @@ class Cli(unittest.TestCase):
         self.assertEqual(b["steps"], 50)
         self.assertGreater(b["robot_steps_per_s"], 0)
 
+    def test_bench_steps_each_standard_world_on_two_threads(self):
+        for world in ("open", "cave", "clutter"):
+            p = formation("bench", "--world", world, "--robots", "300", "--steps", "3", "--threads", "2", "--json")
+            self.assertEqual(p.returncode, 0, p.stderr)
+            b = json.loads(p.stdout)
+            self.assertEqual((b["robots"], b["steps"], b["threads"], b["world"]), (300, 3, 2, world))
+            # Every ray of every sensor: 32 per X80 per step.
+            self.assertGreater(b["rays_per_s"], 31 * b["robot_steps_per_s"])
+            self.assertGreater(b["rss_bytes"], 0)
+        p = formation("bench", "--world", "nowhere")
+        self.assertEqual(p.returncode, 2)
+
+    def test_threads_do_not_change_the_trajectory_and_big_runs_are_thinned(self):
+        with tempfile.TemporaryDirectory() as d:
+            path, p = self.new(d, "swarm.yaml", "--robots", "1200", "--world", "open", "--seed", "2")
+            self.assertEqual(p.returncode, 0, p.stderr)
+            outs = []
+            for threads in ("1", "2"):
+                out = os.path.join(d, "t" + threads)
+                p = formation("run", path, "--out", out, "--threads", threads, "--set", "sim.max_time=1")
+                self.assertEqual(p.returncode, 0, p.stderr)
+                # 1200 robots: one recorded step in 2 unless asked.
+                self.assertIn("keeps one step in 2", p.stderr)
+                outs.append(out)
+            with open(os.path.join(outs[0], "trajectory.csv"), "rb") as a, \
+                    open(os.path.join(outs[1], "trajectory.csv"), "rb") as b:
+                one, two = a.read(), b.read()
+            self.assertEqual(one, two)
+            times = {line.split(b",")[0] for line in one.splitlines()[1:]}
+            self.assertEqual(len(times), 6)  # t = 0, then after steps 2, 4, 6, 8, 10
+            with open(os.path.join(outs[0], "metrics.json")) as a, open(os.path.join(outs[1], "metrics.json")) as b:
+                m1, m2 = json.load(a), json.load(b)
+            for key in ("min_robot_separation", "min_obstacle_clearance", "robot_collisions", "state_hash"):
+                self.assertEqual(m1[key], m2[key])
+
     def new(self, d, name, *args):
         """formation new ... --out d/name; the written path and the process."""
         path = os.path.join(d, name)
