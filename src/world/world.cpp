@@ -48,15 +48,17 @@ void World::build_grid() {
   if (map_) grow({map_->origin(), map_->origin() + map_->size()});
   if (ext.min.x > ext.max.x) ext = {{0.0, 0.0}, {kCellSize, kCellSize}};
   extent_ = ext;
-  // kCellSize cells, or larger ones where those would be more than
-  // kMaxCells, or more than kCellsPerItem per edge and circle: a big arena
-  // with a few walls (a bitmap cave's bounds) needs no fine grid of empty
-  // cells, which would cost more memory than its robots.
+  // kCellSize cells where there are many edges and circles; up to
+  // kCoarseCellSize where there are fewer than kCellsPerItem cells per
+  // edge and circle (a big arena with only its walls needs no fine grid of
+  // empty cells, which would cost more memory than its robots, and cells
+  // much coarser would tell the free space from the walls less well);
+  // larger ones only where there would be more than kMaxCells.
   const double w = ext.max.x - ext.min.x;
   const double h = ext.max.y - ext.min.y;
-  const double cells_wanted =
-      std::min(kMaxCells, kCellsPerItem * static_cast<double>(edges_.size() + circles_.size()) + 1024.0);
-  cell_size_ = std::max({kCellSize, std::sqrt(w) * std::sqrt(h / cells_wanted), w / kMaxCells, h / kMaxCells});
+  const double cells_wanted = kCellsPerItem * static_cast<double>(edges_.size() + circles_.size()) + 1024.0;
+  const double sparse = std::min(kCoarseCellSize, std::sqrt(w) * std::sqrt(h / cells_wanted));
+  cell_size_ = std::max({kCellSize, sparse, std::sqrt(w) * std::sqrt(h / kMaxCells), w / kMaxCells, h / kMaxCells});
   if (!std::isfinite(cell_size_)) cell_size_ = std::numeric_limits<double>::max();
   inv_cell_size_ = 1.0 / cell_size_;
   auto cells_along = [this](double len) {

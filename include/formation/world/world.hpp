@@ -28,8 +28,10 @@ class World {
   static constexpr double kCellSize = 0.5;
   /// The grid never has more cells than this; huge arenas get larger cells.
   static constexpr double kMaxCells = 4.0e6;
-  /// Nor many more cells than this per edge and circle (plus a thousand).
+  /// Nor, up to cells of kCoarseCellSize, many more cells than this per
+  /// edge and circle (plus a thousand).
   static constexpr double kCellsPerItem = 16.0;
+  static constexpr double kCoarseCellSize = 1.0;
 
   World() : World({}, {}, std::nullopt, std::nullopt) {}
   World(std::vector<geometry::Polygon> polygons, std::vector<geometry::Circle> circles,
