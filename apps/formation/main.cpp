@@ -508,7 +508,7 @@ int new_command(const NewOptions& opt) {
     // Beside the scenario, named after it; the file refers to it relatively.
     const fs::path png = out.parent_path() / (out.stem().string() + (standard ? "-" + opt.world : "-map") + ".png");
     std::string why;
-    if (!sc::write_map_png(*scn.map, png, &why)) throw UsageError{why};
+    if (!scn.map->save_png(png.string(), &why)) throw UsageError{why};
     yaml.map_image = png.filename().string();
     also = fmt::format(" and {}", png.string());
   }

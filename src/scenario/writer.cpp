@@ -1,6 +1,5 @@
 #include "formation/scenario/writer.hpp"
 
-#include <cairo.h>
 #include <fmt/format.h>
 
 #include <cmath>
@@ -121,39 +120,6 @@ std::string to_yaml(const Scenario& s, const YamlOptions& options) {
                                                                          control::velocity_potential_fields());
   if (!params.empty()) out += "  params: {" + params + "}\n";
   return out;
-}
-
-bool write_map_png(const world::OccupancyMap& map, const std::filesystem::path& file, std::string* why) {
-  // One bit a pixel in memory: cairo writes an A1 surface as a grey PNG,
-  // set bits white, which load_png reads back as free.
-  std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface(
-      cairo_image_surface_create(CAIRO_FORMAT_A1, map.cols(), map.rows()), &cairo_surface_destroy);
-  cairo_surface_t* s = surface.get();
-  if (cairo_surface_status(s) != CAIRO_STATUS_SUCCESS) {
-    if (why)
-      *why = fmt::format("cannot make a {} x {} image: {}", map.cols(), map.rows(),
-                         cairo_status_to_string(cairo_surface_status(s)));
-    return false;
-  }
-  cairo_surface_flush(s);
-  unsigned char* data = cairo_image_surface_get_data(s);
-  const int stride = cairo_image_surface_get_stride(s);
-  for (int y = 0; y < map.rows(); ++y) {
-    const int row = map.rows() - 1 - y;  // image rows run top-down, map rows bottom-up
-    unsigned char* line = data + static_cast<std::ptrdiff_t>(y) * stride;
-    std::fill(line, line + stride, static_cast<unsigned char>(0));
-    for (int x = 0; x < map.cols(); ++x) {
-      // Pixel x is bit x % 8 of its byte on this little-endian layout, as load_png reads it.
-      if (!map.occupied(x, row)) line[x / 8] = static_cast<unsigned char>(line[x / 8] | (1u << (x % 8)));
-    }
-  }
-  cairo_surface_mark_dirty(s);
-  const cairo_status_t st = cairo_surface_write_to_png(s, file.c_str());
-  if (st != CAIRO_STATUS_SUCCESS) {
-    if (why) *why = fmt::format("cannot write '{}': {}", file.string(), cairo_status_to_string(st));
-    return false;
-  }
-  return true;
 }
 
 }  // namespace formation::scenario

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <string>
 
 #include "world/grid_walk.hpp"
 
@@ -87,6 +88,39 @@ std::optional<OccupancyMap> OccupancyMap::load_png(const std::string& path, Vec2
     }
   }
   return OccupancyMap(w, h, std::move(cells), origin, size);
+}
+
+bool OccupancyMap::save_png(const std::string& path, std::string* why) const {
+  // One bit a pixel in memory: cairo writes an A1 surface as a grey PNG,
+  // set bits white, which load_png reads back as free.
+  std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface(
+      cairo_image_surface_create(CAIRO_FORMAT_A1, cols_, rows_), &cairo_surface_destroy);
+  cairo_surface_t* s = surface.get();
+  if (cairo_surface_status(s) != CAIRO_STATUS_SUCCESS) {
+    if (why)
+      *why = "cannot make a " + std::to_string(cols_) + " x " + std::to_string(rows_) +
+             " image: " + cairo_status_to_string(cairo_surface_status(s));
+    return false;
+  }
+  cairo_surface_flush(s);
+  unsigned char* data = cairo_image_surface_get_data(s);
+  const int stride = cairo_image_surface_get_stride(s);
+  for (int y = 0; y < rows_; ++y) {
+    const int row = rows_ - 1 - y;  // image rows run top-down, map rows bottom-up
+    unsigned char* line = data + static_cast<std::ptrdiff_t>(y) * stride;
+    std::fill(line, line + stride, static_cast<unsigned char>(0));
+    for (int x = 0; x < cols_; ++x) {
+      // Pixel x is bit x % 8 of its byte on this little-endian layout, as load_png reads it.
+      if (!occupied(x, row)) line[x / 8] = static_cast<unsigned char>(line[x / 8] | (1u << (x % 8)));
+    }
+  }
+  cairo_surface_mark_dirty(s);
+  const cairo_status_t st = cairo_surface_write_to_png(s, path.c_str());
+  if (st != CAIRO_STATUS_SUCCESS) {
+    if (why) *why = "cannot write '" + path + "': " + cairo_status_to_string(st);
+    return false;
+  }
+  return true;
 }
 
 Rect OccupancyMap::cell_rect(int col, int row) const {

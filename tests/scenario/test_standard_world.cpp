@@ -356,7 +356,7 @@ sc::Scenario round_trip(const sc::Scenario& s, const std::string& stem) {
   sc::YamlOptions yaml;
   if (s.map) {
     std::string why;
-    EXPECT_TRUE(sc::write_map_png(*s.map, dir / (stem + ".png"), &why)) << why;
+    EXPECT_TRUE(s.map->save_png((dir / (stem + ".png")).string(), &why)) << why;
     yaml.map_image = stem + ".png";
   }
   const fs::path file = dir / (stem + ".yaml");

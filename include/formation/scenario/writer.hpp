@@ -28,9 +28,4 @@ struct YamlOptions {
 /// a map without options.map_image).
 std::string to_yaml(const Scenario& s, const YamlOptions& options = {});
 
-/// Writes an occupancy map as a PNG that OccupancyMap::load_png reads back
-/// cell for cell: black occupied, white free, the top row first. False
-/// with *why set when the file cannot be written.
-bool write_map_png(const world::OccupancyMap& map, const std::filesystem::path& file, std::string* why);
-
 }  // namespace formation::scenario

@@ -23,6 +23,11 @@ class OccupancyMap {
   static std::optional<OccupancyMap> load_png(const std::string& path, geometry::Vec2 origin, geometry::Vec2 size,
                                               std::string* why);
 
+  /// Writes the map as a PNG that load_png reads back cell for cell: black
+  /// occupied, white free, the top row first. False with *why set when the
+  /// file cannot be written.
+  bool save_png(const std::string& path, std::string* why) const;
+
   int cols() const { return cols_; }
   int rows() const { return rows_; }
   geometry::Vec2 origin() const { return origin_; }
