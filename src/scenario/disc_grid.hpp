@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "formation/geometry/shapes.hpp"
@@ -10,18 +11,20 @@
 
 namespace formation::scenario::detail {
 
-// Discs placed so far over a known box: a flat grid of cells, each the
-// head of a list threaded through the discs. For the generator's millions
-// of queries this is several times faster than PlacedDiscs' hash map, which
-// the loader keeps for arenas of unknown extent. A disc centred outside the
-// box is filed in the nearest edge cell, so queries stay correct.
+// Discs placed so far, over a box that should hold them: a flat grid of
+// cells, each the head of a list threaded through the discs, so placing N
+// robots costs O(N). A disc centred outside the box is filed in the nearest
+// edge cell, so queries stay correct (only slower).
 class DiscGrid {
  public:
+  static constexpr double kMaxCells = 1.6e7;
+
   // cell [m]: about the largest disc's diameter, so a query looks at 3 x 3
-  // cells; made larger when the box would need more than kMaxCells.
-  DiscGrid(const geometry::Rect& box, double cell) : origin_(box.min) {
+  // cells; made larger when the box would need more than max_cells (a few
+  // robots far apart need no vast grid).
+  DiscGrid(const geometry::Rect& box, double cell, double max_cells = kMaxCells) : origin_(box.min) {
     const double w = box.max.x - box.min.x, h = box.max.y - box.min.y;
-    cell_ = std::max({cell, std::sqrt(w * h / kMaxCells), 1e-9});
+    cell_ = std::max({cell, std::sqrt(w * h / std::min(max_cells, kMaxCells)), 1e-9});
     cols_ = std::max(1, static_cast<int>(std::ceil(w / cell_)));
     rows_ = std::max(1, static_cast<int>(std::ceil(h / cell_)));
     head_.assign(static_cast<std::size_t>(cols_) * rows_, -1);
@@ -56,18 +59,20 @@ class DiscGrid {
     }
   }
 
-  // Whether the disc (c, radius) would overlap one placed (compared
-  // squared: callers keep a gap, so exact contact does not arise).
-  bool any_overlapping(geometry::Vec2 c, double radius) const {
-    bool hit = false;
-    for_each_near(c, radius, [&](geometry::Vec2 center, double r, std::size_t) {
-      hit = hit || norm2(center - c) < (r + radius) * (r + radius);
+  // The first placed (lowest id) of the discs the disc (c, radius) would
+  // overlap, if any: nearer than the sum of the radii (touching is not
+  // overlapping).
+  std::optional<std::size_t> overlapping(geometry::Vec2 c, double radius) const {
+    std::optional<std::size_t> first;
+    for_each_near(c, radius, [&](geometry::Vec2 center, double r, std::size_t id) {
+      if ((!first || id < *first) && distance(center, c) < r + radius) first = id;
     });
-    return hit;
+    return first;
   }
 
+  bool any_overlapping(geometry::Vec2 c, double radius) const { return overlapping(c, radius).has_value(); }
+
  private:
-  static constexpr double kMaxCells = 1.6e7;
   int col_of(double x) const {
     return static_cast<int>(std::clamp(std::floor((x - origin_.x) / cell_), 0.0, cols_ - 1.0));
   }

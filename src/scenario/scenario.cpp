@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -14,7 +15,7 @@
 #include "formation/geometry/angle.hpp"
 #include "formation/robot/robot_model.hpp"
 #include "formation/sensing/noise.hpp"
-#include "scenario/placed_discs.hpp"
+#include "scenario/disc_grid.hpp"
 
 #ifndef FORMATION_SCENARIO_DIR
 #define FORMATION_SCENARIO_DIR "scenarios"
@@ -27,7 +28,7 @@ using geometry::Circle;
 using geometry::Pose2;
 using geometry::Rect;
 using geometry::Vec2;
-using detail::PlacedDiscs;
+using detail::DiscGrid;
 
 std::string format(const Diagnostic& d, std::string_view severity) {
   // Always FILE:LINE:COLUMN, so every message has the one shape tools parse.
@@ -787,10 +788,27 @@ class Loader {
       for (std::size_t k = 0; k < g.count; ++k) in_group[g.first + k] = true;
     }
     const double radius = robot::x80().radius_m;
-    PlacedDiscs placed(2.0 * radius);
+    // The grid spans every given pose and every group's region.
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    Rect box{{kInf, kInf}, {-kInf, -kInf}};
+    auto grow = [&box](Vec2 lo, Vec2 hi) {
+      box = {{std::min(box.min.x, lo.x), std::min(box.min.y, lo.y)}, {std::max(box.max.x, hi.x), std::max(box.max.y, hi.y)}};
+    };
+    for (std::size_t id = 0; id < s.robots.size(); ++id) {
+      if (!in_group[id]) grow(s.robots[id].pose.position, s.robots[id].pose.position);
+    }
+    for (const GroupSpec& g : groups) grow(g.region.min, g.region.max);
+    if (box.min.x > box.max.x) box = {{0.0, 0.0}, {0.0, 0.0}};
+    DiscGrid placed(box, 2.0 * radius, std::max(1024.0, 16.0 * static_cast<double>(s.robots.size())));
+    std::vector<std::size_t> placed_robot;  // robot id by order placed
+    placed_robot.reserve(s.robots.size());
+    auto place_disc = [&](Vec2 c, std::size_t id) {
+      placed.add(c, radius);
+      placed_robot.push_back(id);
+    };
     auto fits = [&](Vec2 c) {
       if (has_world && w.clearance({c, radius}, radius) < 0.0) return false;
-      return !placed.overlapping(c, radius).has_value();
+      return !placed.any_overlapping(c, radius);
     };
     for (std::size_t id = 0; id < s.robots.size(); ++id) {
       if (in_group[id]) continue;
@@ -803,9 +821,10 @@ class Loader {
       }
       if (auto other = placed.overlapping(c, radius)) {
         r_.error(decls[id].where, decls[id].where_path,
-                 fmt::format("robot '{}' overlaps robot '{}'", s.robots[id].name, s.robots[*other].name));
+                 fmt::format("robot '{}' overlaps robot '{}'", s.robots[id].name,
+                             s.robots[placed_robot[*other]].name));
       }
-      placed.add(c, radius, id);
+      place_disc(c, id);
     }
     sensing::NoiseStream rng(s.seed, 0, static_cast<std::uint64_t>(sensing::StreamPurpose::placement));
     for (const GroupSpec& g : groups) {
@@ -828,7 +847,7 @@ class Loader {
         misses = 0;
         const std::size_t id = g.first + done;
         s.robots[id].pose = {c, yaw};
-        placed.add(c, radius, id);
+        place_disc(c, id);
         ++done;
       }
       if (done < g.count) {
