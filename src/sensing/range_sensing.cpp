@@ -1,6 +1,8 @@
 #include "formation/sensing/range_sensing.hpp"
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cassert>
 #include <cmath>
 #include <limits>
@@ -12,13 +14,16 @@ using geometry::Ray;
 using geometry::Vec2;
 
 namespace {
-// Culling margin [m]: a disc this close to a beam's edge is still tried,
-// so rounding in the cheap tests can never drop a real hit.
-constexpr double kCullMargin = 1e-9;
-// Distance bands the discs near a robot are sorted into.
-constexpr std::size_t kBands = 16;
-// Beams spanning more than this are not culled by angle [rad].
-constexpr double kWideBeamRad = 160.0 * geometry::kPi / 180.0;
+// Culling margin [m]: a disc this much nearer a ray than its radius is
+// still tried, so rounding in the frame change can never drop a real hit.
+constexpr double kCullMargin = 1e-6;
+// The cull grid's cells [m]: finer culls more and costs more memory.
+constexpr double kCullCell = 0.1;
+// At most this many cells along a side of the cull grid (long-range
+// sensors get coarser cells, not megabytes of masks).
+constexpr double kMaxCullCells = 128.0;
+// Rays of one sensor handed to the world at a time.
+constexpr std::size_t kFanRays = 16;
 
 Vec2 rotate_by(Vec2 v, double c, double s) { return {c * v.x - s * v.y, s * v.x + c * v.y}; }
 
@@ -72,31 +77,73 @@ RangeReading read_sensor(const world::World& world, const RobotDiscs& robots, co
   return finish_reading(nearest, sensor.min_range_m, sensor.max_range_m, sensor.noise_sd_m, noise);
 }
 
-SensorRig::SensorRig(const robot::RobotModel& model) {
+SensorRig::SensorRig(const robot::RobotModel& model, double disc_radius_m) : disc_radius_(disc_radius_m) {
+  assert(disc_radius_m >= 0.0);
   for (const robot::RangeSensorSpec& spec : model.sensors) {
     assert(spec.rays >= 1);
     Sensor s;
     s.mount = spec.mount.position;
-    s.axis = geometry::unit(spec.mount.theta);
-    // With one ray the beam is its axis; with more, they span the field of view.
-    const double half = spec.rays == 1 ? 0.0 : 0.5 * spec.fov_rad;
-    s.cos_half = std::cos(half);
-    s.sin_half = std::sin(half);
-    s.wide = 2.0 * half >= kWideBeamRad;
     s.min_range_m = spec.min_range_m;
     s.max_range_m = spec.max_range_m;
     s.noise_sd_m = spec.noise_sd_m;
-    s.mount_offset_m = norm(s.mount);
-    s.reach_m = s.mount_offset_m + spec.max_range_m;
     s.first_ray = static_cast<std::uint32_t>(directions_.size());
     s.ray_count = static_cast<std::uint32_t>(spec.rays);
     for (int k = 0; k < spec.rays; ++k) {
+      // Rays at the centre for one ray; spread edge to edge for more.
       const double frac = spec.rays == 1 ? 0.0 : static_cast<double>(k) / (spec.rays - 1) - 0.5;
       directions_.push_back(geometry::unit(spec.mount.theta + frac * spec.fov_rad));
+      sensor_of_.push_back(static_cast<std::uint32_t>(sensors_.size()));
     }
+    s.reach_m = norm(s.mount) + spec.max_range_m;
     reach_ = std::max(reach_, s.reach_m);
     sensors_.push_back(s);
   }
+  build_cull_grid();
+}
+
+void SensorRig::build_cull_grid() {
+  // Every point of every ray is within reach_ of the centre, so a disc
+  // centred outside this square meets none.
+  half_extent_ = reach_ + disc_radius_ + kCullMargin;
+  cells_ = static_cast<int>(std::clamp(std::ceil(2.0 * half_extent_ / kCullCell), 1.0, kMaxCullCells));
+  cell_ = 2.0 * half_extent_ / cells_;
+  inv_cell_ = 1.0 / cell_;
+  words_ = (directions_.size() + 63) / 64;
+  const std::size_t n_cells = static_cast<std::size_t>(cells_) * static_cast<std::size_t>(cells_);
+  masks_.assign((n_cells + 1) * words_, 0);
+  // A disc centred anywhere in a cell is at least the half-diagonal nearer
+  // to a ray than the cell's centre is: the cell keeps every ray its
+  // centre is within disc radius plus half-diagonal of.
+  const double keep = disc_radius_ + 0.5 * std::sqrt(2.0) * cell_ + kCullMargin;
+  for (int row = 0; row < cells_; ++row) {
+    for (int col = 0; col < cells_; ++col) {
+      const Vec2 q{-half_extent_ + (col + 0.5) * cell_, -half_extent_ + (row + 0.5) * cell_};
+      std::uint64_t* mask = &masks_[(static_cast<std::size_t>(row) * static_cast<std::size_t>(cells_) + col) * words_];
+      for (std::size_t k = 0; k < directions_.size(); ++k) {
+        const Sensor& s = sensors_[sensor_of_[k]];
+        const geometry::Segment ray{s.mount, s.mount + directions_[k] * s.max_range_m};
+        if (norm2(q - geometry::closest_point(ray, q)) <= keep * keep) mask[k / 64] |= std::uint64_t{1} << (k % 64);
+      }
+    }
+  }
+  std::uint64_t* all = &masks_[n_cells * words_];
+  for (std::size_t k = 0; k < directions_.size(); ++k) all[k / 64] |= std::uint64_t{1} << (k % 64);
+}
+
+const std::uint64_t* SensorRig::rays_near(Vec2 local, double radius) const {
+  if (radius > disc_radius_) {
+    const double reach = reach_ + radius + kCullMargin;
+    if (norm2(local) > reach * reach) return nullptr;
+    return &masks_[static_cast<std::size_t>(cells_) * static_cast<std::size_t>(cells_) * words_];
+  }
+  // Compared in double before the int cast: a far (or NaN) point is out.
+  const double fx = (local.x + half_extent_) * inv_cell_;
+  const double fy = (local.y + half_extent_) * inv_cell_;
+  const double n = static_cast<double>(cells_);
+  if (!(fx >= 0.0 && fx < n && fy >= 0.0 && fy < n)) return nullptr;
+  const auto col = static_cast<std::size_t>(fx);
+  const auto row = static_cast<std::size_t>(fy);
+  return &masks_[(row * static_cast<std::size_t>(cells_) + col) * words_];
 }
 
 void SensorRig::rays(std::size_t sensor, const geometry::Pose2& pose, std::span<Ray> out) const {
@@ -104,6 +151,7 @@ void SensorRig::rays(std::size_t sensor, const geometry::Pose2& pose, std::span<
   assert(out.size() == s.ray_count);
   const double c = std::cos(pose.theta);
   const double sn = std::sin(pose.theta);
+  // The same arithmetic as read_sensors, so the two cast the same rays.
   const Vec2 origin = pose.position + rotate_by(s.mount, c, sn);
   for (std::uint32_t k = 0; k < s.ray_count; ++k) {
     out[k] = {origin, rotate_by(directions_[s.first_ray + k], c, sn), s.max_range_m};
@@ -116,93 +164,61 @@ std::size_t read_sensors(const world::World& world, const SensorRig& rig, std::s
   assert(out.size() == rig.sensor_count());
   const double c = std::cos(pose.theta);
   const double sn = std::sin(pose.theta);
-  // The discs any beam can reach, bucketed by distance into bands of equal
-  // area (a counting sort, O(n)): a beam looks at the nearest bands first
-  // and stops once its rays have all hit something nearer than the next.
-  double max_radius = 0.0;
-  scratch.unsorted.clear();
-  for (std::size_t i = 0; i < others.size(); ++i) {
-    if (i == skip) continue;
-    const Circle& d = others[i];
-    const double d2 = norm2(d.center - pose.position);
-    const double reach = rig.reach() + d.radius + kCullMargin;
-    if (d2 > reach * reach) continue;
-    scratch.unsorted.push_back({d.center, d.radius, d2});
-    max_radius = std::max(max_radius, d.radius);
+  scratch.origins.resize(rig.sensor_count());
+  scratch.directions.resize(rig.ray_count());
+  scratch.nearest.assign(rig.ray_count(), std::numeric_limits<double>::infinity());
+  for (std::size_t i = 0; i < rig.sensor_count(); ++i) {
+    const SensorRig::Sensor& s = rig.sensor(i);
+    scratch.origins[i] = pose.position + rotate_by(s.mount, c, sn);
+    for (std::uint32_t k = 0; k < s.ray_count; ++k)
+      scratch.directions[s.first_ray + k] = rotate_by(rig.direction(i, k), c, sn);
   }
-  const double outer = rig.reach() + max_radius + kCullMargin;
-  const double band_area = outer * outer / kBands;  // in distance squared
-  scratch.band_start.assign(kBands + 1, 0);
-  auto band_of = [&](double d2) { return std::min(static_cast<std::size_t>(d2 / band_area), kBands - 1); };
-  for (const SensingScratch::Near& d : scratch.unsorted) ++scratch.band_start[band_of(d.distance2) + 1];
-  for (std::size_t k = 1; k <= kBands; ++k) scratch.band_start[k] += scratch.band_start[k - 1];
-  scratch.near.resize(scratch.unsorted.size());
-  {
-    // Filled in the order given, behind each band's cursor.
-    std::uint32_t cursor[kBands];
-    std::copy_n(scratch.band_start.begin(), kBands, cursor);
-    for (const SensingScratch::Near& d : scratch.unsorted) scratch.near[cursor[band_of(d.distance2)]++] = d;
+  // Each disc, in the robot's frame, is tried exactly (in the world frame,
+  // as the rays are cast) against only the rays the rig's grid says it may
+  // meet; the nearest hit per ray is the same in any order.
+  for (std::size_t j = 0; j < others.size(); ++j) {
+    if (j == skip) continue;
+    const Circle& disc = others[j];
+    const Vec2 rel = disc.center - pose.position;
+    const std::uint64_t* mask = rig.rays_near({c * rel.x + sn * rel.y, c * rel.y - sn * rel.x}, disc.radius);
+    if (mask == nullptr) continue;
+    for (std::size_t w = 0; w < rig.mask_words(); ++w) {
+      for (std::uint64_t bits = mask[w]; bits != 0; bits &= bits - 1) {
+        const std::size_t k = w * 64 + static_cast<std::size_t>(std::countr_zero(bits));
+        const std::size_t i = rig.sensor_of_ray(k);
+        double& best = scratch.nearest[k];
+        const Ray shortened{scratch.origins[i], scratch.directions[k], std::min(best, rig.sensor(i).max_range_m)};
+        if (auto t = geometry::cast_ray(shortened, disc); t && *t < best) best = *t;
+      }
+    }
   }
-  // How near to the robot's centre a disc of each band can come [m].
-  double band_near[kBands];
-  for (std::size_t band = 0; band < kBands; ++band)
-    band_near[band] = std::sqrt(static_cast<double>(band) * band_area) - max_radius;
 
-  // Far from everything static (the usual case in open space) no ray
-  // needs the world at all; near it, each sensor asks from its own mount.
-  const bool clear_of_world = world.free_radius(pose.position) >= rig.reach();
+  // A sensor whose reach from the robot's centre is within the centre's
+  // free radius needs the world not at all (every sensor, in open space;
+  // the short infrared ones often, near walls); the others ask from their
+  // own mounts, only up to the nearest robot each ray met: shorter walks.
+  const double free_radius = world.free_radius(pose.position);
   std::size_t rays = 0;
   for (std::size_t i = 0; i < rig.sensor_count(); ++i) {
     const SensorRig::Sensor& s = rig.sensor(i);
-    const Vec2 origin = pose.position + rotate_by(s.mount, c, sn);
-    const Vec2 axis = rotate_by(s.axis, c, sn);
-    scratch.directions.resize(s.ray_count);
-    scratch.nearest.assign(s.ray_count, std::numeric_limits<double>::infinity());
-    for (std::uint32_t k = 0; k < s.ray_count; ++k) scratch.directions[k] = rotate_by(rig.direction(i, k), c, sn);
-    // The farthest any of this beam's rays can still see [m].
-    double farthest = s.max_range_m;
-    for (std::size_t band = 0; band < kBands; ++band) {
-      // A disc in this band is at least band_near from the robot's centre,
-      // so at least that less the mount's offset from the sensor.
-      if (band_near[band] - s.mount_offset_m > farthest + kCullMargin) break;
-      for (std::uint32_t k = scratch.band_start[band]; k < scratch.band_start[band + 1]; ++k) {
-        const SensingScratch::Near& d = scratch.near[k];
-        // Can it meet one of the rays: within range of the mount, not
-        // behind it, and not farther than its radius outside the wedge the
-        // rays span?
-        const Vec2 rel = d.center - origin;
-        const double r = d.radius + kCullMargin;
-        const double range = farthest + r;
-        if (norm2(rel) > range * range) continue;
-        const double along = dot(rel, axis);
-        if (along < -r) continue;
-        if (!s.wide && std::abs(cross(axis, rel)) * s.cos_half - along * s.sin_half > r) continue;
-        const Circle disc{d.center, d.radius};
-        farthest = 0.0;
-        for (std::uint32_t ray = 0; ray < s.ray_count; ++ray) {
-          double& best = scratch.nearest[ray];
-          const Ray shortened{origin, scratch.directions[ray], std::min(best, s.max_range_m)};
-          if (auto t = geometry::cast_ray(shortened, disc); t && *t < best) best = *t;
-          farthest = std::max(farthest, std::min(best, s.max_range_m));
-        }
+    const std::span<double> nearest = std::span<double>(scratch.nearest).subspan(s.first_ray, s.ray_count);
+    if (free_radius < s.reach_m) {
+      // cast_fan answers kNoHit (infinity) where nothing is within the limit.
+      std::array<double, kFanRays> limits;
+      const std::span<const Vec2> dirs = std::span<const Vec2>(scratch.directions).subspan(s.first_ray, s.ray_count);
+      for (std::size_t k0 = 0; k0 < s.ray_count; k0 += kFanRays) {
+        const std::size_t n = std::min<std::size_t>(kFanRays, s.ray_count - k0);
+        for (std::size_t k = 0; k < n; ++k) limits[k] = std::min(nearest[k0 + k], s.max_range_m);
+        world.cast_fan(scratch.origins[i], dirs.subspan(k0, n), std::span<double>(limits.data(), n));
+        for (std::size_t k = 0; k < n; ++k) nearest[k0 + k] = std::min(nearest[k0 + k], limits[k]);
       }
     }
-    // The static world only up to the nearest robot: shorter walks.
-    if (!clear_of_world) {
-      scratch.limits.resize(s.ray_count);
-      for (std::uint32_t ray = 0; ray < s.ray_count; ++ray)
-        scratch.limits[ray] = std::min(scratch.nearest[ray], s.max_range_m);
-      world.cast_fan(origin, scratch.directions, scratch.limits);
-      for (std::uint32_t ray = 0; ray < s.ray_count; ++ray)
-        scratch.nearest[ray] = std::min(scratch.nearest[ray], scratch.limits[ray]);
-    }
-    std::optional<double> nearest;
-    for (std::uint32_t ray = 0; ray < s.ray_count; ++ray) {
+    std::optional<double> seen;
+    for (std::uint32_t k = 0; k < s.ray_count; ++k) {
       // A hit exactly at max range still counts as seen.
-      if (scratch.nearest[ray] <= s.max_range_m && (!nearest || scratch.nearest[ray] < *nearest))
-        nearest = scratch.nearest[ray];
+      if (nearest[k] <= s.max_range_m && (!seen || nearest[k] < *seen)) seen = nearest[k];
     }
-    out[i] = finish_reading(nearest, s.min_range_m, s.max_range_m, s.noise_sd_m, noise);
+    out[i] = finish_reading(seen, s.min_range_m, s.max_range_m, s.noise_sd_m, noise);
     rays += s.ray_count;
   }
   return rays;

@@ -61,6 +61,9 @@ Simulation::Simulation(world::World world, std::vector<RobotSetup> robots, const
     model_of_.push_back(static_cast<std::uint32_t>(model_index(m)));
     static_.push_back({std::move(r.name), std::move(r.role), r.goal, std::move(r.controller)});
   }
+  // Each model's rig culls for the largest robot there is.
+  rigs_.reserve(models_.size());
+  for (const robot::RobotModel& m : models_) rigs_.emplace_back(m, max_radius_);
   readings_.resize(offset);
   for (std::size_t id = 0; id < n; ++id) {
     const robot::RobotModel& m = model(id);
@@ -96,7 +99,6 @@ std::size_t Simulation::model_index(const robot::RobotModel& m) {
     if (models_[i] == m) return i;
   }
   models_.push_back(m);
-  rigs_.emplace_back(m);
   return models_.size() - 1;
 }
 
@@ -127,9 +129,16 @@ void Simulation::step() {
       for (std::size_t id = b; id < e; ++id) decide_robot(id, scratch_[static_cast<std::size_t>(slot)]);
     });
   } else {
-    pool_->for_chunks(poses_.size(), kGrain, [this](std::size_t b, std::size_t e, int slot) {
+    // In the index's order, so robots near one another are sensed one
+    // after another and share what is in the cache (the map around them,
+    // their neighbours); each writes only its own slots, so the order
+    // changes nothing else.
+    const std::span<const world::DiscIndex::Entry> order = index_.entries();
+    assert(order.size() == poses_.size());
+    pool_->for_chunks(order.size(), kGrain, [this, order](std::size_t b, std::size_t e, int slot) {
       Scratch& s = scratch_[static_cast<std::size_t>(slot)];
-      for (std::size_t id = b; id < e; ++id) {
+      for (std::size_t k = b; k < e; ++k) {
+        const std::size_t id = order[k].id;
         sense_robot(id, s);
         decide_robot(id, s);
       }
@@ -382,9 +391,12 @@ void Simulation::measure() {
     s.clearance = std::numeric_limits<double>::infinity();
     s.separation = std::numeric_limits<double>::infinity();
   }
+  // In the index's order, as in sensing: neighbours one after another.
+  const std::span<const world::DiscIndex::Entry> order = index_.entries();
   pool_->for_chunks(n, kGrain, [&](std::size_t b, std::size_t e, int slot) {
     Scratch& s = scratch_[static_cast<std::size_t>(slot)];
-    for (std::size_t id = b; id < e; ++id) {
+    for (std::size_t k = b; k < e; ++k) {
+      const std::size_t id = order[k].id;
       const double r = model(id).radius_m;
       if (has_geometry) {
         const double cap = clearance0 ? *clearance0 : distance(poses_[id].position, mid) + diag + 1.0;

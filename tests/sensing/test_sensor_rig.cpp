@@ -1,5 +1,5 @@
-// The fast read of a robot's sensors (SensorRig, the disc bands, the beam
-// culling, the distance fields) against brute force over the same rays.
+// The fast read of a robot's sensors (SensorRig, its cull grid, the
+// distance fields) against brute force over the same rays.
 
 #include <gtest/gtest.h>
 
@@ -76,6 +76,41 @@ TEST(SensorRig, RaysSpanEachBeamFromItsMount) {
       EXPECT_EQ(rays[k].max_range, m.sensors[i].max_range_m);
     }
   }
+}
+
+TEST(SensorRig, CullGridKeepsEveryRayADiscMeetsAndFewOthers) {
+  std::mt19937_64 rng(77);
+  const robot::RobotModel model = robot::x80();
+  const SensorRig rig(model, 0.3);
+  const Pose2 at_origin{{0.0, 0.0}, 0.0};
+  std::vector<geometry::Ray> rays;
+  for (std::size_t i = 0; i < rig.sensor_count(); ++i) {
+    std::vector<geometry::Ray> r(rig.rays_of(i));
+    rig.rays(i, at_origin, r);
+    rays.insert(rays.end(), r.begin(), r.end());
+  }
+  ASSERT_EQ(rays.size(), rig.ray_count());
+  std::uniform_real_distribution<double> coord(-3.6, 3.6);
+  std::size_t kept = 0;
+  std::size_t met = 0;
+  const int n = 200000;
+  for (int q = 0; q < n; ++q) {
+    // Most within the grid's radius, some beyond it (tried against every ray).
+    const double radius = std::uniform_real_distribution<double>(0.0, q % 10 == 0 ? 0.9 : 0.3)(rng);
+    const Circle disc{{coord(rng), coord(rng)}, radius};
+    const std::uint64_t* mask = rig.rays_near(disc.center, disc.radius);
+    for (std::size_t k = 0; k < rays.size(); ++k) {
+      const bool in_mask = mask != nullptr && ((mask[k / 64] >> (k % 64)) & 1u) != 0;
+      kept += in_mask;
+      if (!geometry::cast_ray(rays[k], disc)) continue;
+      ++met;
+      ASSERT_TRUE(in_mask) << "disc (" << disc.center.x << ", " << disc.center.y << ") r " << disc.radius << " ray "
+                           << k;
+    }
+  }
+  EXPECT_GT(met, 20000u);
+  // The grid is worth having: it keeps a few rays per disc, not all 32.
+  EXPECT_LT(static_cast<double>(kept) / n, 4.0);
 }
 
 TEST(ReadSensorsFast, MatchesBruteForceOverTheRigsRaysInRandomWorlds) {

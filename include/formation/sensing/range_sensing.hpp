@@ -38,11 +38,19 @@ RangeReading read_sensor(const world::World& world, const RobotDiscs& robots, co
 
 /// A robot model's sensors laid out for casting, computed once per model:
 /// each sensor's mount and its rays' directions in the robot frame, so a
-/// read costs one rotation per ray and no trigonometry, and how far each
-/// sensor reaches, so only the discs within reach of its beam are tried.
+/// read costs one rotation per ray and no trigonometry, and a grid over the
+/// robot frame telling, for a disc whose centre falls in a cell, which rays
+/// it could possibly meet, so a neighbour costs a rotation, a look-up and
+/// exact tests against those rays only.
 class SensorRig {
  public:
-  explicit SensorRig(const robot::RobotModel& model);
+  /// Discs up to disc_radius_m [m] are culled through the grid; larger
+  /// ones are tried against every ray.
+  explicit SensorRig(const robot::RobotModel& model, double disc_radius_m = kDefaultDiscRadius);
+
+  /// The radius the cull grid is laid out for, unless told [m]: more than
+  /// any robot the project models.
+  static constexpr double kDefaultDiscRadius = 0.5;
 
   std::size_t sensor_count() const { return sensors_.size(); }
   /// Rays over all sensors.
@@ -56,43 +64,53 @@ class SensorRig {
 
   /// One sensor as laid out.
   struct Sensor {
-    geometry::Vec2 mount;      // robot frame
-    geometry::Vec2 axis;       // robot frame, unit
-    double cos_half = 1.0;     // of half the angle the rays span
-    double sin_half = 0.0;
-    bool wide = false;         // rays span 160 degrees or more: no cone test
+    geometry::Vec2 mount;  // robot frame
     double min_range_m = 0.0;
     double max_range_m = 0.0;
     double noise_sd_m = 0.0;
-    double mount_offset_m = 0.0;  // of the mount from the robot's centre
-    double reach_m = 0.0;         // from the robot's centre
+    double reach_m = 0.0;  // from the robot's centre
     std::uint32_t first_ray = 0;
     std::uint32_t ray_count = 0;
   };
   const Sensor& sensor(std::size_t i) const { return sensors_[i]; }
   /// Ray k of sensor i's direction in the robot frame.
   geometry::Vec2 direction(std::size_t i, std::size_t k) const { return directions_[sensors_[i].first_ray + k]; }
+  /// The sensor rig ray k (counted over all sensors) belongs to.
+  std::size_t sensor_of_ray(std::size_t k) const { return sensor_of_[k]; }
+
+  /// Words of 64 ray bits in a cull mask (bit k of word k / 64: rig ray k,
+  /// counted over all sensors in order).
+  std::size_t mask_words() const { return words_; }
+  /// The rays a disc centred at `local` (robot frame) of radius `radius`
+  /// may meet, as mask_words() words: a superset of those it meets. Null
+  /// when it meets none (beyond every ray's reach); a disc larger than the
+  /// grid is laid out for gets every ray.
+  const std::uint64_t* rays_near(geometry::Vec2 local, double radius) const;
 
  private:
+  void build_cull_grid();
+
   std::vector<Sensor> sensors_;
   std::vector<geometry::Vec2> directions_;  // robot frame, unit, by sensor then ray
+  std::vector<std::uint32_t> sensor_of_;    // by rig ray
   double reach_ = 0.0;
+  double disc_radius_ = 0.0;
+  // The cull grid: cells_ x cells_ square cells of cell_ [m] centred on
+  // the robot, mask_words() words each, then one all-rays mask.
+  double half_extent_ = 0.0;
+  double cell_ = 0.0;
+  double inv_cell_ = 0.0;
+  int cells_ = 0;
+  std::size_t words_ = 0;
+  std::vector<std::uint64_t> masks_;
 };
 
 /// Buffers read_sensors reuses, one per thread: once grown, reading
 /// allocates nothing.
 struct SensingScratch {
-  struct Near {
-    geometry::Vec2 center;
-    double radius = 0.0;
-    double distance2 = 0.0;  // from the robot's centre, squared [m^2]
-  };
-  std::vector<Near> unsorted;
-  std::vector<Near> near;                 // by distance band, nearest band first
-  std::vector<std::uint32_t> band_start;  // into near, one more than bands
-  std::vector<geometry::Vec2> directions;  // one sensor's rays, world frame
-  std::vector<double> nearest;             // per ray of that sensor, so far
-  std::vector<double> limits;              // per ray, for the static world
+  std::vector<geometry::Vec2> origins;     // per sensor, world frame
+  std::vector<geometry::Vec2> directions;  // per rig ray, world frame
+  std::vector<double> nearest;             // per rig ray, so far
 };
 
 /// Reads every sensor of a robot at `pose` against the world and the discs

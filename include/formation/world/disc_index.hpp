@@ -43,6 +43,9 @@ class DiscIndex {
   }
 
   std::size_t size() const { return entries_.size(); }
+  /// Every point, sorted by cell (row-major) and by id within a cell:
+  /// going through them in this order visits neighbours one after another.
+  std::span<const Entry> entries() const { return entries_; }
   double cell_size() const { return cell_; }
 
  private:
