@@ -59,7 +59,8 @@ formation::world::OccupancyMap boulders(double side) {
 
 void read_all(benchmark::State& state, const formation::world::World& world, const std::vector<Pose2>& poses) {
   const formation::robot::RobotModel model = formation::robot::x80();
-  const formation::sensing::SensorRig rig(model);
+  // Culling for robots of this model, as the simulation does.
+  const formation::sensing::SensorRig rig(model, model.radius_m);
   std::vector<Vec2> centers;
   for (const Pose2& p : poses) centers.push_back(p.position);
   formation::world::DiscIndex index;
