@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One test binary per layer, from tests/<layer>/test_*.cpp.
-foreach(layer geometry world robot sensing control formation sim scenario io render)
+foreach(layer geometry world robot sensing control formation sim scenario io render hardware)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/test_*.cpp)
   if(srcs)
     add_executable(test_${layer} ${srcs})
@@ -16,6 +16,24 @@ foreach(layer geometry world robot sensing control formation sim scenario io ren
 endforeach()
 # Closed-loop follower tests move robots with the robot layer's exact arcs.
 target_link_libraries(test_control PRIVATE formation::robot)
+
+# The X80 stream decoder under libFuzzer (clang, from scripts/install-deps.sh),
+# built apart from the rest with clang's own sanitizers, run for a bounded time.
+find_program(FORMATION_CLANGXX clang++ REQUIRED)
+set(fuzz_decoder ${CMAKE_CURRENT_BINARY_DIR}/fuzz/fuzz_x80_decoder)
+add_custom_command(OUTPUT ${fuzz_decoder}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/fuzz
+  COMMAND ${FORMATION_CLANGXX} -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
+          -I${CMAKE_SOURCE_DIR}/include
+          ${CMAKE_SOURCE_DIR}/src/hardware/x80_protocol.cpp ${CMAKE_CURRENT_SOURCE_DIR}/hardware/fuzz_x80_decoder.cpp
+          -o ${fuzz_decoder}
+  DEPENDS ${CMAKE_SOURCE_DIR}/src/hardware/x80_protocol.cpp ${CMAKE_SOURCE_DIR}/include/formation/hardware/x80_protocol.hpp
+          ${CMAKE_CURRENT_SOURCE_DIR}/hardware/fuzz_x80_decoder.cpp
+  COMMENT "Building the X80 decoder fuzzer with clang")
+add_custom_target(fuzz_x80_decoder_build ALL DEPENDS ${fuzz_decoder})
+add_test(NAME hardware.fuzz_stream_decoder
+  COMMAND ${fuzz_decoder} -max_total_time=30 -seed=1 -print_final_stats=1 -dict=${CMAKE_CURRENT_SOURCE_DIR}/hardware/x80.dict)
+set_tests_properties(hardware.fuzz_stream_decoder PROPERTIES TIMEOUT 120)
 
 # End-to-end tests through the CLI, in Python (Debian's python3 has PyYAML
 # for ../shared/tools/check_run.py).
