@@ -1,0 +1,182 @@
+#pragma once
+
+// An emulated X80: a PMS5005 board that answers the protocol exactly as
+// the driver expects, on a robot that moves in a simulated world. The
+// wheels follow the velocity (or PWM) set points, the encoders count and
+// wrap, the sonars and infrared sensors read the world through the
+// simulator's range sensing and are put on the wire as centimetres and AD
+// values. The board's watchdog stops the motors and pauses the streams
+// when the host falls silent.
+//
+// What the thesis does not say and the emulator chooses (docs/hardware.md):
+// each stream is sent every feedback_period_s (20 Hz) once requested; the
+// watchdog trips after watchdog_s (1 s) without a frame from the host;
+// suspend stops the motors until the next motion command; frames it does
+// not know, or that are not for the board, are counted and ignored.
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "formation/geometry/pose2.hpp"
+#include "formation/geometry/shapes.hpp"
+#include "formation/hardware/transport.hpp"
+#include "formation/hardware/x80_physics.hpp"
+#include "formation/hardware/x80_protocol.hpp"
+#include "formation/robot/robot_model.hpp"
+#include "formation/sensing/noise.hpp"
+#include "formation/sensing/range_sensing.hpp"
+#include "formation/world/world.hpp"
+
+namespace formation::hardware {
+
+struct BoardOptions {
+  double feedback_period_s = 0.05;  ///< each requested stream, this often [s]
+  double watchdog_s = 1.0;          ///< host silent this long: motors stop, streams pause [s]
+  double step_s = 0.005;            ///< the physics' step [s]
+  double top_wheel_speed_mps = 1.0; ///< set points beyond it are clipped (the X80's top speed)
+};
+
+/// One emulated robot and its board. Not thread-safe; time is whatever the
+/// caller says (seconds, non-decreasing), so it runs as well in a test as
+/// against the clock.
+class X80Board {
+ public:
+  X80Board(std::shared_ptr<const world::World> world, const geometry::Pose2& start, BoardOptions options = {});
+
+  /// A frame from the host at time now; replies go to out.
+  void receive(const x80::Frame& frame, double now, std::vector<x80::Frame>& out);
+  /// Moves the robot on to now and appends the feedback due. `others` are
+  /// the other robots' footprints: obstacles to this one and to its sensors.
+  void advance(double now, std::vector<x80::Frame>& out, std::span<const geometry::Circle> others = {});
+
+  const geometry::Pose2& pose() const { return pose_; }
+  double radius() const { return model_.radius_m; }
+  /// The wheels' forward speeds [m/s] now.
+  x80::WheelSpeeds wheels() const { return {wheel_[0], wheel_[1]}; }
+  bool moving() const { return wheel_[0] != 0.0 || wheel_[1] != 0.0; }
+
+  struct Stats {
+    std::uint64_t frames = 0;          ///< frames taken from the host
+    std::uint64_t ignored = 0;         ///< unknown, malformed or not for the board
+    std::uint64_t watchdog_trips = 0;  ///< times the host fell silent
+    std::uint64_t stalls = 0;          ///< physics steps the footprint was blocked
+  };
+  const Stats& stats() const { return stats_; }
+
+ private:
+  void apply(const x80::Command& c);
+  void set_wheel(x80::Wheel w, double forward_mps);
+  void step(double dt, std::span<const geometry::Circle> others);
+  void emit(std::vector<x80::Frame>& out, std::span<const geometry::Circle> others);
+
+  std::shared_ptr<const world::World> world_;
+  robot::RobotModel model_;
+  BoardOptions options_;
+  geometry::Pose2 pose_;
+  double now_ = 0.0;
+  double last_heard_ = 0.0;
+  double next_feedback_ = 0.0;
+  bool heard_ = false;
+  bool watchdog_tripped_ = false;
+  double wheel_[2] = {0.0, 0.0};          // forward speed [m/s], left and right
+  std::int8_t polarity_[2] = {1, 1};
+  double travel_ticks_[2] = {0.0, 0.0};   // not yet counted fractions of a tick
+  std::uint16_t count_[2] = {0, 0};       // the encoder counters
+  double speed_ticks_[2] = {0.0, 0.0};
+  bool stream_motor_ = false;
+  bool stream_custom_ = false;
+  bool stream_sensor_ = false;
+  sensing::NoiseStream noise_;
+  std::vector<sensing::RangeReading> readings_;
+  Stats stats_;
+};
+
+/// Faults put on a link for tests: each datagram is lost, corrupted (one
+/// bit flipped), duplicated, held back behind later ones, or delayed, with
+/// the given probabilities, from a seeded stream.
+struct FaultOptions {
+  double loss = 0.0;
+  double corrupt = 0.0;
+  double duplicate = 0.0;
+  double reorder = 0.0;
+  double delay_s = 0.0;        ///< every datagram, this much late
+  double reorder_delay_s = 0.03;  ///< a reordered one, this much later still
+  std::uint64_t seed = 1;
+  bool any() const { return loss > 0 || corrupt > 0 || duplicate > 0 || reorder > 0 || delay_s > 0; }
+};
+
+/// One direction of a link with faults on it.
+class FaultyChannel {
+ public:
+  FaultyChannel(const FaultOptions& options, std::uint64_t stream);
+  /// A datagram sent at now.
+  void offer(std::vector<std::uint8_t> datagram, double now);
+  /// The next datagram due by now, if any.
+  std::optional<std::vector<std::uint8_t>> due(double now);
+
+ private:
+  struct Pending {
+    double at;
+    std::uint64_t order;
+    std::vector<std::uint8_t> bytes;
+  };
+  FaultOptions options_;
+  sensing::NoiseStream rng_;
+  std::vector<Pending> pending_;
+  std::uint64_t sent_ = 0;
+};
+
+/// A robot the emulator plays.
+struct EmulatedRobot {
+  std::string name;
+  geometry::Pose2 start;
+};
+
+struct EmulatorConfig {
+  std::string host = "127.0.0.1";
+  std::uint16_t port = kX80DefaultPort;  ///< the first robot's; the next ones on port + 1, + 2, ...; 0: any free
+  std::shared_ptr<const world::World> world;
+  std::vector<EmulatedRobot> robots;
+  BoardOptions board;
+  FaultOptions faults;
+};
+
+/// The emulator: one UDP port and board per robot, all in one world (each
+/// robot an obstacle to the others), against the steady clock.
+class Emulator {
+ public:
+  /// Binds every robot's port; throws LinkError.
+  explicit Emulator(EmulatorConfig config);
+  ~Emulator();
+
+  std::size_t robots() const { return robots_.size(); }
+  std::uint16_t port(std::size_t i) const;
+  /// Serves until stop is set (looked at every few milliseconds).
+  void serve(const std::atomic<bool>& stop);
+
+  /// What a robot is doing now; safe to call while serve() runs.
+  struct Snapshot {
+    geometry::Pose2 pose;
+    x80::WheelSpeeds wheels;
+    X80Board::Stats board;
+    x80::StreamDecoder::Stats link;
+  };
+  Snapshot snapshot(std::size_t i) const;
+
+ private:
+  struct Robot;
+  double clock() const;
+  void poll_once(double now);
+
+  EmulatorConfig config_;
+  std::vector<std::unique_ptr<Robot>> robots_;
+  mutable std::mutex mutex_;
+  double started_ = 0.0;
+};
+
+}  // namespace formation::hardware

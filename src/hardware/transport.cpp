@@ -1,0 +1,245 @@
+#include "formation/hardware/transport.hpp"
+
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <netdb.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <array>
+#include <cerrno>
+#include <charconv>
+#include <cstring>
+
+namespace formation::hardware {
+
+namespace {
+
+[[noreturn]] void fail(const std::string& what, int err) { throw LinkError(what + ": " + std::strerror(err)); }
+
+// Waits for fd to be readable; false on timeout. EINTR counts as a timeout
+// so a signal (Ctrl-C) gets back to the caller promptly.
+bool wait_readable(int fd, std::chrono::milliseconds timeout, const std::string& where) {
+  pollfd p{fd, POLLIN, 0};
+  const int n = ::poll(&p, 1, static_cast<int>(timeout.count()));
+  if (n < 0) {
+    if (errno == EINTR) return false;
+    fail("waiting for " + where, errno);
+  }
+  return n > 0;
+}
+
+addrinfo* resolve(const std::string& host, std::uint16_t port, bool passive) {
+  addrinfo hints{};
+  hints.ai_family = AF_INET;
+  hints.ai_socktype = SOCK_DGRAM;
+  if (passive) hints.ai_flags = AI_PASSIVE;
+  addrinfo* found = nullptr;
+  const std::string service = std::to_string(port);
+  const int rc = ::getaddrinfo(host.empty() ? nullptr : host.c_str(), service.c_str(), &hints, &found);
+  if (rc != 0) throw LinkError("cannot resolve '" + host + "': " + ::gai_strerror(rc));
+  return found;
+}
+
+class UdpLink final : public Transport {
+ public:
+  UdpLink(const std::string& host, std::uint16_t port) : where_("udp://" + host + ":" + std::to_string(port)) {
+    addrinfo* ai = resolve(host, port, false);
+    fd_ = FileDescriptor(::socket(ai->ai_family, ai->ai_socktype | SOCK_CLOEXEC, ai->ai_protocol));
+    if (!fd_.valid()) {
+      const int err = errno;
+      ::freeaddrinfo(ai);
+      fail("cannot open a UDP socket for " + where_, err);
+    }
+    // Connected: datagrams from anyone but the robot are not delivered.
+    const int rc = ::connect(fd_.get(), ai->ai_addr, ai->ai_addrlen);
+    const int err = errno;
+    ::freeaddrinfo(ai);
+    if (rc != 0) fail("cannot connect to " + where_, err);
+  }
+
+  void send(std::span<const std::uint8_t> bytes) override {
+    const ssize_t n = ::send(fd_.get(), bytes.data(), bytes.size(), MSG_NOSIGNAL);
+    // A refused datagram (nothing listening yet) is a lost one, as on a
+    // radio link: the watchdog and the link timeout deal with it.
+    if (n < 0 && errno != ECONNREFUSED && errno != EAGAIN && errno != EINTR) fail("cannot send to " + where_, errno);
+  }
+
+  bool receive(x80::StreamDecoder& into, std::chrono::milliseconds timeout) override {
+    if (!wait_readable(fd_.get(), timeout, where_)) return false;
+    bool any = false;
+    std::array<std::uint8_t, 2048> buf{};
+    while (true) {
+      const ssize_t n = ::recv(fd_.get(), buf.data(), buf.size(), MSG_DONTWAIT);
+      if (n < 0) {
+        if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR || errno == ECONNREFUSED) return any;
+        fail("cannot receive from " + where_, errno);
+      }
+      into.push(std::span<const std::uint8_t>(buf.data(), static_cast<std::size_t>(n)), true);
+      any = true;
+    }
+  }
+
+  const std::string& describe() const override { return where_; }
+
+ private:
+  std::string where_;
+  FileDescriptor fd_;
+};
+
+class SerialLink final : public Transport {
+ public:
+  explicit SerialLink(const std::string& device) : where_(device) {
+    fd_ = FileDescriptor(::open(device.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC));
+    if (!fd_.valid()) fail("cannot open serial device " + device, errno);
+    termios tio{};
+    // A FIFO or a pseudo-terminal without termios (as in tests) is used as it is.
+    if (::tcgetattr(fd_.get(), &tio) == 0) {
+      ::cfmakeraw(&tio);  // 8 data bits, no parity, 1 stop bit
+      ::cfsetispeed(&tio, B115200);
+      ::cfsetospeed(&tio, B115200);
+      if (::tcsetattr(fd_.get(), TCSAFLUSH, &tio) != 0) fail("cannot set up serial device " + device, errno);
+      ::tcflush(fd_.get(), TCIOFLUSH);
+    }
+  }
+
+  void send(std::span<const std::uint8_t> bytes) override {
+    std::size_t done = 0;
+    while (done < bytes.size()) {
+      const ssize_t n = ::write(fd_.get(), bytes.data() + done, bytes.size() - done);
+      if (n < 0) {
+        if (errno == EINTR) continue;
+        if (errno == EAGAIN) {
+          pollfd p{fd_.get(), POLLOUT, 0};
+          if (::poll(&p, 1, 100) <= 0) throw LinkError("serial device " + where_ + " does not take bytes");
+          continue;
+        }
+        fail("cannot write to " + where_, errno);
+      }
+      done += static_cast<std::size_t>(n);
+    }
+  }
+
+  bool receive(x80::StreamDecoder& into, std::chrono::milliseconds timeout) override {
+    if (!wait_readable(fd_.get(), timeout, where_)) return false;
+    std::array<std::uint8_t, 512> buf{};
+    const ssize_t n = ::read(fd_.get(), buf.data(), buf.size());
+    if (n < 0) {
+      if (errno == EAGAIN || errno == EINTR) return false;
+      fail("cannot read from " + where_, errno);
+    }
+    into.push(std::span<const std::uint8_t>(buf.data(), static_cast<std::size_t>(n)));
+    return n > 0;
+  }
+
+  const std::string& describe() const override { return where_; }
+
+ private:
+  std::string where_;
+  FileDescriptor fd_;
+};
+
+}  // namespace
+
+FileDescriptor& FileDescriptor::operator=(FileDescriptor&& o) noexcept {
+  if (this != &o) {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = o.release();
+  }
+  return *this;
+}
+
+FileDescriptor::~FileDescriptor() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+std::optional<LinkAddress> parse_link_address(const std::string& text, std::string* why) {
+  auto bad = [&](const std::string& what) -> std::optional<LinkAddress> {
+    if (why) *why = what;
+    return std::nullopt;
+  };
+  if (text.empty()) return bad("an empty address (want HOST:PORT or a serial device's path)");
+  if (text.front() == '/') return LinkAddress{LinkAddress::Kind::serial, text, 0};
+  LinkAddress a;
+  const std::size_t colon = text.rfind(':');
+  a.host = text.substr(0, colon);
+  if (a.host.empty()) return bad("no host in '" + text + "'");
+  if (colon != std::string::npos) {
+    const std::string p = text.substr(colon + 1);
+    unsigned value = 0;
+    const auto [end, ec] = std::from_chars(p.data(), p.data() + p.size(), value);
+    if (ec != std::errc() || end != p.data() + p.size() || value == 0 || value > 65535)
+      return bad("bad port '" + p + "' in '" + text + "' (want 1 to 65535)");
+    a.port = static_cast<std::uint16_t>(value);
+  }
+  return a;
+}
+
+std::string to_string(const LinkAddress& a) {
+  return a.kind == LinkAddress::Kind::serial ? a.host : a.host + ":" + std::to_string(a.port);
+}
+
+std::unique_ptr<Transport> open_udp(const std::string& host, std::uint16_t port) {
+  return std::make_unique<UdpLink>(host, port);
+}
+
+std::unique_ptr<Transport> open_serial(const std::string& device) { return std::make_unique<SerialLink>(device); }
+
+std::unique_ptr<Transport> open_link(const LinkAddress& a) {
+  return a.kind == LinkAddress::Kind::serial ? open_serial(a.host) : open_udp(a.host, a.port);
+}
+
+struct UdpServer::Peer {
+  sockaddr_storage addr{};
+  socklen_t len = 0;
+};
+
+UdpServer::UdpServer(const std::string& host, std::uint16_t port) : peer_(std::make_unique<Peer>()) {
+  const std::string where = host + ":" + std::to_string(port);
+  addrinfo* ai = resolve(host, port, true);
+  fd_ = FileDescriptor(::socket(ai->ai_family, ai->ai_socktype | SOCK_CLOEXEC | SOCK_NONBLOCK, ai->ai_protocol));
+  if (!fd_.valid()) {
+    const int err = errno;
+    ::freeaddrinfo(ai);
+    fail("cannot open a UDP socket for " + where, err);
+  }
+  const int rc = ::bind(fd_.get(), ai->ai_addr, ai->ai_addrlen);
+  const int err = errno;
+  ::freeaddrinfo(ai);
+  if (rc != 0) fail("cannot listen on " + where, err);
+  sockaddr_in bound{};
+  socklen_t len = sizeof bound;
+  if (::getsockname(fd_.get(), reinterpret_cast<sockaddr*>(&bound), &len) != 0) fail("getsockname on " + where, errno);
+  port_ = ntohs(bound.sin_port);
+}
+
+UdpServer::~UdpServer() = default;
+
+std::optional<std::vector<std::uint8_t>> UdpServer::receive() {
+  std::vector<std::uint8_t> buf(2048);
+  Peer from;
+  from.len = sizeof from.addr;
+  const ssize_t n = ::recvfrom(fd_.get(), buf.data(), buf.size(), 0, reinterpret_cast<sockaddr*>(&from.addr), &from.len);
+  if (n < 0) {
+    if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR || errno == ECONNREFUSED) return std::nullopt;
+    fail("cannot receive on port " + std::to_string(port_), errno);
+  }
+  buf.resize(static_cast<std::size_t>(n));
+  *peer_ = from;
+  has_peer_ = true;
+  return buf;
+}
+
+bool UdpServer::send(std::span<const std::uint8_t> bytes) {
+  if (!has_peer_) return false;
+  const ssize_t n = ::sendto(fd_.get(), bytes.data(), bytes.size(), MSG_NOSIGNAL,
+                             reinterpret_cast<const sockaddr*>(&peer_->addr), peer_->len);
+  if (n < 0 && errno != EAGAIN && errno != ECONNREFUSED && errno != EINTR)
+    fail("cannot send from port " + std::to_string(port_), errno);
+  return true;
+}
+
+}  // namespace formation::hardware

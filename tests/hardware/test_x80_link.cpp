@@ -1,0 +1,193 @@
+// The host's X80 driver against the emulator over loopback UDP: set-up,
+// feedback, odometry, driving, the watchdog, and a lossy link.
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include "formation/hardware/x80_emulator.hpp"
+#include "formation/hardware/x80_robot.hpp"
+
+namespace formation::hardware {
+namespace {
+
+using namespace std::chrono_literals;
+using geometry::Pose2;
+
+// A 10 m square room.
+std::shared_ptr<const world::World> room() {
+  return std::make_shared<const world::World>(std::vector<geometry::Polygon>{}, std::vector<geometry::Circle>{},
+                                              geometry::Rect{{-5.0, -5.0}, {5.0, 5.0}}, std::nullopt);
+}
+
+// An emulator serving on its own thread while in scope.
+class Running {
+ public:
+  explicit Running(EmulatorConfig c) : emulator_(std::move(c)), thread_([this] { emulator_.serve(stop_); }) {}
+  ~Running() {
+    stop_ = true;
+    thread_.join();
+  }
+  Emulator& operator*() { return emulator_; }
+  Emulator* operator->() { return &emulator_; }
+
+ private:
+  Emulator emulator_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+EmulatorConfig one_robot(const Pose2& start, FaultOptions faults = {}) {
+  EmulatorConfig c;
+  c.port = 0;
+  c.world = room();
+  c.robots = {{"x80", start}};
+  c.faults = faults;
+  return c;
+}
+
+// Polls until ready or the deadline.
+bool wait_ready(X80Robot& robot, std::chrono::milliseconds within) {
+  const auto end = std::chrono::steady_clock::now() + within;
+  while (std::chrono::steady_clock::now() < end) {
+    robot.poll(10ms);
+    if (robot.ready()) return true;
+  }
+  return false;
+}
+
+void drive_for(X80Robot& robot, double v, double omega, std::chrono::milliseconds how_long) {
+  const auto end = std::chrono::steady_clock::now() + how_long;
+  while (std::chrono::steady_clock::now() < end) {
+    robot.drive(v, omega);
+    robot.poll(20ms);
+  }
+}
+
+TEST(X80Link, ReadsTheSensorsAndFollowsTheRobotByOdometry) {
+  // Facing the east wall from 1.5 m.
+  const Pose2 start{{3.5, 0.0}, 0.0};
+  Running emu(one_robot(start));
+  X80Robot robot(open_udp("127.0.0.1", emu->port(0)), start);
+  robot.start();
+  ASSERT_TRUE(wait_ready(robot, 2000ms));
+  // The front sonar, 0.19 m ahead of the centre: 1.31 m to the wall.
+  EXPECT_TRUE(robot.readings()[1].hit);
+  EXPECT_NEAR(robot.readings()[1].range_m, 1.31, 0.011);
+  // The back one sees the west wall 8.32 m off: nothing within 2.55 m.
+  EXPECT_FALSE(robot.readings()[4].hit);
+  // Infrared sensors reach 0.8 m: nothing.
+  for (std::size_t k = 6; k < 13; ++k) EXPECT_FALSE(robot.readings()[k].hit) << k;
+  EXPECT_EQ(robot.pose().position.x, 3.5);
+
+  // Forward at 0.2 m/s for about a second, then stop.
+  drive_for(robot, 0.2, 0.0, 1000ms);
+  robot.stop();
+  for (int i = 0; i < 20; ++i) robot.poll(10ms);
+  const Emulator::Snapshot truth = emu->snapshot(0);
+  EXPECT_EQ(truth.wheels.left_mps, 0.0);
+  EXPECT_EQ(truth.wheels.right_mps, 0.0);
+  const double moved = truth.pose.position.x - 3.5;
+  EXPECT_GT(moved, 0.1);
+  EXPECT_LT(moved, 0.4);
+  // Odometry from the counted ticks: within a tick or two of the truth.
+  EXPECT_NEAR(robot.pose().position.x, truth.pose.position.x, 0.003);
+  EXPECT_NEAR(robot.pose().position.y, truth.pose.position.y, 0.003);
+  EXPECT_NEAR(robot.readings()[1].range_m, 1.31 - moved, 0.02);
+  EXPECT_EQ(robot.link_stats().bad_crc, 0u);
+  EXPECT_FALSE(robot.lost());
+}
+
+TEST(X80Link, TurnsBothWaysAsCommanded) {
+  const Pose2 start{{0.0, 0.0}, 0.0};
+  Running emu(one_robot(start));
+  X80Robot robot(open_udp("127.0.0.1", emu->port(0)), start);
+  robot.start();
+  ASSERT_TRUE(wait_ready(robot, 2000ms));
+  drive_for(robot, 0.0, 1.0, 500ms);
+  robot.stop();
+  for (int i = 0; i < 20; ++i) robot.poll(10ms);
+  const double left_turn = emu->snapshot(0).pose.theta;
+  EXPECT_GT(left_turn, 0.3);
+  EXPECT_NEAR(robot.pose().theta, left_turn, 0.02);
+  drive_for(robot, 0.0, -1.0, 500ms);
+  robot.stop();
+  for (int i = 0; i < 20; ++i) robot.poll(10ms);
+  EXPECT_LT(emu->snapshot(0).pose.theta, left_turn - 0.3);
+  EXPECT_NEAR(robot.pose().theta, emu->snapshot(0).pose.theta, 0.02);
+}
+
+TEST(X80Link, TheBoardsWatchdogStopsARobotWhoseHostFellSilent) {
+  const Pose2 start{{0.0, 0.0}, 0.0};
+  EmulatorConfig c = one_robot(start);
+  c.board.watchdog_s = 0.3;
+  Running emu(std::move(c));
+  // A bare link: wheels set going, then nothing more, as from a host that died.
+  auto link = open_udp("127.0.0.1", emu->port(0));
+  for (const x80::Frame& f : x80::drive(0.3, 0.0)) link->send(x80::encode_frame(f));
+  std::this_thread::sleep_for(100ms);
+  EXPECT_GT(emu->snapshot(0).wheels.left_mps, 0.2);
+  std::this_thread::sleep_for(400ms);
+  const Emulator::Snapshot s = emu->snapshot(0);
+  EXPECT_EQ(s.wheels.left_mps, 0.0);
+  EXPECT_EQ(s.wheels.right_mps, 0.0);
+  EXPECT_EQ(s.board.watchdog_trips, 1u);
+}
+
+TEST(X80Link, DrivesThroughTenPercentLossAndSomeCorruption) {
+  const Pose2 start{{-2.0, 0.0}, 0.0};
+  FaultOptions faults;
+  faults.loss = 0.1;
+  faults.corrupt = 0.02;
+  faults.duplicate = 0.02;
+  faults.reorder = 0.02;
+  faults.seed = 11;
+  Running emu(one_robot(start, faults));
+  X80Robot robot(open_udp("127.0.0.1", emu->port(0)), start);
+  robot.start();
+  // Set-up messages may be lost: the feedback request is repeated until it takes.
+  const auto end = std::chrono::steady_clock::now() + 3000ms;
+  while (!robot.ready() && std::chrono::steady_clock::now() < end) {
+    robot.start();
+    for (int i = 0; i < 10 && !robot.ready(); ++i) robot.poll(10ms);
+  }
+  ASSERT_TRUE(robot.ready());
+  drive_for(robot, 0.3, 0.0, 1000ms);
+  robot.stop();
+  for (int i = 0; i < 30; ++i) {
+    robot.stop();
+    robot.poll(10ms);
+  }
+  const Emulator::Snapshot truth = emu->snapshot(0);
+  EXPECT_EQ(truth.wheels.left_mps, 0.0);
+  EXPECT_GT(truth.pose.position.x + 2.0, 0.15);
+  // The encoders' counts are absolute: a lost packet costs no travel.
+  EXPECT_NEAR(robot.pose().position.x, truth.pose.position.x, 0.005);
+  EXPECT_GT(truth.link.bad_crc + truth.link.bad_end + truth.link.truncated, 0u);
+}
+
+TEST(LinkAddress, ParsesHostPortsAndDevices) {
+  auto a = parse_link_address("192.168.0.205:10002");
+  ASSERT_TRUE(a);
+  EXPECT_EQ(a->kind, LinkAddress::Kind::udp);
+  EXPECT_EQ(a->host, "192.168.0.205");
+  EXPECT_EQ(a->port, 10002);
+  a = parse_link_address("robot1");
+  ASSERT_TRUE(a);
+  EXPECT_EQ(a->port, kX80DefaultPort);
+  a = parse_link_address("/dev/ttyUSB0");
+  ASSERT_TRUE(a);
+  EXPECT_EQ(a->kind, LinkAddress::Kind::serial);
+  std::string why;
+  EXPECT_FALSE(parse_link_address("host:0", &why));
+  EXPECT_NE(why.find("bad port"), std::string::npos);
+  EXPECT_FALSE(parse_link_address("host:70000"));
+  EXPECT_FALSE(parse_link_address(":10001"));
+  EXPECT_FALSE(parse_link_address(""));
+}
+
+}  // namespace
+}  // namespace formation::hardware
