@@ -67,8 +67,8 @@ add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/generated/replay_assets.cpp
   COMMENT "Embedding the replay player")
 target_sources(formation_render PRIVATE ${CMAKE_BINARY_DIR}/generated/replay_assets.cpp)
 
-add_executable(formation apps/formation/main.cpp apps/formation/outputs.cpp)
-target_link_libraries(formation PRIVATE formation::scenario formation::io formation::render CLI11::CLI11 fmt::fmt)
+add_executable(formation apps/formation/main.cpp apps/formation/outputs.cpp apps/formation/x80_commands.cpp)
+target_link_libraries(formation PRIVATE formation::scenario formation::io formation::render formation::hardware CLI11::CLI11 fmt::fmt)
 target_include_directories(formation PRIVATE ${CMAKE_SOURCE_DIR}/apps)
 
 if(FORMATION_BUILD_TESTS)

@@ -25,6 +25,8 @@
 #include "formation/scenario/scenario.hpp"
 #include "formation/scenario/standard_world.hpp"
 #include "formation/scenario/writer.hpp"
+#include "formation/usage_error.hpp"
+#include "formation/x80_commands.hpp"
 
 namespace fs = std::filesystem;
 using formation::scenario::Override;
@@ -38,10 +40,7 @@ constexpr int kExitBadInput = 2;
 // Runs of up to this many robots record every step by default.
 constexpr std::size_t kFullTrajectoryRobots = 1000;
 
-// Errors at the command line boundary: reported on stderr, exit 2.
-struct UsageError {
-  std::string message;
-};
+using formation::app::UsageError;
 
 fs::path resolve_or_throw(const std::string& arg) {
   auto path = formation::scenario::resolve(arg);
@@ -602,6 +601,9 @@ int main(int argc, char** argv) {
                       "free area per robot in a standard world [m^2] (default 2.5)");
   new_cmd->add_option("--out", new_opt.out, "the scenario file to write (a cave's bitmap goes beside it)")->required();
 
+  formation::app::EmulatorOptions emulator_opt;
+  auto* emulator_cmd = formation::app::add_emulator_command(app, emulator_opt);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -616,11 +618,15 @@ int main(int argc, char** argv) {
     if (*params_cmd) return params_command(params_type);
     if (*bench_cmd) return bench_command(bench);
     if (*new_cmd) return new_command(new_opt);
+    if (*emulator_cmd) return formation::app::emulator_command(emulator_opt);
   } catch (const ScenarioError& e) {
     for (const auto& d : e.diagnostics()) fmt::print(stderr, "{}\n", formation::scenario::format(d));
     return kExitBadInput;
   } catch (const UsageError& e) {
     fmt::print(stderr, "formation: error: {}\n", e.message);
+    return kExitBadInput;
+  } catch (const formation::hardware::LinkError& e) {
+    fmt::print(stderr, "formation: error: {}\n", e.what());
     return kExitBadInput;
   } catch (const std::bad_alloc&) {
     fmt::print(stderr, "formation: error: out of memory (is the scenario much larger than intended?)\n");

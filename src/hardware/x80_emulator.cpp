@@ -201,8 +201,7 @@ std::optional<std::vector<std::uint8_t>> FaultyChannel::due(double now) {
 struct Emulator::Robot {
   Robot(const EmulatorConfig& config, std::size_t i)
       : spec(config.robots[i]),
-        socket(config.host,
-               config.port == 0 ? std::uint16_t{0} : static_cast<std::uint16_t>(config.port + i)),
+        socket(config.host, config.port == 0 ? std::uint16_t{0} : static_cast<std::uint16_t>(config.port + i)),
         board(config.world, spec.start, config.board),
         inbound(config.faults, 2 * i),
         outbound(config.faults, 2 * i + 1) {}
@@ -220,13 +219,21 @@ Emulator::Emulator(EmulatorConfig config) : config_(std::move(config)) {
   if (config_.port != 0 && config_.port + config_.robots.size() - 1 > 65535)
     throw LinkError("ports " + std::to_string(config_.port) + " and on do not fit " +
                     std::to_string(config_.robots.size()) + " robots");
-  for (std::size_t i = 0; i < config_.robots.size(); ++i) robots_.push_back(std::make_unique<Robot>(config_, i));
+  for (std::size_t i = 0; i < config_.robots.size(); ++i) {
+    if (config_.port != 0 && config_.port + i > 65535)
+      throw LinkError("no port after " + std::to_string(config_.port) + " for robot " + config_.robots[i].name);
+    robots_.push_back(std::make_unique<Robot>(config_, i));
+    // Any free port for the first robot, the ones after it for the rest.
+    if (i == 0 && config_.port == 0) config_.port = robots_[0]->socket.port();
+  }
   started_ = clock();
 }
 
 Emulator::~Emulator() = default;
 
 std::uint16_t Emulator::port(std::size_t i) const { return robots_[i]->socket.port(); }
+
+const std::string& Emulator::name(std::size_t i) const { return robots_[i]->spec.name; }
 
 double Emulator::clock() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count() - started_;

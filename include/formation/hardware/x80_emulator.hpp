@@ -139,7 +139,9 @@ struct EmulatedRobot {
 
 struct EmulatorConfig {
   std::string host = "127.0.0.1";
-  std::uint16_t port = kX80DefaultPort;  ///< the first robot's; the next ones on port + 1, + 2, ...; 0: any free
+  /// The first robot's port, the next ones on port + 1, + 2, ...; 0: any
+  /// free one for the first.
+  std::uint16_t port = kX80DefaultPort;
   std::shared_ptr<const world::World> world;
   std::vector<EmulatedRobot> robots;
   BoardOptions board;
@@ -156,6 +158,7 @@ class Emulator {
 
   std::size_t robots() const { return robots_.size(); }
   std::uint16_t port(std::size_t i) const;
+  const std::string& name(std::size_t i) const;
   /// Serves until stop is set (looked at every few milliseconds).
   void serve(const std::atomic<bool>& stop);
 
