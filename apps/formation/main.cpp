@@ -25,6 +25,7 @@
 #include "formation/scenario/scenario.hpp"
 #include "formation/scenario/standard_world.hpp"
 #include "formation/scenario/writer.hpp"
+#include "formation/stop_on_signal.hpp"
 #include "formation/usage_error.hpp"
 #include "formation/x80_commands.hpp"
 
@@ -37,6 +38,11 @@ namespace {
 constexpr int kExitOk = 0;
 constexpr int kExitInternal = 1;
 constexpr int kExitBadInput = 2;
+// A robot's link failed: no answer at the start, or lost during a run
+// (every robot stopped first).
+constexpr int kExitLink = 3;
+// A run on real robots ended by Ctrl-C (outputs written up to then).
+constexpr int kExitInterrupted = 130;
 // Runs of up to this many robots record every step by default.
 constexpr std::size_t kFullTrajectoryRobots = 1000;
 
@@ -86,6 +92,7 @@ struct RunOptions {
   bool no_trajectory = false;
   bool quiet = false;
   formation::app::OutputOptions outputs;
+  formation::app::BackendOptions backend;
 };
 
 // The picture and animation options shared by run and render.
@@ -152,7 +159,10 @@ int run_command(const RunOptions& opt) {
   std::error_code same_ec;
   if (!fs::equivalent(file, out / "scenario.yaml", same_ec)) write_file(out / "scenario.yaml", scn.effective_yaml);
 
-  auto sim = formation::scenario::make_simulation(scn);
+  // Real robots run on the clock: Ctrl-C ends the run early, robots stopped.
+  std::optional<formation::app::StopOnSignal> interrupt;
+  if (opt.backend.backend != "sim") interrupt.emplace();
+  auto sim = formation::scenario::make_simulation(scn, formation::app::make_plant(scn, opt.backend));
   std::optional<formation::io::TrajectoryWriter> traj;
   if (!opt.no_trajectory) {
     // A big swarm writes a row per robot per recorded step: unless asked,
@@ -176,8 +186,22 @@ int run_command(const RunOptions& opt) {
   formation::sim::Recorder recorder(*sim, animated ? formation::sim::Recorder::kMaxEntries : 400'000);
 
   const auto start = std::chrono::steady_clock::now();
+  bool interrupted = false;
+  std::optional<std::string> link_lost;
   while (!sim->done()) {
-    sim->step();
+    if (interrupt && interrupt->flag()) {
+      interrupted = true;
+      sim->interrupt();
+      break;
+    }
+    try {
+      sim->step();
+    } catch (const formation::hardware::LinkError& e) {
+      // The robots are stopped; what was measured until then is written.
+      link_lost = e.what();
+      sim->interrupt(true);
+      break;
+    }
     if (traj) traj->after_step(*sim);
     recorder.after_step(*sim);
   }
@@ -206,6 +230,14 @@ int run_command(const RunOptions& opt) {
         scn.name, sim->controller_type(), *sim->stop_reason(), sim->time(), sim->tick(), wall, m.arrived_count,
         sim->robot_count(), m.obstacle_collisions, m.robot_collisions);
     print_outputs(out, written, notes);
+  }
+  if (link_lost) {
+    fmt::print(stderr, "formation: robot link: {} (at {:.1f} s)\n", *link_lost, sim->time());
+    return kExitLink;
+  }
+  if (interrupted) {
+    fmt::print(stderr, "formation: interrupted at {:.1f} s; every robot stopped\n", sim->time());
+    return kExitInterrupted;
   }
   return kExitOk;
 }
@@ -542,6 +574,7 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--no-trajectory", run.no_trajectory, "do not write trajectory.csv");
   run_cmd->add_flag("--quiet", run.quiet, "print nothing on success");
   add_output_options(run_cmd, run.outputs);
+  formation::app::add_backend_options(run_cmd, run.backend);
 
   RenderOptions render_opt;
   formation::app::OutputOptions render_outputs;
@@ -626,8 +659,8 @@ int main(int argc, char** argv) {
     fmt::print(stderr, "formation: error: {}\n", e.message);
     return kExitBadInput;
   } catch (const formation::hardware::LinkError& e) {
-    fmt::print(stderr, "formation: error: {}\n", e.what());
-    return kExitBadInput;
+    fmt::print(stderr, "formation: robot link: {}\n", e.what());
+    return kExitLink;
   } catch (const std::bad_alloc&) {
     fmt::print(stderr, "formation: error: out of memory (is the scenario much larger than intended?)\n");
     return kExitInternal;

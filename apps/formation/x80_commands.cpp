@@ -1,54 +1,72 @@
 #include "formation/x80_commands.hpp"
 
 #include <fmt/format.h>
-#include <pthread.h>
 
-#include <atomic>
-#include <csignal>
-#include <thread>
+#include <algorithm>
 
+#include "formation/hardware/x80_plant.hpp"
 #include "formation/scenario/scenario.hpp"
+#include "formation/stop_on_signal.hpp"
 #include "formation/usage_error.hpp"
 
 namespace formation::app {
 
 namespace {
 
-// Blocks SIGINT and SIGTERM in every thread started after it, and sets the
-// flag from a thread that waits for them: no handler, no global.
-class StopOnSignal {
- public:
-  StopOnSignal() {
-    sigemptyset(&set_);
-    sigaddset(&set_, SIGINT);
-    sigaddset(&set_, SIGTERM);
-    pthread_sigmask(SIG_BLOCK, &set_, &old_);
-    waiter_ = std::thread([this] {
-      int sig = 0;
-      sigwait(&set_, &sig);
-      stop_ = true;
-    });
-  }
-  ~StopOnSignal() {
-    // Wake the waiter if no signal came (the work ended on its own).
-    if (!stop_) pthread_kill(waiter_.native_handle(), SIGTERM);
-    waiter_.join();
-    pthread_sigmask(SIG_SETMASK, &old_, nullptr);
-  }
-  const std::atomic<bool>& flag() const { return stop_; }
-
- private:
-  sigset_t set_{};
-  sigset_t old_{};
-  std::atomic<bool> stop_{false};
-  std::thread waiter_;
-};
-
 void check_probability(double p, const char* what) {
   if (!(p >= 0.0 && p <= 1.0)) throw UsageError{fmt::format("--{} must be a probability in [0, 1] (got {})", what, p)};
 }
 
 }  // namespace
+
+void add_backend_options(CLI::App* run, BackendOptions& o) {
+  run->add_option("--backend", o.backend, "sim (default) | x80: drive real (or emulated) X80s in real time")
+      ->check(CLI::IsMember({"sim", "x80"}));
+  run->add_option("--robot", o.robots,
+                  "NAME=HOST:PORT (UDP) or NAME=/dev/DEVICE (serial): where the scenario's robot NAME is (repeatable)");
+  run->add_option("--link-timeout", o.link_timeout_s, "stop everything when a robot is silent this long [s]")
+      ->check(CLI::Range(0.05, 60.0));
+  run->add_option("--ready-timeout", o.ready_timeout_s, "how long to wait for every robot to report at start [s]")
+      ->check(CLI::Range(0.1, 600.0));
+  run->add_option("--sonar-filter", o.sonar_filter, "low-pass smoothing factor of the sonars, (0, 1]; 1: none")
+      ->check(CLI::Range(1e-6, 1.0));
+  run->add_option("--ir-filter", o.infrared_filter, "low-pass smoothing factor of the infrared sensors, (0, 1]")
+      ->check(CLI::Range(1e-6, 1.0));
+}
+
+std::unique_ptr<sim::Plant> make_plant(const scenario::Scenario& scn, const BackendOptions& o) {
+  if (o.backend == "sim") {
+    if (!o.robots.empty()) throw UsageError{"--robot maps robots to X80s: it needs --backend x80"};
+    return nullptr;
+  }
+  std::vector<hardware::PlantRobot> robots;
+  for (const scenario::RobotSpec& r : scn.robots) robots.push_back({r.name, {}, r.pose});
+  std::vector<bool> mapped(robots.size(), false);
+  for (const std::string& m : o.robots) {
+    const std::size_t eq = m.find('=');
+    if (eq == std::string::npos) throw UsageError{fmt::format("--robot {}: want NAME=HOST:PORT or NAME=/dev/...", m)};
+    const std::string name = m.substr(0, eq);
+    const auto it = std::find_if(robots.begin(), robots.end(), [&](const auto& r) { return r.name == name; });
+    if (it == robots.end()) throw UsageError{fmt::format("--robot {}: the scenario has no robot '{}'", m, name)};
+    const auto i = static_cast<std::size_t>(it - robots.begin());
+    if (mapped[i]) throw UsageError{fmt::format("--robot {}: robot '{}' is mapped twice", m, name)};
+    std::string why;
+    const auto address = hardware::parse_link_address(m.substr(eq + 1), &why);
+    if (!address) throw UsageError{fmt::format("--robot {}: {}", m, why)};
+    it->address = *address;
+    mapped[i] = true;
+  }
+  std::string missing;
+  for (std::size_t i = 0; i < robots.size(); ++i)
+    if (!mapped[i]) missing += (missing.empty() ? "" : ", ") + robots[i].name;
+  if (!missing.empty()) throw UsageError{fmt::format("--backend x80: no --robot NAME=ADDRESS for {}", missing)};
+  hardware::X80RobotOptions link;
+  link.link_timeout_s = o.link_timeout_s;
+  link.sonar_filter = o.sonar_filter;
+  link.infrared_filter = o.infrared_filter;
+  return std::make_unique<hardware::X80Plant>(
+      robots, link, std::chrono::milliseconds(static_cast<long>(o.ready_timeout_s * 1000.0)));
+}
 
 CLI::App* add_emulator_command(CLI::App& app, EmulatorOptions& o) {
   auto* cmd = app.add_subcommand("x80-emulator", "answer like Dr Robot X80s on the network, from the simulator");
@@ -117,9 +135,11 @@ int emulator_command(const EmulatorOptions& o) {
   if (!o.quiet) {
     for (std::size_t i = 0; i < emulator.robots(); ++i) {
       const auto s = emulator.snapshot(i);
-      fmt::print("x80-emulator: {} frames {} ignored {} watchdog stops {} dropped bytes {} bad crc {}\n",
-                 emulator.name(i), s.board.frames, s.board.ignored, s.board.watchdog_trips, s.link.dropped_bytes,
-                 s.link.bad_crc);
+      fmt::print(
+          "x80-emulator: {} frames {} ignored {} watchdog stops {} dropped bytes {} bad crc {} wheels {:.3f} {:.3f} "
+          "pose {:.3f} {:.3f} {:.3f}\n",
+          emulator.name(i), s.board.frames, s.board.ignored, s.board.watchdog_trips, s.link.dropped_bytes,
+          s.link.bad_crc, s.wheels.left_mps, s.wheels.right_mps, s.pose.position.x, s.pose.position.y, s.pose.theta);
     }
   }
   return 0;

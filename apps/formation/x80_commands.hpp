@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "formation/hardware/x80_emulator.hpp"
+#include "formation/scenario/scenario.hpp"
+#include "formation/sim/plant.hpp"
 
 namespace formation::app {
 
@@ -21,6 +23,22 @@ struct EmulatorOptions {
   double feedback_hz = 20.0;
   bool quiet = false;
 };
+
+/// How `run` reaches its robots: simulated (the default) or X80s.
+struct BackendOptions {
+  std::string backend = "sim";
+  std::vector<std::string> robots;  // NAME=HOST:PORT or NAME=/dev/...
+  double link_timeout_s = 0.5;
+  double ready_timeout_s = 5.0;
+  double sonar_filter = 1.0;
+  double infrared_filter = 1.0;
+};
+
+/// Adds --backend, --robot and the link's options to `run`.
+void add_backend_options(CLI::App* run, BackendOptions& options);
+/// The X80s a run drives (connected, set up, reporting), or null for the
+/// simulator. Throws UsageError for a bad mapping, LinkError for a link.
+std::unique_ptr<sim::Plant> make_plant(const scenario::Scenario& scn, const BackendOptions& options);
 
 /// Adds `x80-emulator` and its options to the app.
 CLI::App* add_emulator_command(CLI::App& app, EmulatorOptions& options);

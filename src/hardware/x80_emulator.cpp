@@ -34,6 +34,7 @@ X80Board::X80Board(std::shared_ptr<const world::World> world, const Pose2& start
       options_(options),
       pose_(start),
       noise_(1, 0, static_cast<std::uint64_t>(sensing::StreamPurpose::range_noise)),
+      rig_(model_, model_.radius_m),
       readings_(model_.sensors.size()) {
   assert(world_ && options_.feedback_period_s > 0.0 && options_.step_s > 0.0 && options_.watchdog_s > 0.0);
 }
@@ -133,7 +134,7 @@ void X80Board::emit(std::vector<x80::Frame>& out, std::span<const Circle> others
     out.push_back(x80::encode_feedback(m));
   }
   if (!stream_custom_ && !stream_sensor_) return;
-  sensing::read_sensors(*world_, {others}, pose_, model_, noise_, readings_);
+  sensing::read_sensors(*world_, rig_, others, static_cast<std::size_t>(-1), pose_, noise_, scratch_, readings_);
   auto range = [&](std::size_t k) { return x80::Range{readings_[k].range_m, readings_[k].hit}; };
   const std::size_t ir = robot::kX80FirstInfrared;
   if (stream_custom_) {

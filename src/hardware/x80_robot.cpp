@@ -56,6 +56,7 @@ void X80Robot::take(const x80::Frame& f) {
     case x80::MessageId::motor_feedback:
       if (const auto m = x80::decode_motor_feedback(f.payload)) {
         odometry_.update(m->encoder_pulse[0], m->encoder_pulse[1]);
+        ++motor_samples_;
         last_feedback_ = now();
       }
       break;

@@ -966,7 +966,9 @@ Scenario load(const fs::path& file, const std::vector<Override>& overrides) {
   return s;
 }
 
-std::unique_ptr<sim::Simulation> make_simulation(const Scenario& s) {
+std::unique_ptr<sim::Simulation> make_simulation(const Scenario& s) { return make_simulation(s, nullptr); }
+
+std::unique_ptr<sim::Simulation> make_simulation(const Scenario& s, std::unique_ptr<sim::Plant> plant) {
   std::vector<sim::RobotSetup> robots;
   robots.reserve(s.robots.size());
   // One model per noise level, shared by the robots that have it.
@@ -1017,6 +1019,7 @@ std::unique_ptr<sim::Simulation> make_simulation(const Scenario& s) {
       s.controller.self_organizing.neighbours == control::NeighbourSource::communicated) {
     config.communication_radius_m = s.controller.self_organizing.communication_radius;
   }
+  if (plant) return std::make_unique<sim::Simulation>(s.make_world(), std::move(robots), config, std::move(plant));
   return std::make_unique<sim::Simulation>(s.make_world(), std::move(robots), config);
 }
 

@@ -78,7 +78,7 @@ RangeReading read_sensor(const world::World& world, const RobotDiscs& robots, co
 }
 
 SensorRig::SensorRig(const robot::RobotModel& model, double disc_radius_m) : disc_radius_(disc_radius_m) {
-  assert(disc_radius_m >= 0.0);
+  assert(disc_radius_m >= 0.0 || disc_radius_m == kNoCullGrid);
   for (const robot::RangeSensorSpec& spec : model.sensors) {
     assert(spec.rays >= 1);
     Sensor s;
@@ -102,13 +102,20 @@ SensorRig::SensorRig(const robot::RobotModel& model, double disc_radius_m) : dis
 }
 
 void SensorRig::build_cull_grid() {
+  words_ = (directions_.size() + 63) / 64;
+  if (disc_radius_ < 0.0) {
+    // No grid: only the all-rays mask, for every disc.
+    cells_ = 0;
+    masks_.assign(words_, 0);
+    for (std::size_t k = 0; k < directions_.size(); ++k) masks_[k / 64] |= std::uint64_t{1} << (k % 64);
+    return;
+  }
   // Every point of every ray is within reach_ of the centre, so a disc
   // centred outside this square meets none.
   half_extent_ = reach_ + disc_radius_ + kCullMargin;
   cells_ = static_cast<int>(std::clamp(std::ceil(2.0 * half_extent_ / kCullCell), 1.0, kMaxCullCells));
   cell_ = 2.0 * half_extent_ / cells_;
   inv_cell_ = 1.0 / cell_;
-  words_ = (directions_.size() + 63) / 64;
   const std::size_t n_cells = static_cast<std::size_t>(cells_) * static_cast<std::size_t>(cells_);
   masks_.assign((n_cells + 1) * words_, 0);
   // A disc centred anywhere in a cell is at least the half-diagonal nearer
@@ -227,7 +234,9 @@ std::size_t read_sensors(const world::World& world, const SensorRig& rig, std::s
 std::size_t read_sensors(const world::World& world, const RobotDiscs& robots, const geometry::Pose2& pose,
                          const robot::RobotModel& model, NoiseStream& noise, std::span<RangeReading> out) {
   assert(out.size() == model.sensors.size());
-  const SensorRig rig(model);
+  // Laid out for this one read: no cull grid, which would cost more to
+  // build than it saves.
+  const SensorRig rig(model, SensorRig::kNoCullGrid);
   SensingScratch scratch;
   return read_sensors(world, rig, robots.discs, robots.self, pose, noise, scratch, out);
 }

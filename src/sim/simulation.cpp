@@ -39,6 +39,12 @@ std::string_view to_string(StopCondition s) {
   return "max_time";
 }
 
+Simulation::Simulation(world::World world, std::vector<RobotSetup> robots, const SimConfig& config,
+                       std::unique_ptr<Plant> plant)
+    : Simulation(std::move(world), std::move(robots), config) {
+  plant_ = std::move(plant);
+}
+
 Simulation::Simulation(world::World world, std::vector<RobotSetup> robots, const SimConfig& config)
     : world_(std::move(world)), config_(config), pool_(std::make_unique<detail::WorkerPool>(config.threads)) {
   assert(config_.dt_s > 0.0 && config_.max_time_s > 0.0 && config_.communication_radius_m >= 0.0);
@@ -119,6 +125,18 @@ void Simulation::step() {
   // Every robot senses the same snapshot: the poses at the step's start,
   // indexed by the last measure().
   for (Scratch& s : scratch_) s.rays = 0;
+  if (plant_) {
+    // Real robots sensed themselves; the controllers decide on that.
+    plant_->read(readings_);
+    if (team_) reshape();
+    for (std::size_t id = 0; id < poses_.size(); ++id) decide_robot(id, scratch_[0]);
+    act_by_plant();
+    ++tick_;
+    measure();
+    update_stop();
+    if (done()) plant_->stop();
+    return;
+  }
   if (team_) {
     // The leader's readings reshape the team before the followers decide.
     pool_->for_chunks(poses_.size(), kGrain, [this](std::size_t b, std::size_t e, int slot) {
@@ -327,6 +345,47 @@ void Simulation::act() {
   }
 }
 
+void Simulation::act_by_plant() {
+  previous_poses_ = poses_;
+  plant_->act(commands_, config_.dt_s, poses_);
+  const std::size_t n = poses_.size();
+  for (std::size_t id = 0; id < n; ++id) {
+    poses_[id].theta = geometry::wrap_angle(poses_[id].theta);
+    // What the robot did, not what it was told (it lags, slips, or missed
+    // a message): the arc from its last pose to this one.
+    const Pose2& from = previous_poses_[id];
+    const double turn = geometry::angle_diff(poses_[id].theta, from.theta);
+    const Vec2 moved = poses_[id].position - from.position;
+    const double half = 0.5 * turn;
+    const double sinc = std::abs(half) < 1e-4 ? 1.0 - half * half / 6.0 : std::sin(half) / half;
+    const double along = dot(moved, geometry::unit(from.theta + half));
+    const double arc = std::sqrt(norm2(moved)) / sinc;
+    executed_[id] = {(along < 0.0 ? -arc : arc) / config_.dt_s, turn / config_.dt_s};
+    // The robots moved themselves: a contact is a footprint, where the plant
+    // says it is, overlapping an obstacle or another robot.
+    const Circle disc{poses_[id].position, model(id).radius_m};
+    const bool hit_obstacle = world_.clearance(disc, disc.radius) < 0.0;
+    bool hit_robot = false;
+    // A handful of real robots: every pair.
+    for (std::size_t other = 0; other < n && !hit_robot; ++other) {
+      if (other == id) continue;
+      const double reach = disc.radius + model(other).radius_m;
+      hit_robot = norm2(poses_[other].position - disc.center) < reach * reach;
+    }
+    RobotMetrics& m = metrics_.robots[id];
+    if (hit_obstacle && !obstacle_contact_[id]) {
+      ++m.obstacle_collisions;
+      ++metrics_.obstacle_collisions;
+    }
+    if (hit_robot && !robot_contact_[id]) {
+      ++m.robot_collisions;
+      ++metrics_.robot_collisions;
+    }
+    obstacle_contact_[id] = hit_obstacle;
+    robot_contact_[id] = hit_robot;
+  }
+}
+
 double Simulation::nearest_separation(std::size_t id, double cap) const {
   // Pairs are counted from their lower id, and only nearer than cap matter.
   const Vec2 p = poses_[id].position;
@@ -438,6 +497,11 @@ void Simulation::measure() {
 
 double FormationMetrics::rms_error_m() const {
   return samples > 0 ? std::sqrt(sum_squared_error_m2 / static_cast<double>(samples)) : 0.0;
+}
+
+void Simulation::interrupt(bool link_lost) {
+  if (plant_) plant_->stop();
+  if (!stop_reason_) stop_reason_ = link_lost ? "link_lost" : "interrupted";
 }
 
 void Simulation::update_stop() {

@@ -117,6 +117,7 @@ TEST(ReadSensorsFast, MatchesBruteForceOverTheRigsRaysInRandomWorlds) {
   std::mt19937_64 rng(2024);
   const robot::RobotModel model = robot::x80();
   const SensorRig rig(model);
+  const SensorRig plain_rig(model, SensorRig::kNoCullGrid);
   SensingScratch scratch;
   int hits = 0;
   int robot_hits = 0;
@@ -136,6 +137,14 @@ TEST(ReadSensorsFast, MatchesBruteForceOverTheRigsRaysInRandomWorlds) {
       std::vector<RangeReading> fast(model.sensors.size());
       NoiseStream noise(1, 0, 1);
       read_sensors(world, rig, discs, self, pose, noise, scratch, fast);
+      // Without the cull grid, every disc against every ray: the same.
+      std::vector<RangeReading> plain(model.sensors.size());
+      NoiseStream noise_plain(1, 0, 1);
+      read_sensors(world, plain_rig, discs, self, pose, noise_plain, scratch, plain);
+      for (std::size_t i = 0; i < plain.size(); ++i) {
+        ASSERT_EQ(plain[i].range_m, fast[i].range_m) << i;
+        ASSERT_EQ(plain[i].hit, fast[i].hit) << i;
+      }
       for (std::size_t i = 0; i < model.sensors.size(); ++i) {
         std::vector<geometry::Ray> rays(rig.rays_of(i));
         rig.rays(i, pose, rays);

@@ -92,6 +92,8 @@ class X80Board {
   bool stream_custom_ = false;
   bool stream_sensor_ = false;
   sensing::NoiseStream noise_;
+  sensing::SensorRig rig_;  // culls for other X80s
+  sensing::SensingScratch scratch_;
   std::vector<sensing::RangeReading> readings_;
   Stats stats_;
 };

@@ -60,6 +60,8 @@ class X80Robot {
   /// Seconds since the last feedback packet (or since start()).
   double silence_s() const;
   bool lost() const { return silence_s() > options_.link_timeout_s; }
+  /// Motor packets (odometry samples) taken so far.
+  std::uint64_t motor_samples() const { return motor_samples_; }
   const x80::StreamDecoder::Stats& link_stats() const { return decoder_.stats(); }
   const std::string& describe() const { return link_->describe(); }
 
@@ -74,6 +76,7 @@ class X80Robot {
   x80::Odometry odometry_;
   std::array<x80::Range, x80::kSonars + x80::kInfrareds> readings_{};
   std::array<x80::LowPass, x80::kSonars + x80::kInfrareds> filters_;
+  std::uint64_t motor_samples_ = 0;
   bool seen_sonar_ = false;
   bool seen_custom_ = false;
   double last_feedback_ = 0.0;

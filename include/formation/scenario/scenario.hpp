@@ -116,6 +116,8 @@ Scenario load(const std::filesystem::path& file, const std::vector<Override>& ov
 
 /// Builds the simulation a scenario describes: world, robots, controllers.
 std::unique_ptr<sim::Simulation> make_simulation(const Scenario& scenario);
+/// The same with real robots: the plant senses and moves them.
+std::unique_ptr<sim::Simulation> make_simulation(const Scenario& scenario, std::unique_ptr<sim::Plant> plant);
 
 /// Where the bundled scenarios live: $FORMATION_SCENARIOS if set, else the
 /// source tree's scenarios/ folder.

@@ -45,12 +45,14 @@ RangeReading read_sensor(const world::World& world, const RobotDiscs& robots, co
 class SensorRig {
  public:
   /// Discs up to disc_radius_m [m] are culled through the grid; larger
-  /// ones are tried against every ray.
+  /// ones are tried against every ray. kNoCullGrid lays out no grid (every
+  /// disc within reach is tried against every ray): for a rig used once.
   explicit SensorRig(const robot::RobotModel& model, double disc_radius_m = kDefaultDiscRadius);
 
   /// The radius the cull grid is laid out for, unless told [m]: more than
   /// any robot the project models.
   static constexpr double kDefaultDiscRadius = 0.5;
+  static constexpr double kNoCullGrid = -1.0;
 
   std::size_t sensor_count() const { return sensors_.size(); }
   /// Rays over all sensors.

@@ -15,6 +15,7 @@
 #include "formation/sensing/noise.hpp"
 #include "formation/sensing/range_sensing.hpp"
 #include "formation/sim/metrics.hpp"
+#include "formation/sim/plant.hpp"
 #include "formation/world/disc_index.hpp"
 #include "formation/world/world.hpp"
 
@@ -85,15 +86,23 @@ class WorkerPool;
 class Simulation {
  public:
   Simulation(world::World world, std::vector<RobotSetup> robots, const SimConfig& config);
+  /// The same loop with real robots: the plant senses and moves them (its
+  /// poses start where the robots' setups say), the simulation decides and
+  /// measures; contacts are judged from the poses the plant reports.
+  Simulation(world::World world, std::vector<RobotSetup> robots, const SimConfig& config,
+             std::unique_ptr<Plant> plant);
   ~Simulation();
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
 
   /// Advances one step of dt. Precondition: !done().
   void step();
+  /// Ends the run now, stopping real robots: stop reason "interrupted" (by
+  /// the user), or "link_lost" (a robot fell silent).
+  void interrupt(bool link_lost = false);
   /// True once the stop condition holds or max_time is reached.
   bool done() const { return stop_reason_.has_value(); }
-  /// Why the run ended (nullopt while it runs): "all_arrived", ..., "max_time".
+  /// Why the run ended (nullopt while it runs): "all_arrived", ..., "max_time", "interrupted", "link_lost".
   std::optional<std::string_view> stop_reason() const { return stop_reason_; }
 
   /// Steps taken so far; time is tick * dt, never accumulated.
@@ -150,6 +159,7 @@ class Simulation {
   void reshape();
   bool active(std::size_t id) const;
   void act();
+  void act_by_plant();
   void measure();
   void update_stop();
   bool blocked_by_world(const geometry::Circle& disc, geometry::Vec2 from) const;
@@ -187,6 +197,7 @@ class Simulation {
   RunMetrics metrics_;
   std::uint64_t rays_cast_ = 0;
   std::optional<std::string_view> stop_reason_;
+  std::unique_ptr<Plant> plant_;  // null: simulated robots
 };
 
 }  // namespace formation::sim

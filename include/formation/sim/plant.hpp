@@ -1,0 +1,32 @@
+#pragma once
+
+#include <span>
+
+#include "formation/geometry/pose2.hpp"
+#include "formation/robot/kinematics.hpp"
+#include "formation/sensing/range_sensing.hpp"
+
+namespace formation::sim {
+
+/// Robots that are not simulated: real ones (or emulated ones on a
+/// network), which sense and move by themselves. With a plant the
+/// simulation only decides and measures: each step it takes the robots'
+/// readings from the plant, its controllers decide, and the plant carries
+/// the commands out for dt on its own clock and reports the poses reached.
+/// The same scenarios, controllers, metrics and trajectory as in
+/// simulation (DESIGN.md: the hardware backend replaces only the middle).
+class Plant {
+ public:
+  virtual ~Plant() = default;
+  /// The robots' latest readings, robot by robot in id order, each robot's
+  /// sensors in its model's order.
+  virtual void read(std::span<sensing::RangeReading> readings) = 0;
+  /// Carries out commands[id] for dt seconds, returning at the step's end,
+  /// and writes the poses then reached. Throws when it cannot (a lost link),
+  /// after stopping every robot.
+  virtual void act(std::span<const robot::Twist> commands, double dt, std::span<geometry::Pose2> poses) = 0;
+  /// Stops every robot at once. Never throws.
+  virtual void stop() noexcept = 0;
+};
+
+}  // namespace formation::sim

@@ -1,0 +1,111 @@
+#include "formation/hardware/x80_plant.hpp"
+
+#include <algorithm>
+#include <cassert>
+
+namespace formation::hardware {
+
+using Clock = std::chrono::steady_clock;
+
+X80Plant::X80Plant(const std::vector<PlantRobot>& robots, const X80RobotOptions& options,
+                   std::chrono::milliseconds ready_timeout) {
+  for (const PlantRobot& r : robots) {
+    names_.push_back(r.name);
+    robots_.push_back(std::make_unique<X80Robot>(open_link(r.address), r.start, options));
+  }
+  const auto deadline = Clock::now() + ready_timeout;
+  auto all_ready = [this] {
+    return std::all_of(robots_.begin(), robots_.end(), [](const auto& r) { return r->ready(); });
+  };
+  // The set-up goes out again every half second: on a lossy link one copy
+  // may not arrive.
+  auto next_setup = Clock::now();
+  while (!all_ready() && Clock::now() < deadline) {
+    if (Clock::now() >= next_setup) {
+      for (auto& r : robots_)
+        if (!r->ready()) r->start();
+      next_setup = Clock::now() + std::chrono::milliseconds(500);
+    }
+    poll_all(Clock::now() + std::chrono::milliseconds(20));
+  }
+  if (!all_ready()) {
+    std::string silent;
+    for (std::size_t i = 0; i < robots_.size(); ++i) {
+      if (robots_[i]->ready()) continue;
+      silent += (silent.empty() ? "" : ", ") + names_[i] + " (" + robots_[i]->describe() + ")";
+    }
+    stop();
+    throw LinkError("no feedback within " + std::to_string(ready_timeout.count()) + " ms from " + silent);
+  }
+}
+
+X80Plant::~X80Plant() {
+  for (auto& r : robots_) r->shutdown();
+}
+
+void X80Plant::poll_all(Clock::time_point until) {
+  do {
+    for (auto& r : robots_) r->poll(std::chrono::milliseconds(robots_.size() > 1 ? 1 : 5));
+  } while (Clock::now() < until);
+}
+
+void X80Plant::check_links() {
+  for (std::size_t i = 0; i < robots_.size(); ++i) {
+    if (!robots_[i]->lost()) continue;
+    stop();
+    throw LinkError("robot " + names_[i] + " (" + robots_[i]->describe() + "): no feedback for " +
+                    std::to_string(robots_[i]->silence_s()) + " s; every robot stopped");
+  }
+}
+
+void X80Plant::read(std::span<sensing::RangeReading> readings) {
+  const std::size_t per = model_.sensors.size();
+  assert(readings.size() == per * robots_.size());
+  for (std::size_t i = 0; i < robots_.size(); ++i) {
+    const auto r = robots_[i]->readings();
+    for (std::size_t k = 0; k < per; ++k) {
+      // As simulated readings are: within the sensor's range, max range when nothing.
+      const robot::RangeSensorSpec& spec = model_.sensors[k];
+      readings[i * per + k] = r[k].hit ? sensing::RangeReading{std::clamp(r[k].range_m, spec.min_range_m, spec.max_range_m), true}
+                                       : sensing::RangeReading{spec.max_range_m, false};
+    }
+  }
+}
+
+void X80Plant::act(std::span<const robot::Twist> commands, double dt, std::span<geometry::Pose2> poses) {
+  assert(commands.size() == robots_.size() && poses.size() == robots_.size());
+  const auto step = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(dt));
+  const auto now = Clock::now();
+  // Ticks on a fixed grid, so the steps' waits for a fresh sample do not
+  // add up; a host a whole step behind restarts the grid from now rather
+  // than rush to catch up.
+  if (!started_ || now > next_tick_ + step) {
+    if (started_) ++late_steps_;
+    next_tick_ = now;
+    started_ = true;
+  }
+  next_tick_ += step;
+  for (std::size_t i = 0; i < robots_.size(); ++i) robots_[i]->drive(commands[i].v, commands[i].omega);
+  poll_all(next_tick_);
+  // The step ends at each robot's first odometry sample after the tick,
+  // and the next command goes out right after it: between two reported
+  // poses a robot then ran one command only (a single arc), not the end of
+  // one and the start of the next.
+  std::vector<std::uint64_t> seen(robots_.size());
+  for (std::size_t i = 0; i < robots_.size(); ++i) seen[i] = robots_[i]->motor_samples();
+  const auto give_up = next_tick_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(dt));
+  auto fresh = [&] {
+    for (std::size_t i = 0; i < robots_.size(); ++i)
+      if (robots_[i]->motor_samples() == seen[i]) return false;
+    return true;
+  };
+  while (!fresh() && Clock::now() < give_up) poll_all(Clock::now());
+  check_links();
+  for (std::size_t i = 0; i < robots_.size(); ++i) poses[i] = robots_[i]->pose();
+}
+
+void X80Plant::stop() noexcept {
+  for (auto& r : robots_) r->stop();
+}
+
+}  // namespace formation::hardware

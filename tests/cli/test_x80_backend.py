@@ -1,0 +1,213 @@
+#!/usr/bin/env python3
+"""`formation run --backend x80` against `formation x80-emulator` on
+loopback: a scenario reaches its goal in real time, also over a link that
+loses 10 % of its datagrams; a formation of three emulated X80s runs; a
+controller killed outright leaves every robot stopped within one watchdog
+period; Ctrl-C stops them at once; a robot that falls silent stops the run;
+bad mappings are refused. Every run passes ../shared/tools/check_run.py.
+
+usage: test_x80_backend.py FORMATION_BINARY SOURCE_DIR
+"""
+import json
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+
+BINARY = None
+SOURCE = None
+
+
+def scenario(name):
+    return os.path.join(SOURCE, "tests", "scenarios", "hardware", name)
+
+
+class Emulator:
+    def __init__(self, scn, *args):
+        self.proc = subprocess.Popen([BINARY, "x80-emulator", "--listen", "127.0.0.1:0", "--scenario", scn, *args],
+                                     stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        self.robots = []
+        while True:
+            line = self.proc.stdout.readline()
+            if not line:
+                raise AssertionError("the emulator ended: " + self.proc.stderr.read())
+            if "serving" in line:
+                break
+            name, url = line.split(": ", 1)[1].strip().split(" on udp://")
+            self.robots.append(f"{name}={url}")
+
+    def args(self):
+        return [a for r in self.robots for a in ("--robot", r)]
+
+    def finish(self):
+        """Stops it; each robot's final line: wheels, watchdog stops."""
+        if self.proc.poll() is None:
+            self.proc.send_signal(signal.SIGINT)
+        out, err = self.proc.communicate(timeout=10)
+        stats = {}
+        for line in out.splitlines():
+            if " frames " in line:
+                words = line.split()
+                stats[words[1]] = {
+                    "wheels": (float(words[words.index("wheels") + 1]), float(words[words.index("wheels") + 2])),
+                    "watchdog": int(words[words.index("stops") + 1]),
+                    "x": float(words[words.index("pose") + 1]),
+                }
+        return self.proc.returncode, stats, err
+
+
+def metrics(out):
+    with open(os.path.join(out, "metrics.json")) as f:
+        return json.load(f)
+
+
+def check(scn, out):
+    r = subprocess.run([sys.executable, os.path.join(SOURCE, "..", "shared", "tools", "check_run.py"), scn, out],
+                       capture_output=True, text=True)
+    return r.returncode, r.stdout + r.stderr
+
+
+class BackendTest(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def run_backend(self, scn, emu, *extra, timeout=120):
+        out = os.path.join(self.tmp.name, "run")
+        r = subprocess.run([BINARY, "run", scn, "--backend", "x80", *emu.args(), "--out", out, "--quiet", *extra],
+                           capture_output=True, text=True, timeout=timeout)
+        return r, out
+
+    def reaches_goal(self, *faults):
+        scn = scenario("x80-goal.yaml")
+        emu = Emulator(scn, *faults)
+        try:
+            r, out = self.run_backend(scn, emu)
+        finally:
+            code, stats, err = emu.finish()
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(code, 0, err)
+        m = metrics(out)
+        self.assertEqual(m["stop_reason"], "all_arrived")
+        self.assertEqual(m["obstacle_collisions"], 0)
+        rc, text = check(scn, out)
+        self.assertEqual(rc, 0, text)
+        # Where the emulator put the robot is where odometry said it was.
+        with open(os.path.join(out, "trajectory.csv")) as f:
+            last = f.read().strip().splitlines()[-1].split(",")
+        self.assertAlmostEqual(float(last[2]), stats["solo"]["x"], delta=0.02)
+        self.assertEqual(stats["solo"]["wheels"], (0.0, 0.0), "stopped at the end")
+        return m
+
+    def test_reaches_its_goal_through_the_emulator(self):
+        m = self.reaches_goal()
+        self.assertLess(abs(m["robots"][0]["arrival_time"] - m["wall_time"]), 2.0, "in real time")
+
+    def test_reaches_its_goal_with_ten_percent_packet_loss(self):
+        self.reaches_goal("--loss", "0.1", "--fault-seed", "5")
+
+    def test_a_platoon_of_three_emulated_x80s(self):
+        scn = scenario("x80-platoon.yaml")
+        emu = Emulator(scn)
+        try:
+            r, out = self.run_backend(scn, emu)
+        finally:
+            code, stats, err = emu.finish()
+        self.assertEqual(r.returncode, 0, r.stderr)
+        m = metrics(out)
+        self.assertEqual(m["stop_reason"], "leader_arrived")
+        self.assertEqual(m["robot_collisions"], 0)
+        rc, text = check(scn, out)
+        self.assertEqual(rc, 0, text)
+        self.assertEqual(len(stats), 3)
+        for name, s in stats.items():
+            self.assertEqual(s["wheels"], (0.0, 0.0), name)
+            self.assertGreater(s["x"], -1.9, f"{name} moved up behind the leader")
+
+    def test_killing_the_controller_leaves_every_robot_stopped_within_a_watchdog_period(self):
+        scn = scenario("x80-platoon.yaml")
+        emu = Emulator(scn, "--watchdog", "0.5")
+        try:
+            run = subprocess.Popen([BINARY, "run", scn, "--backend", "x80", *emu.args(), "--out",
+                                    os.path.join(self.tmp.name, "killed"), "--quiet"])
+            time.sleep(2.5)
+            self.assertIsNone(run.poll(), "still running when killed")
+            run.kill()
+            run.wait()
+            time.sleep(0.5 + 0.2)
+        finally:
+            code, stats, err = emu.finish()
+        self.assertEqual(code, 0, err)
+        for name, s in stats.items():
+            self.assertEqual(s["wheels"], (0.0, 0.0), name)
+            self.assertEqual(s["watchdog"], 1, f"{name}: stopped by its watchdog")
+
+    def test_ctrl_c_stops_every_robot_at_once(self):
+        scn = scenario("x80-platoon.yaml")
+        emu = Emulator(scn, "--watchdog", "2")
+        out = os.path.join(self.tmp.name, "interrupted")
+        try:
+            run = subprocess.Popen([BINARY, "run", scn, "--backend", "x80", *emu.args(), "--out", out, "--quiet"],
+                                   stderr=subprocess.PIPE, text=True)
+            time.sleep(2.5)
+            run.send_signal(signal.SIGINT)
+            _, err_run = run.communicate(timeout=10)
+        finally:
+            code, stats, err = emu.finish()
+        self.assertEqual(run.returncode, 130, err_run)
+        self.assertIn("interrupted", err_run)
+        for name, s in stats.items():
+            self.assertEqual(s["wheels"], (0.0, 0.0), name)
+            self.assertEqual(s["watchdog"], 0, f"{name}: stopped by the driver, not the watchdog")
+        m = metrics(out)
+        self.assertEqual(m["stop_reason"], "interrupted")
+        rc, text = check(scn, out)
+        self.assertEqual(rc, 0, text)
+
+    def test_a_robot_that_falls_silent_ends_the_run(self):
+        scn = scenario("x80-goal.yaml")
+        emu = Emulator(scn)
+        out = os.path.join(self.tmp.name, "lost")
+        run = subprocess.Popen([BINARY, "run", scn, "--backend", "x80", *emu.args(), "--out", out, "--quiet",
+                                "--link-timeout", "0.3"], stderr=subprocess.PIPE, text=True)
+        time.sleep(2.0)
+        emu.proc.send_signal(signal.SIGSTOP)  # the robot goes dark
+        try:
+            _, err_run = run.communicate(timeout=20)
+        finally:
+            emu.proc.send_signal(signal.SIGCONT)
+            emu.finish()
+        self.assertEqual(run.returncode, 3, err_run)
+        self.assertIn("no feedback", err_run)
+        m = metrics(out)
+        self.assertEqual(m["stop_reason"], "link_lost")
+
+    def test_refuses_bad_mappings_and_silent_robots(self):
+        scn = scenario("x80-platoon.yaml")
+        cases = [
+            (["--backend", "x80", "--robot", "leader=127.0.0.1:9"], 2, "no --robot NAME=ADDRESS for follower1"),
+            (["--backend", "x80", "--robot", "nobody=127.0.0.1:9"], 2, "no robot 'nobody'"),
+            (["--robot", "leader=127.0.0.1:9"], 2, "needs --backend x80"),
+            (["--backend", "x80", "--robot", "leader=127.0.0.1:0"], 2, "bad port"),
+        ]
+        for args, want, text in cases:
+            r = subprocess.run([BINARY, "run", scn, *args, "--out", self.tmp.name, "--quiet"], capture_output=True,
+                               text=True, timeout=30)
+            self.assertEqual(r.returncode, want, (args, r.stderr))
+            self.assertIn(text, r.stderr, args)
+        # Nothing answers on the discard port: no feedback, exit 3, named.
+        silent = ["--robot", "solo=127.0.0.1:9", "--ready-timeout", "0.5"]
+        r = subprocess.run([BINARY, "run", scenario("x80-goal.yaml"), "--backend", "x80", *silent, "--out",
+                            self.tmp.name, "--quiet"], capture_output=True, text=True, timeout=30)
+        self.assertEqual(r.returncode, 3, r.stderr)
+        self.assertIn("solo (udp://127.0.0.1:9)", r.stderr)
+
+
+if __name__ == "__main__":
+    BINARY, SOURCE = sys.argv[1], os.path.abspath(sys.argv[2])
+    unittest.main(argv=[sys.argv[0]])

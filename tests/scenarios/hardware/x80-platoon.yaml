@@ -1,0 +1,20 @@
+# Three X80s in a platoon behind a leader driving straight: the hardware
+# backend's end-to-end test of a formation through three emulators.
+name: hardware/x80-platoon
+seed: 1
+sim: {dt: 0.1, max_time: 20, stop: leader_arrived}
+world:
+  bounds: {min: [-4, -2], max: [4, 2]}
+robots:
+  - name: leader
+    pose: [0, 0, 0]
+    goal: {position: [1.8, 0], tolerance: 0.15}
+  - {name: follower1, pose: [-0.9, 0.2, 0]}
+  - {name: follower2, pose: [-1.8, -0.2, 0]}
+controller:
+  type: leader_follower
+formation:
+  shape: platoon
+  spacing: 0.8
+  leader_motion: {v: 0.3, omega_deg: 0}
+  settle_time: 2
