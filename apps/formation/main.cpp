@@ -636,6 +636,8 @@ int main(int argc, char** argv) {
 
   formation::app::EmulatorOptions emulator_opt;
   auto* emulator_cmd = formation::app::add_emulator_command(app, emulator_opt);
+  formation::app::TeleopCliOptions teleop_opt;
+  auto* teleop_cmd = formation::app::add_teleop_command(app, teleop_opt);
 
   try {
     app.parse(argc, argv);
@@ -652,6 +654,7 @@ int main(int argc, char** argv) {
     if (*bench_cmd) return bench_command(bench);
     if (*new_cmd) return new_command(new_opt);
     if (*emulator_cmd) return formation::app::emulator_command(emulator_opt);
+    if (*teleop_cmd) return formation::app::teleop_command(teleop_opt);
   } catch (const ScenarioError& e) {
     for (const auto& d : e.diagnostics()) fmt::print(stderr, "{}\n", formation::scenario::format(d));
     return kExitBadInput;

@@ -2,9 +2,19 @@
 
 #include <fmt/format.h>
 
-#include <algorithm>
+#include <fcntl.h>
+#include <poll.h>
+#include <termios.h>
+#include <unistd.h>
 
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+
+#include "formation/geometry/angle.hpp"
 #include "formation/hardware/x80_plant.hpp"
+#include "formation/hardware/x80_robot.hpp"
 #include "formation/scenario/scenario.hpp"
 #include "formation/stop_on_signal.hpp"
 #include "formation/usage_error.hpp"
@@ -12,6 +22,29 @@
 namespace formation::app {
 
 namespace {
+
+// The terminal in raw mode (no line buffering, no echo) while in scope.
+class RawTerminal {
+ public:
+  explicit RawTerminal(int fd) : fd_(fd) {
+    if (!::isatty(fd_) || ::tcgetattr(fd_, &saved_) != 0) return;
+    termios raw = saved_;
+    raw.c_lflag &= static_cast<tcflag_t>(~(ICANON | ECHO));
+    raw.c_cc[VMIN] = 0;
+    raw.c_cc[VTIME] = 0;
+    active_ = ::tcsetattr(fd_, TCSANOW, &raw) == 0;
+  }
+  ~RawTerminal() {
+    if (active_) ::tcsetattr(fd_, TCSANOW, &saved_);
+  }
+  RawTerminal(const RawTerminal&) = delete;
+  RawTerminal& operator=(const RawTerminal&) = delete;
+
+ private:
+  int fd_;
+  termios saved_{};
+  bool active_ = false;
+};
 
 void check_probability(double p, const char* what) {
   if (!(p >= 0.0 && p <= 1.0)) throw UsageError{fmt::format("--{} must be a probability in [0, 1] (got {})", what, p)};
@@ -66,6 +99,121 @@ std::unique_ptr<sim::Plant> make_plant(const scenario::Scenario& scn, const Back
   link.infrared_filter = o.infrared_filter;
   return std::make_unique<hardware::X80Plant>(
       robots, link, std::chrono::milliseconds(static_cast<long>(o.ready_timeout_s * 1000.0)));
+}
+
+CLI::App* add_teleop_command(CLI::App& app, TeleopCliOptions& o) {
+  auto* cmd = app.add_subcommand("teleop", "drive an X80 by joystick (hold the dead-man button) or keyboard");
+  cmd->add_option("--robot", o.robot, "NAME=HOST:PORT, HOST:PORT or /dev/DEVICE of the robot")->required();
+  cmd->add_option("--joystick", o.joystick, "a Linux joystick device, /dev/input/js0 (default: the keyboard: w a s d, space, q)");
+  cmd->add_option("--deadman", o.teleop.deadman_button, "the joystick button to hold for the robot to move")
+      ->check(CLI::Range(0, 255));
+  cmd->add_option("--speed-axis", o.teleop.speed_axis, "joystick axis of the speed (forward reads negative)")
+      ->check(CLI::Range(0, 255));
+  cmd->add_option("--turn-axis", o.teleop.turn_axis, "joystick axis of the turn")->check(CLI::Range(0, 255));
+  cmd->add_option("--max-speed", o.teleop.max_speed_mps, "speed at full stick [m/s]")->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--max-turn", o.teleop.max_turn_radps, "turn rate at full stick [rad/s]")->check(CLI::Range(0.0, 6.0));
+  cmd->add_option("--key-timeout", o.teleop.key_timeout_s, "keyboard: stop this long after the last key [s]")
+      ->check(CLI::Range(0.05, 10.0));
+  cmd->add_option("--rate", o.rate_hz, "commands per second")->check(CLI::Range(1.0, 100.0));
+  cmd->add_option("--ready-timeout", o.ready_timeout_s, "how long to wait for the robot to report [s]")
+      ->check(CLI::Range(0.1, 600.0));
+  cmd->add_flag("--quiet", o.quiet, "print only errors");
+  return cmd;
+}
+
+int teleop_command(const TeleopCliOptions& o) {
+  const std::size_t eq = o.robot.find('=');
+  const std::string text = eq == std::string::npos ? o.robot : o.robot.substr(eq + 1);
+  std::string why;
+  const auto address = hardware::parse_link_address(text, &why);
+  if (!address) throw UsageError{fmt::format("--robot {}: {}", o.robot, why)};
+
+  // The input first: a joystick FIFO's open waits for its writer.
+  hardware::FileDescriptor input;
+  if (o.joystick) {
+    input = hardware::FileDescriptor(::open(o.joystick->c_str(), O_RDONLY | O_CLOEXEC));
+    if (!input.valid())
+      throw UsageError{fmt::format("--joystick {}: cannot open: {}", *o.joystick, std::strerror(errno))};
+    ::fcntl(input.get(), F_SETFL, ::fcntl(input.get(), F_GETFL) | O_NONBLOCK);
+  }
+  const int in_fd = o.joystick ? input.get() : STDIN_FILENO;
+  const RawTerminal raw(STDIN_FILENO);
+  StopOnSignal stop;
+
+  hardware::X80Robot robot(hardware::open_link(*address), {{0.0, 0.0}, 0.0});
+  const auto start = std::chrono::steady_clock::now();
+  auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  robot.start();
+  while (!robot.ready() && seconds() < o.ready_timeout_s && !stop.flag()) robot.poll(std::chrono::milliseconds(20));
+  if (!robot.ready())
+    throw hardware::LinkError(fmt::format("no feedback within {} s from {}", o.ready_timeout_s, robot.describe()));
+  if (!o.quiet) {
+    fmt::print("teleop: {} ready; {}\n", robot.describe(),
+               o.joystick ? fmt::format("hold button {} to move", o.teleop.deadman_button)
+                          : std::string("w a s d to move, space to stop, q to quit"));
+    std::fflush(stdout);
+  }
+
+  hardware::JoystickTeleop joystick(o.teleop);
+  hardware::KeyboardTeleop keyboard(o.teleop);
+  std::vector<std::uint8_t> pending;  // a joystick event read in part
+  const double period = 1.0 / o.rate_hz;
+  double next_tick = seconds();
+  double next_status = seconds() + 1.0;
+  bool ended = false;
+  std::string why_ended = "stopped";
+  while (!stop.flag() && !ended) {
+    const double wait = std::max(0.0, next_tick - seconds());
+    pollfd p{in_fd, POLLIN, 0};
+    const int ready = ::poll(&p, 1, static_cast<int>(wait * 1000.0));
+    if (ready > 0) {
+      std::array<std::uint8_t, 256> buf{};
+      const ssize_t n = ::read(in_fd, buf.data(), buf.size());
+      if (n == 0 || (n < 0 && errno != EAGAIN && errno != EINTR)) {
+        // The device went away or the FIFO's writer closed: input stopped.
+        ended = true;
+        why_ended = "input ended";
+      }
+      for (ssize_t k = 0; k < n; ++k) {
+        const std::uint8_t byte = buf[static_cast<std::size_t>(k)];
+        if (o.joystick) {
+          pending.push_back(byte);
+          if (pending.size() == hardware::kJoystickEventBytes) {
+            joystick.feed(hardware::decode_joystick_event(
+                std::span<const std::uint8_t, hardware::kJoystickEventBytes>(pending.data(), pending.size())));
+            pending.clear();
+          }
+        } else if (byte == 'q') {
+          ended = true;
+          why_ended = "quit";
+        } else {
+          keyboard.key(static_cast<char>(byte), seconds());
+        }
+      }
+    }
+    if (seconds() < next_tick) continue;
+    next_tick += period;
+    if (next_tick < seconds()) next_tick = seconds() + period;
+    const robot::Twist cmd = ended ? robot::Twist{} : o.joystick ? joystick.command() : keyboard.command(seconds());
+    robot.drive(cmd.v, cmd.omega);
+    robot.poll(std::chrono::milliseconds(0));
+    if (robot.lost()) {
+      robot.stop();
+      throw hardware::LinkError(fmt::format("{}: no feedback for {:.2f} s; robot stopped", robot.describe(),
+                                            robot.silence_s()));
+    }
+    if (!o.quiet && seconds() >= next_status) {
+      const auto& pose = robot.pose();
+      fmt::print("teleop: v {:+.2f} m/s omega {:+.2f} rad/s{} odometry ({:.2f}, {:.2f}, {:.0f} deg)\n", cmd.v,
+                 cmd.omega, o.joystick && !joystick.deadman() ? " (dead-man released)" : "", pose.position.x,
+                 pose.position.y, geometry::rad_to_deg(pose.theta));
+      std::fflush(stdout);
+      next_status += 1.0;
+    }
+  }
+  robot.stop();
+  if (!o.quiet) fmt::print("teleop: {}; robot stopped\n", stop.flag() ? "interrupted" : why_ended);
+  return 0;
 }
 
 CLI::App* add_emulator_command(CLI::App& app, EmulatorOptions& o) {

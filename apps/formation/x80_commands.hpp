@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "formation/hardware/teleop.hpp"
 #include "formation/hardware/x80_emulator.hpp"
 #include "formation/scenario/scenario.hpp"
 #include "formation/sim/plant.hpp"
@@ -39,6 +40,22 @@ void add_backend_options(CLI::App* run, BackendOptions& options);
 /// The X80s a run drives (connected, set up, reporting), or null for the
 /// simulator. Throws UsageError for a bad mapping, LinkError for a link.
 std::unique_ptr<sim::Plant> make_plant(const scenario::Scenario& scn, const BackendOptions& options);
+
+struct TeleopCliOptions {
+  std::string robot;                    // NAME=ADDRESS or ADDRESS
+  std::optional<std::string> joystick;  // a /dev/input/js* device (or a FIFO); else the keyboard
+  hardware::TeleopOptions teleop;
+  double rate_hz = 10.0;
+  double ready_timeout_s = 5.0;
+  bool quiet = false;
+};
+
+/// Adds `teleop` and its options to the app.
+CLI::App* add_teleop_command(CLI::App& app, TeleopCliOptions& options);
+/// Drives the robot by hand until Ctrl-C, q, or the input ends; the robot
+/// stops whenever the dead-man is released or input stops. 0 then; 3 when
+/// the link fails.
+int teleop_command(const TeleopCliOptions& options);
 
 /// Adds `x80-emulator` and its options to the app.
 CLI::App* add_emulator_command(CLI::App& app, EmulatorOptions& options);

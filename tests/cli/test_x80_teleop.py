@@ -1,0 +1,120 @@
+#!/usr/bin/env python3
+"""`formation teleop` against `formation x80-emulator`: a joystick stood in
+for by a FIFO (Linux joystick events, 8 bytes each) moves the robot while
+the dead-man button is held and stops it when the button is released or
+the input ends; keys through stdin move it while they keep coming.
+
+usage: test_x80_teleop.py FORMATION_BINARY SOURCE_DIR
+"""
+import os
+import signal
+import struct
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+
+BINARY = None
+BUTTON, AXIS, INIT = 0x01, 0x02, 0x80
+
+
+def js_event(value, kind, number, t_ms=0):
+    return struct.pack("<IhBB", t_ms, value, kind, number)
+
+
+class Emulator:
+    def __init__(self):
+        self.proc = subprocess.Popen([BINARY, "x80-emulator", "--listen", "127.0.0.1:0"], stdout=subprocess.PIPE,
+                                     stderr=subprocess.PIPE, text=True)
+        line = self.proc.stdout.readline()
+        self.address = line.strip().split(" on udp://")[1]
+        self.proc.stdout.readline()  # serving
+
+    def finish(self):
+        self.proc.send_signal(signal.SIGINT)
+        out, err = self.proc.communicate(timeout=10)
+        words = [l for l in out.splitlines() if " frames " in l][0].split()
+        return {
+            "wheels": (float(words[words.index("wheels") + 1]), float(words[words.index("wheels") + 2])),
+            "watchdog": int(words[words.index("stops") + 1]),
+            "x": float(words[words.index("pose") + 1]),
+            "theta": float(words[words.index("pose") + 3]),
+        }
+
+
+class TeleopTest(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.fifo = os.path.join(self.tmp.name, "js0")
+        os.mkfifo(self.fifo)
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def start_joystick(self, emu):
+        teleop = subprocess.Popen([BINARY, "teleop", "--robot", "x80=" + emu.address, "--joystick", self.fifo,
+                                   "--max-speed", "0.3"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        js = open(self.fifo, "wb", buffering=0)
+        # The state on opening, as the kernel sends it: button up, stick centred.
+        js.write(js_event(0, BUTTON | INIT, 0) + js_event(0, AXIS | INIT, 0) + js_event(0, AXIS | INIT, 1))
+        self.assertIn("ready", teleop.stdout.readline())
+        return teleop, js
+
+    def test_the_dead_man_button_moves_and_stops_the_robot(self):
+        emu = Emulator()
+        teleop, js = self.start_joystick(emu)
+        # Full stick forward without the dead-man: nothing.
+        js.write(js_event(-32767, AXIS, 1))
+        time.sleep(0.6)
+        # Held: it goes.
+        js.write(js_event(1, BUTTON, 0))
+        time.sleep(1.2)
+        # Released, the stick still forward: it stops; the host stays alive.
+        js.write(js_event(0, BUTTON, 0))
+        time.sleep(0.5)
+        s = emu.finish()
+        js.close()
+        teleop.communicate(timeout=10)
+        self.assertEqual(s["wheels"], (0.0, 0.0))
+        self.assertEqual(s["watchdog"], 0, "stopped by the dead-man, not the watchdog")
+        self.assertTrue(0.15 < s["x"] < 0.5, f"moved {s['x']} m in about 1.2 s at 0.3 m/s")
+
+    def test_input_that_ends_stops_the_robot(self):
+        emu = Emulator()
+        teleop, js = self.start_joystick(emu)
+        js.write(js_event(1, BUTTON, 0) + js_event(-32767, AXIS, 0))  # dead-man held, full left
+        time.sleep(1.0)
+        js.close()  # the joystick is unplugged
+        out, _ = teleop.communicate(timeout=10)
+        s = emu.finish()
+        self.assertEqual(teleop.returncode, 0)
+        self.assertIn("input ended", out)
+        self.assertEqual(s["wheels"], (0.0, 0.0))
+        self.assertEqual(s["watchdog"], 0)
+        self.assertGreater(s["theta"], 0.3, "it turned left while held")
+
+    def test_keys_move_the_robot_while_they_keep_coming(self):
+        emu = Emulator()
+        teleop = subprocess.Popen([BINARY, "teleop", "--robot", emu.address, "--key-timeout", "0.4"],
+                                  stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+        self.assertIn(b"ready", teleop.stdout.readline())
+        for _ in range(10):
+            teleop.stdin.write(b"w")
+            teleop.stdin.flush()
+            time.sleep(0.1)
+        time.sleep(0.8)  # no key: it stops
+        s = emu.finish()
+        teleop.stdin.write(b"q")
+        teleop.stdin.flush()
+        out, _ = teleop.communicate(timeout=10)
+        self.assertEqual(teleop.returncode, 0)
+        self.assertIn(b"quit", out)
+        self.assertEqual(s["wheels"], (0.0, 0.0))
+        self.assertEqual(s["watchdog"], 0)
+        self.assertGreater(s["x"], 0.15)
+
+
+if __name__ == "__main__":
+    BINARY = sys.argv[1]
+    unittest.main(argv=[sys.argv[0]])
