@@ -56,7 +56,7 @@ formation_layer(scenario DEPS formation::sim yaml-cpp fmt::fmt)
 target_compile_definitions(formation_scenario PRIVATE FORMATION_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/scenarios")
 formation_layer(io DEPS formation::sim nlohmann_json::nlohmann_json fmt::fmt)
 formation_layer(render DEPS formation::sim PkgConfig::CAIRO GIF::GIF)
-formation_layer(hardware DEPS formation::sim)
+formation_layer(hardware DEPS formation::sim fmt::fmt)
 # The replay player (src/render/replay/) embedded in the render library as
 # string literals, regenerated whenever one of its files changes.
 set(replay_player ${CMAKE_SOURCE_DIR}/src/render/replay)

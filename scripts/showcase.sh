@@ -8,7 +8,9 @@
 # very narrow one, and three X80s at their real scale; then chapter-10
 # swarms: the thesis' twenty robots, an antipodal swap through the middle,
 # the swarm round a concave obstacle, 2000 robots generated into a cave
-# (formation new) run on two threads, and a short benchmark.
+# (formation new) run on two threads, and a short benchmark; and a platoon
+# of three X80s driven in real time through the X80 protocol, against the
+# emulator standing in for the robots (docs/hardware.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cli=./build/bin/formation
@@ -26,5 +28,20 @@ mkdir -p out/swarm
 "$cli" new --robots 2000 --world cave --seed 1 --out out/swarm/cave-2000.yaml
 "$cli" run out/swarm/cave-2000.yaml --out out/swarm/cave-2000 --threads 2 --set sim.max_time=60 --replay
 "$cli" bench --world cave --robots 1000 --steps 50 --threads 2
+# Real robots, emulated: any free ports, read back from the emulator.
+mkdir -p out/hardware
+"$cli" x80-emulator --listen 127.0.0.1:0 --scenario hardware/x80-platoon --quiet >out/hardware/emulator.txt &
+emulator=$!
+trap 'kill "$emulator" 2>/dev/null || true' EXIT
+for _ in $(seq 50); do
+  [ "$(grep -c ' on udp://' out/hardware/emulator.txt || true)" -ge 3 ] && break
+  sleep 0.1
+done
+links=()
+while read -r _ name _ url; do links+=(--robot "$name=${url#udp://}"); done < <(grep ' on udp://' out/hardware/emulator.txt)
+"$cli" run hardware/x80-platoon --backend x80 "${links[@]}" --out out/hardware/x80-platoon
+kill -INT "$emulator"
+wait "$emulator" || true
+trap - EXIT
 echo
 echo "Open out/thesis/*/replay.html in a browser; pictures are out/thesis/*/final.png"

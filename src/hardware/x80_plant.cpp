@@ -1,5 +1,7 @@
 #include "formation/hardware/x80_plant.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cassert>
 
@@ -35,7 +37,7 @@ X80Plant::X80Plant(const std::vector<PlantRobot>& robots, const X80RobotOptions&
       silent += (silent.empty() ? "" : ", ") + names_[i] + " (" + robots_[i]->describe() + ")";
     }
     stop();
-    throw LinkError("no feedback within " + std::to_string(ready_timeout.count()) + " ms from " + silent);
+    throw LinkError(fmt::format("no feedback within {:.1f} s from {}", std::chrono::duration<double>(ready_timeout).count(), silent));
   }
 }
 
@@ -53,8 +55,8 @@ void X80Plant::check_links() {
   for (std::size_t i = 0; i < robots_.size(); ++i) {
     if (!robots_[i]->lost()) continue;
     stop();
-    throw LinkError("robot " + names_[i] + " (" + robots_[i]->describe() + "): no feedback for " +
-                    std::to_string(robots_[i]->silence_s()) + " s; every robot stopped");
+    throw LinkError(fmt::format("robot {} ({}): no feedback for {:.2f} s; every robot stopped", names_[i],
+                                robots_[i]->describe(), robots_[i]->silence_s()));
   }
 }
 

@@ -353,14 +353,7 @@ void Simulation::act_by_plant() {
     poses_[id].theta = geometry::wrap_angle(poses_[id].theta);
     // What the robot did, not what it was told (it lags, slips, or missed
     // a message): the arc from its last pose to this one.
-    const Pose2& from = previous_poses_[id];
-    const double turn = geometry::angle_diff(poses_[id].theta, from.theta);
-    const Vec2 moved = poses_[id].position - from.position;
-    const double half = 0.5 * turn;
-    const double sinc = std::abs(half) < 1e-4 ? 1.0 - half * half / 6.0 : std::sin(half) / half;
-    const double along = dot(moved, geometry::unit(from.theta + half));
-    const double arc = std::sqrt(norm2(moved)) / sinc;
-    executed_[id] = {(along < 0.0 ? -arc : arc) / config_.dt_s, turn / config_.dt_s};
+    executed_[id] = robot::arc_between(previous_poses_[id], poses_[id], config_.dt_s);
     // The robots moved themselves: a contact is a footprint, where the plant
     // says it is, overlapping an obstacle or another robot.
     const Circle disc{poses_[id].position, model(id).radius_m};

@@ -22,7 +22,7 @@ SOURCE = None
 
 
 def scenario(name):
-    return os.path.join(SOURCE, "tests", "scenarios", "hardware", name)
+    return os.path.join(SOURCE, "scenarios", "hardware", name)
 
 
 class Emulator:

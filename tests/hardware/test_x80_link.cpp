@@ -1,7 +1,11 @@
 // The host's X80 driver against the emulator over loopback UDP: set-up,
 // feedback, odometry, driving, the watchdog, and a lossy link.
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <poll.h>
+#include <stdlib.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <chrono>
@@ -167,6 +171,73 @@ TEST(X80Link, DrivesThroughTenPercentLossAndSomeCorruption) {
   // The encoders' counts are absolute: a lost packet costs no travel.
   EXPECT_NEAR(robot.pose().position.x, truth.pose.position.x, 0.005);
   EXPECT_GT(truth.link.bad_crc + truth.link.bad_end + truth.link.truncated, 0u);
+}
+
+// A board on the far side of a pseudo-terminal: the serial link's test.
+class PtyBoard {
+ public:
+  explicit PtyBoard(const Pose2& start) : board_(room(), start) {
+    master_ = FileDescriptor(::posix_openpt(O_RDWR | O_NOCTTY | O_CLOEXEC));
+    if (!master_.valid() || ::grantpt(master_.get()) != 0 || ::unlockpt(master_.get()) != 0)
+      throw LinkError("no pseudo-terminal");
+    slave_ = ::ptsname(master_.get());
+    thread_ = std::thread([this] { serve(); });
+  }
+  ~PtyBoard() {
+    stop_ = true;
+    thread_.join();
+  }
+  const std::string& device() const { return slave_; }
+  Pose2 pose() {
+    const std::lock_guard lock(mutex_);
+    return board_.pose();
+  }
+
+ private:
+  void serve() {
+    const auto t0 = std::chrono::steady_clock::now();
+    std::vector<x80::Frame> out;
+    while (!stop_) {
+      pollfd p{master_.get(), POLLIN, 0};
+      if (::poll(&p, 1, 2) > 0) {
+        std::array<std::uint8_t, 512> buf{};
+        const ssize_t n = ::read(master_.get(), buf.data(), buf.size());
+        if (n > 0) decoder_.push(std::span<const std::uint8_t>(buf.data(), static_cast<std::size_t>(n)));
+      }
+      const double now = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const std::lock_guard lock(mutex_);
+      out.clear();
+      while (auto f = decoder_.next()) board_.receive(*f, now, out);
+      board_.advance(now, out);
+      for (const x80::Frame& f : out) {
+        const auto bytes = x80::encode_frame(f);
+        if (::write(master_.get(), bytes.data(), bytes.size()) < 0) return;
+      }
+    }
+  }
+
+  X80Board board_;
+  FileDescriptor master_;
+  std::string slave_;
+  x80::StreamDecoder decoder_;
+  std::mutex mutex_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+TEST(X80Link, DrivesOverASerialLine) {
+  const Pose2 start{{0.0, 0.0}, 0.0};
+  PtyBoard board(start);
+  X80Robot robot(open_serial(board.device()), start);
+  robot.start();
+  ASSERT_TRUE(wait_ready(robot, 2000ms));
+  drive_for(robot, 0.2, 0.0, 600ms);
+  robot.stop();
+  for (int i = 0; i < 20; ++i) robot.poll(10ms);
+  const Pose2 truth = board.pose();
+  EXPECT_GT(truth.position.x, 0.05);
+  EXPECT_NEAR(robot.pose().position.x, truth.position.x, 0.003);
+  EXPECT_EQ(robot.link_stats().bad_crc, 0u);
 }
 
 TEST(LinkAddress, ParsesHostPortsAndDevices) {

@@ -184,5 +184,29 @@ TEST(ClampTwist, ClipsEachComponentOnItsOwn) {
   EXPECT_NEAR(edge.omega, -0.5, kTol);
 }
 
+TEST(ArcBetween, InvertsIntegrateArcForRandomTwists) {
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> v(-1.0, 1.0), w(-3.0, 3.0), c(-5.0, 5.0), a(-3.1, 3.1);
+  for (int i = 0; i < 5000; ++i) {
+    const geometry::Pose2 from{{c(rng), c(rng)}, a(rng)};
+    // Some straight, some on the spot, most both.
+    const Twist t{i % 7 == 0 ? 0.0 : v(rng), i % 5 == 0 ? 0.0 : w(rng)};
+    const double dt = 0.1;
+    const geometry::Pose2 to = integrate_arc(from, t, dt);
+    const Twist back = arc_between(from, to, dt);
+    ASSERT_NEAR(back.v, t.v, 1e-9) << i;
+    ASSERT_NEAR(back.omega, t.omega, 1e-9) << i;
+  }
+}
+
+TEST(ArcBetween, BackwardsWhenTheNewPoseIsBehind) {
+  const Twist t = arc_between({{1.0, 1.0}, 0.0}, {{0.9, 1.0}, 0.0}, 0.5);
+  EXPECT_NEAR(t.v, -0.2, 1e-12);
+  EXPECT_EQ(t.omega, 0.0);
+  const Twist still = arc_between({{1.0, 1.0}, 0.3}, {{1.0, 1.0}, 0.3}, 0.1);
+  EXPECT_EQ(still.v, 0.0);
+  EXPECT_EQ(still.omega, 0.0);
+}
+
 }  // namespace
 }  // namespace formation::robot

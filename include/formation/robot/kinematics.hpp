@@ -18,4 +18,10 @@ Twist clamp_twist(Twist cmd, double v_max, double omega_max);
 /// exactly: a circular arc, or a straight line when omega is (near) zero.
 geometry::Pose2 integrate_arc(const geometry::Pose2& pose, Twist twist, double dt);
 
+/// The constant twist that carries `from` nearest to `to` in dt (> 0): the
+/// arc turning by their heading difference whose chord is the distance
+/// between them, backwards when `to` lies behind. The inverse of
+/// integrate_arc for any pose it can reach.
+Twist arc_between(const geometry::Pose2& from, const geometry::Pose2& to, double dt);
+
 }  // namespace formation::robot

@@ -1,6 +1,8 @@
-# Three X80s in a platoon behind a leader driving straight: the hardware
-# backend's end-to-end test of a formation through three emulators.
+# Three X80s in a platoon behind a leader driving straight, about six
+# seconds: a formation on real robots (or three emulated ones);
+# docs/hardware.md. The hardware backend's end-to-end test runs it.
 name: hardware/x80-platoon
+description: three X80s in a platoon behind a straight-driving leader, for hardware
 seed: 1
 sim: {dt: 0.1, max_time: 20, stop: leader_arrived}
 world:

@@ -1,6 +1,8 @@
-# One X80 to a goal 1.5 m ahead, past a post: the hardware backend's end-to-end
-# test drives it through the emulator in real time (a few seconds).
+# One X80 to a goal 1.5 m ahead, past a post: a first run on a real robot
+# (or the emulator), about ten seconds; docs/hardware.md. The hardware
+# backend's end-to-end test drives it through the emulator.
 name: hardware/x80-goal
+description: one X80 to a goal 1.5 m ahead past a post, for a first run on hardware
 seed: 1
 sim: {dt: 0.1, max_time: 30}
 world:
