@@ -632,66 +632,73 @@ struct CaveRegion {
 
 CaveRegion largest_region(const std::vector<float>& field, int n, float theta) {
   CaveRegion out;
-  std::vector<std::uint8_t> raw(field.size());
-  for (std::size_t k = 0; k < field.size(); ++k) raw[k] = field[k] >= theta ? 1 : 0;
   // One majority round (rock with 5 of its 3 x 3 rock): the noise leaves
   // specks of rock a cell or two wide where the field is near the threshold.
   out.rock.assign(field.size(), 1);
-  for (int row = 1; row + 1 < n; ++row) {
-    for (int col = 1; col + 1 < n; ++col) {
-      int rock = 0;
-      for (int dr = -1; dr <= 1; ++dr) {
-        for (int dc = -1; dc <= 1; ++dc) rock += raw[idx(n, col + dc, row + dr)];
+  {
+    std::vector<std::uint8_t> raw(field.size());
+    for (std::size_t k = 0; k < field.size(); ++k) raw[k] = field[k] >= theta ? 1 : 0;
+    for (int row = 1; row + 1 < n; ++row) {
+      for (int col = 1; col + 1 < n; ++col) {
+        int rock = 0;
+        for (int dr = -1; dr <= 1; ++dr) {
+          for (int dc = -1; dc <= 1; ++dc) rock += raw[idx(n, col + dc, row + dr)];
+        }
+        out.rock[idx(n, col, row)] = rock >= 5 ? 1 : 0;
       }
-      out.rock[idx(n, col, row)] = rock >= 5 ? 1 : 0;
     }
   }
   const std::vector<std::uint8_t> centre = centre_cells(n, out.rock);
-  std::vector<std::int32_t> label(field.size(), -1);
+  // Which flood last reached each cell: a byte a cell, not a label, so a
+  // cave of 100,000 robots' floor costs a few bytes a cell at its peak.
+  constexpr std::uint8_t kUnseen = 0, kFound = 1, kBest = 2, kOrdered = 3;
+  std::vector<std::uint8_t> seen(field.size(), kUnseen);
   std::vector<std::int32_t>& queue = out.order;
   queue.reserve(field.size() / 2);
-  auto flood = [&](std::size_t seed_cell, std::int32_t l) {
+  auto flood = [&](std::size_t seed_cell, std::uint8_t mark) {
     // Breadth first, so `queue` ends up in order of steps from the seed.
     queue.clear();
     queue.push_back(static_cast<std::int32_t>(seed_cell));
-    label[seed_cell] = l;
+    seen[seed_cell] = mark;
     for (std::size_t head = 0; head < queue.size(); ++head) {
       const int col = queue[head] % n, row = queue[head] / n;
       for (int dr = -1; dr <= 1; ++dr) {
         for (int dc = -1; dc <= 1; ++dc) {
           const std::size_t k = idx(n, col + dc, row + dr);  // centre cells are never on the edge
-          if (centre[k] && label[k] != l) {
-            label[k] = l;
+          if (centre[k] && seen[k] != mark) {
+            seen[k] = mark;
             queue.push_back(static_cast<std::int32_t>(k));
           }
         }
       }
     }
   };
-  std::int32_t best_label = -1, labels = 0;
+  std::size_t best_seed = field.size();
   std::size_t best_size = 0;
   for (std::size_t k = 0; k < field.size(); ++k) {
-    if (!centre[k] || label[k] >= 0) continue;
-    flood(k, labels);
+    if (!centre[k] || seen[k] != kUnseen) continue;
+    flood(k, kFound);
     if (queue.size() > best_size) {
       best_size = queue.size();
-      best_label = labels;
+      best_seed = k;
     }
-    ++labels;
   }
   queue.clear();
-  if (best_label < 0) return out;
+  if (best_seed == field.size()) return out;
+  // The region's cell nearest the middle (the lowest index among equals).
+  flood(best_seed, kBest);
   std::size_t root = 0;
   double root_d = std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k < field.size(); ++k) {
-    if (label[k] != best_label) continue;
+  for (const std::int32_t cell : queue) {
+    const auto k = static_cast<std::size_t>(cell);
     const double dc = static_cast<double>(k % n) - 0.5 * n, dr = static_cast<double>(k / n) - 0.5 * n;
-    if (dc * dc + dr * dr < root_d) {
-      root_d = dc * dc + dr * dr;
+    const double d = dc * dc + dr * dr;
+    if (d < root_d || (d == root_d && k < root)) {
+      root_d = d;
       root = k;
     }
   }
-  flood(root, labels);  // a fresh label: the same region, now in breadth-first order
+  flood(root, kOrdered);  // the same region, now in breadth-first order from the root
   std::vector<std::uint8_t> covered(field.size(), 0);
   for (const std::int32_t k : queue) {
     const int col = k % n, row = k / n;
@@ -722,6 +729,7 @@ std::size_t make_cave(int n, std::size_t target_cells, sensing::NoiseStream& rng
   float theta = aim(static_cast<double>(target_cells) * kCaveHeadroom);
   CaveRegion region;
   for (int round = 0; round < kCaveThresholdRounds; ++round) {
+    region = CaveRegion{};  // freed before the next is built: one region at a time
     region = largest_region(field, n, theta);
     if (region.free_cells >= target_cells || region.free_cells == 0) break;
     // Ask the threshold for as much more as was lost to pockets and slivers.
