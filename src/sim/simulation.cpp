@@ -330,19 +330,24 @@ void Simulation::act() {
     } else {
       executed_[id] = cmd;
     }
-    RobotMetrics& m = metrics_.robots[id];
-    if (hit_obstacle && !obstacle_contact_[id]) {
-      ++m.obstacle_collisions;
-      ++metrics_.obstacle_collisions;
-    }
-    if (hit_robot && !robot_contact_[id]) {
-      ++m.robot_collisions;
-      ++metrics_.robot_collisions;
-    }
-    obstacle_contact_[id] = hit_obstacle;
-    robot_contact_[id] = hit_robot;
+    count_contacts(id, hit_obstacle, hit_robot);
     poses_[id] = to;
   }
+}
+
+void Simulation::count_contacts(std::size_t id, bool hit_obstacle, bool hit_robot) {
+  // An event when a contact begins, not every step it lasts.
+  RobotMetrics& m = metrics_.robots[id];
+  if (hit_obstacle && !obstacle_contact_[id]) {
+    ++m.obstacle_collisions;
+    ++metrics_.obstacle_collisions;
+  }
+  if (hit_robot && !robot_contact_[id]) {
+    ++m.robot_collisions;
+    ++metrics_.robot_collisions;
+  }
+  obstacle_contact_[id] = hit_obstacle;
+  robot_contact_[id] = hit_robot;
 }
 
 void Simulation::act_by_plant() {
@@ -365,17 +370,7 @@ void Simulation::act_by_plant() {
       const double reach = disc.radius + model(other).radius_m;
       hit_robot = norm2(poses_[other].position - disc.center) < reach * reach;
     }
-    RobotMetrics& m = metrics_.robots[id];
-    if (hit_obstacle && !obstacle_contact_[id]) {
-      ++m.obstacle_collisions;
-      ++metrics_.obstacle_collisions;
-    }
-    if (hit_robot && !robot_contact_[id]) {
-      ++m.robot_collisions;
-      ++metrics_.robot_collisions;
-    }
-    obstacle_contact_[id] = hit_obstacle;
-    robot_contact_[id] = hit_robot;
+    count_contacts(id, hit_obstacle, hit_robot);
   }
 }
 

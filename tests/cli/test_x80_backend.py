@@ -17,6 +17,9 @@ import tempfile
 import time
 import unittest
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from x80_emulator_process import EmulatorProcess  # noqa: E402
+
 BINARY = None
 SOURCE = None
 
@@ -25,38 +28,8 @@ def scenario(name):
     return os.path.join(SOURCE, "scenarios", "hardware", name)
 
 
-class Emulator:
-    def __init__(self, scn, *args):
-        self.proc = subprocess.Popen([BINARY, "x80-emulator", "--listen", "127.0.0.1:0", "--scenario", scn, *args],
-                                     stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        self.robots = []
-        while True:
-            line = self.proc.stdout.readline()
-            if not line:
-                raise AssertionError("the emulator ended: " + self.proc.stderr.read())
-            if "serving" in line:
-                break
-            name, url = line.split(": ", 1)[1].strip().split(" on udp://")
-            self.robots.append(f"{name}={url}")
-
-    def args(self):
-        return [a for r in self.robots for a in ("--robot", r)]
-
-    def finish(self):
-        """Stops it; each robot's final line: wheels, watchdog stops."""
-        if self.proc.poll() is None:
-            self.proc.send_signal(signal.SIGINT)
-        out, err = self.proc.communicate(timeout=10)
-        stats = {}
-        for line in out.splitlines():
-            if " frames " in line:
-                words = line.split()
-                stats[words[1]] = {
-                    "wheels": (float(words[words.index("wheels") + 1]), float(words[words.index("wheels") + 2])),
-                    "watchdog": int(words[words.index("stops") + 1]),
-                    "x": float(words[words.index("pose") + 1]),
-                }
-        return self.proc.returncode, stats, err
+def Emulator(scn, *args):
+    return EmulatorProcess(BINARY, "--scenario", scn, *args)
 
 
 def metrics(out):
@@ -79,7 +52,7 @@ class BackendTest(unittest.TestCase):
 
     def run_backend(self, scn, emu, *extra, timeout=120):
         out = os.path.join(self.tmp.name, "run")
-        r = subprocess.run([BINARY, "run", scn, "--backend", "x80", *emu.args(), "--out", out, "--quiet", *extra],
+        r = subprocess.run([BINARY, "run", scn, "--backend", "x80", *emu.robot_args(), "--out", out, "--quiet", *extra],
                            capture_output=True, text=True, timeout=timeout)
         return r, out
 
@@ -89,7 +62,7 @@ class BackendTest(unittest.TestCase):
         try:
             r, out = self.run_backend(scn, emu)
         finally:
-            code, stats, err = emu.finish()
+            code, stats, _, err = emu.finish()
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertEqual(code, 0, err)
         m = metrics(out)
@@ -117,7 +90,7 @@ class BackendTest(unittest.TestCase):
         try:
             r, out = self.run_backend(scn, emu)
         finally:
-            code, stats, err = emu.finish()
+            code, stats, _, err = emu.finish()
         self.assertEqual(r.returncode, 0, r.stderr)
         m = metrics(out)
         self.assertEqual(m["stop_reason"], "leader_arrived")
@@ -133,7 +106,7 @@ class BackendTest(unittest.TestCase):
         scn = scenario("x80-platoon.yaml")
         emu = Emulator(scn, "--watchdog", "0.5")
         try:
-            run = subprocess.Popen([BINARY, "run", scn, "--backend", "x80", *emu.args(), "--out",
+            run = subprocess.Popen([BINARY, "run", scn, "--backend", "x80", *emu.robot_args(), "--out",
                                     os.path.join(self.tmp.name, "killed"), "--quiet"])
             time.sleep(2.5)
             self.assertIsNone(run.poll(), "still running when killed")
@@ -141,7 +114,7 @@ class BackendTest(unittest.TestCase):
             run.wait()
             time.sleep(0.5 + 0.2)
         finally:
-            code, stats, err = emu.finish()
+            code, stats, _, err = emu.finish()
         self.assertEqual(code, 0, err)
         for name, s in stats.items():
             self.assertEqual(s["wheels"], (0.0, 0.0), name)
@@ -152,13 +125,13 @@ class BackendTest(unittest.TestCase):
         emu = Emulator(scn, "--watchdog", "2")
         out = os.path.join(self.tmp.name, "interrupted")
         try:
-            run = subprocess.Popen([BINARY, "run", scn, "--backend", "x80", *emu.args(), "--out", out, "--quiet"],
+            run = subprocess.Popen([BINARY, "run", scn, "--backend", "x80", *emu.robot_args(), "--out", out, "--quiet"],
                                    stderr=subprocess.PIPE, text=True)
             time.sleep(2.5)
             run.send_signal(signal.SIGINT)
             _, err_run = run.communicate(timeout=10)
         finally:
-            code, stats, err = emu.finish()
+            code, stats, _, err = emu.finish()
         self.assertEqual(run.returncode, 130, err_run)
         self.assertIn("interrupted", err_run)
         for name, s in stats.items():
@@ -173,7 +146,7 @@ class BackendTest(unittest.TestCase):
         scn = scenario("x80-goal.yaml")
         emu = Emulator(scn)
         out = os.path.join(self.tmp.name, "lost")
-        run = subprocess.Popen([BINARY, "run", scn, "--backend", "x80", *emu.args(), "--out", out, "--quiet",
+        run = subprocess.Popen([BINARY, "run", scn, "--backend", "x80", *emu.robot_args(), "--out", out, "--quiet",
                                 "--link-timeout", "0.3"], stderr=subprocess.PIPE, text=True)
         time.sleep(2.0)
         emu.proc.send_signal(signal.SIGSTOP)  # the robot goes dark

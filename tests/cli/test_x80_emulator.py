@@ -7,13 +7,16 @@ watchdog, garbage and unknown messages, Ctrl-C.
 
 usage: test_x80_emulator.py FORMATION_BINARY SOURCE_DIR
 """
-import signal
+import os
 import socket
 import struct
 import subprocess
 import sys
 import time
 import unittest
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from x80_emulator_process import EmulatorProcess  # noqa: E402
 
 BINARY = None
 
@@ -42,26 +45,6 @@ def parse(datagram):
     if len(datagram) != 9 + length or crc8(datagram[2:6 + length]) != datagram[6 + length]:
         return None
     return datagram[2], datagram[4], datagram[6:6 + length]
-
-
-class Emulator:
-    def __init__(self, *args):
-        self.proc = subprocess.Popen([BINARY, "x80-emulator", "--listen", "127.0.0.1:0", *args],
-                                     stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        self.ports = {}
-        while True:
-            line = self.proc.stdout.readline()
-            if not line:
-                raise AssertionError("the emulator ended: " + self.proc.stderr.read())
-            if "serving" in line:
-                break
-            name, url = line.split(": ", 1)[1].split(" on ")
-            self.ports[name] = int(url.strip().rsplit(":", 1)[1])
-
-    def stop(self):
-        self.proc.send_signal(signal.SIGINT)
-        out, err = self.proc.communicate(timeout=10)
-        return self.proc.returncode, out, err
 
 
 class Link:
@@ -101,9 +84,9 @@ def motor(frames):
 
 class X80EmulatorTest(unittest.TestCase):
     def test_answers_like_an_x80(self):
-        emu = Emulator("--watchdog", "0.7")
+        emu = EmulatorProcess(BINARY, "--watchdog", "0.7")
         try:
-            link = Link(emu.ports["x80"])
+            link = Link(emu.port("x80"))
             link.send(255, b"\x01")
             acks = [f for f in link.collect(0.3) if f[1] == 255]
             self.assertEqual(acks[0], (0, 255, b"\x01"), "the keep-alive is acknowledged to the host")
@@ -147,26 +130,24 @@ class X80EmulatorTest(unittest.TestCase):
             link.send(99, b"\x01\x02")
             self.assertTrue(any(f[1] == 255 for f in link.collect(0.4, keep_alive=True)))
         finally:
-            code, out, err = emu.stop()
+            code, stats, _, err = emu.finish()
         self.assertEqual(code, 0, err)
-        stats = [l for l in out.splitlines() if "frames" in l][0]
-        ignored = int(stats.split("ignored ")[1].split()[0])
-        dropped = int(stats.split("dropped bytes ")[1].split()[0])
-        self.assertGreaterEqual(ignored, 1, stats)
-        self.assertGreater(dropped, 0, stats)
-        self.assertIn("watchdog stops 1", stats)
+        s = stats["x80"]
+        self.assertGreaterEqual(s["ignored"], 1, s)
+        self.assertGreater(s["dropped"], 0, s)
+        self.assertEqual(s["watchdog"], 1, s)
 
     def test_plays_a_scenarios_robots_on_consecutive_ports(self):
-        emu = Emulator("--scenario", "thesis/ch10-x80-one-obstacle")
+        emu = EmulatorProcess(BINARY, "--scenario", "thesis/ch10-x80-one-obstacle")
         try:
-            ports = sorted(emu.ports.values())
+            ports = sorted(emu.port(name) for name in emu.addresses)
             self.assertEqual(len(ports), 3)
             self.assertEqual(ports, list(range(ports[0], ports[0] + 3)))
             link = Link(ports[0])
             link.send(125)
             self.assertTrue(any(f[1] == 125 for f in link.collect(0.5, keep_alive=True)))
         finally:
-            code, _, err = emu.stop()
+            code, _, _, err = emu.finish()
         self.assertEqual(code, 0, err)
 
     def test_refuses_bad_options(self):

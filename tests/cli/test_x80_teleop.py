@@ -7,13 +7,15 @@ the input ends; keys through stdin move it while they keep coming.
 usage: test_x80_teleop.py FORMATION_BINARY SOURCE_DIR
 """
 import os
-import signal
 import struct
 import subprocess
 import sys
 import tempfile
 import time
 import unittest
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from x80_emulator_process import EmulatorProcess  # noqa: E402
 
 BINARY = None
 BUTTON, AXIS, INIT = 0x01, 0x02, 0x80
@@ -23,24 +25,14 @@ def js_event(value, kind, number, t_ms=0):
     return struct.pack("<IhBB", t_ms, value, kind, number)
 
 
-class Emulator:
-    def __init__(self):
-        self.proc = subprocess.Popen([BINARY, "x80-emulator", "--listen", "127.0.0.1:0"], stdout=subprocess.PIPE,
-                                     stderr=subprocess.PIPE, text=True)
-        line = self.proc.stdout.readline()
-        self.address = line.strip().split(" on udp://")[1]
-        self.proc.stdout.readline()  # serving
+def Emulator():
+    return EmulatorProcess(BINARY)
 
-    def finish(self):
-        self.proc.send_signal(signal.SIGINT)
-        out, err = self.proc.communicate(timeout=10)
-        words = [l for l in out.splitlines() if " frames " in l][0].split()
-        return {
-            "wheels": (float(words[words.index("wheels") + 1]), float(words[words.index("wheels") + 2])),
-            "watchdog": int(words[words.index("stops") + 1]),
-            "x": float(words[words.index("pose") + 1]),
-            "theta": float(words[words.index("pose") + 3]),
-        }
+
+def final(emu):
+    code, stats, _, err = emu.finish()
+    assert code == 0, err
+    return stats["x80"]
 
 
 class TeleopTest(unittest.TestCase):
@@ -53,7 +45,7 @@ class TeleopTest(unittest.TestCase):
         self.tmp.cleanup()
 
     def start_joystick(self, emu):
-        teleop = subprocess.Popen([BINARY, "teleop", "--robot", "x80=" + emu.address, "--joystick", self.fifo,
+        teleop = subprocess.Popen([BINARY, "teleop", "--robot", "x80=" + emu.addresses["x80"], "--joystick", self.fifo,
                                    "--max-speed", "0.3"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         js = open(self.fifo, "wb", buffering=0)
         # The state on opening, as the kernel sends it: button up, stick centred.
@@ -73,7 +65,7 @@ class TeleopTest(unittest.TestCase):
         # Released, the stick still forward: it stops; the host stays alive.
         js.write(js_event(0, BUTTON, 0))
         time.sleep(0.5)
-        s = emu.finish()
+        s = final(emu)
         js.close()
         teleop.communicate(timeout=10)
         self.assertEqual(s["wheels"], (0.0, 0.0))
@@ -87,7 +79,7 @@ class TeleopTest(unittest.TestCase):
         time.sleep(1.0)
         js.close()  # the joystick is unplugged
         out, _ = teleop.communicate(timeout=10)
-        s = emu.finish()
+        s = final(emu)
         self.assertEqual(teleop.returncode, 0)
         self.assertIn("input ended", out)
         self.assertEqual(s["wheels"], (0.0, 0.0))
@@ -96,7 +88,7 @@ class TeleopTest(unittest.TestCase):
 
     def test_keys_move_the_robot_while_they_keep_coming(self):
         emu = Emulator()
-        teleop = subprocess.Popen([BINARY, "teleop", "--robot", emu.address, "--key-timeout", "0.4"],
+        teleop = subprocess.Popen([BINARY, "teleop", "--robot", emu.addresses["x80"], "--key-timeout", "0.4"],
                                   stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
         self.assertIn(b"ready", teleop.stdout.readline())
         for _ in range(10):
@@ -104,7 +96,7 @@ class TeleopTest(unittest.TestCase):
             teleop.stdin.flush()
             time.sleep(0.1)
         time.sleep(0.8)  # no key: it stops
-        s = emu.finish()
+        s = final(emu)
         teleop.stdin.write(b"q")
         teleop.stdin.flush()
         out, _ = teleop.communicate(timeout=10)

@@ -160,6 +160,7 @@ class Simulation {
   bool active(std::size_t id) const;
   void act();
   void act_by_plant();
+  void count_contacts(std::size_t id, bool hit_obstacle, bool hit_robot);
   void measure();
   void update_stop();
   bool blocked_by_world(const geometry::Circle& disc, geometry::Vec2 from) const;
