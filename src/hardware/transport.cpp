@@ -13,6 +13,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cstring>
+#include <memory>
 
 namespace formation::hardware {
 
@@ -32,7 +33,9 @@ bool wait_readable(int fd, std::chrono::milliseconds timeout, const std::string&
   return n > 0;
 }
 
-addrinfo* resolve(const std::string& host, std::uint16_t port, bool passive) {
+using AddressList = std::unique_ptr<addrinfo, decltype(&::freeaddrinfo)>;
+
+AddressList resolve(const std::string& host, std::uint16_t port, bool passive) {
   addrinfo hints{};
   hints.ai_family = AF_INET;
   hints.ai_socktype = SOCK_DGRAM;
@@ -41,24 +44,24 @@ addrinfo* resolve(const std::string& host, std::uint16_t port, bool passive) {
   const std::string service = std::to_string(port);
   const int rc = ::getaddrinfo(host.empty() ? nullptr : host.c_str(), service.c_str(), &hints, &found);
   if (rc != 0) throw LinkError("cannot resolve '" + host + "': " + ::gai_strerror(rc));
-  return found;
+  return AddressList(found, &::freeaddrinfo);
+}
+
+// A UDP socket for the first address, connected to it (a robot) or bound
+// to it (the emulator's side).
+FileDescriptor udp_socket(const addrinfo& ai, bool bind_to, int flags, const std::string& where) {
+  FileDescriptor fd(::socket(ai.ai_family, ai.ai_socktype | SOCK_CLOEXEC | flags, ai.ai_protocol));
+  if (!fd.valid()) fail("cannot open a UDP socket for " + where, errno);
+  const int rc = bind_to ? ::bind(fd.get(), ai.ai_addr, ai.ai_addrlen) : ::connect(fd.get(), ai.ai_addr, ai.ai_addrlen);
+  if (rc != 0) fail((bind_to ? "cannot listen on " : "cannot connect to ") + where, errno);
+  return fd;
 }
 
 class UdpLink final : public Transport {
  public:
   UdpLink(const std::string& host, std::uint16_t port) : where_("udp://" + host + ":" + std::to_string(port)) {
-    addrinfo* ai = resolve(host, port, false);
-    fd_ = FileDescriptor(::socket(ai->ai_family, ai->ai_socktype | SOCK_CLOEXEC, ai->ai_protocol));
-    if (!fd_.valid()) {
-      const int err = errno;
-      ::freeaddrinfo(ai);
-      fail("cannot open a UDP socket for " + where_, err);
-    }
     // Connected: datagrams from anyone but the robot are not delivered.
-    const int rc = ::connect(fd_.get(), ai->ai_addr, ai->ai_addrlen);
-    const int err = errno;
-    ::freeaddrinfo(ai);
-    if (rc != 0) fail("cannot connect to " + where_, err);
+    fd_ = udp_socket(*resolve(host, port, false), false, 0, where_);
   }
 
   void send(std::span<const std::uint8_t> bytes) override {
@@ -199,17 +202,7 @@ struct UdpServer::Peer {
 
 UdpServer::UdpServer(const std::string& host, std::uint16_t port) : peer_(std::make_unique<Peer>()) {
   const std::string where = host + ":" + std::to_string(port);
-  addrinfo* ai = resolve(host, port, true);
-  fd_ = FileDescriptor(::socket(ai->ai_family, ai->ai_socktype | SOCK_CLOEXEC | SOCK_NONBLOCK, ai->ai_protocol));
-  if (!fd_.valid()) {
-    const int err = errno;
-    ::freeaddrinfo(ai);
-    fail("cannot open a UDP socket for " + where, err);
-  }
-  const int rc = ::bind(fd_.get(), ai->ai_addr, ai->ai_addrlen);
-  const int err = errno;
-  ::freeaddrinfo(ai);
-  if (rc != 0) fail("cannot listen on " + where, err);
+  fd_ = udp_socket(*resolve(host, port, true), true, SOCK_NONBLOCK, where);
   sockaddr_in bound{};
   socklen_t len = sizeof bound;
   if (::getsockname(fd_.get(), reinterpret_cast<sockaddr*>(&bound), &len) != 0) fail("getsockname on " + where, errno);
