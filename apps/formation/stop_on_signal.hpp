@@ -27,6 +27,11 @@ class StopOnSignal {
     // Wake the waiter if no signal came (the work ended on its own).
     if (!stop_) pthread_kill(waiter_.native_handle(), SIGTERM);
     waiter_.join();
+    // A signal that came while the waiter was being woken is taken here,
+    // not left pending to end the process once the mask is lifted.
+    const timespec now{0, 0};
+    while (sigtimedwait(&set_, nullptr, &now) > 0) {
+    }
     pthread_sigmask(SIG_SETMASK, &old_, nullptr);
   }
   const std::atomic<bool>& flag() const { return stop_; }
