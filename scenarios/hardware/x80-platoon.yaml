@@ -11,8 +11,10 @@ robots:
   - name: leader
     pose: [0, 0, 0]
     goal: {position: [1.8, 0], tolerance: 0.15}
-  - {name: follower1, pose: [-0.9, 0.2, 0]}
-  - {name: follower2, pose: [-1.8, -0.2, 0]}
+  # In their slots from the start: on real odometry, whose tick is 0.67 mm,
+  # a follower that crawls into its slot shows steps of a tick or two.
+  - {name: follower1, pose: [-0.8, 0, 0]}
+  - {name: follower2, pose: [-1.6, 0, 0]}
 controller:
   type: leader_follower
 formation:
