@@ -125,23 +125,16 @@ void Simulation::step() {
   // Every robot senses the same snapshot: the poses at the step's start,
   // indexed by the last measure().
   for (Scratch& s : scratch_) s.rays = 0;
-  if (plant_) {
-    // Real robots sensed themselves; the controllers decide on that.
-    plant_->read(readings_);
-    if (team_) reshape();
-    for (std::size_t id = 0; id < poses_.size(); ++id) decide_robot(id, scratch_[0]);
-    act_by_plant();
-    ++tick_;
-    measure();
-    update_stop();
-    if (done()) plant_->stop();
-    return;
-  }
+  // Real robots sense themselves: the plant has their readings.
+  const bool simulated = !plant_;
+  if (!simulated) plant_->read(readings_);
   if (team_) {
     // The leader's readings reshape the team before the followers decide.
-    pool_->for_chunks(poses_.size(), kGrain, [this](std::size_t b, std::size_t e, int slot) {
-      for (std::size_t id = b; id < e; ++id) sense_robot(id, scratch_[static_cast<std::size_t>(slot)]);
-    });
+    if (simulated) {
+      pool_->for_chunks(poses_.size(), kGrain, [this](std::size_t b, std::size_t e, int slot) {
+        for (std::size_t id = b; id < e; ++id) sense_robot(id, scratch_[static_cast<std::size_t>(slot)]);
+      });
+    }
     reshape();
     pool_->for_chunks(poses_.size(), kGrain, [this](std::size_t b, std::size_t e, int slot) {
       for (std::size_t id = b; id < e; ++id) decide_robot(id, scratch_[static_cast<std::size_t>(slot)]);
@@ -153,20 +146,25 @@ void Simulation::step() {
     // changes nothing else.
     const std::span<const world::DiscIndex::Entry> order = index_.entries();
     assert(order.size() == poses_.size());
-    pool_->for_chunks(order.size(), kGrain, [this, order](std::size_t b, std::size_t e, int slot) {
+    pool_->for_chunks(order.size(), kGrain, [this, order, simulated](std::size_t b, std::size_t e, int slot) {
       Scratch& s = scratch_[static_cast<std::size_t>(slot)];
       for (std::size_t k = b; k < e; ++k) {
         const std::size_t id = order[k].id;
-        sense_robot(id, s);
+        if (simulated) sense_robot(id, s);
         decide_robot(id, s);
       }
     });
   }
   for (const Scratch& s : scratch_) rays_cast_ += s.rays;
-  act();
+  if (simulated) {
+    act();
+  } else {
+    act_by_plant();
+  }
   ++tick_;
   measure();
   update_stop();
+  if (!simulated && done()) plant_->stop();
 }
 
 bool Simulation::active(std::size_t id) const {
