@@ -102,7 +102,7 @@ void X80Board::step(double dt, std::span<const Circle> others) {
     // A move into an obstacle or another robot is not carried out; the
     // wheels still turn (they slip), so the encoders still count.
     const double r = model_.radius_m;
-    bool blocked = world_->signed_distance(next.position, r + 0.05) < r;
+    bool blocked = world_->clearance({next.position, r}, r) < 0.0;
     for (const Circle& o : others) {
       const double reach = r + o.radius;
       if (norm2(next.position - o.center) < reach * reach) blocked = true;

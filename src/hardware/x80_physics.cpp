@@ -24,7 +24,7 @@ constexpr std::array<CurvePoint, 9> kInfraredCurve{{{2.3, 0.10},
                                                     {0.81, 0.35},
                                                     {0.7, 0.40},
                                                     {0.5, 0.60},
-                                                    {0.4, 0.80}}};
+                                                    {0.4, kInfraredMaxM}}};
 // What the emulated sensor puts out with nothing in range: under the
 // curve's last point, as the real one does.
 constexpr double kInfraredNothingV = 0.3;
@@ -34,7 +34,7 @@ double lerp(double x, double x0, double x1, double y0, double y1) { return y0 + 
 }  // namespace
 
 Range sonar_range(std::uint8_t cm) {
-  if (cm >= kSonarNothing) return {kSonarNothing / 100.0, false};
+  if (cm >= kSonarNothing) return {kSonarMaxM, false};
   return {cm / 100.0, true};
 }
 

@@ -6,8 +6,6 @@ namespace formation::hardware {
 
 namespace {
 
-constexpr double kSonarMaxM = x80::kSonarNothing / 100.0;
-
 std::array<x80::LowPass, x80::kSonars + x80::kInfrareds> make_filters(const X80RobotOptions& o) {
   std::array<x80::LowPass, x80::kSonars + x80::kInfrareds> f;
   for (std::size_t k = 0; k < f.size(); ++k) f[k] = x80::LowPass(k < x80::kSonars ? o.sonar_filter : o.infrared_filter);
@@ -18,7 +16,8 @@ std::array<x80::LowPass, x80::kSonars + x80::kInfrareds> make_filters(const X80R
 
 X80Robot::X80Robot(std::unique_ptr<Transport> link, const geometry::Pose2& start, X80RobotOptions options)
     : link_(std::move(link)), options_(options), odometry_(start), filters_(make_filters(options)) {
-  for (std::size_t k = 0; k < readings_.size(); ++k) readings_[k] = {k < x80::kSonars ? kSonarMaxM : 0.8, false};
+  for (std::size_t k = 0; k < readings_.size(); ++k)
+    readings_[k] = {k < x80::kSonars ? x80::kSonarMaxM : x80::kInfraredMaxM, false};
 }
 
 X80Robot::~X80Robot() { shutdown(); }
@@ -62,14 +61,10 @@ void X80Robot::take(const x80::Frame& f) {
       break;
     case x80::MessageId::sensor_feedback:
       if (const auto s = x80::decode_sensor_feedback(f.payload)) {
-        for (std::size_t k = 0; k < x80::kSonars; ++k) {
-          const double r = filters_[k](x80::sonar_range(s->sonar_cm[k]).range_m);
-          readings_[k] = {r, r < kSonarMaxM};
-        }
+        for (std::size_t k = 0; k < x80::kSonars; ++k)
+          set_reading(k, x80::sonar_range(s->sonar_cm[k]).range_m, x80::kSonarMaxM);
         // Infrared sensor 1 reports in the sensor packet.
-        const x80::Range ir = x80::infrared_range(x80::ad_volts(s->infrared_range));
-        const double r = filters_[x80::kSonars](ir.range_m);
-        readings_[x80::kSonars] = {r, r < 0.8};
+        set_reading(x80::kSonars, x80::infrared_range(x80::ad_volts(s->infrared_range)).range_m, x80::kInfraredMaxM);
         seen_sonar_ = true;
         last_feedback_ = now();
       }
@@ -77,11 +72,8 @@ void X80Robot::take(const x80::Frame& f) {
     case x80::MessageId::custom_feedback:
       if (const auto c = x80::decode_custom_feedback(f.payload)) {
         // Infrared sensors 2 to 7 on AD channels 3 to 8.
-        for (std::size_t k = 1; k < x80::kInfrareds; ++k) {
-          const x80::Range ir = x80::infrared_range(x80::ad_volts(c->ad[k + 1]));
-          const double r = filters_[x80::kSonars + k](ir.range_m);
-          readings_[x80::kSonars + k] = {r, r < 0.8};
-        }
+        for (std::size_t k = 1; k < x80::kInfrareds; ++k)
+          set_reading(x80::kSonars + k, x80::infrared_range(x80::ad_volts(c->ad[k + 1])).range_m, x80::kInfraredMaxM);
         seen_custom_ = true;
         last_feedback_ = now();
       }
@@ -89,6 +81,11 @@ void X80Robot::take(const x80::Frame& f) {
     default:
       break;  // the keep-alive's acknowledgement, and anything else
   }
+}
+
+void X80Robot::set_reading(std::size_t k, double raw_m, double reach_m) {
+  const double r = filters_[k](raw_m);
+  readings_[k] = {r, r < reach_m};
 }
 
 void X80Robot::poll(std::chrono::milliseconds timeout) {

@@ -29,6 +29,9 @@ inline constexpr double kAdFullScaleV = 3.0;
 inline constexpr int kAdMax = 4095;
 /// A sonar reads this many centimetres when nothing echoes within range.
 inline constexpr std::uint8_t kSonarNothing = 255;
+inline constexpr double kSonarMaxM = kSonarNothing / 100.0;
+/// The farthest the infrared curve reaches (its last point, 0.4 V) [m].
+inline constexpr double kInfraredMaxM = 0.80;
 inline constexpr int kSonars = 6;
 inline constexpr int kInfrareds = 7;
 

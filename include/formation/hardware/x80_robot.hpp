@@ -68,6 +68,9 @@ class X80Robot {
  private:
   void send(const x80::Frame& f);
   void take(const x80::Frame& f);
+  /// Reading k from a raw range, through its filter: a hit when the
+  /// filtered range is short of the sensor's reach.
+  void set_reading(std::size_t k, double raw_m, double reach_m);
   double now() const;
 
   std::unique_ptr<Transport> link_;
