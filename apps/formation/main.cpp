@@ -18,10 +18,12 @@
 #include <vector>
 
 #include "formation/control/param_table.hpp"
+#include "formation/formation/param_table.hpp"
 #include "formation/io/trajectory_reader.hpp"
 #include "formation/io/trajectory_writer.hpp"
 #include "formation/outputs.hpp"
 #include "formation/render/final_image.hpp"
+#include "formation/scenario/keys.hpp"
 #include "formation/scenario/scenario.hpp"
 #include "formation/scenario/standard_world.hpp"
 #include "formation/scenario/writer.hpp"
@@ -338,34 +340,67 @@ template <class P>
 void print_fields(std::span<const formation::control::ParamField<P>> fields) {
   const P defaults{};
   for (const auto& f : fields) {
-    const std::string value =
-        std::visit([&defaults](auto member) { return fmt::format("{}", defaults.*member); }, f.member);
-    fmt::print("  {:<26} {:>6}  {:<8} {}\n", f.key, value, f.unit, f.doc);
+    if (!f.is_scalar_key()) continue;
+    fmt::print("  {:<26} {:>6}  {:<8} {}\n", f.key, f.value_text(defaults), f.unit, f.doc);
   }
 }
 
-int params_command(const std::string& type) {
-  if (type == "velocity_potential") {
-    print_fields(formation::control::velocity_potential_fields());
-  } else if (type == "apf") {
-    print_fields(formation::control::apf_fields());
-  } else if (type == "leader_follower") {
+// The scenario keys under `section` ("" for all): one line each with the
+// default, unit, type and range, then the doc; or a Markdown table.
+int print_keys(const std::string& section, bool markdown) {
+  const std::string prefix = section.empty() ? std::string() : section + ".";
+  std::vector<const formation::scenario::KeyInfo*> keys;
+  for (const auto& k : formation::scenario::scenario_keys()) {
+    if (section.empty() || k.path == section || k.path.starts_with(prefix) || k.path.starts_with(section + "[]"))
+      keys.push_back(&k);
+  }
+  if (keys.empty()) return -1;
+  if (markdown) {
+    // A '|' inside a cell would end it.
+    auto cell = [](std::string text) {
+      for (std::size_t at = text.find('|'); at != std::string::npos; at = text.find('|', at + 2)) text.insert(at, "\\");
+      return text;
+    };
+    fmt::print("| key | type | unit | default | range | meaning |\n| --- | --- | --- | --- | --- | --- |\n");
+    for (const auto* k : keys) {
+      fmt::print("| `{}` | {} | {} | {} | {} | {} |\n", k->path, cell(k->type), k->unit, cell(k->default_value),
+                 k->range, cell(k->doc));
+    }
+    return kExitOk;
+  }
+  for (const auto* k : keys) {
+    std::string facts = k->type;
+    if (!k->unit.empty()) facts += ", " + k->unit;
+    if (!k->default_value.empty()) facts += ", default " + k->default_value;
+    if (!k->range.empty()) facts += ", " + k->range;
+    fmt::print("{}  ({})\n    {}\n", k->path, facts, k->doc);
+  }
+  return kExitOk;
+}
+
+int params_command(const std::string& what, bool markdown) {
+  namespace control = formation::control;
+  if (!markdown && what == "velocity_potential") {
+    print_fields(control::velocity_potential_fields());
+  } else if (!markdown && what == "apf") {
+    print_fields(control::apf_fields());
+  } else if (!markdown && what == "leader_follower") {
     fmt::print("controller.params (the leader's navigation, and the followers' avoidance):\n");
-    print_fields(formation::control::velocity_potential_fields());
+    print_fields(control::velocity_potential_fields());
     fmt::print("controller.follower:\n");
-    print_fields(formation::control::leader_follower_fields());
-  } else if (type == "self_organizing") {
+    print_fields(control::leader_follower_fields());
+    fmt::print("formation:\n");
+    print_fields(formation::formation::formation_fields());
+  } else if (!markdown && what == "self_organizing") {
     fmt::print("controller.params (every member's navigation; its neighbours are obstacles):\n");
-    print_fields(formation::control::velocity_potential_fields());
-    const formation::control::SelfOrganizingParams so;
+    print_fields(control::velocity_potential_fields());
     fmt::print("controller:\n");
-    fmt::print("  {:<26} {:>6}  {:<8} {}\n", "neighbours", "sensed", "",
-               "sensed (range sensors only, the thesis) | communicated (also footprints within the radius)");
-    fmt::print("  {:<26} {:>6}  {:<8} {}\n", "communication_radius", so.communication_radius, "m",
-               "with communicated: robots this near are told each other's footprints");
-  } else {
-    throw UsageError{
-        fmt::format("unknown controller '{}' (velocity_potential | apf | leader_follower | self_organizing)", type)};
+    print_fields(control::self_organizing_fields());
+  } else if (print_keys(what, markdown) != kExitOk) {
+    throw UsageError{fmt::format("'{}' is neither a controller (velocity_potential | apf | leader_follower | "
+                                 "self_organizing) nor a scenario section (sim, world, goal, robots, controller, "
+                                 "formation, ...)",
+                                 what)};
   }
   return kExitOk;
 }
@@ -598,9 +633,13 @@ int main(int argc, char** argv) {
   auto* list_cmd = app.add_subcommand("list-scenarios", "list the bundled scenarios");
 
   std::string params_type;
-  auto* params_cmd = app.add_subcommand("params", "list a controller's parameters with units and defaults");
-  params_cmd->add_option("controller", params_type, "velocity_potential | apf | leader_follower | self_organizing")
-      ->required();
+  bool params_markdown = false;
+  auto* params_cmd = app.add_subcommand(
+      "params", "list the scenario keys with types, units, defaults and ranges: all, a section's, or a controller's");
+  params_cmd->add_option("what", params_type,
+                         "a controller (velocity_potential | apf | leader_follower | self_organizing) or a "
+                         "section (sim, world, goal, robots, controller, formation, ...); default: every key");
+  params_cmd->add_flag("--markdown", params_markdown, "print a Markdown table (as in docs/scenario-format.md)");
 
   BenchOptions bench;
   auto* bench_cmd = app.add_subcommand("bench", "time the sense-decide-act step");
@@ -650,7 +689,7 @@ int main(int argc, char** argv) {
     if (*render_cmd) return render_command(render_opt, render_outputs);
     if (*validate_cmd) return validate_command(validate_arg);
     if (*list_cmd) return list_command();
-    if (*params_cmd) return params_command(params_type);
+    if (*params_cmd) return params_command(params_type, params_markdown);
     if (*bench_cmd) return bench_command(bench);
     if (*new_cmd) return new_command(new_opt);
     if (*emulator_cmd) return formation::app::emulator_command(emulator_opt);

@@ -11,6 +11,9 @@ constexpr double kInf = 1e6;
 using VP = VelocityPotentialParams;
 using AP = ApfParams;
 using LF = LeaderFollowerParams;
+using SO = SelfOrganizingParams;
+
+constexpr std::string_view kNeighbourSources[] = {"sensed", "communicated"};
 
 const std::array<ParamField<VP>, 16> kVelocityPotential{{
     {"v_max", "m/s", "v_max: speed of the attractive flow and the speed limit (eq. 4.57)", &VP::v_max, 0, kInf, true},
@@ -50,13 +53,17 @@ const std::array<ParamField<AP>, 7> kApf{{
     {"k_omega", "1/s", "turn rate per radian of heading error", &AP::k_omega, 0, kInf, true},
 }};
 
-const std::array<ParamField<LF>, 13> kFollower{{
+const std::array<ParamField<LF>, 14> kFollower{{
     {"k", "1/s", "k: rho and alpha errors decay as exp(-k t) (eq. 4.105-4.106)", &LF::k, 0, kInf, true},
     {"v_max", "m/s", "follower speed limit (above the leader's, so it can catch up)", &LF::v_max, 0, kInf, true},
     {"omega_max", "rad/s", "follower turn-rate limit", &LF::omega_max, 0, kInf, true},
     {"min_cos_alpha", "", "|cos(alpha)| floor in eq. 4.112 (singular with the leader abeam)", &LF::min_cos_alpha, 0,
      1, true},
     {"min_rho", "m", "rho floor where eq. 4.112 divides by it", &LF::min_rho, 0, kInf, true},
+    {"leader_frame", "bool",
+     "hold the slot in the leader's frame: track alpha_d + (theta_L - theta_F), so behind a turning leader the "
+     "follower keeps the slot's place (false: alpha_d as it is, the thesis)",
+     &LF::leader_frame},
     {"pd", "bool", "use the experimental PD law of appendix J (k_p, k_d) instead of eq. 4.112", &LF::pd},
     {"k_p", "1/s", "K_p of the PD law (appendix J)", &LF::k_p, 0, kInf, true},
     {"k_d", "", "K_d of the PD law (appendix J); below 1", &LF::k_d, 0, 0.99, false},
@@ -71,8 +78,18 @@ const std::array<ParamField<LF>, 13> kFollower{{
     {"hit_memory", "s", "hits are remembered (world frame) and braked for this long; 0: live hits only",
      &LF::hit_memory, 0, 60, false},
 }};
+
+const std::array<ParamField<SO>, 2> kSelfOrganizing{{
+    {"neighbours", "", "sensed: range sensors only (the thesis); communicated: also the footprints of robots within "
+     "communication_radius",
+     choice_of<SO, NeighbourSource, &SO::neighbours>(kNeighbourSources)},
+    {"communication_radius", "m", "with communicated: robots whose centres are this near are told each other's "
+     "footprints",
+     &SO::communication_radius, 0, kInf, true},
+}};
 }  // namespace
 
+std::span<const ParamField<SelfOrganizingParams>> self_organizing_fields() { return kSelfOrganizing; }
 std::span<const ParamField<LeaderFollowerParams>> leader_follower_fields() { return kFollower; }
 std::span<const ParamField<VelocityPotentialParams>> velocity_potential_fields() { return kVelocityPotential; }
 std::span<const ParamField<ApfParams>> apf_fields() { return kApf; }

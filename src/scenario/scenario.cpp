@@ -12,14 +12,13 @@
 #include <sstream>
 
 #include "formation/control/param_table.hpp"
+#include "formation/formation/param_table.hpp"
+#include "formation/scenario/keys.hpp"
+#include "formation/sim/config_table.hpp"
 #include "formation/geometry/angle.hpp"
 #include "formation/robot/robot_model.hpp"
 #include "formation/sensing/noise.hpp"
 #include "scenario/disc_grid.hpp"
-
-#ifndef FORMATION_SCENARIO_DIR
-#define FORMATION_SCENARIO_DIR "scenarios"
-#endif
 
 namespace formation::scenario {
 
@@ -90,6 +89,12 @@ bool is_utf8(const std::string& s) {
   return true;
 }
 
+std::string join_list(const std::vector<std::string>& items, std::string_view sep = ", ") {
+  std::string out;
+  for (const std::string& i : items) out += (out.empty() ? "" : std::string(sep)) + i;
+  return out;
+}
+
 bool is_index(const std::string& s) {
   return !s.empty() && s.size() < 9 && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
 }
@@ -132,7 +137,7 @@ class Reader {
   }
 
   // A map whose keys must all be in `allowed`.
-  bool expect_map(const YAML::Node& n, const std::string& path, std::initializer_list<std::string_view> allowed) {
+  bool expect_map(const YAML::Node& n, const std::string& path, const std::vector<std::string>& allowed) {
     if (!n.IsMap()) {
       error(n, path,
             path.empty() ? "a scenario is a mapping of keys (sim, world, goal, robots, ...)" : "expected a mapping");
@@ -145,9 +150,7 @@ class Reader {
         // yaml-cpp keeps both; a lookup would silently use one of them.
         error(it->first, join(path, key), fmt::format("duplicate key '{}'", key));
       } else if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
-        std::string list;
-        for (std::string_view a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-        error(it->first, join(path, key), fmt::format("unknown key '{}' (expected one of: {})", key, list));
+        error(it->first, join(path, key), fmt::format("unknown key '{}' (expected one of: {})", key, join_list(allowed)));
       }
     }
     return true;
@@ -197,6 +200,10 @@ class Reader {
   }
   std::optional<std::string> choice(const YAML::Node& n, const std::string& path,
                                     std::initializer_list<std::string_view> options) {
+    return choice(n, path, std::span<const std::string_view>(options.begin(), options.size()));
+  }
+  std::optional<std::string> choice(const YAML::Node& n, const std::string& path,
+                                    std::span<const std::string_view> options) {
     auto s = string(n, path);
     if (!s) return s;
     if (std::find(options.begin(), options.end(), *s) == options.end()) {
@@ -231,7 +238,7 @@ class Reader {
     return Vec2{(*v)[0], (*v)[1]};
   }
   std::optional<Rect> rect(const YAML::Node& n, const std::string& path) {
-    if (!expect_map(n, path, {"min", "max"})) return std::nullopt;
+    if (!expect_map(n, path, keys_of("world.bounds"))) return std::nullopt;
     if (!n["min"] || !n["max"]) {
       error(n, path, "needs both min and max");
       return std::nullopt;
@@ -246,7 +253,7 @@ class Reader {
     return Rect{*lo, *hi};
   }
   std::optional<sim::Goal> goal(const YAML::Node& n, const std::string& path) {
-    if (!expect_map(n, path, {"position", "tolerance"})) return std::nullopt;
+    if (!expect_map(n, path, keys_of("goal"))) return std::nullopt;
     if (!n["position"]) {
       error(n, path, "needs a position");
       return std::nullopt;
@@ -262,45 +269,44 @@ class Reader {
     return sim::Goal{*p, tol};
   }
 
-  // Reads the parameters of one controller type. Keys of another type's
-  // parameters are not errors but warnings, so `--set controller.type=apf`
-  // works on a file tuned for velocity_potential.
-  template <class P, class Other>
-  void params(const YAML::Node& n, const std::string& path, std::span<const control::ParamField<P>> fields,
-              std::span<const control::ParamField<Other>> other_fields, std::string_view type, P& out) {
-    if (!n.IsMap()) {
-      error(n, path, "expected a mapping");
-      return;
-    }
-    std::set<std::string> seen;
-    for (auto it = n.begin(); it != n.end(); ++it) {
-      const std::string key = it->first.IsScalar() ? it->first.Scalar() : std::string();
-      const std::string p = join(path, key);
-      if (!seen.insert(key).second) {
-        error(it->first, p, fmt::format("duplicate key '{}'", key));
-        continue;
-      }
-      auto f = std::find_if(fields.begin(), fields.end(), [&](const auto& field) { return field.key == key; });
-      const bool others =
-          std::any_of(other_fields.begin(), other_fields.end(), [&](const auto& field) { return field.key == key; });
-      if (f == fields.end() && others) {
-        warn(it->first, p, fmt::format("'{}' is not a parameter of {}; ignored", key, type));
-        continue;
-      }
-      if (f == fields.end()) {
-        std::string list;
-        for (const auto& field : fields) list += (list.empty() ? "" : ", ") + std::string(field.key);
-        error(it->first, p, fmt::format("unknown parameter '{}' (expected one of: {})", key, list));
-        continue;
-      }
-      if (auto* dm = std::get_if<double P::*>(&f->member)) {
-        std::string range = f->min_exclusive ? fmt::format("> {}", f->min) : fmt::format(">= {}", f->min);
-        if (std::isfinite(f->max)) range += fmt::format(" and <= {}", f->max);
-        if (auto v = number(it->second, p, f->min, f->max, f->min_exclusive, range.c_str())) out.*(*dm) = *v;
-      } else if (auto* bm = std::get_if<bool P::*>(&f->member)) {
-        if (auto v = boolean(it->second, p)) out.*(*bm) = *v;
+  // Reads one key of a parameter table into `out`: a number within the
+  // row's range (stored times its scale: degrees to radians), a flag, or
+  // one of the row's choices.
+  template <class P>
+  void field(const YAML::Node& n, const std::string& path, const control::ParamField<P>& f, P& out) {
+    if (auto* dm = std::get_if<double P::*>(&f.member)) {
+      std::string range = f.range_text();
+      if (!f.unit.empty()) range += fmt::format(" ({})", f.unit);
+      if (auto v = number(n, path, f.min, f.max, f.min_exclusive, range.c_str())) out.*(*dm) = *v * f.scale;
+    } else if (auto* bm = std::get_if<bool P::*>(&f.member)) {
+      if (auto v = boolean(n, path)) out.*(*bm) = *v;
+    } else if (auto* c = std::get_if<control::ChoiceMember<P>>(&f.member)) {
+      if (auto v = choice(n, path, c->names)) {
+        c->set(out, static_cast<int>(std::find(c->names.begin(), c->names.end(), *v) - c->names.begin()));
       }
     }
+  }
+  // Reads every scalar key of `table` that mapping n holds (its keys
+  // already checked by expect_map).
+  template <class P>
+  void fields(const YAML::Node& n, const std::string& section, std::span<const control::ParamField<P>> table, P& out) {
+    for (const auto& f : table) {
+      if (!f.is_scalar_key()) continue;
+      const std::string key(f.key);
+      if (n[key]) field(n[key], join(section, key), f, out);
+    }
+  }
+  // The row of `table` whose key is `key`, if any.
+  template <class P>
+  static const control::ParamField<P>* find_field(std::span<const control::ParamField<P>> table,
+                                                  const std::string& key) {
+    auto f = std::find_if(table.begin(), table.end(), [&](const auto& row) { return row.key == key; });
+    return f == table.end() || !f->is_scalar_key() ? nullptr : &*f;
+  }
+  // Whether the value at `path` was put there by a --set.
+  bool from_override(const std::string& path) const {
+    return std::any_of(overrides_.begin(), overrides_.end(),
+                       [&](const Override& o) { return path == o.key || path.starts_with(o.key + "."); });
   }
 
  private:
@@ -390,8 +396,7 @@ class Loader {
     Scenario s;
     s.file = file_;
     s.name = file_.stem().string();
-    if (!r_.expect_map(root, "",
-                       {"name", "description", "seed", "sim", "world", "goal", "robots", "controller", "formation"})) {
+    if (!r_.expect_map(root, "", keys_of(""))) {
       return s;
     }
     if (root["name"]) {
@@ -436,33 +441,20 @@ class Loader {
  private:
   void read_sim(const YAML::Node& n, Scenario& s) {
     if (!n) return;
-    if (!r_.expect_map(n, "sim", {"dt", "max_time", "stop"})) return;
-    if (n["dt"]) {
-      if (auto v = r_.number(n["dt"], "sim.dt", 0.0, 1.0, true, "> 0 and <= 1 (seconds)")) s.sim.dt_s = *v;
-    }
-    if (n["max_time"]) {
-      if (auto v = r_.number(n["max_time"], "sim.max_time", 0.0, 1e7, true, "> 0 (seconds)")) s.sim.max_time_s = *v;
-    }
+    if (!r_.expect_map(n, "sim", keys_of("sim"))) return;
+    r_.fields(n, "sim", sim::sim_fields(), s.sim);
+    stop_given_ = static_cast<bool>(n["stop"]);
     if (s.sim.max_time_s / s.sim.dt_s > kMaxTicks) {
       const YAML::Node at = n["max_time"] ? n["max_time"] : n["dt"];
       r_.error(at, n["max_time"] ? "sim.max_time" : "sim.dt",
                fmt::format("max_time / dt is {:g} steps; at most {:g} are allowed", s.sim.max_time_s / s.sim.dt_s,
                            kMaxTicks));
     }
-    if (n["stop"]) {
-      stop_given_ = true;
-      if (auto v = r_.choice(n["stop"], "sim.stop", {"all_arrived", "first_arrived", "leader_arrived", "max_time"})) {
-        s.sim.stop = *v == "all_arrived"      ? sim::StopCondition::all_arrived
-                     : *v == "first_arrived"  ? sim::StopCondition::first_arrived
-                     : *v == "leader_arrived" ? sim::StopCondition::leader_arrived
-                                              : sim::StopCondition::max_time;
-      }
-    }
   }
 
   void read_world(const YAML::Node& n, Scenario& s) {
     if (!n) return;
-    if (!r_.expect_map(n, "world", {"bounds", "obstacles", "map"})) return;
+    if (!r_.expect_map(n, "world", keys_of("world"))) return;
     if (n["bounds"]) s.bounds = r_.rect(n["bounds"], "world.bounds");
     if (const YAML::Node obs = n["obstacles"]) {
       if (!obs.IsSequence()) {
@@ -475,7 +467,7 @@ class Loader {
   }
 
   void read_obstacle(const YAML::Node& n, const std::string& path, Scenario& s) {
-    if (!r_.expect_map(n, path, {"polygon", "circle", "rect"})) return;
+    if (!r_.expect_map(n, path, keys_of("world.obstacles[]"))) return;
     const int kinds = (n["polygon"] ? 1 : 0) + (n["circle"] ? 1 : 0) + (n["rect"] ? 1 : 0);
     if (kinds != 1) {
       r_.error(n, path, "an obstacle has exactly one of polygon, circle or rect");
@@ -501,7 +493,7 @@ class Loader {
       }
     } else if (const YAML::Node c = n["circle"]) {
       const std::string cp = path + ".circle";
-      if (!r_.expect_map(c, cp, {"center", "radius"})) return;
+      if (!r_.expect_map(c, cp, keys_of("world.obstacles[].circle"))) return;
       if (!c["center"] || !c["radius"]) {
         r_.error(c, cp, "needs center and radius");
         return;
@@ -515,7 +507,7 @@ class Loader {
   }
 
   void read_map(const YAML::Node& n, Scenario& s) {
-    if (!r_.expect_map(n, "world.map", {"image", "size", "origin"})) return;
+    if (!r_.expect_map(n, "world.map", keys_of("world.map"))) return;
     if (!n["image"] || !n["size"]) {
       r_.error(n, "world.map", "needs image and size");
       return;
@@ -532,6 +524,15 @@ class Loader {
     const fs::path path = file_.parent_path() / *image;
     std::string why;
     if (auto m = world::OccupancyMap::load_png(path.string(), *origin, *size, &why)) {
+      const geometry::Vec2 cell = m->cell_size();
+      // Stage's and ROS's maps have square cells; other ones mostly mean a
+      // size that does not match the image's shape.
+      if (std::abs(cell.x - cell.y) > 1e-3 * std::max(cell.x, cell.y)) {
+        r_.warn(n["size"], "world.map.size",
+                fmt::format("the map's cells are {:g} m wide and {:g} m high: a {} x {} px image over {:g} m x {:g} m "
+                            "is stretched",
+                            cell.x, cell.y, m->cols(), m->rows(), size->x, size->y));
+      }
       s.map = std::move(*m);
     } else {
       r_.error(n["image"], "world.map.image", why);
@@ -540,47 +541,43 @@ class Loader {
 
   void read_controller(const YAML::Node& n, Scenario& s) {
     if (!n) return;
-    if (!r_.expect_map(n, "controller", {"type", "params", "follower", "neighbours", "communication_radius"})) return;
+    if (!r_.expect_map(n, "controller", keys_of("controller"))) return;
     if (n["type"]) {
       if (auto t = r_.choice(n["type"], "controller.type",
                              {"velocity_potential", "apf", "leader_follower", "self_organizing"})) {
         s.controller.type = *t;
       }
     }
-    // How a swarm member knows its neighbours (self_organizing only).
-    for (const char* key : {"neighbours", "communication_radius"}) {
-      if (n[key] && s.controller.type != "self_organizing") {
-        r_.warn(n[key], std::string("controller.") + key, "is for type self_organizing; ignored");
-      }
-    }
-    control::SelfOrganizingParams& so = s.controller.self_organizing;
-    if (n["neighbours"]) {
-      if (auto v = r_.choice(n["neighbours"], "controller.neighbours", {"sensed", "communicated"})) {
-        so.neighbours = *v == "sensed" ? control::NeighbourSource::sensed : control::NeighbourSource::communicated;
-      }
-    }
-    if (n["communication_radius"]) {
-      if (auto v = r_.number(n["communication_radius"], "controller.communication_radius", 0.0, 1.0e6, true,
-                             "> 0 (metres)")) {
-        so.communication_radius = *v;
+    const std::string& type = s.controller.type;
+    // Keys of another type's tables are not errors but ignored, so
+    // `--set controller.type=apf` works on a file tuned for another type.
+    std::vector<std::string> ignored;
+    YAML::Node first_ignored;
+    auto ignore = [&](const YAML::Node& at, const std::string& path) {
+      if (ignored.empty()) first_ignored = at;
+      ignored.push_back(path);
+    };
+    if (type == "self_organizing") {
+      r_.fields(n, "controller", control::self_organizing_fields(), s.controller.self_organizing);
+    } else {
+      for (const auto& f : control::self_organizing_fields()) {
+        const std::string key(f.key);
+        if (n[key]) ignore(n[key], "controller." + key);
       }
     }
     if (const YAML::Node p = n["params"]) {
-      if (s.controller.type == "apf") {
-        r_.params(p, "controller.params", control::apf_fields(), control::velocity_potential_fields(), "apf",
-                  s.controller.apf);
+      if (type == "apf") {
+        read_params(p, control::apf_fields(), control::velocity_potential_fields(), type, s.controller.apf, ignore);
       } else {
-        r_.params(p, "controller.params", control::velocity_potential_fields(), control::apf_fields(),
-                  "velocity_potential", s.controller.velocity_potential);
+        read_params(p, control::velocity_potential_fields(), control::apf_fields(), "velocity_potential",
+                    s.controller.velocity_potential, ignore);
       }
     }
     if (const YAML::Node f = n["follower"]) {
-      if (s.controller.type != "leader_follower") {
-        r_.warn(f, "controller.follower", "follower parameters are for type leader_follower; ignored");
-      } else {
-        r_.params(f, "controller.follower", control::leader_follower_fields(),
-                  std::span<const control::ParamField<control::LeaderFollowerParams>>(), "leader_follower",
-                  s.controller.follower);
+      if (type != "leader_follower") {
+        ignore(f, "controller.follower");
+      } else if (r_.expect_map(f, "controller.follower", keys_of("controller.follower"))) {
+        r_.fields(f, "controller.follower", control::leader_follower_fields(), s.controller.follower);
         const control::LeaderFollowerParams& lf = s.controller.follower;
         if (lf.avoid_full >= lf.avoid_radius) {
           r_.error(f, "controller.follower",
@@ -588,37 +585,59 @@ class Loader {
         }
       }
     }
+    // Said once: a type changed by --set on a tuned file would otherwise
+    // warn of every parameter it leaves behind.
+    if (!ignored.empty()) {
+      const std::string what = fmt::format("not read by controller.type {}, ignored: {}", type, join_list(ignored));
+      if (r_.from_override("controller.type")) {
+        r_.warn(n["type"], "controller.type", what);
+      } else {
+        r_.warn(first_ignored, ignored.front(), what);
+      }
+    }
     // A formation runs until its leader arrives, unless told otherwise.
-    if (s.controller.type == "leader_follower" && !stop_given_) s.sim.stop = sim::StopCondition::leader_arrived;
+    if (type == "leader_follower" && !stop_given_) s.sim.stop = sim::StopCondition::leader_arrived;
+  }
+
+  // controller.params: the keys of the type that runs are read, those of
+  // the other navigator's table ignored, any other is an error that lists
+  // the running type's keys.
+  template <class P, class Other, class Ignore>
+  void read_params(const YAML::Node& n, std::span<const control::ParamField<P>> fields,
+                   std::span<const control::ParamField<Other>> other_fields, std::string_view type, P& out,
+                   Ignore&& ignore) {
+    if (!n.IsMap()) {
+      r_.error(n, "controller.params", "expected a mapping");
+      return;
+    }
+    std::set<std::string> seen;
+    for (auto it = n.begin(); it != n.end(); ++it) {
+      const std::string key = it->first.IsScalar() ? it->first.Scalar() : std::string();
+      const std::string path = "controller.params." + key;
+      if (!seen.insert(key).second) {
+        r_.error(it->first, path, fmt::format("duplicate key '{}'", key));
+      } else if (auto* f = Reader::find_field(fields, key)) {
+        r_.field(it->second, path, *f, out);
+      } else if (Reader::find_field(other_fields, key)) {
+        ignore(it->first, path);
+      } else {
+        std::vector<std::string> names;
+        for (const auto& field : fields) names.emplace_back(field.key);
+        r_.error(it->first, path,
+                 fmt::format("unknown parameter '{}' of {} (expected one of: {})", key, type, join_list(names)));
+      }
+    }
   }
 
   void read_formation(const YAML::Node& n, Scenario& s) {
-    if (!r_.expect_map(n, "formation",
-                       {"leader", "shape", "spacing", "angle_deg", "slots", "reference", "reconfigure",
-                        "min_angle_deg", "reopen_distance", "settle_time", "leader_motion"})) {
-      return;
-    }
+    if (!r_.expect_map(n, "formation", keys_of("formation"))) return;
     FormationSpec f;
     formation::FormationParams& p = f.params;
     if (n["leader"]) {
       if (auto v = r_.string(n["leader"], "formation.leader")) f.leader = *v;
       leader_node_ = n["leader"];
     }
-    if (n["shape"]) {
-      if (auto v = r_.choice(n["shape"], "formation.shape", {"platoon", "v", "custom"})) {
-        p.shape = *v == "platoon" ? formation::ShapeKind::platoon
-                  : *v == "v"     ? formation::ShapeKind::v
-                                  : formation::ShapeKind::custom;
-      }
-    }
-    if (n["spacing"]) {
-      if (auto v = r_.number(n["spacing"], "formation.spacing", 0.0, 1e6, true, "> 0 (metres)")) p.spacing_m = *v;
-    }
-    if (n["angle_deg"]) {
-      if (auto v = r_.number(n["angle_deg"], "formation.angle_deg", 0.0, 89.0, false, "within [0, 89] degrees")) {
-        p.angle_rad = geometry::deg_to_rad(*v);
-      }
-    }
+    r_.fields(n, "formation", formation::formation_fields(), p);
     if (const YAML::Node sl = n["slots"]) {
       if (!sl.IsSequence()) {
         r_.error(sl, "formation.slots", "expected a list of [rho_d, alpha_d_deg]");
@@ -636,33 +655,8 @@ class Loader {
       }
       if (p.shape != formation::ShapeKind::custom) r_.warn(sl, "formation.slots", "slots are for shape custom; ignored");
     }
-    if (n["reference"]) {
-      if (auto v = r_.choice(n["reference"], "formation.reference", {"leader", "predecessor"})) {
-        p.reference = *v == "leader" ? formation::Reference::leader : formation::Reference::predecessor;
-      }
-    }
-    if (n["reconfigure"]) {
-      if (auto v = r_.boolean(n["reconfigure"], "formation.reconfigure")) p.reconfigure = *v;
-    }
-    if (n["min_angle_deg"]) {
-      if (auto v = r_.number(n["min_angle_deg"], "formation.min_angle_deg", 0.0, 89.0, false,
-                             "within [0, 89] degrees")) {
-        p.min_angle_rad = geometry::deg_to_rad(*v);
-      }
-    }
-    if (n["reopen_distance"]) {
-      if (auto v = r_.number(n["reopen_distance"], "formation.reopen_distance", 0.0, 1e6, false,
-                             ">= 0 (metres; 0: the team's depth)")) {
-        p.reopen_distance_m = *v;
-      }
-    }
-    if (n["settle_time"]) {
-      if (auto v = r_.number(n["settle_time"], "formation.settle_time", 0.0, 1e7, false, ">= 0 (seconds)")) {
-        p.settle_time_s = *v;
-      }
-    }
     if (const YAML::Node lm = n["leader_motion"]) {
-      if (r_.expect_map(lm, "formation.leader_motion", {"v", "omega_deg"})) {
+      if (r_.expect_map(lm, "formation.leader_motion", keys_of("formation.leader_motion"))) {
         auto v = lm["v"] ? r_.number(lm["v"], "formation.leader_motion.v", -10.0, 10.0, false,
                                      "within [-10, 10] (m/s)")
                          : std::optional<double>(0.0);
@@ -690,7 +684,7 @@ class Loader {
     for (std::size_t i = 0; i < n.size(); ++i) {
       const YAML::Node item = n[i];
       const std::string path = "robots." + std::to_string(i);
-      if (!r_.expect_map(item, path, {"name", "model", "pose", "goal", "count", "region", "yaw", "range_noise_sd"})) {
+      if (!r_.expect_map(item, path, keys_of("robots[]"))) {
         continue;
       }
       RobotSpec spec;
@@ -936,11 +930,19 @@ std::string effective_yaml(YAML::Node root, const fs::path& file, const std::str
 
 Scenario load(const fs::path& file, const std::vector<Override>& overrides) {
   std::vector<Diagnostic> diags;
-  std::ifstream in(file);
+  std::ifstream in(file, std::ios::binary);
   if (!in) throw ScenarioError({{file.string(), 0, 0, "cannot open the scenario file"}});
+  std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  if (in.bad()) throw ScenarioError({{file.string(), 0, 0, "cannot read the scenario file"}});
+  // YAML counts a lone CR (old Mac line endings) as a line break, as it
+  // does CR LF; yaml-cpp does not, so make them LF (lines keep their numbers).
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '\r' && (i + 1 == text.size() || text[i + 1] != '\n')) text[i] = '\n';
+  }
+  std::istringstream doc_in(text);
   YAML::Node root;
   try {
-    std::vector<YAML::Node> docs = YAML::LoadAll(in);
+    std::vector<YAML::Node> docs = YAML::LoadAll(doc_in);
     if (docs.size() > 1) {
       const YAML::Mark m = docs[1].Mark();
       throw ScenarioError(
@@ -1025,10 +1027,9 @@ std::unique_ptr<sim::Simulation> make_simulation(const Scenario& s, std::unique_
 
 fs::path bundled_dir() {
   if (const char* env = std::getenv("FORMATION_SCENARIOS"); env && *env) return env;
+  // Beside the executable: a build in the source tree (build/bin/formation
+  // -> scenarios/) or an installed one (PREFIX/bin -> PREFIX/share/formation/).
   std::error_code ec;
-  if (fs::is_directory(FORMATION_SCENARIO_DIR, ec)) return FORMATION_SCENARIO_DIR;
-  // A build moved away from its source tree: look beside the executable
-  // (build/bin/formation -> scenarios/, or an install's share/formation/).
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) {
     for (const fs::path& rel : {fs::path("../../scenarios"), fs::path("../share/formation/scenarios")}) {
@@ -1036,7 +1037,7 @@ fs::path bundled_dir() {
       if (fs::is_directory(dir, ec)) return dir;
     }
   }
-  return FORMATION_SCENARIO_DIR;
+  return "scenarios";
 }
 
 std::optional<fs::path> resolve(const std::string& arg) {

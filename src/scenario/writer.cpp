@@ -52,11 +52,9 @@ std::string changed_params(const P& p, std::span<const control::ParamField<P>> f
   static const P defaults{};
   std::string out;
   for (const auto& f : fields) {
-    // fmt writes a bool as true or false, as YAML reads it.
-    const std::string value = std::visit(
-        [&](auto member) { return p.*member == defaults.*member ? std::string() : fmt::format("{}", p.*member); },
-        f.member);
-    if (!value.empty()) out += fmt::format("{}{}: {}", out.empty() ? "" : ", ", f.key, value);
+    if (!f.is_scalar_key()) continue;
+    const std::string value = f.value_text(p);
+    if (value != f.value_text(defaults)) out += fmt::format("{}{}: {}", out.empty() ? "" : ", ", f.key, value);
   }
   return out;
 }

@@ -4,7 +4,10 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <fstream>
 #include <limits>
 #include <memory>
 #include <string>
@@ -41,12 +44,51 @@ int OccupancyMap::row_of(double y) const {
   return static_cast<int>(std::clamp((y - origin_.y) * inv_cell_.y, 0.0, static_cast<double>(rows_ - 1)));
 }
 
+namespace {
+// What a file that is not a PNG is, from its first bytes; empty for a PNG.
+std::string not_png_because(const unsigned char* head, std::size_t n) {
+  static constexpr unsigned char kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (n >= 8 && std::equal(kPng, kPng + 8, head)) return {};
+  auto starts = [&](std::string_view magic) {
+    return n >= magic.size() && std::equal(magic.begin(), magic.end(), head,
+                                           [](char a, unsigned char b) { return static_cast<unsigned char>(a) == b; });
+  };
+  if (n == 0) return "it is empty";
+  if (starts("\xff\xd8\xff")) return "it is a JPEG image";
+  if (starts("GIF8")) return "it is a GIF image";
+  if (starts("BM")) return "it is a BMP image";
+  if (n >= 2 && head[0] == 'P' && head[1] >= '1' && head[1] <= '6') return "it is a PGM/PPM/PBM image (netpbm)";
+  return "it does not start with the PNG signature";
+}
+}  // namespace
+
 std::optional<OccupancyMap> OccupancyMap::load_png(const std::string& path, Vec2 origin, Vec2 size, std::string* why) {
+  // Cairo says "out of memory" of a file that is not a PNG: look first.
+  {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+      if (why) *why = "cannot open the map image '" + path + "': " + std::strerror(errno);
+      return std::nullopt;
+    }
+    unsigned char head[8] = {};
+    in.read(reinterpret_cast<char*>(head), sizeof head);
+    const std::string because = not_png_because(head, static_cast<std::size_t>(in.gcount()));
+    if (!because.empty()) {
+      if (why) *why = "the map image '" + path + "' is not a PNG file: " + because + " (maps are read as PNG only)";
+      return std::nullopt;
+    }
+  }
   std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface(
       cairo_image_surface_create_from_png(path.c_str()), &cairo_surface_destroy);
-  if (cairo_surface_status(surface.get()) != CAIRO_STATUS_SUCCESS) {
-    if (why)
-      *why = "cannot read PNG image '" + path + "': " + cairo_status_to_string(cairo_surface_status(surface.get()));
+  if (const cairo_status_t st = cairo_surface_status(surface.get()); st != CAIRO_STATUS_SUCCESS) {
+    if (why) {
+      // A PNG signature on a file cairo cannot decode: cut short or damaged
+      // (cairo reports those as out of memory or a read error too).
+      *why = "cannot read the PNG image '" + path + "': " +
+             (st == CAIRO_STATUS_NO_MEMORY || st == CAIRO_STATUS_READ_ERROR
+                  ? std::string("the file is damaged or cut short, or too large to hold in memory")
+                  : std::string(cairo_status_to_string(st)));
+    }
     return std::nullopt;
   }
   cairo_surface_t* s = surface.get();

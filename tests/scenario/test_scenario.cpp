@@ -408,7 +408,9 @@ controller:
   EXPECT_EQ(s.warnings[0].file, p.string());
   EXPECT_EQ(s.warnings[0].line, 8);
   EXPECT_EQ(s.warnings[0].column, 5);
-  EXPECT_NE(s.warnings[0].message.find("'zeta' is not a parameter of velocity_potential"), std::string::npos);
+  EXPECT_NE(s.warnings[0].message.find("not read by controller.type velocity_potential, ignored: controller.params.zeta"),
+            std::string::npos)
+      << s.warnings[0].message;
   EXPECT_NEAR(s.controller.velocity_potential.k_a, 0.8, kTol);
 }
 
@@ -536,17 +538,27 @@ TEST(Overrides, AMisplacedPoseIsReportedAgainstTheSet) {
       << diags[0].message;
 }
 
-TEST(Overrides, ControllerTypeApfOnAVelocityPotentialFileWarns) {
-  const fs::path p = write_scenario("ov_apf", kBase);
+// The type changed by --set leaves the file's tuning behind: said once, at
+// the --set, not once a parameter.
+TEST(Overrides, ControllerTypeApfOnAVelocityPotentialFileWarnsOnce) {
+  const fs::path p = write_scenario("ov_apf", R"(goal: {position: [5, 5]}
+robots:
+  - pose: [0, 0, 0]
+controller:
+  type: velocity_potential
+  params: {v_max: 0.3, k_a: 0.8, k_n: 1.0, k_t: 1.0, goal_radius: 1.0, obstacle_radius: 1.0}
+)");
   const sc::Scenario s = sc::load(p, {set_key("controller.type=apf")});
   EXPECT_EQ(s.controller.type, "apf");
-  // v_max is a parameter of both; k_a is not one of apf's.
+  // v_max is a parameter of both; the others are not apf's.
   EXPECT_NEAR(s.controller.apf.v_max, 0.3, kTol);
   ASSERT_EQ(s.warnings.size(), 1u) << dump(s.warnings);
-  EXPECT_EQ(s.warnings[0].file, p.string());
-  EXPECT_EQ(s.warnings[0].line, 14);
-  EXPECT_EQ(s.warnings[0].column, 24);
-  EXPECT_NE(s.warnings[0].message.find("'k_a' is not a parameter of apf"), std::string::npos) << s.warnings[0].message;
+  EXPECT_EQ(s.warnings[0].file, "--set controller.type=apf");
+  EXPECT_NE(s.warnings[0].message.find("not read by controller.type apf, ignored: controller.params.k_a, "
+                                       "controller.params.k_n, controller.params.k_t, controller.params.goal_radius, "
+                                       "controller.params.obstacle_radius"),
+            std::string::npos)
+      << s.warnings[0].message;
   EXPECT_NE(sc::make_simulation(s), nullptr);
 }
 
@@ -802,6 +814,41 @@ TEST(Loader, FarCoordinatesAndBadTextAreRejected) {
   EXPECT_EQ(errors_of(temp_scenario("abs", std::string(kOneRobot) + "name: /tmp/elsewhere\n")).size(), 1u);
   EXPECT_EQ(errors_of(temp_scenario("dots", std::string(kOneRobot) + "name: ../up\n")).size(), 1u);
   EXPECT_EQ(errors_of(temp_scenario("docs", std::string(kOneRobot) + "---\nseed: 2\n")).size(), 1u);
+}
+
+// Old Mac line endings (CR alone) are line breaks, as YAML says; errors
+// keep their line numbers.
+TEST(Loader, CarriageReturnLineEndingsAreRead) {
+  const std::string p = temp_scenario("cr", "goal: {position: [3, 0]}\rrobots:\r  - pose: [0, 0, 0]\rsim: {dt: 0.05}\r");
+  EXPECT_NEAR(load(p).sim.dt_s, 0.05, 1e-12);
+  const std::string bad = temp_scenario("cr_bad", "goal: {position: [3, 0]}\rrobots:\r  - pose: [0, 0, 0]\rsim: {dt: -1}\r");
+  const auto errs = errors_of(bad);
+  ASSERT_EQ(errs.size(), 1u);
+  EXPECT_EQ(errs[0].line, 4);
+  const std::string crlf =
+      temp_scenario("crlf", "goal: {position: [3, 0]}\r\nrobots:\r\n  - pose: [0, 0, 0]\r\nsim: {dt: 0.05}\r\n");
+  EXPECT_NEAR(load(crlf).sim.dt_s, 0.05, 1e-12);
+}
+
+// A map stretched over a size of another shape than its image is read,
+// with a warning that its cells are not square.
+TEST(Loader, AMapWithNonSquareCellsIsAWarning) {
+  const world::OccupancyMap m(4, 2, std::vector<std::uint8_t>(8, 0), {0, 0}, {4, 2});
+  std::string why;
+  const std::string png = ::testing::TempDir() + "/review_map_4x2.png";
+  ASSERT_TRUE(m.save_png(png, &why)) << why;
+  const std::string head = "goal: {position: [3, 0.5]}\nrobots:\n  - pose: [0.5, 0.5, 0]\nworld:\n  map: {image: " + png;
+  EXPECT_TRUE(load(temp_scenario("square", head + ", size: [4, 2]}\n")).warnings.empty());
+  const Scenario s = load(temp_scenario("stretched", head + ", size: [4, 4]}\n"));
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_NE(s.warnings[0].message.find("1 m wide and 2 m high"), std::string::npos) << s.warnings[0].message;
+  // A file that is not a PNG is named as such.
+  const std::string text = ::testing::TempDir() + "/review_map.txt";
+  std::ofstream(text) << "not an image";
+  const auto errs = errors_of(temp_scenario("notpng", "goal: {position: [3, 0.5]}\nrobots:\n  - pose: [0.5, 0.5, 0]\n"
+                                                      "world:\n  map: {image: " + text + ", size: [4, 2]}\n"));
+  ASSERT_EQ(errs.size(), 1u);
+  EXPECT_NE(errs[0].message.find("is not a PNG file"), std::string::npos) << errs[0].message;
 }
 
 TEST(Loader, OverridesWithATrailingDotOrALabelAreReported) {

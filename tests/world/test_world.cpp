@@ -620,6 +620,34 @@ TEST(OccupancyMapPng, UnreadableFilesGiveAReason) {
   why.clear();
   EXPECT_FALSE(OccupancyMap::load_png(not_png, {0, 0}, {1, 1}, &why).has_value());
   EXPECT_NE(why.find(not_png), std::string::npos) << why;
+  EXPECT_NE(why.find("is not a PNG file"), std::string::npos) << why;
+  EXPECT_EQ(why.find("memory"), std::string::npos) << why;
+
+  // A netpbm map (as ROS map_server writes) is named as such.
+  const std::string pgm = ::testing::TempDir() + "/formation_map.pgm";
+  {
+    std::ofstream out(pgm, std::ios::binary);
+    out << "P5\n2 2\n255\n" << std::string(4, '\0');
+  }
+  why.clear();
+  EXPECT_FALSE(OccupancyMap::load_png(pgm, {0, 0}, {1, 1}, &why).has_value());
+  EXPECT_NE(why.find("PGM"), std::string::npos) << why;
+
+  // A real PNG cut short is damaged, not "out of memory".
+  const std::string good = write_png("whole", CAIRO_FORMAT_ARGB32, 64, 64, [](int x, int y) {
+    return (x * y) % 7 == 0 ? 0xff000000u : 0xffffffffu;
+  });
+  std::string bytes;
+  {
+    std::ifstream in(good, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  ASSERT_GT(bytes.size(), 60u);
+  const std::string cut = ::testing::TempDir() + "/formation_cut.png";
+  std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  why.clear();
+  EXPECT_FALSE(OccupancyMap::load_png(cut, {0, 0}, {1, 1}, &why).has_value());
+  EXPECT_NE(why.find("damaged or cut short"), std::string::npos) << why;
   // A null reason pointer is allowed.
   EXPECT_FALSE(OccupancyMap::load_png(missing, {0, 0}, {1, 1}, nullptr).has_value());
 }

@@ -119,8 +119,9 @@ std::unique_ptr<sim::Simulation> make_simulation(const Scenario& scenario);
 /// The same with real robots: the plant senses and moves them.
 std::unique_ptr<sim::Simulation> make_simulation(const Scenario& scenario, std::unique_ptr<sim::Plant> plant);
 
-/// Where the bundled scenarios live: $FORMATION_SCENARIOS if set, else the
-/// source tree's scenarios/ folder.
+/// Where the bundled scenarios live: $FORMATION_SCENARIOS if set, else
+/// found from the executable's own place (a build in the source tree, or
+/// PREFIX/share/formation/scenarios for an installed one), else ./scenarios.
 std::filesystem::path bundled_dir();
 
 /// Resolves a scenario argument: an existing file as it is, else a bundled

@@ -1,4 +1,4 @@
-# expect: 4:12: bad/maps/no-such-map.png': file not found
+# expect: 4:12: bad/maps/no-such-map.png': No such file or directory
 world:
   map:
     image: maps/no-such-map.png
