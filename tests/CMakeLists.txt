@@ -54,6 +54,10 @@ add_test(NAME cli.x80_emulator
   COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_x80_emulator.py $<TARGET_FILE:formation> ${CMAKE_SOURCE_DIR})
 add_test(NAME cli.x80_backend
   COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_x80_backend.py $<TARGET_FILE:formation> ${CMAKE_SOURCE_DIR})
+add_test(NAME cli.install
+  COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_install.py $<TARGET_FILE:formation> ${CMAKE_SOURCE_DIR}
+          ${CMAKE_BINARY_DIR})
+set_tests_properties(cli.install PROPERTIES ENVIRONMENT "${lsan_env}" TIMEOUT 600)
 add_test(NAME cli.x80_teleop
   COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_x80_teleop.py $<TARGET_FILE:formation> ${CMAKE_SOURCE_DIR})
 set_tests_properties(golden.bundled_scenarios cli.commands cli.pictures cli.x80_emulator cli.x80_backend cli.x80_teleop

@@ -588,7 +588,7 @@ class Loader {
     // Said once: a type changed by --set on a tuned file would otherwise
     // warn of every parameter it leaves behind.
     if (!ignored.empty()) {
-      const std::string what = fmt::format("not read by controller.type {}, ignored: {}", type, join_list(ignored));
+      const std::string what = fmt::format("ignored, not read by {}: {}", type, join_list(ignored));
       if (r_.from_override("controller.type")) {
         r_.warn(n["type"], "controller.type", what);
       } else {

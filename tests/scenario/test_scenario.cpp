@@ -408,7 +408,7 @@ controller:
   EXPECT_EQ(s.warnings[0].file, p.string());
   EXPECT_EQ(s.warnings[0].line, 8);
   EXPECT_EQ(s.warnings[0].column, 5);
-  EXPECT_NE(s.warnings[0].message.find("not read by controller.type velocity_potential, ignored: controller.params.zeta"),
+  EXPECT_NE(s.warnings[0].message.find("ignored, not read by velocity_potential: controller.params.zeta"),
             std::string::npos)
       << s.warnings[0].message;
   EXPECT_NEAR(s.controller.velocity_potential.k_a, 0.8, kTol);
@@ -554,7 +554,7 @@ controller:
   EXPECT_NEAR(s.controller.apf.v_max, 0.3, kTol);
   ASSERT_EQ(s.warnings.size(), 1u) << dump(s.warnings);
   EXPECT_EQ(s.warnings[0].file, "--set controller.type=apf");
-  EXPECT_NE(s.warnings[0].message.find("not read by controller.type apf, ignored: controller.params.k_a, "
+  EXPECT_NE(s.warnings[0].message.find("ignored, not read by apf: controller.params.k_a, "
                                        "controller.params.k_n, controller.params.k_t, controller.params.goal_radius, "
                                        "controller.params.obstacle_radius"),
             std::string::npos)
