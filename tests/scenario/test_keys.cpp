@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -218,4 +219,32 @@ TEST(ScenarioKeys, TheFormatDocumentDocumentsEveryKey) {
   for (const std::string& d : documented) {
     EXPECT_TRUE(known.count(d)) << "docs/scenario-format.md documents `" << d << "`, which the loader does not know";
   }
+}
+
+// The other way round: a key the README or a doc names in backticks
+// (`formation.view_side`, `robots.0.pose`) is one the loader accepts, so
+// no page documents a key that is refused as unknown.
+TEST(ScenarioKeys, EveryKeyTheDocsNameIsAccepted) {
+  std::set<std::string> known;
+  for (const sc::KeyInfo& k : sc::scenario_keys()) known.insert(k.path);
+  std::vector<fs::path> pages{fs::path(FORMATION_SOURCE_DIR) / "README.md"};
+  for (const auto& e : fs::directory_iterator(fs::path(FORMATION_SOURCE_DIR) / "docs")) {
+    if (e.path().extension() == ".md") pages.push_back(e.path());
+  }
+  const std::regex key("`((sim|world|goal|robots|controller|formation)\\.[A-Za-z0-9_.]*[A-Za-z0-9_])");
+  const std::regex index("\\.[0-9]+(\\.|$)");
+  std::size_t seen = 0;
+  for (const fs::path& page : pages) {
+    std::ifstream in(page);
+    ASSERT_TRUE(in) << page;
+    const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), key); it != std::sregex_iterator(); ++it) {
+      // A list's item by index is any item: robots.0.pose is robots[].pose.
+      const std::string path = std::regex_replace((*it)[1].str(), index, "[]$1");
+      ++seen;
+      EXPECT_TRUE(known.count(path)) << page.filename().string() << " names `" << (*it)[1].str()
+                                     << "`, which the loader does not accept";
+    }
+  }
+  EXPECT_GT(seen, 50u);
 }
