@@ -317,13 +317,19 @@ int render_command(RenderOptions opt, formation::app::OutputOptions outputs) {
   return kExitOk;
 }
 
-int validate_command(const std::string& arg) {
+int validate_command(const std::string& arg, const std::vector<std::string>& sets) {
   const fs::path file = resolve_or_throw(arg);
-  const auto scn = formation::scenario::load(file);
+  const auto scn = formation::scenario::load(file, parse_overrides(sets));
   for (const auto& w : scn.warnings) fmt::print(stderr, "{}\n", formation::scenario::format(w, "warning"));
-  fmt::print("{}: ok: '{}', {} robot{}, {} obstacle{}, controller {}\n", file.string(), scn.name, scn.robots.size(),
-             scn.robots.size() == 1 ? "" : "s", scn.polygons.size() + scn.circles.size(),
-             scn.polygons.size() + scn.circles.size() == 1 ? "" : "s", scn.controller.type);
+  std::string map;
+  if (scn.map) {
+    const auto cell = scn.map->cell_size();
+    map = fmt::format(", a {} x {} px map ({:g} x {:g} m cells)", scn.map->cols(), scn.map->rows(), cell.x, cell.y);
+  }
+  fmt::print("{}: ok: '{}', {} robot{}, {} obstacle{}{}{}, controller {}\n", file.string(), scn.name,
+             scn.robots.size(), scn.robots.size() == 1 ? "" : "s", scn.polygons.size() + scn.circles.size(),
+             scn.polygons.size() + scn.circles.size() == 1 ? "" : "s", scn.bounds ? ", bounds" : "", map,
+             scn.controller.type);
   return kExitOk;
 }
 
@@ -629,6 +635,8 @@ int main(int argc, char** argv) {
   std::string validate_arg;
   auto* validate_cmd = app.add_subcommand("validate", "check a scenario file and report every error");
   validate_cmd->add_option("scenario", validate_arg, "scenario file or bundled name")->required();
+  std::vector<std::string> validate_sets;
+  validate_cmd->add_option("--set", validate_sets, "override a scenario key as run does: KEY=VALUE, read as YAML");
 
   auto* list_cmd = app.add_subcommand("list-scenarios", "list the bundled scenarios");
 
@@ -687,7 +695,7 @@ int main(int argc, char** argv) {
   try {
     if (*run_cmd) return run_command(run);
     if (*render_cmd) return render_command(render_opt, render_outputs);
-    if (*validate_cmd) return validate_command(validate_arg);
+    if (*validate_cmd) return validate_command(validate_arg, validate_sets);
     if (*list_cmd) return list_command();
     if (*params_cmd) return params_command(params_type, params_markdown);
     if (*bench_cmd) return bench_command(bench);

@@ -66,7 +66,7 @@ std::vector<KeyInfo> make_keys() {
       {"goal.tolerance", "number", "m", "0.1", "> 0", "a robot has arrived when its centre is this close"},
       {"robots", "list of robots", "", "", "at least one",
        "the robots, ids 0, 1, ... in file order, a group's count expanded in place"},
-      {"robots[].name", "text", "", "robotID+1", "unique",
+      {"robots[].name", "text", "", "robot1, robot2, ... by id", "unique",
        "the robot's name; a group's members get it with 1, 2, ... appended"},
       {"robots[].model", "x80", "", "x80", "", "the robot model: the Dr Robot X80 (0.19 m radius, 6 sonars, 7 IR)"},
       {"robots[].pose", "[x, y, yaw]", "m, m, deg", "", "",

@@ -269,6 +269,39 @@ class Cli(unittest.TestCase):
                 self.assertTrue(p.stderr.strip(), args)
             self.assertFalse(os.path.exists(os.path.join(d, "x.yaml")))
 
+    def test_params_lists_every_section_of_the_file(self):
+        p = formation("params")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        for key in ("sim.dt", "sim.max_time", "sim.stop", "formation.spacing", "formation.view_side",
+                    "controller.follower.leader_frame", "controller.params.k_a", "controller.params.zeta",
+                    "world.map.origin", "robots[].pose", "goal.tolerance"):
+            self.assertRegex(p.stdout, rf"(?m)^{re.escape(key)}  \(", key)
+        p = formation("params", "sim")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("sim.dt  (number, s, default 0.1, > 0 and <= 1)", p.stdout)
+        self.assertNotIn("formation.", p.stdout)
+        p = formation("params", "formation", "--markdown")
+        self.assertTrue(p.stdout.startswith("| key | type | unit | default | range | meaning |"), p.stdout[:80])
+        self.assertIn("| `formation.angle_deg` | number | deg | 30 | >= 0 and <= 89 |", p.stdout)
+        self.assertEqual(formation("params", "nowhere").returncode, 2)
+
+    def test_validate_takes_overrides_as_run_does(self):
+        p = formation("validate", "thesis/ch8-concave", "--set", "sim.dt=0.05")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        p = formation("validate", "thesis/ch8-concave", "--set", "sim.dt=-1")
+        self.assertEqual(p.returncode, 2)
+        self.assertTrue(p.stderr.startswith("--set sim.dt=-1:1:1: error: sim.dt: -1 must be > 0"), p.stderr)
+
+    def test_another_controller_type_on_a_tuned_file_warns_once(self):
+        # The README's own example: the concave world's velocity-potential
+        # tuning left behind by --set controller.type=apf.
+        p = formation("validate", "thesis/ch8-concave", "--set", "controller.type=apf")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        warnings = [l for l in p.stderr.splitlines() if ": warning: " in l]
+        self.assertEqual(len(warnings), 1, p.stderr)
+        self.assertTrue(warnings[0].startswith("--set controller.type=apf:1:1: warning:"), warnings[0])
+        self.assertIn("controller.params.k_a", warnings[0])
+
     def test_unknown_verbs_and_options_are_bad_input(self):
         self.assertEqual(formation("fly").returncode, 2)
         self.assertEqual(formation("run", "thesis/ch8-concave", "--warp").returncode, 2)
