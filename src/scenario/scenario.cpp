@@ -427,6 +427,7 @@ class Loader {
     read_sim(root["sim"], s);
     read_world(root["world"], s);
     if (root["goal"]) s.goal = r_.goal(root["goal"], "goal");
+    goal_node_ = root["goal"];
     read_controller(root["controller"], s);
     if (root["formation"]) read_formation(root["formation"], s);
     if (s.controller.type == "leader_follower" && !root["formation"]) formation_node_ = root;
@@ -849,6 +850,27 @@ class Loader {
                  fmt::format("cannot place {} robots in the region without overlap (placed {})", g.count, done));
       }
     }
+    // A goal no robot's centre can come within tolerance of (inside an
+    // obstacle, hard against a wall, beyond the bounds) is a run that
+    // cannot end in arrival: say so before it runs. signed_distance is
+    // 1-Lipschitz, so no point within tolerance of the goal has more room
+    // than its clearance plus the tolerance.
+    if (has_world) {
+      std::vector<Vec2> checked;
+      for (std::size_t id = 0; id < s.robots.size(); ++id) {
+        const std::optional<sim::Goal>& g = s.robots[id].goal;
+        if (!g || std::find(checked.begin(), checked.end(), g->position) != checked.end()) continue;
+        checked.push_back(g->position);
+        const double room = w.signed_distance(g->position, radius + g->tolerance_m + 1.0);
+        if (room + g->tolerance_m < radius) {
+          const bool own = decls[id].item["goal"].IsDefined();
+          r_.warn(own ? decls[id].item["goal"] : goal_node_, own ? decls[id].path + ".goal" : "goal",
+                  fmt::format("no robot can arrive at ({}, {}): a footprint of radius {} m centred within {} m of it "
+                              "would overlap an obstacle or a wall",
+                              g->position.x, g->position.y, radius, g->tolerance_m));
+        }
+      }
+    }
     if (s.controller.type == "velocity_potential" || s.controller.type == "apf" ||
         s.controller.type == "self_organizing") {
       for (std::size_t id = 0; id < s.robots.size(); ++id) {
@@ -907,6 +929,7 @@ class Loader {
   Reader r_;
   YAML::Node leader_node_;
   YAML::Node formation_node_;
+  YAML::Node goal_node_;
   bool stop_given_ = false;
 };
 

@@ -851,6 +851,32 @@ TEST(Loader, AMapWithNonSquareCellsIsAWarning) {
   EXPECT_NE(errs[0].message.find("is not a PNG file"), std::string::npos) << errs[0].message;
 }
 
+// A goal inside an obstacle, against a wall or beyond the bounds is run,
+// with a warning that no robot can arrive there; one a robot fits at is not.
+TEST(Loader, AGoalNoRobotCanReachIsAWarning) {
+  const std::string world =
+      "robots:\n  - pose: [0, 0, 0]\nworld:\n  bounds: {min: [-1, -1], max: [6, 1]}\n"
+      "  obstacles:\n    - circle: {center: [3, 0], radius: 0.5}\n";
+  EXPECT_TRUE(load(temp_scenario("goal_free", world + "goal: {position: [5, 0]}\n")).warnings.empty());
+  // At the rim: a centre 0.19 m out, within the tolerance of 0.2 m.
+  EXPECT_TRUE(
+      load(temp_scenario("goal_rim", world + "goal: {position: [3.5, 0], tolerance: 0.2}\n")).warnings.empty());
+  for (const char* goal : {"[3, 0]", "[5.95, 0]", "[8, 0]"}) {
+    SCOPED_TRACE(goal);
+    const Scenario s = load(temp_scenario("goal_bad", world + "goal: {position: " + std::string(goal) + "}\n"));
+    ASSERT_EQ(s.warnings.size(), 1u);
+    EXPECT_EQ(s.warnings[0].line, 7);
+    EXPECT_NE(s.warnings[0].message.find("goal: no robot can arrive at"), std::string::npos)
+        << s.warnings[0].message;
+  }
+  const Scenario own = load(temp_scenario(
+      "goal_own", "robots:\n  - {pose: [0, 0, 0], goal: {position: [3, 0.1]}}\nworld:\n"
+                  "  obstacles:\n    - circle: {center: [3, 0], radius: 0.5}\n"));
+  ASSERT_EQ(own.warnings.size(), 1u);
+  EXPECT_NE(own.warnings[0].message.find("robots.0.goal: no robot can arrive"), std::string::npos)
+      << own.warnings[0].message;
+}
+
 TEST(Loader, OverridesWithATrailingDotOrALabelAreReported) {
   const std::string p = temp_scenario("trailing", kOneRobot);
   auto errs = errors_of(p, {{"controller.", "x", {}}});
