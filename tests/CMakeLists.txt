@@ -35,8 +35,8 @@ add_test(NAME hardware.fuzz_stream_decoder
   COMMAND ${fuzz_decoder} -max_total_time=30 -seed=1 -print_final_stats=1 -dict=${CMAKE_CURRENT_SOURCE_DIR}/hardware/x80.dict)
 set_tests_properties(hardware.fuzz_stream_decoder PROPERTIES TIMEOUT 120)
 
-# End-to-end tests through the CLI, in Python (Debian's python3 has PyYAML
-# for ../shared/tools/check_run.py).
+# End-to-end tests through the CLI, in Python (Debian's python3, with the
+# PyYAML that tools/check_run.py, the independent re-check of a run, needs).
 if(EXISTS /usr/bin/python3)
   set(FORMATION_PYTHON /usr/bin/python3)
 else()
@@ -56,8 +56,11 @@ add_test(NAME cli.x80_backend
   COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_x80_backend.py $<TARGET_FILE:formation> ${CMAKE_SOURCE_DIR})
 add_test(NAME cli.x80_teleop
   COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_x80_teleop.py $<TARGET_FILE:formation> ${CMAKE_SOURCE_DIR})
+# tools/check_run.py catches faults planted into copies of real runs.
+add_test(NAME checker.planted_faults
+  COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/checker/test_check_run.py $<TARGET_FILE:formation> ${CMAKE_SOURCE_DIR})
 set_tests_properties(golden.bundled_scenarios cli.commands cli.pictures cli.x80_emulator cli.x80_backend cli.x80_teleop
-  PROPERTIES ENVIRONMENT "${lsan_env}" TIMEOUT 1200)
+  checker.planted_faults PROPERTIES ENVIRONMENT "${lsan_env}" TIMEOUT 1200)
 add_test(NAME layers.includes COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py ${CMAKE_SOURCE_DIR})
 
 # The replay player in headless Chromium (Debian's /usr/bin/chromium through
