@@ -4,7 +4,7 @@ loopback: a scenario reaches its goal in real time, also over a link that
 loses 10 % of its datagrams; a formation of three emulated X80s runs; a
 controller killed outright leaves every robot stopped within one watchdog
 period; Ctrl-C stops them at once; a robot that falls silent stops the run;
-bad mappings are refused. Every run passes ../shared/tools/check_run.py.
+bad mappings are refused. Every run passes tools/check_run.py.
 
 usage: test_x80_backend.py FORMATION_BINARY SOURCE_DIR
 """
@@ -38,7 +38,7 @@ def metrics(out):
 
 
 def check(scn, out):
-    r = subprocess.run([sys.executable, os.path.join(SOURCE, "..", "shared", "tools", "check_run.py"), scn, out],
+    r = subprocess.run([sys.executable, os.path.join(SOURCE, "tools", "check_run.py"), scn, out],
                        capture_output=True, text=True)
     return r.returncode, r.stdout + r.stderr
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Golden scenario tests: every bundled scenario runs headless with the CLI,
 reaches its goal with no collision, passes the independent re-check
-(../shared/tools/check_run.py), and runs bit-identically twice; the APF
+(tools/check_run.py), and runs bit-identically twice; the APF
 baseline stays trapped in the concave obstacle.
 
 Each run's step count and final state hash are also compared with
@@ -138,8 +138,8 @@ class Bundled(unittest.TestCase):
             check(scn, out)
 
     def test_a_thinned_trajectory_keeps_exactly_every_kth_step(self):
-        # check_run's sideways-motion test assumes consecutive rows one step
-        # apart, so a thinned file is compared with the full one instead.
+        # check_run tests each step's motion only where rows are one step
+        # apart, so a thinned file is also compared with the full one.
         scn = os.path.join(SRC, "scenarios", "thesis", "ch8-one-obstacle.yaml")
         with tempfile.TemporaryDirectory() as full, tempfile.TemporaryDirectory() as thin:
             m = run(scn, full)
@@ -151,6 +151,7 @@ class Bundled(unittest.TestCase):
             steps = m["steps"]
             want = [rows[0]] + [rows[1 + k] for k in range(steps) if k % 7 == 0] + [rows[1 + steps]]
             self.assertEqual(kept, want)
+            check(scn, thin)
 
 def update():
     out = {}
@@ -169,7 +170,7 @@ if __name__ == "__main__":
     if "--update" in sys.argv[3:]:
         update()
         sys.exit(0)
-    CHECK = os.path.join(os.path.dirname(SRC), "shared", "tools", "check_run.py")
+    CHECK = os.path.join(SRC, "tools", "check_run.py")
     if not os.path.exists(CHECK):
-        sys.exit(f"test_bundled: {CHECK} not found (shared/ must sit beside the project)")
+        sys.exit(f"test_bundled: {CHECK} not found")
     unittest.main(argv=[sys.argv[0], "-v"])
