@@ -598,6 +598,7 @@ class PngReader(unittest.TestCase):
         return has_alpha, rows
 
     def test_every_kind_of_png_reads_as_cairo_reads_it(self):
+        sys.dont_write_bytecode = True  # no __pycache__ in the source tree
         sys.path.insert(0, os.path.join(SRC, "tools"))
         import check_run
         rng = random.Random(7)
