@@ -85,11 +85,14 @@ EPS_CHORD = 1e-7   # m
 EPS_TURN = 1e-7    # rad
 # Sideways component of a step. Real robots report odometry in ticks of
 # 0.67 mm (an X80's 800 ticks per turn of a 0.17 m wheel), several samples a
-# step, so a step can show a tick or two across its heading: up to 2 mm plus
-# 5 % of the step. A run that says it is simulated (metrics "backend": "sim")
-# moves in exact arcs and is held to rounding.
+# step, so a step can show a tick or two across its heading (a crawl of a
+# tick is nearly all sideways), and a heading a tick off (2.2 mrad over the
+# 0.31 m between the wheels) turns a long step's chord by a fraction of a
+# per cent: up to 2 mm plus 1 % of the step. A run that says it is
+# simulated (metrics "backend": "sim") moves in exact arcs and is held to
+# rounding.
 LATERAL_ABS = 2e-3
-LATERAL_REL = 0.05
+LATERAL_REL = 0.01
 LATERAL_ABS_SIM = 1e-6
 LATERAL_REL_SIM = 1e-6
 # Times in trajectory.csv are printed with 10 significant digits.
