@@ -1499,6 +1499,12 @@ def _check_stop(scn, met, robots, fails):
                 fails.add(METRIC, t_end, f"the run stopped at t={t_end:g} s, not at its last arrival")
 
 
+def one_line(text):
+    """The text with control characters escaped, so a name or a chunk read
+    from a file cannot break the verdict's line."""
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
+
+
 def main(argv):
     quiet = "--quiet" in argv
     args = [a for a in argv if a != "--quiet"]
@@ -1517,25 +1523,25 @@ def main(argv):
     try:
         fails, summary, notes = check(scn_path, run_dir)
     except InputError as e:
-        print(f"FAIL: {e}")
+        print(f"FAIL: {one_line(str(e))}")
         return 2
     except (MemoryError, RecursionError) as e:  # pragma: no cover
         print(f"FAIL: the checker ran out of resources: {type(e).__name__}")
         return 2
     if not quiet:
         for note in notes:
-            print(f"note: {note}")
+            print(f"note: {one_line(note)}")
     if fails.count == 0:
-        print(f"ok: {summary}")
+        print(f"ok: {one_line(summary)}")
         return 0
     listed = fails.sorted()
     if not quiet:
         for _, _, _, msg in listed[:MAX_LISTED]:
-            print(f"  {msg}")
+            print(f"  {one_line(msg)}")
         if fails.count > MAX_LISTED:
             print(f"  ... and {fails.count - MAX_LISTED} more")
     more = f" (and {fails.count - 1} more failure{'s' if fails.count > 2 else ''})" if fails.count > 1 else ""
-    print(f"FAIL: {listed[0][3]}{more}")
+    print(f"FAIL: {one_line(listed[0][3])}{more}")
     return 1
 
 
