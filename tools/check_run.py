@@ -34,7 +34,7 @@ tolerances and why.
 
 The verdict is the last line printed: `ok: N robots, ...` and exit 0, or
 `FAIL: what, which robot, when, where` and exit 1 (the most serious failure;
-without --quiet every failure is listed above it). Unreadable or malformed
+without --quiet the first 40 failures are listed above it). Unreadable or malformed
 inputs (a missing file, a bad row, a non-finite number, a map that cannot be
 decoded) give a FAIL line naming the file and exit 2.
 
@@ -44,11 +44,12 @@ from cairo 1.16 and libpng: palette and grey expanded, tRNS turned into
 alpha, 16-bit samples cut to their high byte, then cairo's premultiplied
 ARGB32 (or RGB24 without alpha), and the simulator's rule on it: a pixel is
 occupied when alpha >= 0.5 and its un-premultiplied luminance is < 0.5. A
-general image library would hand back its own conversions (Pillow clips
-16-bit grey instead of taking the high byte, and keys transparency per
-mode), so the exact pixels would have to be rebuilt around it anyway; the
-reader is about 250 lines, checks every CRC and reports a damaged file by
-name, and the tests compare it with cairo pixel for pixel.
+general image library would hand back its own conversions instead (Pillow's
+16-bit grey to 8 bits has clipped in some versions and scaled in others, and
+it keeps tRNS as a per-mode "transparency" value), so the exact pixels would
+have to be rebuilt from raw samples around it anyway; the reader is about
+250 lines, needs no package beyond PyYAML, checks every CRC, names a damaged
+file, and the tests compare it with cairo pixel for pixel.
 """
 import json
 import math
