@@ -9,6 +9,7 @@
 #include <memory>
 #include <vector>
 
+#include "formation/formation/shapes.hpp"
 #include "formation/geometry/angle.hpp"
 #include "formation/geometry/shapes.hpp"
 #include "formation/robot/robot_model.hpp"
@@ -109,7 +110,7 @@ struct FreeSpace {
 // robots are uniform over the free space. False when kMaxMisses draws in a
 // row find no room: the world is full.
 bool place_starts(const FreeSpace& free, std::size_t n, double radius, sensing::NoiseStream& rng,
-                  std::vector<RobotSpec>& robots) {
+                  std::vector<RobotSpec>& robots, const PlacementProgress& progress) {
   const double disc = radius + 0.5 * kGap;
   DiscGrid placed(free.box, 2.0 * disc);
   robots.clear();
@@ -130,6 +131,7 @@ bool place_starts(const FreeSpace& free, std::size_t n, double radius, sensing::
     r.name = fmt::format("robot{}", robots.size() + 1);  // the loader's default names
     r.pose = {c, geometry::wrap_angle(geometry::deg_to_rad(yaw_deg))};
     robots.push_back(std::move(r));
+    if (progress) progress("placing robots", robots.size(), n);
   }
   return true;
 }
@@ -176,7 +178,8 @@ Vec2 centre_of(const Rect& r) { return 0.5 * (r.min + r.max); }
 // Each robot's own goal: its start mirrored through `centre`, nudged to the
 // nearest free point that no other goal overlaps, so every robot crosses
 // the swarm and all of them can stand at their goals at once.
-bool set_mirrored_goals(std::vector<RobotSpec>& robots, Vec2 centre, const FreeSpace& free, double radius) {
+bool set_mirrored_goals(std::vector<RobotSpec>& robots, Vec2 centre, const FreeSpace& free, double radius,
+                        const PlacementProgress& progress) {
   const double disc = radius + 0.5 * kGap;
   DiscGrid taken(free.box, 2.0 * disc);
   const double reach = diagonal(free.box);
@@ -186,6 +189,7 @@ bool set_mirrored_goals(std::vector<RobotSpec>& robots, Vec2 centre, const FreeS
     if (!p) return false;
     taken.add(*p, disc);
     robots[id].goal = sim::Goal{*p, kGoalTolerance};
+    if (progress) progress("choosing goals", id + 1, robots.size());
   }
   return true;
 }
@@ -852,16 +856,17 @@ Scenario standard_world(const StandardWorldOptions& o) {
     s.name = fmt::format("bench/{}-{}", o.world, o.robots);
     set_standard_run(s, o.seed);
     sensing::NoiseStream world_rng = stream(o.seed, attempt, Use::world);
+    if (o.progress) o.progress(fmt::format("building the {} world", o.world), 0, 0);
     const Built b = o.world == "open"   ? build_open(s, free_area, radius)
                     : o.world == "cave" ? build_cave(s, free_area, world_rng)
                                         : build_clutter(s, free_area, radius, world_rng);
     if (o.goal) check_common_goal(*o.goal, b.free, radius, o.world + " world");
     sensing::NoiseStream start_rng = stream(o.seed, attempt, Use::starts);
-    if (!place_starts(b.free, o.robots, radius, start_rng, s.robots)) continue;
+    if (!place_starts(b.free, o.robots, radius, start_rng, s.robots, o.progress)) continue;
     if (o.goal) {
       set_goals(s.robots, sim::Goal{*o.goal, kGoalTolerance});
       s.goal = sim::Goal{*o.goal, kGoalTolerance};
-    } else if (!set_mirrored_goals(s.robots, centre_of(b.free.box), b.free, radius)) {
+    } else if (!set_mirrored_goals(s.robots, centre_of(b.free.box), b.free, radius, o.progress)) {
       continue;
     }
     const Rect box = *s.bounds;
@@ -878,42 +883,113 @@ Scenario standard_world(const StandardWorldOptions& o) {
                                      o.world, o.robots, kMaxAttempts));
 }
 
+namespace {
+
+// A formation's robots for place_robots: the leader as the file has it,
+// its followers in their slots behind it, facing its way; every footprint
+// clear of the world (with kGap) and of the others.
+std::vector<RobotSpec> formation_robots(const Scenario& s, std::size_t n, const FreeSpace& free, double radius,
+                                        const std::string& where) {
+  const formation::FormationParams& p = s.formation->params;
+  const RobotSpec& leader = s.robots[s.sim.leader];
+  const std::size_t followers = n - 1;
+  std::vector<formation::Slot> slots;
+  switch (p.shape) {
+    case formation::ShapeKind::platoon:
+      slots = formation::platoon_slots(followers, p.spacing_m);
+      break;
+    case formation::ShapeKind::v:
+      slots = formation::v_slots(followers, p.spacing_m, p.angle_rad);
+      break;
+    case formation::ShapeKind::custom:
+      if (p.custom.size() < followers) {
+        throw PlacementError(fmt::format("the formation of the {} has {} custom slots: it takes at most {} robots",
+                                         where, p.custom.size(), p.custom.size() + 1));
+      }
+      slots.assign(p.custom.begin(), p.custom.begin() + static_cast<std::ptrdiff_t>(followers));
+      break;
+  }
+  const double disc = radius + 0.5 * kGap;
+  DiscGrid taken(free.box, 2.0 * disc);
+  std::vector<RobotSpec> robots{leader};
+  taken.add(leader.pose.position, disc);
+  // Custom slots kept from the predecessor chain from the robot before;
+  // platoon and V slots are the leader's (the same places either way).
+  const bool chained = p.shape == formation::ShapeKind::custom && p.reference == formation::Reference::predecessor;
+  for (std::size_t i = 0; i < slots.size(); ++i) {
+    const geometry::Pose2 from = chained ? robots.back().pose : leader.pose;
+    const Vec2 c = formation::slot_position(from, slots[i]);
+    if (taken.any_overlapping(c, disc) || !free.fits(c)) {
+      throw PlacementError(fmt::format(
+          "the formation of the {} takes at most {} robots: follower {}'s slot at ({:.3f}, {:.3f}) is not free (an "
+          "obstacle, a wall, the bounds or another robot is in the way)",
+          where, i + 1, i + 1, c.x, c.y));
+    }
+    taken.add(c, disc);
+    RobotSpec r;
+    r.name = fmt::format("follower{}", i + 1);
+    r.pose = {c, leader.pose.theta};
+    r.goal = s.goal;
+    r.range_noise_sd_m = leader.range_noise_sd_m;
+    robots.push_back(std::move(r));
+  }
+  return robots;
+}
+
+}  // namespace
+
 void place_robots(Scenario& s, const PlacementOptions& o) {
   if (o.robots == 0) throw std::invalid_argument("place at least one robot");
+  const bool formation = s.formation && s.controller.type == "leader_follower";
+  if (formation && o.robots < 2) throw std::invalid_argument("a formation needs a leader and at least one follower");
+  // A formation section under another controller is ignored (the loader
+  // warns of it), so it is not carried over.
+  if (!formation) s.formation.reset();
   const double radius = robot::x80().radius_m;
+  const double noise_sd = s.robots.empty() ? 0.0 : s.robots.front().range_noise_sd_m;
   const world::World w = s.make_world();
   const Rect region = s.bounds ? *s.bounds : w.extent();
   const std::string where = s.file.empty() ? std::string("world") : "world of " + s.file.string();
-  // Footprints with the gap cannot be packed denser than hexagonally.
-  const double disc = radius + 0.5 * kGap;
-  const double most =
-      (region.max.x - region.min.x) * (region.max.y - region.min.y) / (2.0 * std::sqrt(3.0) * disc * disc);
-  if (static_cast<double>(o.robots) > most) {
-    throw PlacementError(fmt::format("the {} ({} m x {} m) cannot take {} robots: at most {} footprints fit in it",
-                                     where, region.max.x - region.min.x, region.max.y - region.min.y, o.robots,
-                                     static_cast<long long>(most)));
-  }
   FreeSpace free;
   free.box = region;
   free.fits = [&w, radius](Vec2 p) { return w.clearance({p, radius}, radius + kGap) >= kGap; };
   std::optional<sim::Goal> common = s.goal;
   if (o.goal) common = sim::Goal{*o.goal, s.goal ? s.goal->tolerance_m : kGoalTolerance};
   if (common) check_common_goal(common->position, free, radius, where);
-  sensing::NoiseStream rng = stream(o.seed, 0, Use::starts);
-  std::vector<RobotSpec> robots;
-  if (!place_starts(free, o.robots, radius, rng, robots)) {
-    throw PlacementError(
-        fmt::format("the {} cannot take {} robots: its free space was full after {}", where, o.robots, robots.size()));
-  }
-  if (common) {
-    set_goals(robots, common);
-  } else if (!set_mirrored_goals(robots, centre_of(region), free, radius)) {
-    throw PlacementError(fmt::format("the {} has no free goal for each of {} robots", where, o.robots));
-  }
-  set_standard_run(s, o.seed);
   s.goal = common;
+  std::vector<RobotSpec> robots;
+  if (formation) {
+    if (o.goal) s.robots[s.sim.leader].goal = common;
+    robots = formation_robots(s, o.robots, free, radius, where);
+    s.formation->leader = robots.front().name;
+    s.sim.leader = 0;
+  } else {
+    // Footprints with the gap cannot be packed denser than hexagonally.
+    const double disc = radius + 0.5 * kGap;
+    const double most =
+        (region.max.x - region.min.x) * (region.max.y - region.min.y) / (2.0 * std::sqrt(3.0) * disc * disc);
+    if (static_cast<double>(o.robots) > most) {
+      throw PlacementError(fmt::format("the {} ({} m x {} m) cannot take {} robots: at most {} footprints fit in it",
+                                       where, region.max.x - region.min.x, region.max.y - region.min.y, o.robots,
+                                       static_cast<long long>(most)));
+    }
+    sensing::NoiseStream rng = stream(o.seed, 0, Use::starts);
+    if (!place_starts(free, o.robots, radius, rng, robots, o.progress)) {
+      throw PlacementError(fmt::format("the {} cannot take {} robots: its free space was full after {}", where,
+                                       o.robots, robots.size()));
+    }
+    if (common) {
+      set_goals(robots, common);
+    } else if (!set_mirrored_goals(robots, centre_of(region), free, radius, o.progress)) {
+      throw PlacementError(fmt::format("the {} has no free goal for each of {} robots", where, o.robots));
+    }
+    for (RobotSpec& r : robots) r.range_noise_sd_m = noise_sd;
+  }
+  s.seed = o.seed;
+  s.sim.seed = o.seed;
   s.robots = std::move(robots);
-  s.description = fmt::format("the {} with {} robots placed at random (seed {})", where, o.robots, o.seed);
+  s.description = formation ? fmt::format("the {} with a formation of {} robots in their slots", where, o.robots)
+                            : fmt::format("the {} with {} robots placed at random (seed {})", where, o.robots, o.seed);
   s.warnings.clear();
   s.effective_yaml.clear();
 }

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "formation/control/param_table.hpp"
+#include "formation/formation/team.hpp"
 #include "formation/geometry/angle.hpp"
 
 namespace formation::scenario {
@@ -61,12 +62,43 @@ std::string changed_params(const P& p, std::span<const control::ParamField<P>> f
   return out;
 }
 
+// An angle in degrees as the file has it: millionths of a degree, so a
+// whole number typed in degrees reads back as the same radians.
+double degrees(double rad) { return std::round(geometry::rad_to_deg(rad) * 1e6) / 1e6; }
+
+// The formation section: every key the loader reads, so nothing is left to
+// a default that might change.
+std::string formation_yaml(const Scenario& s) {
+  const FormationSpec& f = *s.formation;
+  const formation::FormationParams& p = f.params;
+  std::string out = "formation:\n";
+  out += fmt::format("  leader: {}\n", quoted(s.robots.at(s.sim.leader).name));
+  out += fmt::format("  shape: {}\n", formation::to_string(p.shape));
+  out += fmt::format("  spacing: {}\n", p.spacing_m);
+  out += fmt::format("  angle_deg: {}\n", degrees(p.angle_rad));
+  if (p.shape == formation::ShapeKind::custom) {
+    out += "  slots: [";
+    for (std::size_t i = 0; i < p.custom.size(); ++i) {
+      out += fmt::format("{}[{}, {}]", i ? ", " : "", p.custom[i].rho_d_m, degrees(p.custom[i].alpha_d_rad));
+    }
+    out += "]\n";
+  }
+  out += fmt::format("  reference: {}\n", p.reference == formation::Reference::leader ? "leader" : "predecessor");
+  out += fmt::format("  reconfigure: {}\n", p.reconfigure);
+  out += fmt::format("  min_angle_deg: {}\n", degrees(p.min_angle_rad));
+  out += fmt::format("  reopen_distance: {}\n", p.reopen_distance_m);
+  out += fmt::format("  settle_time: {}\n", p.settle_time_s);
+  if (f.leader_motion) {
+    out +=
+        fmt::format("  leader_motion: {{v: {}, omega_deg: {}}}\n", f.leader_motion->v, degrees(f.leader_motion->omega));
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string to_yaml(const Scenario& s, const YamlOptions& options) {
-  if (s.formation || s.controller.type == "leader_follower") {
-    throw std::invalid_argument("to_yaml does not write formations (controller leader_follower)");
-  }
+  const bool formation = s.controller.type == "leader_follower" && s.formation;
   if (s.map && options.map_image.empty()) throw std::invalid_argument("to_yaml: a map needs options.map_image");
   std::string out;
   for (const std::string& c : options.comments) out += c.empty() ? "#\n" : "# " + c + "\n";
@@ -119,6 +151,11 @@ std::string to_yaml(const Scenario& s, const YamlOptions& options) {
                                                         : changed_params(s.controller.velocity_potential,
                                                                          control::velocity_potential_fields());
   if (!params.empty()) out += "  params: {" + params + "}\n";
+  if (formation) {
+    const std::string follower = changed_params(s.controller.follower, control::leader_follower_fields());
+    if (!follower.empty()) out += "  follower: {" + follower + "}\n";
+    out += formation_yaml(s);
+  }
   return out;
 }
 

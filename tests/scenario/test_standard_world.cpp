@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "formation/formation/shapes.hpp"
 #include "formation/geometry/shapes.hpp"
 #include "formation/scenario/scenario.hpp"
 #include "formation/scenario/standard_world.hpp"
@@ -401,25 +402,63 @@ TEST(StandardWorld, TheWrittenFileLoadsBackExactly) {
   }
 }
 
-TEST(StandardWorld, ToYamlWritesChangedParametersAndRefusesFormations) {
+TEST(StandardWorld, ToYamlWritesChangedParameters) {
   sc::Scenario s = make("open", 3);
   s.controller.velocity_potential.k_a = 1.5;
   s.controller.velocity_potential.hold_side = !s.controller.velocity_potential.hold_side;
   const sc::Scenario back = round_trip(s, "params");
   EXPECT_NEAR(back.controller.velocity_potential.k_a, 1.5, 1e-12);
   EXPECT_EQ(back.controller.velocity_potential.hold_side, s.controller.velocity_potential.hold_side);
-  s.controller.type = "leader_follower";
-  EXPECT_THROW(sc::to_yaml(s), std::invalid_argument);
+}
+
+// Every bundled formation reads back from to_yaml as it was: its
+// controller (navigator and follower parameters), sim and formation.
+TEST(StandardWorld, ToYamlWritesFormationsThatLoadBackTheSame) {
+  for (const std::string name : {"ch9-v-hexagon", "ch9-platoon", "ch9-v-circle", "ch9-x80-v-narrow-passage"}) {
+    const sc::Scenario s = sc::load(kSource / "scenarios" / "thesis" / (name + ".yaml"));
+    ASSERT_TRUE(s.formation) << name;
+    const sc::Scenario back = round_trip(s, name);
+    EXPECT_EQ(back.controller.type, "leader_follower");
+    EXPECT_EQ(back.sim.dt_s, s.sim.dt_s);
+    EXPECT_EQ(back.sim.max_time_s, s.sim.max_time_s);
+    EXPECT_EQ(back.sim.stop, s.sim.stop);
+    EXPECT_EQ(back.sim.leader, s.sim.leader);
+    EXPECT_EQ(back.controller.velocity_potential.v_max, s.controller.velocity_potential.v_max);
+    EXPECT_EQ(back.controller.follower.v_max, s.controller.follower.v_max);
+    EXPECT_EQ(back.controller.follower.k, s.controller.follower.k);
+    EXPECT_EQ(back.controller.follower.avoid_radius, s.controller.follower.avoid_radius);
+    ASSERT_TRUE(back.formation) << name;
+    const auto& a = s.formation->params;
+    const auto& b = back.formation->params;
+    EXPECT_EQ(b.shape, a.shape) << name;
+    EXPECT_EQ(b.spacing_m, a.spacing_m);
+    EXPECT_EQ(b.angle_rad, a.angle_rad) << name;
+    EXPECT_EQ(b.reference, a.reference);
+    EXPECT_EQ(b.reconfigure, a.reconfigure);
+    EXPECT_EQ(b.min_angle_rad, a.min_angle_rad);
+    EXPECT_EQ(b.reopen_distance_m, a.reopen_distance_m);
+    EXPECT_EQ(b.settle_time_s, a.settle_time_s);
+    ASSERT_EQ(back.formation->leader_motion.has_value(), s.formation->leader_motion.has_value());
+    if (s.formation->leader_motion) {
+      EXPECT_EQ(back.formation->leader_motion->v, s.formation->leader_motion->v);
+      EXPECT_EQ(back.formation->leader_motion->omega, s.formation->leader_motion->omega) << name;
+    }
+  }
 }
 
 TEST(PlaceRobots, NewRobotsInABundledScenariosWorld) {
   sc::Scenario s = sc::load(kSource / "scenarios" / "thesis" / "ch8-concave.yaml");
   const auto goal = s.goal;
   ASSERT_TRUE(goal);
+  const sc::Scenario file = s;
   sc::place_robots(s, {40, 3, std::nullopt});
   ASSERT_EQ(s.robots.size(), 40u);
   EXPECT_FALSE(s.formation);
-  EXPECT_EQ(s.controller.type, "self_organizing");
+  // The file's controller and sim settings are kept.
+  EXPECT_EQ(s.controller.type, file.controller.type);
+  EXPECT_EQ(s.controller.velocity_potential.v_max, file.controller.velocity_potential.v_max);
+  EXPECT_EQ(s.sim.max_time_s, file.sim.max_time_s);
+  EXPECT_EQ(s.sim.stop, file.sim.stop);
   const auto w = s.make_world();
   for (std::size_t i = 0; i < s.robots.size(); ++i) {
     const Vec2 p = s.robots[i].pose.position;
@@ -433,6 +472,37 @@ TEST(PlaceRobots, NewRobotsInABundledScenariosWorld) {
   EXPECT_THROW(sc::place_robots(again, {5000, 3, std::nullopt}), sc::PlacementError);
   // A goal inside the obstacle is refused.
   EXPECT_THROW(sc::place_robots(again, {5, 3, Vec2{3.0, 1.0}}), sc::PlacementError);
+}
+
+TEST(PlaceRobots, AFormationKeepsItsLeaderAndPutsTheFollowersInTheirSlots) {
+  sc::Scenario s = sc::load(kSource / "scenarios" / "thesis" / "ch9-v-hexagon.yaml");
+  const sc::Scenario file = s;
+  const sc::RobotSpec leader = s.robots[s.sim.leader];
+  sc::place_robots(s, {7, 3, std::nullopt});
+  ASSERT_EQ(s.robots.size(), 7u);
+  ASSERT_TRUE(s.formation);
+  EXPECT_EQ(s.controller.type, "leader_follower");
+  EXPECT_EQ(s.sim.stop, file.sim.stop);
+  EXPECT_EQ(s.sim.max_time_s, file.sim.max_time_s);
+  EXPECT_EQ(s.sim.leader, 0u);
+  EXPECT_EQ(s.robots[0].name, leader.name);
+  EXPECT_EQ(s.robots[0].pose.position, leader.pose.position);
+  const auto slots =
+      formation::formation::v_slots(6, file.formation->params.spacing_m, file.formation->params.angle_rad);
+  for (std::size_t i = 1; i < s.robots.size(); ++i) {
+    const Vec2 want = formation::formation::slot_position(leader.pose, slots[i - 1]);
+    EXPECT_NEAR(distance(s.robots[i].pose.position, want), 0.0, 1e-12) << i;
+    EXPECT_EQ(s.robots[i].pose.theta, leader.pose.theta);
+  }
+  // Written and read back, it is the same formation of seven.
+  const sc::Scenario back = round_trip(s, "v-hexagon-7");
+  ASSERT_EQ(back.robots.size(), 7u);
+  ASSERT_TRUE(back.formation);
+  EXPECT_EQ(back.formation->params.shape, file.formation->params.shape);
+  EXPECT_EQ(back.sim.leader, 0u);
+  // Slots that leave the arena are refused, with the count that fits.
+  sc::Scenario many = file;
+  EXPECT_THROW(sc::place_robots(many, {60, 3, std::nullopt}), sc::PlacementError);
 }
 
 }  // namespace

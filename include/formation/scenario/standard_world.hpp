@@ -3,6 +3,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -12,6 +13,11 @@
 #include "formation/scenario/scenario.hpp"
 
 namespace formation::scenario {
+
+/// Told how building a world and placing robots goes: the stage ("placing
+/// robots"), and how many of how many are done (total 0: a stage with no
+/// count). Called often (for every robot placed): it must be cheap.
+using PlacementProgress = std::function<void(std::string_view stage, std::size_t done, std::size_t total)>;
 
 /// The standard worlds by name (docs/worlds.md describes each).
 inline constexpr std::array<std::string_view, 3> kStandardWorlds = {"open", "cave", "clutter"};
@@ -33,6 +39,8 @@ struct StandardWorldOptions {
   /// A goal common to every robot (a free point of the world); nullopt: each
   /// robot gets its own, its start mirrored through the arena's centre.
   std::optional<geometry::Vec2> goal;
+  /// Told of the progress, when set.
+  PlacementProgress progress;
 };
 
 /// The densest standard world [m^2 of free area per robot]: four footprints'
@@ -48,6 +56,8 @@ struct PlacementOptions {
   /// A common goal; nullopt: the scenario's goal, or when it has none each
   /// robot its own, its start mirrored through the centre of the region.
   std::optional<geometry::Vec2> goal;
+  /// Told of the progress, when set.
+  PlacementProgress progress;
 };
 
 /// A world that cannot take the robots asked for, or a goal that is not a
@@ -68,13 +78,20 @@ class PlacementError : public std::runtime_error {
 /// PlacementError when o.goal is not a free point.
 Scenario standard_world(const StandardWorldOptions& o);
 
-/// Replaces the robots of a scenario by o.robots new X80s placed uniformly
-/// over the free space of its world (within its bounds, else the extent of
-/// its obstacles and map), and sets the goals; the world and the scenario's
-/// goal are kept. The controller becomes self_organizing with default
-/// parameters and sim the standard one (as standard_world), since a file's
-/// own may be for a formation. Throws PlacementError when the robots do not
-/// fit or the goal is not a free point, std::invalid_argument when o.robots is 0.
+/// Replaces the robots of a scenario by o.robots new X80s (with the range
+/// noise of its first robot) and sets the goals; the world, the goal, the
+/// sim settings, the controller and the formation are kept, the seed
+/// becomes o.seed. Without a formation the robots are placed uniformly over
+/// the free space of the world (within its bounds, else the extent of its
+/// obstacles and map), each with the common goal (o.goal, else the
+/// scenario's) or, when there is none, its own: its start mirrored through
+/// the centre of the region. With a formation the leader keeps its place,
+/// name and goal (o.goal instead when given), and the o.robots - 1
+/// followers, named follower1, ..., start in their slots of the shape
+/// behind it, facing its way, with the common goal if there is one.
+/// Throws PlacementError when the robots do not fit (a slot off the free
+/// space, a custom shape with too few slots) or the goal is not a free
+/// point, std::invalid_argument when o.robots is 0 (or 1 for a formation).
 void place_robots(Scenario& s, const PlacementOptions& o);
 
 }  // namespace formation::scenario

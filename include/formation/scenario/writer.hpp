@@ -21,11 +21,12 @@ struct YamlOptions {
 /// The scenario as a scenario file (CONTRACT.md) that load() reads back to
 /// the same scenario: every number in its shortest exact decimal, robots
 /// listed one a line by pose [x m, y m, yaw deg] with their own goals,
-/// controller parameters only where they differ from the defaults, the
-/// name only when not empty (else the file's stem names it). A yaw reads
-/// back exactly when it is a whole number of millionths of a degree.
-/// Throws std::invalid_argument for what it does not write (a formation,
-/// a map without options.map_image).
+/// controller parameters only where they differ from the defaults, a
+/// formation (leader_follower) with every key of its section, the name
+/// only when not empty (else the file's stem names it). A yaw or a
+/// formation angle reads back exactly when it is a whole number of
+/// millionths of a degree. Throws std::invalid_argument for a map without
+/// options.map_image.
 std::string to_yaml(const Scenario& s, const YamlOptions& options = {});
 
 }  // namespace formation::scenario
