@@ -67,7 +67,20 @@ add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/generated/replay_assets.cpp
   COMMENT "Embedding the replay player")
 target_sources(formation_render PRIVATE ${CMAKE_BINARY_DIR}/generated/replay_assets.cpp)
 
-add_executable(formation apps/formation/main.cpp apps/formation/outputs.cpp apps/formation/x80_commands.cpp)
+# The version and the commit the CLI reports (--version, metrics.json). The
+# commit is read at every build, not at configure time, so it is the one
+# built; the source is rewritten only when it changes.
+find_package(Git QUIET)
+set(build_info ${CMAKE_BINARY_DIR}/generated/build_info.cpp)
+add_custom_target(formation_build_info
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUTPUT=${build_info} -DVERSION=${PROJECT_VERSION}
+          -DGIT=${GIT_EXECUTABLE} -P ${CMAKE_SOURCE_DIR}/apps/formation/build_info.cmake
+  BYPRODUCTS ${build_info}
+  COMMENT "Reading the commit being built")
+
+add_executable(formation apps/formation/main.cpp apps/formation/outputs.cpp apps/formation/x80_commands.cpp
+               ${build_info})
+add_dependencies(formation formation_build_info)
 target_link_libraries(formation PRIVATE formation::scenario formation::io formation::render formation::hardware CLI11::CLI11 fmt::fmt)
 target_include_directories(formation PRIVATE ${CMAKE_SOURCE_DIR}/apps)
 

@@ -1,7 +1,6 @@
 // The formation command line: thin wiring of scenario, sim, io and render.
 
 #include <fmt/format.h>
-#include <sys/resource.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -10,6 +9,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -17,11 +17,14 @@
 #include <string>
 #include <vector>
 
+#include "formation/build_info.hpp"
 #include "formation/control/param_table.hpp"
+#include "formation/io/metrics_json.hpp"
 #include "formation/io/trajectory_reader.hpp"
 #include "formation/io/trajectory_writer.hpp"
 #include "formation/outputs.hpp"
 #include "formation/render/final_image.hpp"
+#include "formation/scenario/controller_limits.hpp"
 #include "formation/scenario/scenario.hpp"
 #include "formation/scenario/standard_world.hpp"
 #include "formation/scenario/writer.hpp"
@@ -76,10 +79,37 @@ std::int64_t rss_bytes() {
   return resident * static_cast<std::int64_t>(sysconf(_SC_PAGESIZE));
 }
 
-std::int64_t peak_rss_bytes() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return static_cast<std::int64_t>(u.ru_maxrss) * 1024;  // Linux reports KiB
+// The peak resident memory (Linux /proc/self/status), or -1 when unknown.
+// VmHWM is the kernel's high-water mark, but it is sampled from counters
+// that lag the current figure; VmRSS (and `now`, read from statm) are taken
+// too, so the peak is never reported below what is resident now.
+std::int64_t peak_rss_bytes(std::int64_t now) {
+  std::ifstream status("/proc/self/status");
+  std::int64_t peak = now;
+  std::string key;
+  std::int64_t kib = 0;
+  std::string unit;
+  while (status >> key >> kib >> unit) {
+    if (key == "VmHWM:" || key == "VmRSS:") peak = std::max(peak, kib * 1024);
+    status.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+  }
+  return peak;
+}
+
+// Now in UTC, ISO-8601 to the second: "2024-05-01T12:34:56Z".
+std::string utc_now_iso8601() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return text;
+}
+
+std::string host_name() {
+  char name[256] = {};
+  if (gethostname(name, sizeof name - 1) != 0) return "unknown";
+  return name;
 }
 
 struct RunOptions {
@@ -140,6 +170,7 @@ void check_outputs(const formation::app::OutputOptions& o) {
 
 int run_command(const RunOptions& opt) {
   check_outputs(opt.outputs);
+  const std::string start_time = utc_now_iso8601();
   const fs::path file = resolve_or_throw(opt.scenario);
   auto overrides = parse_overrides(opt.sets);
   if (opt.seed) overrides.push_back({"seed", *opt.seed, "--seed " + *opt.seed});
@@ -162,6 +193,7 @@ int run_command(const RunOptions& opt) {
   // Real robots run on the clock: Ctrl-C ends the run early, robots stopped.
   std::optional<formation::app::StopOnSignal> interrupt;
   if (opt.backend.backend != "sim") interrupt.emplace();
+  const std::vector<std::string> addresses = formation::app::robot_addresses(scn, opt.backend);
   auto sim = formation::scenario::make_simulation(scn, formation::app::make_plant(scn, opt.backend));
   std::optional<formation::io::TrajectoryWriter> traj;
   if (!opt.no_trajectory) {
@@ -211,7 +243,19 @@ int run_command(const RunOptions& opt) {
     traj->finish(*sim);
     if (!traj->ok()) throw UsageError{traj->error()};
   }
-  if (auto err = formation::io::write_metrics_json(*sim, scn.name, wall, (out / "metrics.json").string());
+  formation::io::RunInfo info;
+  info.version = formation::app::version();
+  info.commit = formation::app::commit();
+  info.backend = opt.backend.backend;
+  info.threads = scn.sim.threads;
+  info.host = host_name();
+  info.start_time = start_time;
+  info.wall_time_s = wall;
+  const auto limits = formation::scenario::controller_limits(scn, *sim);
+  for (std::size_t id = 0; id < sim->robot_count(); ++id) {
+    info.robots.push_back({limits[id].v_max_mps, limits[id].omega_max_radps, addresses.empty() ? "" : addresses[id]});
+  }
+  if (auto err = formation::io::write_metrics_json(*sim, scn.name, info, (out / "metrics.json").string());
       !err.empty()) {
     throw UsageError{err};
   }
@@ -435,6 +479,7 @@ int bench_command(const BenchOptions& opt) {
   // What the run holds (the scenario, the world, the simulation), apart
   // from the peak, which for a generated world is its generation's.
   const std::int64_t resident = rss_bytes();
+  const std::int64_t peak = peak_rss_bytes(resident);
   const double robot_steps = static_cast<double>(done_steps) * static_cast<double>(scn.robots.size());
   const double rps = wall > 0.0 ? robot_steps / wall : 0.0;
   const double rays_ps = wall > 0.0 ? static_cast<double>(rays) / wall : 0.0;
@@ -448,7 +493,7 @@ int bench_command(const BenchOptions& opt) {
     j["robot_steps_per_s"] = rps;
     j["rays_per_s"] = rays_ps;
     j["us_per_robot_step"] = rps > 0 ? 1e6 / rps : 0.0;
-    j["peak_rss_bytes"] = peak_rss_bytes();
+    j["peak_rss_bytes"] = peak;
     j["rss_bytes"] = resident;
     j["rss_bytes_per_robot"] = resident / static_cast<std::int64_t>(std::max<std::size_t>(1, scn.robots.size()));
     fmt::print("{}\n", j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
@@ -456,9 +501,8 @@ int bench_command(const BenchOptions& opt) {
     fmt::print("robots {}  steps {}  threads {}  world {}  wall {:.3f} s\n", scn.robots.size(), done_steps, opt.threads,
                opt.world, wall);
     fmt::print("robot_steps_per_s {:.1f}  ({:.3f} us per robot-step)\n", rps, rps > 0 ? 1e6 / rps : 0.0);
-    fmt::print("rays_per_s {:.1f}\npeak_rss_bytes {}\nrss_bytes {} ({} per robot, after the steps)\n", rays_ps,
-               peak_rss_bytes(), resident,
-               resident / static_cast<std::int64_t>(std::max<std::size_t>(1, scn.robots.size())));
+    fmt::print("rays_per_s {:.1f}\npeak_rss_bytes {}\nrss_bytes {} ({} per robot, after the steps)\n", rays_ps, peak,
+               resident, resident / static_cast<std::int64_t>(std::max<std::size_t>(1, scn.robots.size())));
   }
   return kExitOk;
 }
@@ -556,6 +600,8 @@ int main(int argc, char** argv) {
   CLI::App app{"formation: navigation, formations and swarms of differential-drive robots"};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "all subcommands' help");
+  app.set_version_flag("--version",
+                       fmt::format("formation {} (commit {})", formation::app::version(), formation::app::commit()));
 
   RunOptions run;
   auto* run_cmd = app.add_subcommand("run", "run a scenario and write metrics.json, trajectory.csv and final.png");

@@ -67,11 +67,11 @@ void add_backend_options(CLI::App* run, BackendOptions& o) {
       ->check(CLI::Range(1e-6, 1.0));
 }
 
-std::unique_ptr<sim::Plant> make_plant(const scenario::Scenario& scn, const BackendOptions& o) {
-  if (o.backend == "sim") {
-    if (!o.robots.empty()) throw UsageError{"--robot maps robots to X80s: it needs --backend x80"};
-    return nullptr;
-  }
+namespace {
+
+// The scenario's robots with the addresses --robot gives them, every one
+// mapped once. Throws UsageError otherwise.
+std::vector<hardware::PlantRobot> mapped_robots(const scenario::Scenario& scn, const BackendOptions& o) {
   std::vector<hardware::PlantRobot> robots;
   for (const scenario::RobotSpec& r : scn.robots) robots.push_back({r.name, {}, r.pose});
   std::vector<bool> mapped(robots.size(), false);
@@ -93,6 +93,24 @@ std::unique_ptr<sim::Plant> make_plant(const scenario::Scenario& scn, const Back
   for (std::size_t i = 0; i < robots.size(); ++i)
     if (!mapped[i]) missing += (missing.empty() ? "" : ", ") + robots[i].name;
   if (!missing.empty()) throw UsageError{fmt::format("--backend x80: no --robot NAME=ADDRESS for {}", missing)};
+  return robots;
+}
+
+}  // namespace
+
+std::vector<std::string> robot_addresses(const scenario::Scenario& scn, const BackendOptions& o) {
+  std::vector<std::string> out;
+  if (o.backend == "sim") return out;
+  for (const hardware::PlantRobot& r : mapped_robots(scn, o)) out.push_back(hardware::to_string(r.address));
+  return out;
+}
+
+std::unique_ptr<sim::Plant> make_plant(const scenario::Scenario& scn, const BackendOptions& o) {
+  if (o.backend == "sim") {
+    if (!o.robots.empty()) throw UsageError{"--robot maps robots to X80s: it needs --backend x80"};
+    return nullptr;
+  }
+  const std::vector<hardware::PlantRobot> robots = mapped_robots(scn, o);
   hardware::X80RobotOptions link;
   link.link_timeout_s = o.link_timeout_s;
   link.sonar_filter = o.sonar_filter;

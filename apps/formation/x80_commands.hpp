@@ -40,6 +40,10 @@ void add_backend_options(CLI::App* run, BackendOptions& options);
 /// The X80s a run drives (connected, set up, reporting), or null for the
 /// simulator. Throws UsageError for a bad mapping, LinkError for a link.
 std::unique_ptr<sim::Plant> make_plant(const scenario::Scenario& scn, const BackendOptions& options);
+/// Where each of the scenario's robots is reached, by robot id
+/// ("HOST:PORT" for UDP, the device for serial), for metrics.json; empty for
+/// the simulator. Throws UsageError for a bad mapping.
+std::vector<std::string> robot_addresses(const scenario::Scenario& scn, const BackendOptions& options);
 
 struct TeleopCliOptions {
   std::string robot;                    // NAME=ADDRESS or ADDRESS

@@ -1,9 +1,10 @@
+#include "formation/io/metrics_json.hpp"
+
 #include <fmt/format.h>
 
+#include <cassert>
 #include <fstream>
 #include <nlohmann/json.hpp>
-
-#include "formation/io/trajectory_writer.hpp"
 
 namespace formation::io {
 
@@ -42,17 +43,25 @@ nlohmann::json formation_json(const formation::Team& team, const sim::FormationM
 }
 }  // namespace
 
-std::string write_metrics_json(const sim::Simulation& sim, const std::string& scenario_name, double wall_time_s,
+std::string write_metrics_json(const sim::Simulation& sim, const std::string& scenario_name, const RunInfo& info,
                                const std::string& path) {
+  assert(info.robots.size() == sim.robot_count());
   const sim::RunMetrics& m = sim.metrics();
   nlohmann::json j;
+  // What made the run, where and when.
+  j["version"] = info.version;
+  j["commit"] = info.commit;
+  j["backend"] = info.backend;
+  j["threads"] = info.threads;
+  j["host"] = info.host;
+  j["start_time"] = info.start_time;
   j["scenario"] = scenario_name;
   j["controller"] = std::string(sim.controller_type());
   j["seed"] = sim.config().seed;
   j["dt"] = sim.config().dt_s;
   j["steps"] = sim.tick();
   j["sim_time"] = sim.time();
-  j["wall_time"] = wall_time_s;
+  j["wall_time"] = info.wall_time_s;
   j["stop_reason"] = sim.stop_reason() ? std::string(*sim.stop_reason()) : std::string("running");
   std::size_t with_goal = 0;
   for (std::size_t id = 0; id < sim.robot_count(); ++id) with_goal += sim.goal(id).has_value();
@@ -73,8 +82,13 @@ std::string write_metrics_json(const sim::Simulation& sim, const std::string& sc
     rj["name"] = sim.name(id);
     rj["role"] = sim.role(id);
     rj["radius"] = model.radius_m;
-    rj["v_max"] = model.v_max_mps;
-    rj["omega_max"] = model.omega_max_radps;
+    // What the controller ran with; the drive's limits apart, so a checker
+    // can hold the commands to the one and the motion to the other.
+    rj["v_max"] = info.robots[id].v_max_mps;
+    rj["omega_max"] = info.robots[id].omega_max_radps;
+    rj["drive_v_max"] = model.v_max_mps;
+    rj["drive_omega_max"] = model.omega_max_radps;
+    if (!info.robots[id].address.empty()) rj["address"] = info.robots[id].address;
     rj["arrived"] = r.arrived;
     rj["arrival_time"] = optional_number(r.arrival_time_s);
     rj["path_length"] = r.path_length_m;
@@ -85,6 +99,11 @@ std::string write_metrics_json(const sim::Simulation& sim, const std::string& sc
     robots.push_back(std::move(rj));
   }
   j["robots"] = std::move(robots);
+  if (info.backend != "sim") {
+    nlohmann::json addresses = nlohmann::json::array();
+    for (const RobotRunInfo& r : info.robots) addresses.push_back(r.address);
+    j["addresses"] = std::move(addresses);
+  }
   if (const formation::Team* team = sim.team(); team && m.formation) j["formation"] = formation_json(*team, *m.formation);
   std::ofstream out(path);
   if (!out) return fmt::format("cannot write '{}'", path);

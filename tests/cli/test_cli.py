@@ -3,9 +3,12 @@
 
 usage: test_cli.py FORMATION_CLI SOURCE_DIR
 """
+import datetime
 import json
 import os
 import re
+import shutil
+import socket
 import subprocess
 import sys
 import tempfile
@@ -17,6 +20,20 @@ ERROR_LINE = re.compile(r"^(?P<file>[^\n]+?):(?P<line>\d+):(?P<col>\d+): error: 
 
 def formation(*args, cwd=None):
     return subprocess.run([CLI, *args], capture_output=True, text=True, timeout=300, cwd=cwd)
+
+
+def project_version():
+    """The version of project(formation VERSION ...) in CMakeLists.txt."""
+    with open(os.path.join(SRC, "CMakeLists.txt")) as f:
+        return re.search(r"project\(formation VERSION ([0-9.]+)", f.read())[1]
+
+
+def head_commit():
+    """The full hash of the source tree's HEAD, or None without git."""
+    if not shutil.which("git"):
+        return None
+    p = subprocess.run(["git", "-C", SRC, "rev-parse", "HEAD"], capture_output=True, text=True)
+    return p.stdout.strip() if p.returncode == 0 else None
 
 
 class Cli(unittest.TestCase):
@@ -96,6 +113,61 @@ class Cli(unittest.TestCase):
                         "path_length", "obstacle_collisions", "robot_collisions"):
                 self.assertIn(key, m["robots"][0])
 
+    def test_version_is_the_projects_and_names_the_commit(self):
+        p = formation("--version")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        m = re.fullmatch(r"formation (\S+) \(commit (\S+)\)\n", p.stdout)
+        self.assertIsNotNone(m, p.stdout)
+        self.assertEqual(m[1], project_version())
+        self.check_commit(m[2])
+
+    def check_commit(self, commit):
+        head = head_commit()
+        if head is None:
+            self.assertEqual(commit, "unknown")
+            return
+        # git describe: HASH or TAG-N-gHASH, "-dirty" with uncommitted changes.
+        m = re.search(r"([0-9a-f]{7,40})(-dirty)?$", commit)
+        self.assertIsNotNone(m, commit)
+        self.assertTrue(head.startswith(m[1]), f"{commit} is not HEAD {head}")
+
+    def test_metrics_record_provenance_and_what_each_controller_ran_with(self):
+        with tempfile.TemporaryDirectory() as d:
+            before = datetime.datetime.now(datetime.timezone.utc).replace(microsecond=0)
+            # A prescribed leader (v 0.4 m/s, omega 0) and four followers.
+            p = formation("run", "thesis/ch9-platoon", "--out", d, "--quiet", "--threads", "2",
+                          "--set", "sim.max_time=2", "--set", "controller.follower.v_max=0.7")
+            self.assertEqual(p.returncode, 0, p.stderr)
+            after = datetime.datetime.now(datetime.timezone.utc)
+            with open(os.path.join(d, "metrics.json")) as f:
+                m = json.load(f)
+        self.assertEqual(m["version"], project_version())
+        self.check_commit(m["commit"])
+        self.assertEqual(m["backend"], "sim")
+        self.assertNotIn("addresses", m)  # only on real robots
+        self.assertEqual(m["threads"], 2)
+        self.assertEqual(m["host"], socket.gethostname())
+        self.assertRegex(m["start_time"], r"^\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ$")
+        start = datetime.datetime.strptime(m["start_time"], "%Y-%m-%dT%H:%M:%SZ").replace(tzinfo=datetime.timezone.utc)
+        self.assertTrue(before <= start <= after, (before, start, after))
+        leader, *followers = m["robots"]
+        self.assertEqual((leader["role"], leader["v_max"], leader["omega_max"]), ("leader", 0.4, 0.0))
+        for r in followers:
+            self.assertEqual((r["role"], r["v_max"], r["omega_max"]), ("follower", 0.7, 1.5))
+        for r in m["robots"]:
+            self.assertNotIn("address", r)
+            self.assertGreaterEqual(r["drive_v_max"], r["v_max"])
+            self.assertGreaterEqual(r["drive_omega_max"], r["omega_max"])
+        # A navigator: its controller.params.
+        with tempfile.TemporaryDirectory() as d:
+            p = formation("run", "thesis/ch8-no-obstacles", "--out", d, "--quiet", "--set", "sim.max_time=1",
+                          "--set", "controller.params.v_max=0.3", "--set", "controller.params.omega_max=0.7")
+            self.assertEqual(p.returncode, 0, p.stderr)
+            with open(os.path.join(d, "metrics.json")) as f:
+                r = json.load(f)["robots"][0]
+        self.assertEqual((r["v_max"], r["omega_max"]), (0.3, 0.7))
+        self.assertEqual((r["drive_v_max"], r["drive_omega_max"]), (1.0, 6.0))  # the X80's drive
+
     def test_range_noise_is_seeded(self):
         hashes = []
         for seed in ("3", "3", "4"):
@@ -153,6 +225,7 @@ class Cli(unittest.TestCase):
             # Every ray of every sensor: 32 per X80 per step.
             self.assertGreater(b["rays_per_s"], 31 * b["robot_steps_per_s"])
             self.assertGreater(b["rss_bytes"], 0)
+            self.assertGreaterEqual(b["peak_rss_bytes"], b["rss_bytes"])  # a peak is never below the present
         p = formation("bench", "--world", "nowhere")
         self.assertEqual(p.returncode, 2)
 

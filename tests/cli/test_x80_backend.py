@@ -38,8 +38,21 @@ def metrics(out):
 
 
 def check(scn, out):
-    r = subprocess.run([sys.executable, os.path.join(SOURCE, "..", "shared", "tools", "check_run.py"), scn, out],
-                       capture_output=True, text=True)
+    """check_run.py on the run. It holds each row's twist to v_max and
+    omega_max as to a command's limits; on real robots the twist is the arc
+    odometry measured (docs/hardware.md), which a drive may carry out past
+    the controller's limits (a wheel's overshoot, an encoder tick), so it is
+    held to the drive's: a copy of the run with drive_v_max and
+    drive_omega_max in v_max and omega_max is checked."""
+    with tempfile.TemporaryDirectory() as d:
+        m = metrics(out)
+        for r in m["robots"]:
+            r["v_max"], r["omega_max"] = r["drive_v_max"], r["drive_omega_max"]
+        with open(os.path.join(d, "metrics.json"), "w") as f:
+            json.dump(m, f)
+        os.symlink(os.path.abspath(os.path.join(out, "trajectory.csv")), os.path.join(d, "trajectory.csv"))
+        r = subprocess.run([sys.executable, os.path.join(SOURCE, "..", "shared", "tools", "check_run.py"), scn, d],
+                           capture_output=True, text=True)
     return r.returncode, r.stdout + r.stderr
 
 
@@ -95,6 +108,10 @@ class BackendTest(unittest.TestCase):
         m = metrics(out)
         self.assertEqual(m["stop_reason"], "leader_arrived")
         self.assertEqual(m["robot_collisions"], 0)
+        # Provenance: the backend and where each robot was reached.
+        self.assertEqual(m["backend"], "x80")
+        self.assertEqual([r["address"] for r in m["robots"]], [emu.addresses[r["name"]] for r in m["robots"]])
+        self.assertEqual(m["addresses"], [r["address"] for r in m["robots"]])
         rc, text = check(scn, out)
         self.assertEqual(rc, 0, text)
         self.assertEqual(len(stats), 3)

@@ -40,9 +40,4 @@ class TrajectoryWriter {
   int record_every_;
 };
 
-/// Writes metrics.json for a finished (or stopped) run; wall_time_s is the
-/// run's wall-clock time. Returns an error message, empty on success.
-std::string write_metrics_json(const sim::Simulation& sim, const std::string& scenario_name, double wall_time_s,
-                               const std::string& path);
-
 }  // namespace formation::io

@@ -1,0 +1,41 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "formation/sim/simulation.hpp"
+
+namespace formation::io {
+
+/// What a robot's controller ran with, which the simulation does not know.
+struct RobotRunInfo {
+  /// The controller's speed limit [m/s]: its parameters' v_max, or a
+  /// prescribed leader's |v| within the drive's limit; >= 0.
+  double v_max_mps = 0.0;
+  /// The controller's turn-rate limit [rad/s], likewise; >= 0.
+  double omega_max_radps = 0.0;
+  /// On real robots, where the robot was reached ("192.168.0.201:10001",
+  /// "/dev/ttyUSB0"); empty in simulation.
+  std::string address;
+};
+
+/// Where, when and by what a run was made: metrics.json's provenance.
+struct RunInfo {
+  std::string version;          ///< of the program, e.g. "0.1.0"
+  std::string commit;           ///< of the source built, or "unknown"
+  std::string backend = "sim";  ///< sim | x80
+  int threads = 1;              ///< that sensed and decided
+  std::string host;             ///< the machine's hostname
+  std::string start_time;       ///< UTC, ISO-8601: "2024-05-01T12:34:56Z"
+  double wall_time_s = 0.0;     ///< the run's wall-clock time [s]
+  /// By robot id; one per robot of the simulation.
+  std::vector<RobotRunInfo> robots;
+};
+
+/// Writes metrics.json for a finished (or stopped) run. Returns an error
+/// message naming the path, empty on success. Precondition:
+/// info.robots.size() == sim.robot_count().
+std::string write_metrics_json(const sim::Simulation& sim, const std::string& scenario_name, const RunInfo& info,
+                               const std::string& path);
+
+}  // namespace formation::io
