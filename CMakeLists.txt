@@ -78,8 +78,8 @@ add_custom_target(formation_build_info
   BYPRODUCTS ${build_info}
   COMMENT "Reading the commit being built")
 
-add_executable(formation apps/formation/main.cpp apps/formation/outputs.cpp apps/formation/x80_commands.cpp
-               ${build_info})
+add_executable(formation apps/formation/main.cpp apps/formation/outputs.cpp apps/formation/progress.cpp
+               apps/formation/x80_commands.cpp ${build_info})
 add_dependencies(formation formation_build_info)
 target_link_libraries(formation PRIVATE formation::scenario formation::io formation::render formation::hardware CLI11::CLI11 fmt::fmt)
 target_include_directories(formation PRIVATE ${CMAKE_SOURCE_DIR}/apps)

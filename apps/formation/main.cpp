@@ -23,6 +23,7 @@
 #include "formation/io/trajectory_reader.hpp"
 #include "formation/io/trajectory_writer.hpp"
 #include "formation/outputs.hpp"
+#include "formation/progress.hpp"
 #include "formation/render/final_image.hpp"
 #include "formation/scenario/controller_limits.hpp"
 #include "formation/scenario/scenario.hpp"
@@ -170,6 +171,7 @@ void check_outputs(const formation::app::OutputOptions& o) {
 
 int run_command(const RunOptions& opt) {
   check_outputs(opt.outputs);
+  const formation::app::ProgressSettings progress_settings = formation::app::progress_settings(opt.quiet);
   const std::string start_time = utc_now_iso8601();
   const fs::path file = resolve_or_throw(opt.scenario);
   auto overrides = parse_overrides(opt.sets);
@@ -217,6 +219,10 @@ int run_command(const RunOptions& opt) {
   const bool animated = o.snapshots_every_s > 0.0 || o.video || o.gif || o.plots || o.replay;
   formation::sim::Recorder recorder(*sim, animated ? formation::sim::Recorder::kMaxEntries : 400'000);
 
+  std::size_t with_goal = 0;
+  for (std::size_t id = 0; id < sim->robot_count(); ++id) with_goal += sim->goal(id).has_value();
+  formation::app::Progress progress("formation run", progress_settings);
+  progress.stage("simulating", "steps");
   const auto start = std::chrono::steady_clock::now();
   bool interrupted = false;
   std::optional<std::string> link_lost;
@@ -236,6 +242,13 @@ int run_command(const RunOptions& opt) {
     }
     if (traj) traj->after_step(*sim);
     recorder.after_step(*sim);
+    progress.update([&] {
+      const double max_time = sim->config().max_time_s;
+      return formation::app::ProgressState{
+          sim->time(), max_time, sim->tick(),
+          fmt::format("t {:.1f}/{:g} s, arrived {}/{}", sim->time(), max_time, sim->metrics().arrived_count, with_goal),
+          true};
+    });
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   recorder.finish(*sim);
@@ -262,11 +275,12 @@ int run_command(const RunOptions& opt) {
   std::vector<std::string> written = {(out / "metrics.json").string()};
   if (traj) written.push_back((out / "trajectory.csv").string());
   std::vector<std::string> notes;
-  if (auto err =
-          formation::app::write_outputs(sim->world(), recorder.recording(), scn.name, out, opt.outputs, written, notes);
+  if (auto err = formation::app::write_outputs(sim->world(), recorder.recording(), scn.name, out, opt.outputs, written,
+                                               notes, &progress);
       !err.empty()) {
     throw UsageError{err};
   }
+  progress.clear();
   if (!opt.quiet) {
     const auto& m = sim->metrics();
     fmt::print(
@@ -324,6 +338,7 @@ formation::render::Layers parse_layers(const std::string& text) {
 
 int render_command(RenderOptions opt, formation::app::OutputOptions outputs) {
   check_outputs(outputs);
+  formation::app::Progress progress("formation render", formation::app::progress_settings(opt.quiet));
   const fs::path dir = opt.run_dir;
   const fs::path scenario = dir / "scenario.yaml";
   std::error_code ec;
@@ -348,10 +363,11 @@ int render_command(RenderOptions opt, formation::app::OutputOptions outputs) {
   const fs::path out = opt.out.empty() ? dir : fs::path(opt.out);
   create_dir(out);
   std::vector<std::string> written, notes;
-  if (auto err = formation::app::write_outputs(sim->world(), rec, scn.name, out, outputs, written, notes);
+  if (auto err = formation::app::write_outputs(sim->world(), rec, scn.name, out, outputs, written, notes, &progress);
       !err.empty()) {
     throw UsageError{err};
   }
+  progress.clear();
   if (!opt.quiet) {
     fmt::print("{}: {} frames of {} robots redrawn\n", dir.string(), rec.frame_count(), rec.robot_count());
     print_outputs(out, written, notes);
@@ -421,17 +437,35 @@ struct BenchOptions {
   std::string world = "cave";
   std::uint64_t seed = 1;
   bool json = false;
+  bool quiet = false;
 };
+
+// A standard world's or a placement's progress, as the scenario layer
+// reports it, shown as stages of `progress`.
+formation::scenario::PlacementProgress placement_progress(formation::app::Progress& progress) {
+  return [&progress, stage = std::string()](std::string_view name, std::size_t done, std::size_t total) mutable {
+    if (name != stage) {
+      stage = name;
+      progress.stage(stage, total > 0 ? "robots" : "");
+    }
+    progress.update([&] {
+      return formation::app::ProgressState{static_cast<double>(done), static_cast<double>(total),
+                                           static_cast<std::int64_t>(done),
+                                           total > 0 ? fmt::format("{}/{}", done, total) : std::string()};
+    });
+  };
+}
 
 // The scenario a bench steps: a standard world (docs/worlds.md) of the
 // robots asked for, or a scenario file (or bundled name, or a ch8 world by
 // its short name) with its robots, or that many placed in its world.
-formation::scenario::Scenario bench_scenario(const BenchOptions& opt) {
+formation::scenario::Scenario bench_scenario(const BenchOptions& opt, formation::app::Progress& progress) {
   if (formation::scenario::is_standard_world(opt.world)) {
     formation::scenario::StandardWorldOptions w;
     w.world = opt.world;
     w.robots = opt.robots == 0 ? 1000 : opt.robots;
     w.seed = opt.seed;
+    w.progress = placement_progress(progress);
     try {
       return formation::scenario::standard_world(w);
     } catch (const std::invalid_argument& e) {
@@ -445,6 +479,7 @@ formation::scenario::Scenario bench_scenario(const BenchOptions& opt) {
     formation::scenario::PlacementOptions p;
     p.robots = opt.robots;
     p.seed = opt.seed;
+    p.progress = placement_progress(progress);
     try {
       formation::scenario::place_robots(scn, p);
     } catch (const formation::scenario::PlacementError& e) {
@@ -455,7 +490,8 @@ formation::scenario::Scenario bench_scenario(const BenchOptions& opt) {
 }
 
 int bench_command(const BenchOptions& opt) {
-  auto scn = bench_scenario(opt);
+  formation::app::Progress progress("formation bench", formation::app::progress_settings(opt.quiet));
+  auto scn = bench_scenario(opt, progress);
   scn.sim.threads = opt.threads;
   const fs::path file = scn.file.empty() ? fs::path(scn.name) : scn.file;
   // Step time only: a finished run is rebuilt outside the timed part.
@@ -464,6 +500,7 @@ int bench_command(const BenchOptions& opt) {
   std::int64_t done_steps = 0;
   auto sim = formation::scenario::make_simulation(scn);
   if (sim->done()) throw UsageError{fmt::format("bench: '{}' is over before its first step", file.string())};
+  progress.stage("stepping", "steps");
   while (done_steps < opt.steps) {
     if (sim->done()) {
       rays += sim->rays_cast();
@@ -471,10 +508,19 @@ int bench_command(const BenchOptions& opt) {
     }
     const auto t0 = std::chrono::steady_clock::now();
     std::int64_t k = 0;
-    for (; k < opt.steps - done_steps && !sim->done(); ++k) sim->step();
+    for (; k < opt.steps - done_steps && !sim->done(); ++k) {
+      sim->step();
+      // Inside the timed part: a counter and a comparison, the clock read only every so often.
+      progress.update([&] {
+        const std::int64_t n = done_steps + k + 1;
+        return formation::app::ProgressState{static_cast<double>(n), static_cast<double>(opt.steps), n,
+                                             fmt::format("step {}/{}", n, opt.steps)};
+      });
+    }
     wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     done_steps += k;
   }
+  progress.clear();
   rays += sim->rays_cast();
   // What the run holds (the scenario, the world, the simulation), apart
   // from the peak, which for a generated world is its generation's.
@@ -514,6 +560,7 @@ struct NewOptions {
   std::uint64_t seed = 1;
   std::optional<double> area_per_robot;
   std::string out;
+  bool quiet = false;
 };
 
 // "x,y" in metres, as --goal takes it.
@@ -538,6 +585,7 @@ int new_command(const NewOptions& opt) {
   namespace sc = formation::scenario;
   std::optional<formation::geometry::Vec2> goal;
   if (!opt.goal.empty()) goal = parse_point(opt.goal, "--goal");
+  formation::app::Progress progress("formation new", formation::app::progress_settings(opt.quiet));
   sc::Scenario scn;
   const bool standard = sc::is_standard_world(opt.world);
   try {
@@ -548,6 +596,7 @@ int new_command(const NewOptions& opt) {
       o.seed = opt.seed;
       if (opt.area_per_robot) o.area_per_robot_m2 = *opt.area_per_robot;
       o.goal = goal;
+      o.progress = placement_progress(progress);
       scn = sc::standard_world(o);
     } else {
       if (opt.area_per_robot) {
@@ -560,7 +609,7 @@ int new_command(const NewOptions& opt) {
             fmt::format("--world '{}': not a standard world (open, cave, clutter) nor a scenario file", opt.world)};
       }
       scn = sc::load(*file);
-      sc::place_robots(scn, {opt.robots, opt.seed, goal});
+      sc::place_robots(scn, {opt.robots, opt.seed, goal, placement_progress(progress)});
     }
   } catch (const std::invalid_argument& e) {
     throw UsageError{e.what()};
@@ -587,8 +636,10 @@ int new_command(const NewOptions& opt) {
     yaml.map_image = png.filename().string();
     also = fmt::format(" and {}", png.string());
   }
+  progress.stage("writing " + out.string(), "");
   write_file(out, sc::to_yaml(scn, yaml));
-  fmt::print("wrote {}{}: {}\n", out.string(), also, scn.description);
+  progress.clear();
+  if (!opt.quiet) fmt::print("wrote {}{}: {}\n", out.string(), also, scn.description);
   return kExitOk;
 }
 
@@ -618,7 +669,7 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--threads", run.threads, "threads that sense and decide (results do not depend on it)")
       ->check(CLI::Range(1, 1024));
   run_cmd->add_flag("--no-trajectory", run.no_trajectory, "do not write trajectory.csv");
-  run_cmd->add_flag("--quiet", run.quiet, "print nothing on success");
+  run_cmd->add_flag("--quiet", run.quiet, "print nothing on success, and no progress");
   add_output_options(run_cmd, run.outputs);
   formation::app::add_backend_options(run_cmd, run.backend);
 
@@ -634,7 +685,7 @@ int main(int argc, char** argv) {
                          "comma-separated: trails, beams, links, goals, scale, caption, all (default: all but beams)");
   render_cmd->add_option("--from", render_outputs.from_s, "start of the time window [s]");
   render_cmd->add_option("--to", render_outputs.to_s, "end of the time window [s]");
-  render_cmd->add_flag("--quiet", render_opt.quiet, "print nothing on success");
+  render_cmd->add_flag("--quiet", render_opt.quiet, "print nothing on success, and no progress");
   add_output_options(render_cmd, render_outputs);
 
   std::string validate_arg;
@@ -659,6 +710,7 @@ int main(int argc, char** argv) {
                         "one-obstacle, concave, narrow-passage) or a scenario file");
   bench_cmd->add_option("--seed", bench.seed, "seed of the standard world and the placement");
   bench_cmd->add_flag("--json", bench.json, "print a JSON object");
+  bench_cmd->add_flag("--quiet", bench.quiet, "no progress on stderr");
 
   NewOptions new_opt;
   auto* new_cmd = app.add_subcommand("new", "write a scenario of N robots in a standard world or a scenario's world");
@@ -679,6 +731,7 @@ int main(int argc, char** argv) {
   new_cmd->add_option("--area-per-robot", new_opt.area_per_robot,
                       "free area per robot in a standard world [m^2] (default 2.5)");
   new_cmd->add_option("--out", new_opt.out, "the scenario file to write (a cave's bitmap goes beside it)")->required();
+  new_cmd->add_flag("--quiet", new_opt.quiet, "print nothing on success, and no progress");
 
   formation::app::EmulatorOptions emulator_opt;
   auto* emulator_cmd = formation::app::add_emulator_command(app, emulator_opt);

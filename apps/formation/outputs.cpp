@@ -28,6 +28,15 @@ std::pair<std::size_t, std::size_t> window(const sim::Recording& rec, const Outp
   return {std::min(first, last), last};
 }
 
+// Shows k of n pictures (frames, snapshots) drawn.
+void show_pictures(Progress* progress, std::size_t k, std::size_t n) {
+  if (progress == nullptr) return;
+  progress->update([&] {
+    return ProgressState{static_cast<double>(k), static_cast<double>(n), static_cast<std::int64_t>(k),
+                         fmt::format("{}/{}", k, n)};
+  });
+}
+
 render::ImageOptions image_options(const OutputOptions& opt, const render::Layers& layers) {
   render::ImageOptions io;
   io.width_px = opt.width_px;
@@ -38,7 +47,7 @@ render::ImageOptions image_options(const OutputOptions& opt, const render::Layer
 
 std::string write_animation(const world::World& world, const sim::Recording& rec, const std::string& title,
                             const fs::path& dir, const OutputOptions& opt, std::vector<std::string>& written,
-                            std::vector<std::string>& notes) {
+                            std::vector<std::string>& notes, Progress* progress) {
   const auto [first, last] = window(rec, opt);
   const double t0 = rec.times[first], t1 = rec.times[last];
   // By default the whole window plays in about 20 s, never slower than real time.
@@ -69,6 +78,8 @@ std::string write_animation(const world::World& world, const sim::Recording& rec
                        kMaxFrames);
   }
   const auto n_frames = static_cast<std::size_t>(frames_wanted);
+  if (progress)
+    progress->stage(video ? (gif ? "drawing run.mp4 and run.gif" : "drawing run.mp4") : "drawing run.gif", "frames");
   double next_gif = t0;
   render::PixelBuffer pixels, small;
   for (std::size_t k = 0; k < n_frames; ++k) {
@@ -88,6 +99,7 @@ std::string write_animation(const world::World& world, const sim::Recording& rec
       if (!gif->error().empty()) return gif->error();
       next_gif += speed / gif_fps;
     }
+    show_pictures(progress, k + 1, n_frames);
   }
   if (video) {
     if (const std::string& err = video->finish(); !err.empty()) return err;
@@ -104,7 +116,7 @@ std::string write_animation(const world::World& world, const sim::Recording& rec
 
 std::string write_outputs(const world::World& world, const sim::Recording& rec, const std::string& title,
                           const fs::path& dir, const OutputOptions& opt, std::vector<std::string>& written,
-                          std::vector<std::string>& notes) {
+                          std::vector<std::string>& notes, Progress* progress) {
   if (rec.frame_count() == 0) return "nothing was recorded";
   const auto [first, last] = window(rec, opt);
   const double trail = rec.times[last] - rec.times[first];
@@ -141,6 +153,7 @@ std::string write_outputs(const world::World& world, const sim::Recording& rec, 
     std::size_t count = 0;
     // k * S, not a running sum, so the thousandth snapshot is still on time.
     const auto k0 = static_cast<long long>(std::ceil(rec.times[first] / opt.snapshots_every_s - 1e-9));
+    if (progress) progress->stage("drawing snapshots", "pictures");
     for (long long k = k0;; ++k) {
       const double t = static_cast<double>(k) * opt.snapshots_every_s;
       if (t > rec.times[last] + 1e-9) break;
@@ -151,17 +164,20 @@ std::string write_outputs(const world::World& world, const sim::Recording& rec, 
         return err;
       }
       ++count;
+      show_pictures(progress, count, static_cast<std::size_t>(count_wanted) + 1);
     }
     written.push_back(fmt::format("{}/snap-*.{} ({} pictures)", dir.string(), extension(opt.format), count));
   }
   if (opt.video || opt.gif) {
-    if (auto err = write_animation(world, rec, title, dir, opt, written, notes); !err.empty()) return err;
+    if (auto err = write_animation(world, rec, title, dir, opt, written, notes, progress); !err.empty()) return err;
   }
   if (opt.plots) {
+    if (progress) progress->stage("drawing plots/", "");
     if (auto err = render::write_standard_plots(world, rec, (dir / "plots").string()); !err.empty()) return err;
     written.push_back((dir / "plots").string() + "/*.png, *.svg");
   }
   if (opt.replay) {
+    if (progress) progress->stage("writing replay.html", "");
     render::ReplayOptions ro;
     ro.title = title;
     if (auto err = render::write_replay(world, rec, (dir / "replay.html").string(), ro); !err.empty()) return err;

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "formation/progress.hpp"
 #include "formation/render/final_image.hpp"
 #include "formation/sim/recording.hpp"
 #include "formation/world/world.hpp"
@@ -32,10 +33,10 @@ struct OutputOptions {
 };
 
 /// Writes the outputs asked for into dir; every file written is appended to
-/// `written` and every remark (ffmpeg missing, say) to `notes`. Returns an
-/// error message, empty on success.
+/// `written` and every remark (ffmpeg missing, say) to `notes`; long work
+/// shows on `progress` when given. Returns an error message, empty on success.
 std::string write_outputs(const world::World& world, const sim::Recording& rec, const std::string& title,
                           const std::filesystem::path& dir, const OutputOptions& opt, std::vector<std::string>& written,
-                          std::vector<std::string>& notes);
+                          std::vector<std::string>& notes, Progress* progress = nullptr);
 
 }  // namespace formation::app

@@ -18,8 +18,8 @@ CLI = SRC = None
 ERROR_LINE = re.compile(r"^(?P<file>[^\n]+?):(?P<line>\d+):(?P<col>\d+): error: .+")
 
 
-def formation(*args, cwd=None):
-    return subprocess.run([CLI, *args], capture_output=True, text=True, timeout=300, cwd=cwd)
+def formation(*args, cwd=None, env=None):
+    return subprocess.run([CLI, *args], capture_output=True, text=True, timeout=300, cwd=cwd, env=env)
 
 
 def project_version():
@@ -34,6 +34,11 @@ def head_commit():
         return None
     p = subprocess.run(["git", "-C", SRC, "rev-parse", "HEAD"], capture_output=True, text=True)
     return p.stdout.strip() if p.returncode == 0 else None
+
+
+# A progress line off a terminal (docs/outputs.md, "Progress").
+PROGRESS_LINE = re.compile(r"^formation run: simulating: t \d+\.\d/200 s, arrived \d+/100, [0-9.]+ steps/s, "
+                           r"\d+%, ETA (\d+s|\d+m\d\ds|\d+h\d\dm) at most \((\d+s|\d+m\d\ds|\d+h\d\dm) elapsed\)$")
 
 
 class Cli(unittest.TestCase):
@@ -167,6 +172,37 @@ class Cli(unittest.TestCase):
                 r = json.load(f)["robots"][0]
         self.assertEqual((r["v_max"], r["omega_max"]), (0.3, 0.7))
         self.assertEqual((r["drive_v_max"], r["drive_omega_max"]), (1.0, 6.0))  # the X80's drive
+
+    def test_progress_lines_off_a_terminal_and_none_when_quiet_or_short(self):
+        # About 6 s of work in the test build: lines every 0.3 s after the first 2 s.
+        env = dict(os.environ, FORMATION_PROGRESS_INTERVAL="0.3")
+        with tempfile.TemporaryDirectory() as d:
+            args = ("run", "thesis/ch10-circle-swap-100", "--out", d, "--no-trajectory", "--set", "sim.max_time=200")
+            p = formation(*args, env=env)
+            self.assertEqual(p.returncode, 0, p.stderr)
+            lines = [l for l in p.stderr.splitlines() if l.startswith("formation run:")]
+            self.assertGreaterEqual(len(lines), 2, p.stderr)
+            for line in lines:
+                self.assertRegex(line, PROGRESS_LINE)
+            self.assertNotIn("\r", p.stderr)  # plain lines, nothing rewritten in place
+            self.assertNotIn("\x1b", p.stderr)
+            times = [float(re.search(r" t (\d+\.\d)/", l)[1]) for l in lines]
+            self.assertEqual(times, sorted(times))
+            self.assertTrue(all(0 < t <= 200 for t in times), times)
+            self.assertTrue(p.stdout.startswith("thesis/ch10-circle-swap-100 "), p.stdout)  # the summary, apart
+            q = formation(*args, "--quiet", env=env)
+            self.assertEqual(q.returncode, 0, q.stderr)
+            # (The sanitized test build may add its own report to stderr.)
+            self.assertEqual([l for l in q.stderr.splitlines() if l.startswith("formation")], [], q.stderr)
+            self.assertEqual(q.stdout, "")
+            # Work shorter than two seconds shows none.
+            r = formation("run", "thesis/ch8-no-obstacles", "--out", d, "--set", "sim.max_time=5", env=env)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertNotIn("formation run:", r.stderr)
+        bad = formation("run", "thesis/ch8-no-obstacles", "--quiet", env=dict(os.environ,
+                                                                              FORMATION_PROGRESS_INTERVAL="soon"))
+        self.assertEqual(bad.returncode, 2)
+        self.assertIn("FORMATION_PROGRESS_INTERVAL", bad.stderr)
 
     def test_range_noise_is_seeded(self):
         hashes = []
