@@ -122,12 +122,17 @@ struct RunOptions {
   int threads = 1;
   bool no_trajectory = false;
   bool quiet = false;
+  std::string layers;  // --layers as typed; empty: the defaults
   formation::app::OutputOptions outputs;
   formation::app::BackendOptions backend;
 };
 
 // The picture and animation options shared by run and render.
-void add_output_options(CLI::App* cmd, formation::app::OutputOptions& o) {
+void add_output_options(CLI::App* cmd, formation::app::OutputOptions& o, std::string& layers) {
+  cmd->add_option("--layers", layers,
+                  "what every picture, snapshot, GIF and MP4 shows, comma-separated: trails, beams, links, goals, "
+                  "scale, caption, all (default: everything but beams in final.*; beams too in snapshots and "
+                  "animations of up to 200 robots)");
   cmd->add_option("--snapshots", o.snapshots_every_s, "a picture every S simulated seconds (snap-0010.0s.png, ...)")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--video", o.video, "write run.mp4 (needs ffmpeg)");
@@ -169,8 +174,36 @@ void check_outputs(const formation::app::OutputOptions& o) {
   }
 }
 
-int run_command(const RunOptions& opt) {
+// --layers: only the layers named are drawn, in every picture.
+formation::render::Layers parse_layers(const std::string& text) {
+  formation::render::Layers l{false, false, false, false, false, false};
+  std::stringstream in(text);
+  std::string name;
+  while (std::getline(in, name, ',')) {
+    if (name == "trails")
+      l.trails = true;
+    else if (name == "beams")
+      l.beams = true;
+    else if (name == "links")
+      l.links = true;
+    else if (name == "goals")
+      l.goals = true;
+    else if (name == "scale")
+      l.scale_bar = true;
+    else if (name == "caption")
+      l.caption = true;
+    else if (name == "all")
+      l = {true, true, true, true, true, true};
+    else
+      throw UsageError{
+          fmt::format("--layers: unknown layer '{}' (trails, beams, links, goals, scale, caption, all)", name)};
+  }
+  return l;
+}
+
+int run_command(RunOptions opt) {
   check_outputs(opt.outputs);
+  if (!opt.layers.empty()) opt.outputs.layers = parse_layers(opt.layers);
   const formation::app::ProgressSettings progress_settings = formation::app::progress_settings(opt.quiet);
   const std::string start_time = utc_now_iso8601();
   const fs::path file = resolve_or_throw(opt.scenario);
@@ -304,40 +337,13 @@ struct RenderOptions {
   std::string run_dir;
   std::string out;
   std::string format = "png";
-  std::string layers;
+  std::string layers;  // --layers as typed; empty: the defaults
   bool quiet = false;
 };
 
-formation::render::Layers parse_layers(const std::string& text) {
-  formation::render::Layers l;
-  if (text.empty()) return l;
-  l = {false, false, false, false, false, false};
-  std::stringstream in(text);
-  std::string name;
-  while (std::getline(in, name, ',')) {
-    if (name == "trails")
-      l.trails = true;
-    else if (name == "beams")
-      l.beams = true;
-    else if (name == "links")
-      l.links = true;
-    else if (name == "goals")
-      l.goals = true;
-    else if (name == "scale")
-      l.scale_bar = true;
-    else if (name == "caption")
-      l.caption = true;
-    else if (name == "all")
-      l = {true, true, true, true, true, true};
-    else
-      throw UsageError{
-          fmt::format("--layers: unknown layer '{}' (trails, beams, links, goals, scale, caption, all)", name)};
-  }
-  return l;
-}
-
 int render_command(RenderOptions opt, formation::app::OutputOptions outputs) {
   check_outputs(outputs);
+  if (!opt.layers.empty()) outputs.layers = parse_layers(opt.layers);
   formation::app::Progress progress("formation render", formation::app::progress_settings(opt.quiet));
   const fs::path dir = opt.run_dir;
   const fs::path scenario = dir / "scenario.yaml";
@@ -359,7 +365,6 @@ int render_command(RenderOptions opt, formation::app::OutputOptions outputs) {
                           ? formation::render::ImageFormat::pdf
                           : throw UsageError{fmt::format("--format: '{}' is not png, svg or pdf", opt.format)};
   outputs.format = format;
-  outputs.layers = parse_layers(opt.layers);
   const fs::path out = opt.out.empty() ? dir : fs::path(opt.out);
   create_dir(out);
   std::vector<std::string> written, notes;
@@ -670,7 +675,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1024));
   run_cmd->add_flag("--no-trajectory", run.no_trajectory, "do not write trajectory.csv");
   run_cmd->add_flag("--quiet", run.quiet, "print nothing on success, and no progress");
-  add_output_options(run_cmd, run.outputs);
+  add_output_options(run_cmd, run.outputs, run.layers);
   formation::app::add_backend_options(run_cmd, run.backend);
 
   RenderOptions render_opt;
@@ -681,12 +686,10 @@ int main(int argc, char** argv) {
       ->required();
   render_cmd->add_option("--out", render_opt.out, "where to write (default: the run directory)");
   render_cmd->add_option("--format", render_opt.format, "png | svg | pdf");
-  render_cmd->add_option("--layers", render_opt.layers,
-                         "comma-separated: trails, beams, links, goals, scale, caption, all (default: all but beams)");
   render_cmd->add_option("--from", render_outputs.from_s, "start of the time window [s]");
   render_cmd->add_option("--to", render_outputs.to_s, "end of the time window [s]");
   render_cmd->add_flag("--quiet", render_opt.quiet, "print nothing on success, and no progress");
-  add_output_options(render_cmd, render_outputs);
+  add_output_options(render_cmd, render_outputs, render_opt.layers);
 
   std::string validate_arg;
   auto* validate_cmd = app.add_subcommand("validate", "check a scenario file and report every error");

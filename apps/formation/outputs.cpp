@@ -28,6 +28,18 @@ std::pair<std::size_t, std::size_t> window(const sim::Recording& rec, const Outp
   return {std::min(first, last), last};
 }
 
+// The layers of final.*: as asked, or everything but the beams.
+render::Layers final_layers(const OutputOptions& opt) { return opt.layers ? *opt.layers : render::Layers{}; }
+
+// The layers of snapshots and animations: as asked, or with the beams too
+// while there are few enough robots for them to be read.
+render::Layers moving_layers(const OutputOptions& opt, const sim::Recording& rec) {
+  if (opt.layers) return *opt.layers;
+  render::Layers l;
+  l.beams = rec.robot_count() <= kMostRobotsWithBeams;
+  return l;
+}
+
 // Shows k of n pictures (frames, snapshots) drawn.
 void show_pictures(Progress* progress, std::size_t k, std::size_t n) {
   if (progress == nullptr) return;
@@ -52,10 +64,9 @@ std::string write_animation(const world::World& world, const sim::Recording& rec
   const double t0 = rec.times[first], t1 = rec.times[last];
   // By default the whole window plays in about 20 s, never slower than real time.
   const double speed = opt.video_speed ? *opt.video_speed : std::max(1.0, (t1 - t0) / 20.0);
-  render::Layers layers = opt.layers;
-  layers.beams = true;
+  const render::Layers layers = moving_layers(opt, rec);
   render::SceneOptions so;
-  so.beams = rec.robot_count() <= 200;  // beams of a big swarm are a grey fog
+  so.beams = layers.beams;  // computed only when drawn
   so.trail_window_s = rec.robot_count() > 50 ? 10.0 : so.trail_window_s;
   std::optional<render::VideoEncoder> video;
   std::optional<render::GifEncoder> gif;
@@ -121,13 +132,13 @@ std::string write_outputs(const world::World& world, const sim::Recording& rec, 
   const auto [first, last] = window(rec, opt);
   const double trail = rec.times[last] - rec.times[first];
   if (opt.final_picture) {
+    const render::Layers layers = final_layers(opt);
     render::SceneOptions so;
-    so.beams = opt.layers.beams;
+    so.beams = layers.beams;
     so.trail_window_s = trail;
     const render::Scene scene = render::scene_at(world, rec, last, title, so);
     const fs::path path = dir / fmt::format("final.{}", extension(opt.format));
-    if (auto err = render::write_image(scene, path.string(), opt.format, image_options(opt, opt.layers));
-        !err.empty()) {
+    if (auto err = render::write_image(scene, path.string(), opt.format, image_options(opt, layers)); !err.empty()) {
       return err;
     }
     written.push_back(path.string());
@@ -139,10 +150,9 @@ std::string write_outputs(const world::World& world, const sim::Recording& rec, 
       return fmt::format("--snapshots {} would write {:.0f} pictures; at most {:.0f} are allowed",
                          opt.snapshots_every_s, count_wanted, kMaxSnapshots);
     }
-    render::Layers layers = opt.layers;
-    layers.beams = true;
+    const render::Layers layers = moving_layers(opt, rec);
     render::SceneOptions so;
-    so.beams = rec.robot_count() <= 200;
+    so.beams = layers.beams;
     // Enough decimals that every name differs: 1 for S = 10 (snap-0010.0s),
     // 2 for S = 0.05, up to 6.
     int decimals = 1;

@@ -27,10 +27,17 @@ struct OutputOptions {
   render::ImageFormat format = render::ImageFormat::png;
   int width_px = 1000;
   int height_px = 1000;
-  render::Layers layers;  ///< for final.* (snapshots and video add beams)
+  /// What every picture shows, as asked (--layers). nullopt: the defaults,
+  /// everything but beams in final.*, beams too in snapshots, the GIF and
+  /// the MP4 when there are at most kMostRobotsWithBeams robots.
+  std::optional<render::Layers> layers;
   double from_s = 0.0;    ///< time window shown
   double to_s = std::numeric_limits<double>::infinity();
 };
+
+/// Above this many robots, snapshots and animations leave the beams out
+/// unless --layers asks for them: the beams of a big swarm are a grey fog.
+inline constexpr std::size_t kMostRobotsWithBeams = 200;
 
 /// Writes the outputs asked for into dir; every file written is appended to
 /// `written` and every remark (ffmpeg missing, say) to `notes`; long work

@@ -19,6 +19,75 @@ def formation(*args, env=None):
     return subprocess.run([CLI, *args], capture_output=True, text=True, timeout=600, env=env)
 
 
+def gif_frames(path):
+    """Every frame of an animated GIF as RGB triples, decoded here (the
+    standard library has no GIF reader): [[(r, g, b), ...], ...]. Only what
+    the project writes: full frames on one global palette, no interlace."""
+    with open(path, "rb") as f:
+        data = f.read()
+    assert data[:6] in (b"GIF87a", b"GIF89a"), path
+    width, height, flags = int.from_bytes(data[6:8], "little"), int.from_bytes(data[8:10], "little"), data[10]
+    assert flags & 0x80, "a global palette"
+    n = 2 << (flags & 7)
+    palette = [tuple(data[13 + 3 * i:16 + 3 * i]) for i in range(n)]
+    pos = 13 + 3 * n
+
+    def sub_blocks(at):
+        out = bytearray()
+        while data[at]:
+            out += data[at + 1:at + 1 + data[at]]
+            at += 1 + data[at]
+        return bytes(out), at + 1
+
+    frames = []
+    while data[pos] != 0x3B:  # the trailer
+        if data[pos] == 0x21:  # an extension (graphic control, loop): skipped
+            _, pos = sub_blocks(pos + 2)
+            continue
+        assert data[pos] == 0x2C, f"an image descriptor at {pos}"
+        w, h = int.from_bytes(data[pos + 5:pos + 7], "little"), int.from_bytes(data[pos + 7:pos + 9], "little")
+        assert (w, h) == (width, height) and not data[pos + 9] & 0xC0, "full frames, no local palette, no interlace"
+        min_size = data[pos + 10]
+        stream, pos = sub_blocks(pos + 11)
+        frames.append([palette[i] for i in lzw_decode(stream, min_size, w * h)])
+    return frames
+
+
+def lzw_decode(stream, min_size, count):
+    """GIF's variable-width LZW: `count` palette indices from `stream`."""
+    clear, end = 1 << min_size, (1 << min_size) + 1
+    table = [bytes([i]) for i in range(clear)] + [b"", b""]
+    size, prev, out = min_size + 1, None, bytearray()
+    bits, nbits, at = int.from_bytes(stream, "little"), len(stream) * 8, 0
+    while at + size <= nbits:
+        code = (bits >> at) & ((1 << size) - 1)
+        at += size
+        if code == clear:
+            table, size, prev = table[:clear + 2], min_size + 1, None
+            continue
+        if code == end:
+            break
+        if code < len(table):
+            entry = table[code]
+            if prev is not None:
+                table.append(prev + entry[:1])
+        else:  # the code being defined: the previous entry and its own first byte
+            entry = prev + prev[:1]
+            table.append(entry)
+        out += entry
+        prev = entry
+        if len(table) == 1 << size and size < 12:
+            size += 1
+    assert len(out) >= count, (len(out), count)
+    return out[:count]
+
+
+def hit_red(pixel):
+    """The red of the beams' hit points (nothing else in ch8-one-obstacle is that red)."""
+    r, g, b = pixel
+    return r >= 200 and g <= 60 and b <= 60
+
+
 def png_size(path):
     with open(path, "rb") as f:
         head = f.read(24)
@@ -60,6 +129,22 @@ class Pictures(unittest.TestCase):
         self.assertEqual(data[:6], b"GIF89a")
         self.assertIn(b"NETSCAPE2.0", data)
         self.assertGreater(data.count(b"\x21\xf9\x04"), 20)  # graphic control blocks: one per frame
+
+    def test_gif_layers_leave_the_beams_out_when_not_asked_for(self):
+        # Two seconds beside the hexagon, where the sonars read it: the hit points are red.
+        counts = {}
+        for name, layers in (("no-beams", ["--layers", "trails,goals"]), ("beams", ["--layers", "trails,goals,beams"]),
+                             ("default", [])):
+            out = os.path.join(self.tmp, "gif-" + name)
+            p = formation("render", self.run_dir, "--out", out, "--gif", "--from", "10", "--to", "12", "--width",
+                          "400", "--quiet", *layers)
+            self.assertEqual(p.returncode, 0, p.stderr)
+            frames = gif_frames(os.path.join(out, "run.gif"))
+            self.assertGreater(len(frames), 10)
+            counts[name] = [sum(map(hit_red, f)) for f in frames]
+        self.assertEqual(max(counts["no-beams"]), 0, "no beam drawn in any frame")
+        self.assertGreater(min(counts["beams"]), 0, "beams drawn in every frame")
+        self.assertGreater(min(counts["default"]), 0, "beams by default in animations of a few robots")
 
     def test_render_reproduces_final_png(self):
         out = os.path.join(self.tmp, "again")
