@@ -201,6 +201,84 @@ formation::render::Layers parse_layers(const std::string& text) {
   return l;
 }
 
+// What the run summary says of arrivals: for a formation the leader's, its
+// followers' apart (they need no goal of their own); else n/M of the M
+// robots with a goal.
+std::string arrivals_summary(const formation::sim::Simulation& sim) {
+  const auto& m = sim.metrics();
+  std::size_t with_goal = 0;
+  for (std::size_t id = 0; id < sim.robot_count(); ++id) with_goal += sim.goal(id).has_value();
+  if (const formation::formation::Team* team = sim.team()) {
+    const std::size_t leader = team->leader();
+    std::string text = fmt::format("leader '{}' ", sim.name(leader));
+    if (!sim.goal(leader)) {
+      text += "drove its prescribed motion (no goal)";
+    } else if (m.robots[leader].arrived) {
+      text += fmt::format("arrived at {:.1f} s", *m.robots[leader].arrival_time_s);
+    } else {
+      text += fmt::format("did not arrive ({:.2f} m from its goal)",
+                          formation::geometry::distance(sim.poses()[leader].position, sim.goal(leader)->position));
+    }
+    const std::size_t followers = sim.robot_count() - 1;
+    const std::size_t followers_with_goal = with_goal - (sim.goal(leader) ? 1 : 0);
+    const std::size_t followers_arrived = m.arrived_count - (m.robots[leader].arrived ? 1 : 0);
+    text += fmt::format("; {} follower{}", followers, followers == 1 ? "" : "s");
+    if (followers_with_goal == 0) return text + ", no goals of their own";
+    text += fmt::format(", {}/{} at their goal", followers_arrived, followers_with_goal);
+    if (followers_with_goal < followers) text += fmt::format(" ({} without one)", followers - followers_with_goal);
+    // Followers keep their slots, so they are seldom at the goal when the leader is.
+    if (sim.config().stop == formation::sim::StopCondition::leader_arrived) {
+      text += " (the run ends when the leader arrives)";
+    }
+    return text;
+  }
+  std::string text = fmt::format("arrived {}/{}", m.arrived_count, with_goal);
+  if (with_goal < sim.robot_count()) text += fmt::format(" ({} without a goal)", sim.robot_count() - with_goal);
+  if (sim.config().stop == formation::sim::StopCondition::first_arrived && m.arrived_count > 0) {
+    text += " (the run stops at the first arrival)";
+  }
+  return text;
+}
+
+std::string shape_text(const formation::formation::ShapeState& s) {
+  std::string text(formation::formation::to_string(s.kind));
+  if (s.kind == formation::formation::ShapeKind::v) {
+    text += fmt::format(" {:.3g} deg", formation::geometry::rad_to_deg(s.angle_rad));
+  }
+  return text;
+}
+
+// The run summary on stdout: the stop, the arrivals, the formation's error
+// and changes of shape, the contacts.
+void print_summary(const formation::scenario::Scenario& scn, const formation::sim::Simulation& sim, double wall) {
+  const auto& m = sim.metrics();
+  fmt::print("{} ({}): {} after {:.1f} s ({} steps, {:.3f} s wall)\n", scn.name, sim.controller_type(),
+             *sim.stop_reason(), sim.time(), sim.tick(), wall);
+  fmt::print("  {}\n", arrivals_summary(sim));
+  if (const formation::formation::Team* team = sim.team(); team && m.formation) {
+    const formation::sim::FormationMetrics& f = *m.formation;
+    const auto& p = team->params();
+    fmt::print("  formation {}: error final {:.3f} m, rms {:.3f} m, max {:.3f} m", to_string(p.shape), f.final_error_m,
+               f.rms_error_m(), f.max_error_m);
+    if (p.settle_time_s > 0.0) fmt::print(" (from {:g} s)", p.settle_time_s);
+    fmt::print("\n");
+    const auto& events = team->reconfigurations();
+    if (events.empty()) {
+      fmt::print("  reconfigurations: none\n");
+    } else {
+      // The first few in full; metrics.json has every one.
+      constexpr std::size_t kListed = 8;
+      fmt::print("  reconfigurations: {}\n", events.size());
+      for (std::size_t k = 0; k < events.size() && k < kListed; ++k) {
+        const auto& e = events[k];
+        fmt::print("    {:.1f} s: {} -> {} ({})\n", e.time_s, shape_text(e.from), shape_text(e.to), e.why);
+      }
+      if (events.size() > kListed) fmt::print("    ... {} more in metrics.json\n", events.size() - kListed);
+    }
+  }
+  fmt::print("  collisions {} obstacle / {} robot\n", m.obstacle_collisions, m.robot_collisions);
+}
+
 int run_command(RunOptions opt) {
   check_outputs(opt.outputs);
   if (!opt.layers.empty()) opt.outputs.layers = parse_layers(opt.layers);
@@ -315,11 +393,7 @@ int run_command(RunOptions opt) {
   }
   progress.clear();
   if (!opt.quiet) {
-    const auto& m = sim->metrics();
-    fmt::print(
-        "{} ({}): {} after {:.1f} s ({} steps, {:.3f} s wall): arrived {}/{}, collisions {} obstacle / {} robot\n",
-        scn.name, sim->controller_type(), *sim->stop_reason(), sim->time(), sim->tick(), wall, m.arrived_count,
-        sim->robot_count(), m.obstacle_collisions, m.robot_collisions);
+    print_summary(scn, *sim, wall);
     print_outputs(out, written, notes);
   }
   if (link_lost) {

@@ -204,6 +204,41 @@ class Cli(unittest.TestCase):
         self.assertEqual(bad.returncode, 2)
         self.assertIn("FORMATION_PROGRESS_INTERVAL", bad.stderr)
 
+    def test_the_summary_of_a_formation_run(self):
+        with tempfile.TemporaryDirectory() as d:
+            p = formation("run", "thesis/ch9-platoon", "--out", d, "--no-trajectory")
+            self.assertEqual(p.returncode, 0, p.stderr)
+            with open(os.path.join(d, "metrics.json")) as f:
+                m = json.load(f)
+        f = m["formation"]
+        # The leader alone has a goal: its arrival, not "arrived 1/5".
+        self.assertRegex(p.stdout, r"leader 'leader' arrived at \d+\.\d s; 4 followers, no goals of their own")
+        self.assertNotRegex(p.stdout, r"arrived 1/5")
+        self.assertIn(f"formation platoon: error final {f['final_error']:.3f} m, rms {f['rms_error']:.3f} m, "
+                      f"max {f['max_error']:.3f} m (from 25 s)", p.stdout)
+        self.assertIn("reconfigurations: none", p.stdout)
+        with tempfile.TemporaryDirectory() as d:
+            p = formation("run", "thesis/ch9-x80-v-narrow-passage", "--out", d, "--no-trajectory")
+            self.assertEqual(p.returncode, 0, p.stderr)
+            with open(os.path.join(d, "metrics.json")) as f:
+                events = json.load(f)["formation"]["reconfigurations"]
+        self.assertGreater(len(events), 0)
+        # The followers share the leader's goal here: how many are there is said, not read as a failure.
+        self.assertRegex(p.stdout, r"leader 'leader' arrived at \d+\.\d s; 2 followers, [0-2]/2 at their goal "
+                                   r"\(the run ends when the leader arrives\)\n")
+        self.assertIn(f"reconfigurations: {len(events)}\n", p.stdout)
+        for e in events:
+            angle = lambda a: f" {a:.3g} deg" if a is not None else ""
+            self.assertIn(f"{e['time']:.1f} s: {e['from']}{angle(e['from_angle_deg'])} -> "
+                          f"{e['to']}{angle(e['to_angle_deg'])} ({e['why']})", p.stdout)
+
+    def test_the_summary_of_a_swarm_counts_the_robots_with_goals(self):
+        with tempfile.TemporaryDirectory() as d:
+            p = formation("run", "thesis/ch10-swarm-3", "--out", d, "--no-trajectory")
+            self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertRegex(p.stdout, r"\n  arrived 1/3 \(the run stops at the first arrival\)\n")
+        self.assertIn("collisions 0 obstacle / 0 robot", p.stdout)
+
     def test_range_noise_is_seeded(self):
         hashes = []
         for seed in ("3", "3", "4"):
