@@ -133,8 +133,9 @@ void add_output_options(CLI::App* cmd, formation::app::OutputOptions& o, std::st
                   "what every picture, snapshot, GIF and MP4 shows, comma-separated: trails, beams, links, goals, "
                   "scale, caption, all (default: everything but beams in final.*; beams too in snapshots and "
                   "animations of up to 200 robots)");
-  cmd->add_option("--snapshots", o.snapshots_every_s, "a picture every S simulated seconds (snap-0010.0s.png, ...)")
-      ->check(CLI::PositiveNumber);
+  cmd->add_option("--snapshots", o.snapshots_every_s,
+                  "a picture every S simulated seconds (snap-0010.0s.png, ...); 0: none")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--video", o.video, "write run.mp4 (needs ffmpeg)");
   cmd->add_flag("--gif", o.gif, "write an animated run.gif");
   cmd->add_option("--video-speed", o.video_speed, "simulated seconds per second of video (default: about 20 s in all)")
@@ -732,19 +733,22 @@ int main(int argc, char** argv) {
   app.set_help_all_flag("--help-all", "all subcommands' help");
   app.set_version_flag("--version",
                        fmt::format("formation {} (commit {})", formation::app::version(), formation::app::commit()));
+  // Every option's help shows its default (subcommands inherit this).
+  app.option_defaults()->always_capture_default();
 
   RunOptions run;
   auto* run_cmd = app.add_subcommand("run", "run a scenario and write metrics.json, trajectory.csv and final.png");
   run_cmd->add_option("scenario", run.scenario, "scenario file, or a bundled name such as thesis/ch8-concave")
       ->required();
   run_cmd->add_option("--out", run.out, "output directory (default out/<scenario name>)");
-  run_cmd->add_option("--seed", run.seed, "seed for every random choice (overrides the scenario's)");
+  run_cmd->add_option("--seed", run.seed, "seed for every random choice (default: the scenario's)");
   run_cmd->add_option("--set", run.sets, "override a scenario key: KEY=VALUE, the value read as YAML")
       ->allow_extra_args(false);
-  run_cmd->add_option("--record-every", run.record_every,
-                      "keep every K-th step in trajectory.csv (default 1; above 1000 robots, about 1000 robots' "
-                      "worth of rows per step)")
-      ->check(CLI::Range(1, 1000000));
+  run_cmd
+      ->add_option("--record-every", run.record_every,
+                   "keep every K-th step in trajectory.csv (0, the default: every step up to 1000 robots; above, "
+                   "about 1000 robots' worth of rows per step)")
+      ->check(CLI::Range(0, 1000000));
   run_cmd->add_option("--threads", run.threads, "threads that sense and decide (results do not depend on it)")
       ->check(CLI::Range(1, 1024));
   run_cmd->add_flag("--no-trajectory", run.no_trajectory, "do not write trajectory.csv");
@@ -761,7 +765,7 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--out", render_opt.out, "where to write (default: the run directory)");
   render_cmd->add_option("--format", render_opt.format, "png | svg | pdf");
   render_cmd->add_option("--from", render_outputs.from_s, "start of the time window [s]");
-  render_cmd->add_option("--to", render_outputs.to_s, "end of the time window [s]");
+  render_cmd->add_option("--to", render_outputs.to_s, "end of the time window [s] (inf: the end of the run)");
   render_cmd->add_flag("--quiet", render_opt.quiet, "print nothing on success, and no progress");
   add_output_options(render_cmd, render_outputs, render_opt.layers);
 
@@ -779,7 +783,8 @@ int main(int argc, char** argv) {
   BenchOptions bench;
   auto* bench_cmd = app.add_subcommand("bench", "time the sense-decide-act step");
   bench_cmd->add_option("--robots", bench.robots, "robots (default: 1000 in a standard world, else the scenario's)")
-      ->check(CLI::Range(1, 10000000));
+      ->check(CLI::Range(1, 10000000))
+      ->default_str("");  // the default depends on --world; the text says what it is
   bench_cmd->add_option("--steps", bench.steps, "steps to time")->check(CLI::Range(1, 100000000));
   bench_cmd->add_option("--threads", bench.threads, "worker threads")->check(CLI::Range(1, 1024));
   bench_cmd->add_option("--world", bench.world,
@@ -791,7 +796,10 @@ int main(int argc, char** argv) {
 
   NewOptions new_opt;
   auto* new_cmd = app.add_subcommand("new", "write a scenario of N robots in a standard world or a scenario's world");
-  new_cmd->add_option("--robots", new_opt.robots, "robots to place")->required()->check(CLI::Range(1, 10000000));
+  new_cmd->add_option("--robots", new_opt.robots, "robots to place")
+      ->required()
+      ->check(CLI::Range(1, 10000000))
+      ->default_str("");  // required: no default to show
   new_cmd->add_option("--world", new_opt.world,
                       "open | cave | clutter (docs/worlds.md), or a scenario file whose world to use");
   new_cmd->add_option("--goal", new_opt.goal,

@@ -239,6 +239,25 @@ class Cli(unittest.TestCase):
         self.assertRegex(p.stdout, r"\n  arrived 1/3 \(the run stops at the first arrival\)\n")
         self.assertIn("collisions 0 obstacle / 0 robot", p.stdout)
 
+    def test_every_option_of_every_subcommand_shows_its_default(self):
+        subcommands = ("run", "render", "validate", "list-scenarios", "params", "bench", "new", "x80-emulator",
+                       "teleop")
+        for sub in subcommands:
+            p = formation(sub, "--help")
+            self.assertEqual(p.returncode, 0, p.stderr)
+            lines = p.stdout.splitlines()
+            options = [k for k, l in enumerate(lines) if re.match(r"^  -", l)]
+            self.assertTrue(options, sub)
+            for k in options:
+                # "  --name TYPE=DEFAULT   description", the description maybe on the next line.
+                head, _, text = lines[k].strip().partition("  ")
+                if not text and k + 1 < len(lines) and not lines[k + 1].startswith("  -"):
+                    text = lines[k + 1].strip()
+                name, *kind = head.split(" ", 1)
+                if not kind or "REQUIRED" in kind[0]:
+                    continue  # a flag (off unless given), or an option that must be given
+                self.assertTrue("=" in kind[0] or "default" in text, f"{sub} {name}: no default shown: {lines[k]}")
+
     def test_range_noise_is_seeded(self):
         hashes = []
         for seed in ("3", "3", "4"):
