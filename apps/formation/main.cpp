@@ -689,7 +689,17 @@ int new_command(const NewOptions& opt) {
             fmt::format("--world '{}': not a standard world (open, cave, clutter) nor a scenario file", opt.world)};
       }
       scn = sc::load(*file);
+      const std::size_t had = scn.robots.size();
       sc::place_robots(scn, {opt.robots, opt.seed, goal, placement_progress(progress)});
+      if (!opt.quiet) {
+        // Everything but the robots comes from the file; say so, and how the robots were made.
+        progress.clear();
+        fmt::print(
+            stderr, "note: kept {}'s world, {}sim and controller ({}){}; its {} robot{} replaced by {} new: {}\n",
+            file->string(), scn.goal ? "goal, " : "", scn.controller.type, scn.formation ? " and formation" : "", had,
+            had == 1 ? " is" : "s are", opt.robots,
+            scn.formation ? "the leader where the file has it, the followers in their slots" : "placed at random");
+      }
     }
   } catch (const std::invalid_argument& e) {
     throw UsageError{e.what()};
@@ -707,6 +717,9 @@ int new_command(const NewOptions& opt) {
       fmt::format("Written by {}: robots listed by pose [x m, y m, yaw deg], each with its goal "
                   "unless they share the scenario's.",
                   made)};
+  if (scn.formation) {
+    yaml.comments.push_back("The leader starts where the world's file has it, the followers in their slots.");
+  }
   std::string also;
   if (scn.map) {
     // Beside the scenario, named after it; the file refers to it relatively.

@@ -396,6 +396,69 @@ class Cli(unittest.TestCase):
             with open(path) as f:
                 self.assertIn("goal: {position: [7, 2]", f.read())
 
+    def test_new_in_a_files_world_keeps_its_controller_sim_and_formation(self):
+        with tempfile.TemporaryDirectory() as d:
+            world = self.write(d, """name: mine/v
+sim: {dt: 0.05, max_time: 77, stop: leader_arrived}
+world:
+  bounds: {min: [-6, -6], max: [14, 6]}
+  obstacles:
+    - circle: {center: [9, 3], radius: 0.5}
+robots:
+  - {name: boss, pose: [2, 0, 0], goal: {position: [12, 0], tolerance: 0.3}}
+  - {name: f1, pose: [1, 1, 0]}
+controller:
+  type: leader_follower
+  params: {v_max: 0.3, omega_max: 0.6}
+  follower: {k: 2, v_max: 0.5}
+formation:
+  shape: v
+  spacing: 0.9
+  angle_deg: 35
+  reference: predecessor
+  settle_time: 4
+""", "world.yaml")
+            path, p = self.new(d, "v7.yaml", "--robots", "7", "--world", world)
+            self.assertEqual(p.returncode, 0, p.stderr)
+            self.assertIn("kept", p.stderr)  # says what it kept and what it replaced
+            with open(path) as f:
+                text = f.read()
+            for line in ("sim: {dt: 0.05, max_time: 77, stop: leader_arrived}", "  type: leader_follower",
+                         "  shape: v", "  spacing: 0.9", "  angle_deg: 35", "  reference: predecessor",
+                         "  settle_time: 4", '  leader: "boss"'):
+                self.assertIn(line, text)
+            self.assertRegex(text, r"params: \{v_max: 0\.3, omega_max: 0\.6\}")
+            self.assertRegex(text, r"follower: \{k: 2, v_max: 0\.5\}")
+            v = formation("validate", path)
+            self.assertEqual(v.returncode, 0, v.stderr)
+            self.assertIn("7 robots", v.stdout)
+            out = os.path.join(d, "run")
+            r = formation("run", path, "--out", out, "--quiet", "--set", "sim.max_time=1")
+            self.assertEqual(r.returncode, 0, r.stderr)
+            with open(os.path.join(out, "metrics.json")) as f:
+                m = json.load(f)
+            self.assertEqual(m["controller"], "leader_follower")
+            self.assertEqual(m["dt"], 0.05)
+            self.assertEqual([r["role"] for r in m["robots"]], ["leader"] + ["follower"] * 6)
+            self.assertEqual(m["robots"][0]["name"], "boss")
+            self.assertEqual((m["robots"][0]["v_max"], m["robots"][1]["v_max"]), (0.3, 0.5))
+            self.assertEqual(m["formation"]["shape"], "v")
+            self.assertEqual(m["formation"]["reference"], "predecessor")
+            self.assertEqual(m["robot_collisions"], 0)
+            self.assertEqual(m["obstacle_collisions"], 0)
+            # More followers than the world has slots for: refused, saying why.
+            path, p = self.new(d, "v99.yaml", "--robots", "99", "--world", world)
+            self.assertEqual(p.returncode, 2)
+            self.assertIn("slot", p.stderr)
+            self.assertFalse(os.path.exists(path))
+            # Without a formation, the file's controller and sim stay too.
+            path, p = self.new(d, "c.yaml", "--robots", "6", "--world", "thesis/ch8-concave")
+            self.assertEqual(p.returncode, 0, p.stderr)
+            with open(path) as f:
+                text = f.read()
+            self.assertIn("  type: velocity_potential", text)
+            self.assertNotIn("self_organizing", text)
+
     def test_new_is_deterministic_in_its_seed(self):
         with tempfile.TemporaryDirectory() as d:
             texts = []
