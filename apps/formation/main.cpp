@@ -1,7 +1,6 @@
 // The formation command line: thin wiring of scenario, sim, io and render.
 
 #include <fmt/format.h>
-#include <sys/resource.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -10,6 +9,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -17,12 +17,16 @@
 #include <string>
 #include <vector>
 
+#include "formation/build_info.hpp"
 #include "formation/control/param_table.hpp"
 #include "formation/formation/param_table.hpp"
+#include "formation/io/metrics_json.hpp"
 #include "formation/io/trajectory_reader.hpp"
 #include "formation/io/trajectory_writer.hpp"
 #include "formation/outputs.hpp"
+#include "formation/progress.hpp"
 #include "formation/render/final_image.hpp"
+#include "formation/scenario/controller_limits.hpp"
 #include "formation/scenario/keys.hpp"
 #include "formation/scenario/scenario.hpp"
 #include "formation/scenario/standard_world.hpp"
@@ -78,10 +82,37 @@ std::int64_t rss_bytes() {
   return resident * static_cast<std::int64_t>(sysconf(_SC_PAGESIZE));
 }
 
-std::int64_t peak_rss_bytes() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return static_cast<std::int64_t>(u.ru_maxrss) * 1024;  // Linux reports KiB
+// The peak resident memory (Linux /proc/self/status), or -1 when unknown.
+// VmHWM is the kernel's high-water mark, but it is sampled from counters
+// that lag the current figure; VmRSS (and `now`, read from statm) are taken
+// too, so the peak is never reported below what is resident now.
+std::int64_t peak_rss_bytes(std::int64_t now) {
+  std::ifstream status("/proc/self/status");
+  std::int64_t peak = now;
+  std::string key;
+  std::int64_t kib = 0;
+  std::string unit;
+  while (status >> key >> kib >> unit) {
+    if (key == "VmHWM:" || key == "VmRSS:") peak = std::max(peak, kib * 1024);
+    status.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+  }
+  return peak;
+}
+
+// Now in UTC, ISO-8601 to the second: "2024-05-01T12:34:56Z".
+std::string utc_now_iso8601() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return text;
+}
+
+std::string host_name() {
+  char name[256] = {};
+  if (gethostname(name, sizeof name - 1) != 0) return "unknown";
+  return name;
 }
 
 struct RunOptions {
@@ -93,14 +124,20 @@ struct RunOptions {
   int threads = 1;
   bool no_trajectory = false;
   bool quiet = false;
+  std::string layers;  // --layers as typed; empty: the defaults
   formation::app::OutputOptions outputs;
   formation::app::BackendOptions backend;
 };
 
 // The picture and animation options shared by run and render.
-void add_output_options(CLI::App* cmd, formation::app::OutputOptions& o) {
-  cmd->add_option("--snapshots", o.snapshots_every_s, "a picture every S simulated seconds (snap-0010.0s.png, ...)")
-      ->check(CLI::PositiveNumber);
+void add_output_options(CLI::App* cmd, formation::app::OutputOptions& o, std::string& layers) {
+  cmd->add_option("--layers", layers,
+                  "what every picture, snapshot, GIF and MP4 shows, comma-separated: trails, beams, links, goals, "
+                  "scale, caption, all (default: everything but beams in final.*; beams too in snapshots and "
+                  "animations of up to 200 robots)");
+  cmd->add_option("--snapshots", o.snapshots_every_s,
+                  "a picture every S simulated seconds (snap-0010.0s.png, ...); 0: none")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--video", o.video, "write run.mp4 (needs ffmpeg)");
   cmd->add_flag("--gif", o.gif, "write an animated run.gif");
   cmd->add_option("--video-speed", o.video_speed, "simulated seconds per second of video (default: about 20 s in all)")
@@ -140,122 +177,9 @@ void check_outputs(const formation::app::OutputOptions& o) {
   }
 }
 
-int run_command(const RunOptions& opt) {
-  check_outputs(opt.outputs);
-  const fs::path file = resolve_or_throw(opt.scenario);
-  auto overrides = parse_overrides(opt.sets);
-  if (opt.seed) overrides.push_back({"seed", *opt.seed, "--seed " + *opt.seed});
-  formation::scenario::Scenario scn = formation::scenario::load(file, overrides);
-  scn.sim.threads = opt.threads;
-  if (!opt.quiet) {
-    for (const auto& w : scn.warnings) fmt::print(stderr, "{}\n", formation::scenario::format(w, "warning"));
-  }
-  if (opt.outputs.snapshots_every_s > 0.0 && scn.sim.max_time_s / opt.outputs.snapshots_every_s > 10000) {
-    throw UsageError{fmt::format("--snapshots {} could write {:.0f} pictures over max_time; at most 10000 are allowed",
-                                 opt.outputs.snapshots_every_s, scn.sim.max_time_s / opt.outputs.snapshots_every_s)};
-  }
-  const fs::path out = opt.out.empty() ? fs::path("out") / scn.name : fs::path(opt.out);
-  create_dir(out);
-  // The run directory is self-contained: `formation render` redraws it.
-  // (Never over the scenario file itself, when --out is its folder.)
-  std::error_code same_ec;
-  if (!fs::equivalent(file, out / "scenario.yaml", same_ec)) write_file(out / "scenario.yaml", scn.effective_yaml);
-
-  // Real robots run on the clock: Ctrl-C ends the run early, robots stopped.
-  std::optional<formation::app::StopOnSignal> interrupt;
-  if (opt.backend.backend != "sim") interrupt.emplace();
-  auto sim = formation::scenario::make_simulation(scn, formation::app::make_plant(scn, opt.backend));
-  std::optional<formation::io::TrajectoryWriter> traj;
-  if (!opt.no_trajectory) {
-    // A big swarm writes a row per robot per recorded step: unless asked,
-    // keep about as many rows per step as kFullTrajectoryRobots robots do.
-    int every = opt.record_every;
-    if (every == 0) {
-      const std::size_t n = scn.robots.size();
-      every = static_cast<int>(std::max<std::size_t>(1, (n + kFullTrajectoryRobots - 1) / kFullTrajectoryRobots));
-      if (every > 1 && !opt.quiet) {
-        fmt::print(stderr, "note: {} robots: trajectory.csv keeps one step in {} (--record-every 1 for all)\n", n,
-                   every);
-      }
-    }
-    traj.emplace((out / "trajectory.csv").string(), every);
-    if (!traj->ok()) throw UsageError{traj->error()};
-  }
-  // Frames for the pictures, thinned as the run goes when it grows large;
-  // final.png alone needs far fewer than animations, plots and replays.
-  const auto& o = opt.outputs;
-  const bool animated = o.snapshots_every_s > 0.0 || o.video || o.gif || o.plots || o.replay;
-  formation::sim::Recorder recorder(*sim, animated ? formation::sim::Recorder::kMaxEntries : 400'000);
-
-  const auto start = std::chrono::steady_clock::now();
-  bool interrupted = false;
-  std::optional<std::string> link_lost;
-  while (!sim->done()) {
-    if (interrupt && interrupt->flag()) {
-      interrupted = true;
-      sim->interrupt();
-      break;
-    }
-    try {
-      sim->step();
-    } catch (const formation::hardware::LinkError& e) {
-      // The robots are stopped; what was measured until then is written.
-      link_lost = e.what();
-      sim->interrupt(true);
-      break;
-    }
-    if (traj) traj->after_step(*sim);
-    recorder.after_step(*sim);
-  }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  recorder.finish(*sim);
-  if (traj) {
-    traj->finish(*sim);
-    if (!traj->ok()) throw UsageError{traj->error()};
-  }
-  if (auto err = formation::io::write_metrics_json(*sim, scn.name, wall, (out / "metrics.json").string());
-      !err.empty()) {
-    throw UsageError{err};
-  }
-  std::vector<std::string> written = {(out / "metrics.json").string()};
-  if (traj) written.push_back((out / "trajectory.csv").string());
-  std::vector<std::string> notes;
-  if (auto err =
-          formation::app::write_outputs(sim->world(), recorder.recording(), scn.name, out, opt.outputs, written, notes);
-      !err.empty()) {
-    throw UsageError{err};
-  }
-  if (!opt.quiet) {
-    const auto& m = sim->metrics();
-    fmt::print(
-        "{} ({}): {} after {:.1f} s ({} steps, {:.3f} s wall): arrived {}/{}, collisions {} obstacle / {} robot\n",
-        scn.name, sim->controller_type(), *sim->stop_reason(), sim->time(), sim->tick(), wall, m.arrived_count,
-        sim->robot_count(), m.obstacle_collisions, m.robot_collisions);
-    print_outputs(out, written, notes);
-  }
-  if (link_lost) {
-    fmt::print(stderr, "formation: robot link: {} (at {:.1f} s)\n", *link_lost, sim->time());
-    return kExitLink;
-  }
-  if (interrupted) {
-    fmt::print(stderr, "formation: interrupted at {:.1f} s; every robot stopped\n", sim->time());
-    return kExitInterrupted;
-  }
-  return kExitOk;
-}
-
-struct RenderOptions {
-  std::string run_dir;
-  std::string out;
-  std::string format = "png";
-  std::string layers;
-  bool quiet = false;
-};
-
+// --layers: only the layers named are drawn, in every picture.
 formation::render::Layers parse_layers(const std::string& text) {
-  formation::render::Layers l;
-  if (text.empty()) return l;
-  l = {false, false, false, false, false, false};
+  formation::render::Layers l{false, false, false, false, false, false};
   std::stringstream in(text);
   std::string name;
   while (std::getline(in, name, ',')) {
@@ -280,8 +204,224 @@ formation::render::Layers parse_layers(const std::string& text) {
   return l;
 }
 
+// What the run summary says of arrivals: for a formation the leader's, its
+// followers' apart (they need no goal of their own); else n/M of the M
+// robots with a goal.
+std::string arrivals_summary(const formation::sim::Simulation& sim) {
+  const auto& m = sim.metrics();
+  std::size_t with_goal = 0;
+  for (std::size_t id = 0; id < sim.robot_count(); ++id) with_goal += sim.goal(id).has_value();
+  if (const formation::formation::Team* team = sim.team()) {
+    const std::size_t leader = team->leader();
+    std::string text = fmt::format("leader '{}' ", sim.name(leader));
+    if (!sim.goal(leader)) {
+      text += "drove its prescribed motion (no goal)";
+    } else if (m.robots[leader].arrived) {
+      text += fmt::format("arrived at {:.1f} s", *m.robots[leader].arrival_time_s);
+    } else {
+      text += fmt::format("did not arrive ({:.2f} m from its goal)",
+                          formation::geometry::distance(sim.poses()[leader].position, sim.goal(leader)->position));
+    }
+    const std::size_t followers = sim.robot_count() - 1;
+    const std::size_t followers_with_goal = with_goal - (sim.goal(leader) ? 1 : 0);
+    const std::size_t followers_arrived = m.arrived_count - (m.robots[leader].arrived ? 1 : 0);
+    text += fmt::format("; {} follower{}", followers, followers == 1 ? "" : "s");
+    if (followers_with_goal == 0) return text + ", no goals of their own";
+    text += fmt::format(", {}/{} at their goal", followers_arrived, followers_with_goal);
+    if (followers_with_goal < followers) text += fmt::format(" ({} without one)", followers - followers_with_goal);
+    // Followers keep their slots, so they are seldom at the goal when the leader is.
+    if (sim.config().stop == formation::sim::StopCondition::leader_arrived) {
+      text += " (the run ends when the leader arrives)";
+    }
+    return text;
+  }
+  std::string text = fmt::format("arrived {}/{}", m.arrived_count, with_goal);
+  if (with_goal < sim.robot_count()) text += fmt::format(" ({} without a goal)", sim.robot_count() - with_goal);
+  if (sim.config().stop == formation::sim::StopCondition::first_arrived && m.arrived_count > 0) {
+    text += " (the run stops at the first arrival)";
+  }
+  return text;
+}
+
+std::string shape_text(const formation::formation::ShapeState& s) {
+  std::string text(formation::formation::to_string(s.kind));
+  if (s.kind == formation::formation::ShapeKind::v) {
+    text += fmt::format(" {:.3g} deg", formation::geometry::rad_to_deg(s.angle_rad));
+  }
+  return text;
+}
+
+// The run summary on stdout: the stop, the arrivals, the formation's error
+// and changes of shape, the contacts.
+void print_summary(const formation::scenario::Scenario& scn, const formation::sim::Simulation& sim, double wall) {
+  const auto& m = sim.metrics();
+  fmt::print("{} ({}): {} after {:.1f} s ({} steps, {:.3f} s wall)\n", scn.name, sim.controller_type(),
+             *sim.stop_reason(), sim.time(), sim.tick(), wall);
+  fmt::print("  {}\n", arrivals_summary(sim));
+  if (const formation::formation::Team* team = sim.team(); team && m.formation) {
+    const formation::sim::FormationMetrics& f = *m.formation;
+    const auto& p = team->params();
+    fmt::print("  formation {}: error final {:.3f} m, rms {:.3f} m, max {:.3f} m", to_string(p.shape), f.final_error_m,
+               f.rms_error_m(), f.max_error_m);
+    if (p.settle_time_s > 0.0) fmt::print(" (from {:g} s)", p.settle_time_s);
+    fmt::print("\n");
+    const auto& events = team->reconfigurations();
+    if (events.empty()) {
+      fmt::print("  reconfigurations: none\n");
+    } else {
+      // The first few in full; metrics.json has every one.
+      constexpr std::size_t kListed = 8;
+      fmt::print("  reconfigurations: {}\n", events.size());
+      for (std::size_t k = 0; k < events.size() && k < kListed; ++k) {
+        const auto& e = events[k];
+        fmt::print("    {:.1f} s: {} -> {} ({})\n", e.time_s, shape_text(e.from), shape_text(e.to), e.why);
+      }
+      if (events.size() > kListed) fmt::print("    ... {} more in metrics.json\n", events.size() - kListed);
+    }
+  }
+  fmt::print("  collisions {} obstacle / {} robot\n", m.obstacle_collisions, m.robot_collisions);
+}
+
+int run_command(RunOptions opt) {
+  check_outputs(opt.outputs);
+  if (!opt.layers.empty()) opt.outputs.layers = parse_layers(opt.layers);
+  const formation::app::ProgressSettings progress_settings = formation::app::progress_settings(opt.quiet);
+  const std::string start_time = utc_now_iso8601();
+  const fs::path file = resolve_or_throw(opt.scenario);
+  auto overrides = parse_overrides(opt.sets);
+  if (opt.seed) overrides.push_back({"seed", *opt.seed, "--seed " + *opt.seed});
+  formation::scenario::Scenario scn = formation::scenario::load(file, overrides);
+  scn.sim.threads = opt.threads;
+  if (!opt.quiet) {
+    for (const auto& w : scn.warnings) fmt::print(stderr, "{}\n", formation::scenario::format(w, "warning"));
+  }
+  if (opt.outputs.snapshots_every_s > 0.0 && scn.sim.max_time_s / opt.outputs.snapshots_every_s > 10000) {
+    throw UsageError{fmt::format("--snapshots {} could write {:.0f} pictures over max_time; at most 10000 are allowed",
+                                 opt.outputs.snapshots_every_s, scn.sim.max_time_s / opt.outputs.snapshots_every_s)};
+  }
+  const fs::path out = opt.out.empty() ? fs::path("out") / scn.name : fs::path(opt.out);
+  create_dir(out);
+  // The run directory is self-contained: `formation render` redraws it.
+  // (Never over the scenario file itself, when --out is its folder.)
+  std::error_code same_ec;
+  if (!fs::equivalent(file, out / "scenario.yaml", same_ec)) write_file(out / "scenario.yaml", scn.effective_yaml);
+
+  // Real robots run on the clock: Ctrl-C ends the run early, robots stopped.
+  std::optional<formation::app::StopOnSignal> interrupt;
+  if (opt.backend.backend != "sim") interrupt.emplace();
+  const std::vector<std::string> addresses = formation::app::robot_addresses(scn, opt.backend);
+  auto sim = formation::scenario::make_simulation(scn, formation::app::make_plant(scn, opt.backend));
+  std::optional<formation::io::TrajectoryWriter> traj;
+  if (!opt.no_trajectory) {
+    // A big swarm writes a row per robot per recorded step: unless asked,
+    // keep about as many rows per step as kFullTrajectoryRobots robots do.
+    int every = opt.record_every;
+    if (every == 0) {
+      const std::size_t n = scn.robots.size();
+      every = static_cast<int>(std::max<std::size_t>(1, (n + kFullTrajectoryRobots - 1) / kFullTrajectoryRobots));
+      if (every > 1 && !opt.quiet) {
+        fmt::print(stderr, "note: {} robots: trajectory.csv keeps one step in {} (--record-every 1 for all)\n", n,
+                   every);
+      }
+    }
+    traj.emplace((out / "trajectory.csv").string(), every);
+    if (!traj->ok()) throw UsageError{traj->error()};
+  }
+  // Frames for the pictures, thinned as the run goes when it grows large;
+  // final.png alone needs far fewer than animations, plots and replays.
+  const auto& o = opt.outputs;
+  const bool animated = o.snapshots_every_s > 0.0 || o.video || o.gif || o.plots || o.replay;
+  formation::sim::Recorder recorder(*sim, animated ? formation::sim::Recorder::kMaxEntries : 400'000);
+
+  std::size_t with_goal = 0;
+  for (std::size_t id = 0; id < sim->robot_count(); ++id) with_goal += sim->goal(id).has_value();
+  formation::app::Progress progress("formation run", progress_settings);
+  progress.stage("simulating", "steps");
+  const auto start = std::chrono::steady_clock::now();
+  bool interrupted = false;
+  std::optional<std::string> link_lost;
+  while (!sim->done()) {
+    if (interrupt && interrupt->flag()) {
+      interrupted = true;
+      sim->interrupt();
+      break;
+    }
+    try {
+      sim->step();
+    } catch (const formation::hardware::LinkError& e) {
+      // The robots are stopped; what was measured until then is written.
+      link_lost = e.what();
+      sim->interrupt(true);
+      break;
+    }
+    if (traj) traj->after_step(*sim);
+    recorder.after_step(*sim);
+    progress.update([&] {
+      const double max_time = sim->config().max_time_s;
+      return formation::app::ProgressState{
+          sim->time(), max_time, sim->tick(),
+          fmt::format("t {:.1f}/{:g} s, arrived {}/{}", sim->time(), max_time, sim->metrics().arrived_count, with_goal),
+          true};
+    });
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  recorder.finish(*sim);
+  if (traj) {
+    traj->finish(*sim);
+    if (!traj->ok()) throw UsageError{traj->error()};
+  }
+  formation::io::RunInfo info;
+  info.version = formation::app::version();
+  info.commit = formation::app::commit();
+  info.backend = opt.backend.backend;
+  info.threads = scn.sim.threads;
+  info.host = host_name();
+  info.start_time = start_time;
+  info.wall_time_s = wall;
+  const auto limits = formation::scenario::controller_limits(scn, *sim);
+  for (std::size_t id = 0; id < sim->robot_count(); ++id) {
+    info.robots.push_back({limits[id].v_max_mps, limits[id].omega_max_radps, addresses.empty() ? "" : addresses[id]});
+  }
+  if (auto err = formation::io::write_metrics_json(*sim, scn.name, info, (out / "metrics.json").string());
+      !err.empty()) {
+    throw UsageError{err};
+  }
+  std::vector<std::string> written = {(out / "metrics.json").string()};
+  if (traj) written.push_back((out / "trajectory.csv").string());
+  std::vector<std::string> notes;
+  if (auto err = formation::app::write_outputs(sim->world(), recorder.recording(), scn.name, out, opt.outputs, written,
+                                               notes, &progress);
+      !err.empty()) {
+    throw UsageError{err};
+  }
+  progress.clear();
+  if (!opt.quiet) {
+    print_summary(scn, *sim, wall);
+    print_outputs(out, written, notes);
+  }
+  if (link_lost) {
+    fmt::print(stderr, "formation: robot link: {} (at {:.1f} s)\n", *link_lost, sim->time());
+    return kExitLink;
+  }
+  if (interrupted) {
+    fmt::print(stderr, "formation: interrupted at {:.1f} s; every robot stopped\n", sim->time());
+    return kExitInterrupted;
+  }
+  return kExitOk;
+}
+
+struct RenderOptions {
+  std::string run_dir;
+  std::string out;
+  std::string format = "png";
+  std::string layers;  // --layers as typed; empty: the defaults
+  bool quiet = false;
+};
+
 int render_command(RenderOptions opt, formation::app::OutputOptions outputs) {
   check_outputs(outputs);
+  if (!opt.layers.empty()) outputs.layers = parse_layers(opt.layers);
+  formation::app::Progress progress("formation render", formation::app::progress_settings(opt.quiet));
   const fs::path dir = opt.run_dir;
   const fs::path scenario = dir / "scenario.yaml";
   std::error_code ec;
@@ -302,14 +442,14 @@ int render_command(RenderOptions opt, formation::app::OutputOptions outputs) {
                           ? formation::render::ImageFormat::pdf
                           : throw UsageError{fmt::format("--format: '{}' is not png, svg or pdf", opt.format)};
   outputs.format = format;
-  outputs.layers = parse_layers(opt.layers);
   const fs::path out = opt.out.empty() ? dir : fs::path(opt.out);
   create_dir(out);
   std::vector<std::string> written, notes;
-  if (auto err = formation::app::write_outputs(sim->world(), rec, scn.name, out, outputs, written, notes);
+  if (auto err = formation::app::write_outputs(sim->world(), rec, scn.name, out, outputs, written, notes, &progress);
       !err.empty()) {
     throw UsageError{err};
   }
+  progress.clear();
   if (!opt.quiet) {
     fmt::print("{}: {} frames of {} robots redrawn\n", dir.string(), rec.frame_count(), rec.robot_count());
     print_outputs(out, written, notes);
@@ -418,17 +558,35 @@ struct BenchOptions {
   std::string world = "cave";
   std::uint64_t seed = 1;
   bool json = false;
+  bool quiet = false;
 };
+
+// A standard world's or a placement's progress, as the scenario layer
+// reports it, shown as stages of `progress`.
+formation::scenario::PlacementProgress placement_progress(formation::app::Progress& progress) {
+  return [&progress, stage = std::string()](std::string_view name, std::size_t done, std::size_t total) mutable {
+    if (name != stage) {
+      stage = name;
+      progress.stage(stage, total > 0 ? "robots" : "");
+    }
+    progress.update([&] {
+      return formation::app::ProgressState{static_cast<double>(done), static_cast<double>(total),
+                                           static_cast<std::int64_t>(done),
+                                           total > 0 ? fmt::format("{}/{}", done, total) : std::string()};
+    });
+  };
+}
 
 // The scenario a bench steps: a standard world (docs/worlds.md) of the
 // robots asked for, or a scenario file (or bundled name, or a ch8 world by
 // its short name) with its robots, or that many placed in its world.
-formation::scenario::Scenario bench_scenario(const BenchOptions& opt) {
+formation::scenario::Scenario bench_scenario(const BenchOptions& opt, formation::app::Progress& progress) {
   if (formation::scenario::is_standard_world(opt.world)) {
     formation::scenario::StandardWorldOptions w;
     w.world = opt.world;
     w.robots = opt.robots == 0 ? 1000 : opt.robots;
     w.seed = opt.seed;
+    w.progress = placement_progress(progress);
     try {
       return formation::scenario::standard_world(w);
     } catch (const std::invalid_argument& e) {
@@ -442,6 +600,7 @@ formation::scenario::Scenario bench_scenario(const BenchOptions& opt) {
     formation::scenario::PlacementOptions p;
     p.robots = opt.robots;
     p.seed = opt.seed;
+    p.progress = placement_progress(progress);
     try {
       formation::scenario::place_robots(scn, p);
     } catch (const formation::scenario::PlacementError& e) {
@@ -452,7 +611,8 @@ formation::scenario::Scenario bench_scenario(const BenchOptions& opt) {
 }
 
 int bench_command(const BenchOptions& opt) {
-  auto scn = bench_scenario(opt);
+  formation::app::Progress progress("formation bench", formation::app::progress_settings(opt.quiet));
+  auto scn = bench_scenario(opt, progress);
   scn.sim.threads = opt.threads;
   const fs::path file = scn.file.empty() ? fs::path(scn.name) : scn.file;
   // Step time only: a finished run is rebuilt outside the timed part.
@@ -461,6 +621,7 @@ int bench_command(const BenchOptions& opt) {
   std::int64_t done_steps = 0;
   auto sim = formation::scenario::make_simulation(scn);
   if (sim->done()) throw UsageError{fmt::format("bench: '{}' is over before its first step", file.string())};
+  progress.stage("stepping", "steps");
   while (done_steps < opt.steps) {
     if (sim->done()) {
       rays += sim->rays_cast();
@@ -468,14 +629,24 @@ int bench_command(const BenchOptions& opt) {
     }
     const auto t0 = std::chrono::steady_clock::now();
     std::int64_t k = 0;
-    for (; k < opt.steps - done_steps && !sim->done(); ++k) sim->step();
+    for (; k < opt.steps - done_steps && !sim->done(); ++k) {
+      sim->step();
+      // Inside the timed part: a counter and a comparison, the clock read only every so often.
+      progress.update([&] {
+        const std::int64_t n = done_steps + k + 1;
+        return formation::app::ProgressState{static_cast<double>(n), static_cast<double>(opt.steps), n,
+                                             fmt::format("step {}/{}", n, opt.steps)};
+      });
+    }
     wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     done_steps += k;
   }
+  progress.clear();
   rays += sim->rays_cast();
   // What the run holds (the scenario, the world, the simulation), apart
   // from the peak, which for a generated world is its generation's.
   const std::int64_t resident = rss_bytes();
+  const std::int64_t peak = peak_rss_bytes(resident);
   const double robot_steps = static_cast<double>(done_steps) * static_cast<double>(scn.robots.size());
   const double rps = wall > 0.0 ? robot_steps / wall : 0.0;
   const double rays_ps = wall > 0.0 ? static_cast<double>(rays) / wall : 0.0;
@@ -489,7 +660,7 @@ int bench_command(const BenchOptions& opt) {
     j["robot_steps_per_s"] = rps;
     j["rays_per_s"] = rays_ps;
     j["us_per_robot_step"] = rps > 0 ? 1e6 / rps : 0.0;
-    j["peak_rss_bytes"] = peak_rss_bytes();
+    j["peak_rss_bytes"] = peak;
     j["rss_bytes"] = resident;
     j["rss_bytes_per_robot"] = resident / static_cast<std::int64_t>(std::max<std::size_t>(1, scn.robots.size()));
     fmt::print("{}\n", j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
@@ -497,9 +668,8 @@ int bench_command(const BenchOptions& opt) {
     fmt::print("robots {}  steps {}  threads {}  world {}  wall {:.3f} s\n", scn.robots.size(), done_steps, opt.threads,
                opt.world, wall);
     fmt::print("robot_steps_per_s {:.1f}  ({:.3f} us per robot-step)\n", rps, rps > 0 ? 1e6 / rps : 0.0);
-    fmt::print("rays_per_s {:.1f}\npeak_rss_bytes {}\nrss_bytes {} ({} per robot, after the steps)\n", rays_ps,
-               peak_rss_bytes(), resident,
-               resident / static_cast<std::int64_t>(std::max<std::size_t>(1, scn.robots.size())));
+    fmt::print("rays_per_s {:.1f}\npeak_rss_bytes {}\nrss_bytes {} ({} per robot, after the steps)\n", rays_ps, peak,
+               resident, resident / static_cast<std::int64_t>(std::max<std::size_t>(1, scn.robots.size())));
   }
   return kExitOk;
 }
@@ -511,6 +681,7 @@ struct NewOptions {
   std::uint64_t seed = 1;
   std::optional<double> area_per_robot;
   std::string out;
+  bool quiet = false;
 };
 
 // "x,y" in metres, as --goal takes it.
@@ -535,6 +706,7 @@ int new_command(const NewOptions& opt) {
   namespace sc = formation::scenario;
   std::optional<formation::geometry::Vec2> goal;
   if (!opt.goal.empty()) goal = parse_point(opt.goal, "--goal");
+  formation::app::Progress progress("formation new", formation::app::progress_settings(opt.quiet));
   sc::Scenario scn;
   const bool standard = sc::is_standard_world(opt.world);
   try {
@@ -545,6 +717,7 @@ int new_command(const NewOptions& opt) {
       o.seed = opt.seed;
       if (opt.area_per_robot) o.area_per_robot_m2 = *opt.area_per_robot;
       o.goal = goal;
+      o.progress = placement_progress(progress);
       scn = sc::standard_world(o);
     } else {
       if (opt.area_per_robot) {
@@ -557,7 +730,17 @@ int new_command(const NewOptions& opt) {
             fmt::format("--world '{}': not a standard world (open, cave, clutter) nor a scenario file", opt.world)};
       }
       scn = sc::load(*file);
-      sc::place_robots(scn, {opt.robots, opt.seed, goal});
+      const std::size_t had = scn.robots.size();
+      sc::place_robots(scn, {opt.robots, opt.seed, goal, placement_progress(progress)});
+      if (!opt.quiet) {
+        // Everything but the robots comes from the file; say so, and how the robots were made.
+        progress.clear();
+        fmt::print(
+            stderr, "note: kept {}'s world, {}sim and controller ({}){}; its {} robot{} replaced by {} new: {}\n",
+            file->string(), scn.goal ? "goal, " : "", scn.controller.type, scn.formation ? " and formation" : "", had,
+            had == 1 ? " is" : "s are", opt.robots,
+            scn.formation ? "the leader where the file has it, the followers in their slots" : "placed at random");
+      }
     }
   } catch (const std::invalid_argument& e) {
     throw UsageError{e.what()};
@@ -575,6 +758,9 @@ int new_command(const NewOptions& opt) {
       fmt::format("Written by {}: robots listed by pose [x m, y m, yaw deg], each with its goal "
                   "unless they share the scenario's.",
                   made)};
+  if (scn.formation) {
+    yaml.comments.push_back("The leader starts where the world's file has it, the followers in their slots.");
+  }
   std::string also;
   if (scn.map) {
     // Beside the scenario, named after it; the file refers to it relatively.
@@ -584,8 +770,10 @@ int new_command(const NewOptions& opt) {
     yaml.map_image = png.filename().string();
     also = fmt::format(" and {}", png.string());
   }
+  progress.stage("writing " + out.string(), "");
   write_file(out, sc::to_yaml(scn, yaml));
-  fmt::print("wrote {}{}: {}\n", out.string(), also, scn.description);
+  progress.clear();
+  if (!opt.quiet) fmt::print("wrote {}{}: {}\n", out.string(), also, scn.description);
   return kExitOk;
 }
 
@@ -597,24 +785,29 @@ int main(int argc, char** argv) {
   CLI::App app{"formation: navigation, formations and swarms of differential-drive robots"};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "all subcommands' help");
+  app.set_version_flag("--version",
+                       fmt::format("formation {} (commit {})", formation::app::version(), formation::app::commit()));
+  // Every option's help shows its default (subcommands inherit this).
+  app.option_defaults()->always_capture_default();
 
   RunOptions run;
   auto* run_cmd = app.add_subcommand("run", "run a scenario and write metrics.json, trajectory.csv and final.png");
   run_cmd->add_option("scenario", run.scenario, "scenario file, or a bundled name such as thesis/ch8-concave")
       ->required();
   run_cmd->add_option("--out", run.out, "output directory (default out/<scenario name>)");
-  run_cmd->add_option("--seed", run.seed, "seed for every random choice (overrides the scenario's)");
+  run_cmd->add_option("--seed", run.seed, "seed for every random choice (default: the scenario's)");
   run_cmd->add_option("--set", run.sets, "override a scenario key: KEY=VALUE, the value read as YAML")
       ->allow_extra_args(false);
-  run_cmd->add_option("--record-every", run.record_every,
-                      "keep every K-th step in trajectory.csv (default 1; above 1000 robots, about 1000 robots' "
-                      "worth of rows per step)")
-      ->check(CLI::Range(1, 1000000));
+  run_cmd
+      ->add_option("--record-every", run.record_every,
+                   "keep every K-th step in trajectory.csv (0, the default: every step up to 1000 robots; above, "
+                   "about 1000 robots' worth of rows per step)")
+      ->check(CLI::Range(0, 1000000));
   run_cmd->add_option("--threads", run.threads, "threads that sense and decide (results do not depend on it)")
       ->check(CLI::Range(1, 1024));
   run_cmd->add_flag("--no-trajectory", run.no_trajectory, "do not write trajectory.csv");
-  run_cmd->add_flag("--quiet", run.quiet, "print nothing on success");
-  add_output_options(run_cmd, run.outputs);
+  run_cmd->add_flag("--quiet", run.quiet, "print nothing on success, and no progress");
+  add_output_options(run_cmd, run.outputs, run.layers);
   formation::app::add_backend_options(run_cmd, run.backend);
 
   RenderOptions render_opt;
@@ -625,12 +818,10 @@ int main(int argc, char** argv) {
       ->required();
   render_cmd->add_option("--out", render_opt.out, "where to write (default: the run directory)");
   render_cmd->add_option("--format", render_opt.format, "png | svg | pdf");
-  render_cmd->add_option("--layers", render_opt.layers,
-                         "comma-separated: trails, beams, links, goals, scale, caption, all (default: all but beams)");
   render_cmd->add_option("--from", render_outputs.from_s, "start of the time window [s]");
-  render_cmd->add_option("--to", render_outputs.to_s, "end of the time window [s]");
-  render_cmd->add_flag("--quiet", render_opt.quiet, "print nothing on success");
-  add_output_options(render_cmd, render_outputs);
+  render_cmd->add_option("--to", render_outputs.to_s, "end of the time window [s] (inf: the end of the run)");
+  render_cmd->add_flag("--quiet", render_opt.quiet, "print nothing on success, and no progress");
+  add_output_options(render_cmd, render_outputs, render_opt.layers);
 
   std::string validate_arg;
   auto* validate_cmd = app.add_subcommand("validate", "check a scenario file and report every error");
@@ -652,7 +843,8 @@ int main(int argc, char** argv) {
   BenchOptions bench;
   auto* bench_cmd = app.add_subcommand("bench", "time the sense-decide-act step");
   bench_cmd->add_option("--robots", bench.robots, "robots (default: 1000 in a standard world, else the scenario's)")
-      ->check(CLI::Range(1, 10000000));
+      ->check(CLI::Range(1, 10000000))
+      ->default_str("");  // the default depends on --world; the text says what it is
   bench_cmd->add_option("--steps", bench.steps, "steps to time")->check(CLI::Range(1, 100000000));
   bench_cmd->add_option("--threads", bench.threads, "worker threads")->check(CLI::Range(1, 1024));
   bench_cmd->add_option("--world", bench.world,
@@ -660,10 +852,14 @@ int main(int argc, char** argv) {
                         "one-obstacle, concave, narrow-passage) or a scenario file");
   bench_cmd->add_option("--seed", bench.seed, "seed of the standard world and the placement");
   bench_cmd->add_flag("--json", bench.json, "print a JSON object");
+  bench_cmd->add_flag("--quiet", bench.quiet, "no progress on stderr");
 
   NewOptions new_opt;
   auto* new_cmd = app.add_subcommand("new", "write a scenario of N robots in a standard world or a scenario's world");
-  new_cmd->add_option("--robots", new_opt.robots, "robots to place")->required()->check(CLI::Range(1, 10000000));
+  new_cmd->add_option("--robots", new_opt.robots, "robots to place")
+      ->required()
+      ->check(CLI::Range(1, 10000000))
+      ->default_str("");  // required: no default to show
   new_cmd->add_option("--world", new_opt.world,
                       "open | cave | clutter (docs/worlds.md), or a scenario file whose world to use");
   new_cmd->add_option("--goal", new_opt.goal,
@@ -680,6 +876,7 @@ int main(int argc, char** argv) {
   new_cmd->add_option("--area-per-robot", new_opt.area_per_robot,
                       "free area per robot in a standard world [m^2] (default 2.5)");
   new_cmd->add_option("--out", new_opt.out, "the scenario file to write (a cave's bitmap goes beside it)")->required();
+  new_cmd->add_flag("--quiet", new_opt.quiet, "print nothing on success, and no progress");
 
   formation::app::EmulatorOptions emulator_opt;
   auto* emulator_cmd = formation::app::add_emulator_command(app, emulator_opt);

@@ -28,6 +28,27 @@ std::pair<std::size_t, std::size_t> window(const sim::Recording& rec, const Outp
   return {std::min(first, last), last};
 }
 
+// The layers of final.*: as asked, or everything but the beams.
+render::Layers final_layers(const OutputOptions& opt) { return opt.layers ? *opt.layers : render::Layers{}; }
+
+// The layers of snapshots and animations: as asked, or with the beams too
+// while there are few enough robots for them to be read.
+render::Layers moving_layers(const OutputOptions& opt, const sim::Recording& rec) {
+  if (opt.layers) return *opt.layers;
+  render::Layers l;
+  l.beams = rec.robot_count() <= kMostRobotsWithBeams;
+  return l;
+}
+
+// Shows k of n pictures (frames, snapshots) drawn.
+void show_pictures(Progress* progress, std::size_t k, std::size_t n) {
+  if (progress == nullptr) return;
+  progress->update([&] {
+    return ProgressState{static_cast<double>(k), static_cast<double>(n), static_cast<std::int64_t>(k),
+                         fmt::format("{}/{}", k, n)};
+  });
+}
+
 render::ImageOptions image_options(const OutputOptions& opt, const render::Layers& layers) {
   render::ImageOptions io;
   io.width_px = opt.width_px;
@@ -38,15 +59,14 @@ render::ImageOptions image_options(const OutputOptions& opt, const render::Layer
 
 std::string write_animation(const world::World& world, const sim::Recording& rec, const std::string& title,
                             const fs::path& dir, const OutputOptions& opt, std::vector<std::string>& written,
-                            std::vector<std::string>& notes) {
+                            std::vector<std::string>& notes, Progress* progress) {
   const auto [first, last] = window(rec, opt);
   const double t0 = rec.times[first], t1 = rec.times[last];
   // By default the whole window plays in about 20 s, never slower than real time.
   const double speed = opt.video_speed ? *opt.video_speed : std::max(1.0, (t1 - t0) / 20.0);
-  render::Layers layers = opt.layers;
-  layers.beams = true;
+  const render::Layers layers = moving_layers(opt, rec);
   render::SceneOptions so;
-  so.beams = rec.robot_count() <= 200;  // beams of a big swarm are a grey fog
+  so.beams = layers.beams;  // computed only when drawn
   so.trail_window_s = rec.robot_count() > 50 ? 10.0 : so.trail_window_s;
   std::optional<render::VideoEncoder> video;
   std::optional<render::GifEncoder> gif;
@@ -69,6 +89,8 @@ std::string write_animation(const world::World& world, const sim::Recording& rec
                        kMaxFrames);
   }
   const auto n_frames = static_cast<std::size_t>(frames_wanted);
+  if (progress)
+    progress->stage(video ? (gif ? "drawing run.mp4 and run.gif" : "drawing run.mp4") : "drawing run.gif", "frames");
   double next_gif = t0;
   render::PixelBuffer pixels, small;
   for (std::size_t k = 0; k < n_frames; ++k) {
@@ -88,6 +110,7 @@ std::string write_animation(const world::World& world, const sim::Recording& rec
       if (!gif->error().empty()) return gif->error();
       next_gif += speed / gif_fps;
     }
+    show_pictures(progress, k + 1, n_frames);
   }
   if (video) {
     if (const std::string& err = video->finish(); !err.empty()) return err;
@@ -104,18 +127,18 @@ std::string write_animation(const world::World& world, const sim::Recording& rec
 
 std::string write_outputs(const world::World& world, const sim::Recording& rec, const std::string& title,
                           const fs::path& dir, const OutputOptions& opt, std::vector<std::string>& written,
-                          std::vector<std::string>& notes) {
+                          std::vector<std::string>& notes, Progress* progress) {
   if (rec.frame_count() == 0) return "nothing was recorded";
   const auto [first, last] = window(rec, opt);
   const double trail = rec.times[last] - rec.times[first];
   if (opt.final_picture) {
+    const render::Layers layers = final_layers(opt);
     render::SceneOptions so;
-    so.beams = opt.layers.beams;
+    so.beams = layers.beams;
     so.trail_window_s = trail;
     const render::Scene scene = render::scene_at(world, rec, last, title, so);
     const fs::path path = dir / fmt::format("final.{}", extension(opt.format));
-    if (auto err = render::write_image(scene, path.string(), opt.format, image_options(opt, opt.layers));
-        !err.empty()) {
+    if (auto err = render::write_image(scene, path.string(), opt.format, image_options(opt, layers)); !err.empty()) {
       return err;
     }
     written.push_back(path.string());
@@ -127,10 +150,9 @@ std::string write_outputs(const world::World& world, const sim::Recording& rec, 
       return fmt::format("--snapshots {} would write {:.0f} pictures; at most {:.0f} are allowed",
                          opt.snapshots_every_s, count_wanted, kMaxSnapshots);
     }
-    render::Layers layers = opt.layers;
-    layers.beams = true;
+    const render::Layers layers = moving_layers(opt, rec);
     render::SceneOptions so;
-    so.beams = rec.robot_count() <= 200;
+    so.beams = layers.beams;
     // Enough decimals that every name differs: 1 for S = 10 (snap-0010.0s),
     // 2 for S = 0.05, up to 6.
     int decimals = 1;
@@ -141,6 +163,7 @@ std::string write_outputs(const world::World& world, const sim::Recording& rec, 
     std::size_t count = 0;
     // k * S, not a running sum, so the thousandth snapshot is still on time.
     const auto k0 = static_cast<long long>(std::ceil(rec.times[first] / opt.snapshots_every_s - 1e-9));
+    if (progress) progress->stage("drawing snapshots", "pictures");
     for (long long k = k0;; ++k) {
       const double t = static_cast<double>(k) * opt.snapshots_every_s;
       if (t > rec.times[last] + 1e-9) break;
@@ -151,17 +174,20 @@ std::string write_outputs(const world::World& world, const sim::Recording& rec, 
         return err;
       }
       ++count;
+      show_pictures(progress, count, static_cast<std::size_t>(count_wanted) + 1);
     }
     written.push_back(fmt::format("{}/snap-*.{} ({} pictures)", dir.string(), extension(opt.format), count));
   }
   if (opt.video || opt.gif) {
-    if (auto err = write_animation(world, rec, title, dir, opt, written, notes); !err.empty()) return err;
+    if (auto err = write_animation(world, rec, title, dir, opt, written, notes, progress); !err.empty()) return err;
   }
   if (opt.plots) {
+    if (progress) progress->stage("drawing plots/", "");
     if (auto err = render::write_standard_plots(world, rec, (dir / "plots").string()); !err.empty()) return err;
     written.push_back((dir / "plots").string() + "/*.png, *.svg");
   }
   if (opt.replay) {
+    if (progress) progress->stage("writing replay.html", "");
     render::ReplayOptions ro;
     ro.title = title;
     if (auto err = render::write_replay(world, rec, (dir / "replay.html").string(), ro); !err.empty()) return err;

@@ -7,7 +7,10 @@
 #include <stdexcept>
 
 #include "formation/control/param_table.hpp"
+#include "formation/formation/param_table.hpp"
+#include "formation/formation/team.hpp"
 #include "formation/geometry/angle.hpp"
+#include "formation/sim/config_table.hpp"
 
 namespace formation::scenario {
 
@@ -59,20 +62,56 @@ std::string changed_params(const P& p, std::span<const control::ParamField<P>> f
   return out;
 }
 
+// An angle in degrees as the file has it: millionths of a degree, so a
+// whole number typed in degrees reads back as the same radians.
+double degrees(double rad) { return std::round(geometry::rad_to_deg(rad) * 1e6) / 1e6; }
+
+// The formation section: every key the loader reads, so nothing is left to
+// a default that might change.
+std::string formation_yaml(const Scenario& s) {
+  const FormationSpec& f = *s.formation;
+  const formation::FormationParams& p = f.params;
+  std::string out = "formation:\n";
+  out += fmt::format("  leader: {}\n", quoted(s.robots.at(s.sim.leader).name));
+  // Every key of the table, so a key added to it is written too.
+  for (const auto& field : formation::formation_fields()) {
+    if (field.is_scalar_key()) out += fmt::format("  {}: {}\n", field.key, field.value_text(p));
+  }
+  if (p.shape == formation::ShapeKind::custom) {
+    out += "  slots: [";
+    for (std::size_t i = 0; i < p.custom.size(); ++i) {
+      out += fmt::format("{}[{}, {}]", i ? ", " : "", p.custom[i].rho_d_m, degrees(p.custom[i].alpha_d_rad));
+    }
+    out += "]\n";
+  }
+  if (f.leader_motion) {
+    out +=
+        fmt::format("  leader_motion: {{v: {}, omega_deg: {}}}\n", f.leader_motion->v, degrees(f.leader_motion->omega));
+  }
+  return out;
+}
+
+// A section's keys of `fields` as a flow mapping's items, every one.
+template <class P>
+std::string all_params(const P& p, std::span<const control::ParamField<P>> fields) {
+  std::string out;
+  for (const auto& f : fields) {
+    if (f.is_scalar_key()) out += fmt::format("{}{}: {}", out.empty() ? "" : ", ", f.key, f.value_text(p));
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string to_yaml(const Scenario& s, const YamlOptions& options) {
-  if (s.formation || s.controller.type == "leader_follower") {
-    throw std::invalid_argument("to_yaml does not write formations (controller leader_follower)");
-  }
+  const bool formation = s.controller.type == "leader_follower" && s.formation;
   if (s.map && options.map_image.empty()) throw std::invalid_argument("to_yaml: a map needs options.map_image");
   std::string out;
   for (const std::string& c : options.comments) out += c.empty() ? "#\n" : "# " + c + "\n";
   if (!s.name.empty()) out += fmt::format("name: {}\n", quoted(s.name));
   if (!s.description.empty()) out += fmt::format("description: {}\n", quoted(s.description));
   out += fmt::format("seed: {}\n", s.seed);
-  out += fmt::format("sim: {{dt: {}, max_time: {}, stop: {}}}\n", s.sim.dt_s, s.sim.max_time_s,
-                     sim::to_string(s.sim.stop));
+  out += "sim: {" + all_params(s.sim, sim::sim_fields()) + "}\n";
   if (s.bounds || !s.polygons.empty() || !s.circles.empty() || s.map) {
     out += "world:\n";
     if (s.bounds) out += fmt::format("  bounds: {{min: {}, max: {}}}\n", point(s.bounds->min), point(s.bounds->max));
@@ -108,15 +147,19 @@ std::string to_yaml(const Scenario& s, const YamlOptions& options) {
   }
   out += fmt::format("controller:\n  type: {}\n", s.controller.type);
   if (s.controller.type == "self_organizing") {
-    const control::SelfOrganizingParams& so = s.controller.self_organizing;
-    out += fmt::format("  neighbours: {}\n", so.neighbours == control::NeighbourSource::sensed ? "sensed" : "communicated");
-    if (so.neighbours == control::NeighbourSource::communicated)
-      out += fmt::format("  communication_radius: {}\n", so.communication_radius);
+    for (const auto& f : control::self_organizing_fields()) {
+      if (f.is_scalar_key()) out += fmt::format("  {}: {}\n", f.key, f.value_text(s.controller.self_organizing));
+    }
   }
   const std::string params = s.controller.type == "apf" ? changed_params(s.controller.apf, control::apf_fields())
                                                         : changed_params(s.controller.velocity_potential,
                                                                          control::velocity_potential_fields());
   if (!params.empty()) out += "  params: {" + params + "}\n";
+  if (formation) {
+    const std::string follower = changed_params(s.controller.follower, control::leader_follower_fields());
+    if (!follower.empty()) out += "  follower: {" + follower + "}\n";
+    out += formation_yaml(s);
+  }
   return out;
 }
 

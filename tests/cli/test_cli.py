@@ -3,9 +3,12 @@
 
 usage: test_cli.py FORMATION_CLI SOURCE_DIR
 """
+import datetime
 import json
 import os
 import re
+import shutil
+import socket
 import subprocess
 import sys
 import tempfile
@@ -15,8 +18,27 @@ CLI = SRC = None
 ERROR_LINE = re.compile(r"^(?P<file>[^\n]+?):(?P<line>\d+):(?P<col>\d+): error: .+")
 
 
-def formation(*args, cwd=None):
-    return subprocess.run([CLI, *args], capture_output=True, text=True, timeout=300, cwd=cwd)
+def formation(*args, cwd=None, env=None):
+    return subprocess.run([CLI, *args], capture_output=True, text=True, timeout=300, cwd=cwd, env=env)
+
+
+def project_version():
+    """The version of project(formation VERSION ...) in CMakeLists.txt."""
+    with open(os.path.join(SRC, "CMakeLists.txt")) as f:
+        return re.search(r"project\(formation VERSION ([0-9.]+)", f.read())[1]
+
+
+def head_commit():
+    """The full hash of the source tree's HEAD, or None without git."""
+    if not shutil.which("git"):
+        return None
+    p = subprocess.run(["git", "-C", SRC, "rev-parse", "HEAD"], capture_output=True, text=True)
+    return p.stdout.strip() if p.returncode == 0 else None
+
+
+# A progress line off a terminal (docs/outputs.md, "Progress").
+PROGRESS_LINE = re.compile(r"^formation run: simulating: t \d+\.\d/200 s, arrived \d+/100, [0-9.]+ steps/s, "
+                           r"\d+%, ETA (\d+s|\d+m\d\ds|\d+h\d\dm) at most \((\d+s|\d+m\d\ds|\d+h\d\dm) elapsed\)$")
 
 
 class Cli(unittest.TestCase):
@@ -96,6 +118,146 @@ class Cli(unittest.TestCase):
                         "path_length", "obstacle_collisions", "robot_collisions"):
                 self.assertIn(key, m["robots"][0])
 
+    def test_version_is_the_projects_and_names_the_commit(self):
+        p = formation("--version")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        m = re.fullmatch(r"formation (\S+) \(commit (\S+)\)\n", p.stdout)
+        self.assertIsNotNone(m, p.stdout)
+        self.assertEqual(m[1], project_version())
+        self.check_commit(m[2])
+
+    def check_commit(self, commit):
+        head = head_commit()
+        if head is None:
+            self.assertEqual(commit, "unknown")
+            return
+        # git describe: HASH or TAG-N-gHASH, "-dirty" with uncommitted changes.
+        m = re.search(r"([0-9a-f]{7,40})(-dirty)?$", commit)
+        self.assertIsNotNone(m, commit)
+        self.assertTrue(head.startswith(m[1]), f"{commit} is not HEAD {head}")
+
+    def test_metrics_record_provenance_and_what_each_controller_ran_with(self):
+        with tempfile.TemporaryDirectory() as d:
+            before = datetime.datetime.now(datetime.timezone.utc).replace(microsecond=0)
+            # A prescribed leader (v 0.4 m/s, omega 0) and four followers.
+            p = formation("run", "thesis/ch9-platoon", "--out", d, "--quiet", "--threads", "2",
+                          "--set", "sim.max_time=2", "--set", "controller.follower.v_max=0.7")
+            self.assertEqual(p.returncode, 0, p.stderr)
+            after = datetime.datetime.now(datetime.timezone.utc)
+            with open(os.path.join(d, "metrics.json")) as f:
+                m = json.load(f)
+        self.assertEqual(m["version"], project_version())
+        self.check_commit(m["commit"])
+        self.assertEqual(m["backend"], "sim")
+        self.assertNotIn("addresses", m)  # only on real robots
+        self.assertEqual(m["threads"], 2)
+        self.assertEqual(m["host"], socket.gethostname())
+        self.assertRegex(m["start_time"], r"^\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ$")
+        start = datetime.datetime.strptime(m["start_time"], "%Y-%m-%dT%H:%M:%SZ").replace(tzinfo=datetime.timezone.utc)
+        self.assertTrue(before <= start <= after, (before, start, after))
+        leader, *followers = m["robots"]
+        self.assertEqual((leader["role"], leader["v_max"], leader["omega_max"]), ("leader", 0.4, 0.0))
+        for r in followers:
+            self.assertEqual((r["role"], r["v_max"], r["omega_max"]), ("follower", 0.7, 1.5))
+        for r in m["robots"]:
+            self.assertNotIn("address", r)
+            self.assertGreaterEqual(r["drive_v_max"], r["v_max"])
+            self.assertGreaterEqual(r["drive_omega_max"], r["omega_max"])
+        # A navigator: its controller.params.
+        with tempfile.TemporaryDirectory() as d:
+            p = formation("run", "thesis/ch8-no-obstacles", "--out", d, "--quiet", "--set", "sim.max_time=1",
+                          "--set", "controller.params.v_max=0.3", "--set", "controller.params.omega_max=0.7")
+            self.assertEqual(p.returncode, 0, p.stderr)
+            with open(os.path.join(d, "metrics.json")) as f:
+                r = json.load(f)["robots"][0]
+        self.assertEqual((r["v_max"], r["omega_max"]), (0.3, 0.7))
+        self.assertEqual((r["drive_v_max"], r["drive_omega_max"]), (1.0, 6.0))  # the X80's drive
+
+    def test_progress_lines_off_a_terminal_and_none_when_quiet_or_short(self):
+        # About 6 s of work in the test build: lines every 0.3 s after the first 2 s.
+        env = dict(os.environ, FORMATION_PROGRESS_INTERVAL="0.3")
+        with tempfile.TemporaryDirectory() as d:
+            args = ("run", "thesis/ch10-circle-swap-100", "--out", d, "--no-trajectory", "--set", "sim.max_time=200")
+            p = formation(*args, env=env)
+            self.assertEqual(p.returncode, 0, p.stderr)
+            lines = [l for l in p.stderr.splitlines() if l.startswith("formation run:")]
+            self.assertGreaterEqual(len(lines), 2, p.stderr)
+            for line in lines:
+                self.assertRegex(line, PROGRESS_LINE)
+            self.assertNotIn("\r", p.stderr)  # plain lines, nothing rewritten in place
+            self.assertNotIn("\x1b", p.stderr)
+            times = [float(re.search(r" t (\d+\.\d)/", l)[1]) for l in lines]
+            self.assertEqual(times, sorted(times))
+            self.assertTrue(all(0 < t <= 200 for t in times), times)
+            self.assertTrue(p.stdout.startswith("thesis/ch10-circle-swap-100 "), p.stdout)  # the summary, apart
+            q = formation(*args, "--quiet", env=env)
+            self.assertEqual(q.returncode, 0, q.stderr)
+            # (The sanitized test build may add its own report to stderr.)
+            self.assertEqual([l for l in q.stderr.splitlines() if l.startswith("formation")], [], q.stderr)
+            self.assertEqual(q.stdout, "")
+            # Work shorter than two seconds shows none.
+            r = formation("run", "thesis/ch8-no-obstacles", "--out", d, "--set", "sim.max_time=5", env=env)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertNotIn("formation run:", r.stderr)
+        bad = formation("run", "thesis/ch8-no-obstacles", "--quiet", env=dict(os.environ,
+                                                                              FORMATION_PROGRESS_INTERVAL="soon"))
+        self.assertEqual(bad.returncode, 2)
+        self.assertIn("FORMATION_PROGRESS_INTERVAL", bad.stderr)
+
+    def test_the_summary_of_a_formation_run(self):
+        with tempfile.TemporaryDirectory() as d:
+            p = formation("run", "thesis/ch9-platoon", "--out", d, "--no-trajectory")
+            self.assertEqual(p.returncode, 0, p.stderr)
+            with open(os.path.join(d, "metrics.json")) as f:
+                m = json.load(f)
+        f = m["formation"]
+        # The leader alone has a goal: its arrival, not "arrived 1/5".
+        self.assertRegex(p.stdout, r"leader 'leader' arrived at \d+\.\d s; 4 followers, no goals of their own")
+        self.assertNotRegex(p.stdout, r"arrived 1/5")
+        self.assertIn(f"formation platoon: error final {f['final_error']:.3f} m, rms {f['rms_error']:.3f} m, "
+                      f"max {f['max_error']:.3f} m (from 25 s)", p.stdout)
+        self.assertIn("reconfigurations: none", p.stdout)
+        with tempfile.TemporaryDirectory() as d:
+            p = formation("run", "thesis/ch9-x80-v-narrow-passage", "--out", d, "--no-trajectory")
+            self.assertEqual(p.returncode, 0, p.stderr)
+            with open(os.path.join(d, "metrics.json")) as f:
+                events = json.load(f)["formation"]["reconfigurations"]
+        self.assertGreater(len(events), 0)
+        # The followers share the leader's goal here: how many are there is said, not read as a failure.
+        self.assertRegex(p.stdout, r"leader 'leader' arrived at \d+\.\d s; 2 followers, [0-2]/2 at their goal "
+                                   r"\(the run ends when the leader arrives\)\n")
+        self.assertIn(f"reconfigurations: {len(events)}\n", p.stdout)
+        for e in events:
+            angle = lambda a: f" {a:.3g} deg" if a is not None else ""
+            self.assertIn(f"{e['time']:.1f} s: {e['from']}{angle(e['from_angle_deg'])} -> "
+                          f"{e['to']}{angle(e['to_angle_deg'])} ({e['why']})", p.stdout)
+
+    def test_the_summary_of_a_swarm_counts_the_robots_with_goals(self):
+        with tempfile.TemporaryDirectory() as d:
+            p = formation("run", "thesis/ch10-swarm-3", "--out", d, "--no-trajectory")
+            self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertRegex(p.stdout, r"\n  arrived 1/3 \(the run stops at the first arrival\)\n")
+        self.assertIn("collisions 0 obstacle / 0 robot", p.stdout)
+
+    def test_every_option_of_every_subcommand_shows_its_default(self):
+        subcommands = ("run", "render", "validate", "list-scenarios", "params", "bench", "new", "x80-emulator",
+                       "teleop")
+        for sub in subcommands:
+            p = formation(sub, "--help")
+            self.assertEqual(p.returncode, 0, p.stderr)
+            lines = p.stdout.splitlines()
+            options = [k for k, l in enumerate(lines) if re.match(r"^  -", l)]
+            self.assertTrue(options, sub)
+            for k in options:
+                # "  --name TYPE=DEFAULT   description", the description maybe on the next line.
+                head, _, text = lines[k].strip().partition("  ")
+                if not text and k + 1 < len(lines) and not lines[k + 1].startswith("  -"):
+                    text = lines[k + 1].strip()
+                name, *kind = head.split(" ", 1)
+                if not kind or "REQUIRED" in kind[0]:
+                    continue  # a flag (off unless given), or an option that must be given
+                self.assertTrue("=" in kind[0] or "default" in text, f"{sub} {name}: no default shown: {lines[k]}")
+
     def test_range_noise_is_seeded(self):
         hashes = []
         for seed in ("3", "3", "4"):
@@ -153,6 +315,7 @@ class Cli(unittest.TestCase):
             # Every ray of every sensor: 32 per X80 per step.
             self.assertGreater(b["rays_per_s"], 31 * b["robot_steps_per_s"])
             self.assertGreater(b["rss_bytes"], 0)
+            self.assertGreaterEqual(b["peak_rss_bytes"], b["rss_bytes"])  # a peak is never below the present
         p = formation("bench", "--world", "nowhere")
         self.assertEqual(p.returncode, 2)
 
@@ -232,6 +395,69 @@ class Cli(unittest.TestCase):
             self.assertEqual(p.returncode, 0, p.stderr)
             with open(path) as f:
                 self.assertIn("goal: {position: [7, 2]", f.read())
+
+    def test_new_in_a_files_world_keeps_its_controller_sim_and_formation(self):
+        with tempfile.TemporaryDirectory() as d:
+            world = self.write(d, """name: mine/v
+sim: {dt: 0.05, max_time: 77, stop: leader_arrived}
+world:
+  bounds: {min: [-6, -6], max: [14, 6]}
+  obstacles:
+    - circle: {center: [9, 3], radius: 0.5}
+robots:
+  - {name: boss, pose: [2, 0, 0], goal: {position: [12, 0], tolerance: 0.3}}
+  - {name: f1, pose: [1, 1, 0]}
+controller:
+  type: leader_follower
+  params: {v_max: 0.3, omega_max: 0.6}
+  follower: {k: 2, v_max: 0.5}
+formation:
+  shape: v
+  spacing: 0.9
+  angle_deg: 35
+  reference: predecessor
+  settle_time: 4
+""", "world.yaml")
+            path, p = self.new(d, "v7.yaml", "--robots", "7", "--world", world)
+            self.assertEqual(p.returncode, 0, p.stderr)
+            self.assertIn("kept", p.stderr)  # says what it kept and what it replaced
+            with open(path) as f:
+                text = f.read()
+            for line in ("sim: {dt: 0.05, max_time: 77, stop: leader_arrived}", "  type: leader_follower",
+                         "  shape: v", "  spacing: 0.9", "  angle_deg: 35", "  reference: predecessor",
+                         "  settle_time: 4", '  leader: "boss"'):
+                self.assertIn(line, text)
+            self.assertRegex(text, r"params: \{v_max: 0\.3, omega_max: 0\.6\}")
+            self.assertRegex(text, r"follower: \{k: 2, v_max: 0\.5\}")
+            v = formation("validate", path)
+            self.assertEqual(v.returncode, 0, v.stderr)
+            self.assertIn("7 robots", v.stdout)
+            out = os.path.join(d, "run")
+            r = formation("run", path, "--out", out, "--quiet", "--set", "sim.max_time=1")
+            self.assertEqual(r.returncode, 0, r.stderr)
+            with open(os.path.join(out, "metrics.json")) as f:
+                m = json.load(f)
+            self.assertEqual(m["controller"], "leader_follower")
+            self.assertEqual(m["dt"], 0.05)
+            self.assertEqual([r["role"] for r in m["robots"]], ["leader"] + ["follower"] * 6)
+            self.assertEqual(m["robots"][0]["name"], "boss")
+            self.assertEqual((m["robots"][0]["v_max"], m["robots"][1]["v_max"]), (0.3, 0.5))
+            self.assertEqual(m["formation"]["shape"], "v")
+            self.assertEqual(m["formation"]["reference"], "predecessor")
+            self.assertEqual(m["robot_collisions"], 0)
+            self.assertEqual(m["obstacle_collisions"], 0)
+            # More followers than the world has slots for: refused, saying why.
+            path, p = self.new(d, "v99.yaml", "--robots", "99", "--world", world)
+            self.assertEqual(p.returncode, 2)
+            self.assertIn("slot", p.stderr)
+            self.assertFalse(os.path.exists(path))
+            # Without a formation, the file's controller and sim stay too.
+            path, p = self.new(d, "c.yaml", "--robots", "6", "--world", "thesis/ch8-concave")
+            self.assertEqual(p.returncode, 0, p.stderr)
+            with open(path) as f:
+                text = f.read()
+            self.assertIn("  type: velocity_potential", text)
+            self.assertNotIn("self_organizing", text)
 
     def test_new_is_deterministic_in_its_seed(self):
         with tempfile.TemporaryDirectory() as d:

@@ -95,6 +95,10 @@ class BackendTest(unittest.TestCase):
         m = metrics(out)
         self.assertEqual(m["stop_reason"], "leader_arrived")
         self.assertEqual(m["robot_collisions"], 0)
+        # Provenance: the backend and where each robot was reached.
+        self.assertEqual(m["backend"], "x80")
+        self.assertEqual([r["address"] for r in m["robots"]], [emu.addresses[r["name"]] for r in m["robots"]])
+        self.assertEqual(m["addresses"], [r["address"] for r in m["robots"]])
         rc, text = check(scn, out)
         self.assertEqual(rc, 0, text)
         self.assertEqual(len(stats), 3)

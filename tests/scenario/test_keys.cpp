@@ -19,6 +19,7 @@
 #include "formation/formation/param_table.hpp"
 #include "formation/scenario/keys.hpp"
 #include "formation/scenario/scenario.hpp"
+#include "formation/scenario/writer.hpp"
 #include "formation/sim/config_table.hpp"
 #include "support/aggregate_members.hpp"
 
@@ -247,4 +248,36 @@ TEST(ScenarioKeys, EveryKeyTheDocsNameIsAccepted) {
     }
   }
   EXPECT_GT(seen, 50u);
+}
+
+// What `new` writes reads back the same for every key of the sim, the
+// formation and the follower tables, whatever their values: the writer
+// walks the tables, so a key added to one is written too.
+TEST(ParamTables, TheWriterWritesEveryKeyOfTheTables) {
+  const fs::path team = write_file("written", "goal: {position: [5, 5]}\nrobots:\n  - pose: [0, 0, 0]\n"
+                                              "  - pose: [-1, 0, 0]\ncontroller: {type: leader_follower}\n"
+                                              "formation: {shape: custom, slots: [[0.75, 180]]}\n");
+  std::vector<sc::Override> sets;
+  auto set_all = [&sets](const std::string& section, auto table, std::string_view skip = {}) {
+    for (const auto& f : table) {
+      if (f.is_scalar_key() && f.key != skip) sets.push_back(set(section + "." + std::string(f.key), other_value(f)));
+    }
+  };
+  set_all("sim", formation::sim::sim_fields());
+  set_all("formation", formation::formation::formation_fields(), "shape");  // custom stays: it has slots
+  set_all("controller.follower", control::leader_follower_fields());
+  const sc::Scenario s = sc::load(team, sets);
+  const fs::path copy = write_file("written_copy", sc::to_yaml(s));
+  const sc::Scenario back = sc::load(copy);
+  auto expect_same = [](const auto& a, const auto& b, auto table) {
+    for (const auto& f : table) {
+      if (f.is_scalar_key()) {
+        EXPECT_EQ(f.value_text(b), f.value_text(a)) << f.key;
+      }
+    }
+  };
+  expect_same(s.sim, back.sim, formation::sim::sim_fields());
+  expect_same(s.formation->params, back.formation->params, formation::formation::formation_fields());
+  expect_same(s.controller.follower, back.controller.follower, control::leader_follower_fields());
+  EXPECT_EQ(back.formation->params.shape, formation::formation::ShapeKind::custom);
 }
