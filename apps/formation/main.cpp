@@ -26,7 +26,6 @@
 #include "formation/outputs.hpp"
 #include "formation/progress.hpp"
 #include "formation/render/final_image.hpp"
-#include "formation/scenario/controller_limits.hpp"
 #include "formation/scenario/keys.hpp"
 #include "formation/scenario/scenario.hpp"
 #include "formation/scenario/standard_world.hpp"
@@ -378,10 +377,7 @@ int run_command(RunOptions opt) {
   info.host = host_name();
   info.start_time = start_time;
   info.wall_time_s = wall;
-  const auto limits = formation::scenario::controller_limits(scn, *sim);
-  for (std::size_t id = 0; id < sim->robot_count(); ++id) {
-    info.robots.push_back({limits[id].v_max_mps, limits[id].omega_max_radps, addresses.empty() ? "" : addresses[id]});
-  }
+  for (std::size_t id = 0; id < sim->robot_count(); ++id) info.robots.push_back({addresses.empty() ? "" : addresses[id]});
   if (auto err = formation::io::write_metrics_json(*sim, scn.name, info, (out / "metrics.json").string());
       !err.empty()) {
     throw UsageError{err};

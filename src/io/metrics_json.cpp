@@ -82,10 +82,11 @@ std::string write_metrics_json(const sim::Simulation& sim, const std::string& sc
     rj["name"] = sim.name(id);
     rj["role"] = sim.role(id);
     rj["radius"] = model.radius_m;
-    // What the controller ran with; the drive's limits apart, so a checker
-    // can hold the commands to the one and the motion to the other.
-    rj["v_max"] = info.robots[id].v_max_mps;
-    rj["omega_max"] = info.robots[id].omega_max_radps;
+    // What the controller ran with (the drive's own where it has none);
+    // the drive's limits apart, which bound what is carried out.
+    const std::optional<control::CommandLimits> limits = sim.command_limits(id);
+    rj["v_max"] = limits ? limits->v_max_mps : model.v_max_mps;
+    rj["omega_max"] = limits ? limits->omega_max_radps : model.omega_max_radps;
     rj["drive_v_max"] = model.v_max_mps;
     rj["drive_omega_max"] = model.omega_max_radps;
     if (!info.robots[id].address.empty()) rj["address"] = info.robots[id].address;

@@ -343,8 +343,7 @@ class PlantedFaults(unittest.TestCase):
                 c.shift_from(k, 0, -lateral * math.sin(th), lateral * math.cos(th))
                 v, w = arc_between(c.pose(k - 1, 0), c.pose(k, 0), 0.1)
                 c.set(k - 1, 0, v=v, omega=w)
-                if sim:
-                    c.metrics["backend"] = "sim"
+                c.metrics["backend"] = "sim" if sim else "x80"
                 rc, last, out = check(c.save())
                 self.assertEqual(rc, 1, out)  # the path length and final pose moved
                 if sideways:

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "formation/control/leader_follower.hpp"
 #include "formation/io/metrics_json.hpp"
 #include "support/constant_controller.hpp"
 
@@ -19,7 +20,13 @@ nlohmann::json written(const RunInfo& info) {
     sim::RobotSetup r;
     r.name = name;
     r.pose = {{name[0] == 'a' ? 0.0 : 2.0, 0.0}, 0.0};
-    r.controller = std::make_unique<::formation::testing::Constant>(0.2, 0.1);
+    // One with limits of its own (a prescribed motion's |v|, |omega|), one
+    // without (the drive's are reported).
+    if (name[0] == 'a') {
+      r.controller = std::make_unique<control::PrescribedMotion>(0.4, -0.5);
+    } else {
+      r.controller = std::make_unique<::formation::testing::Constant>(0.2, 0.1);
+    }
     robots.push_back(std::move(r));
   }
   sim::SimConfig cfg;
@@ -41,7 +48,7 @@ RunInfo info_for_two() {
   info.host = "bench-host";
   info.start_time = "2024-05-01T12:34:56Z";
   info.wall_time_s = 0.5;
-  info.robots = {{0.4, 0.5, ""}, {0.8, 1.5, ""}};
+  info.robots = {{""}, {""}};
   return info;
 }
 
@@ -58,9 +65,9 @@ TEST(MetricsJson, RecordsProvenanceAndTheControllersLimitsBesideTheDrives) {
   ASSERT_EQ(m["robots"].size(), 2u);
   EXPECT_EQ(m["robots"][0]["v_max"], 0.4);
   EXPECT_EQ(m["robots"][0]["omega_max"], 0.5);
-  EXPECT_EQ(m["robots"][1]["v_max"], 0.8);
-  EXPECT_EQ(m["robots"][1]["omega_max"], 1.5);
   const robot::RobotModel x80 = robot::x80();
+  EXPECT_EQ(m["robots"][1]["v_max"], x80.v_max_mps);
+  EXPECT_EQ(m["robots"][1]["omega_max"], x80.omega_max_radps);
   for (const auto& r : m["robots"]) {
     EXPECT_EQ(r["drive_v_max"], x80.v_max_mps);
     EXPECT_EQ(r["drive_omega_max"], x80.omega_max_radps);

@@ -27,6 +27,7 @@ class Apf final : public Controller {
   explicit Apf(const ApfParams& p = {}) : p_(p) {}
   Command decide(const Observation& obs) override;
   std::string_view type() const override { return "apf"; }
+  std::optional<CommandLimits> limits() const override { return CommandLimits{p_.v_max, p_.omega_max}; }
   const ApfParams& params() const { return p_; }
 
   /// The force F(q) = -grad U(q) of eq. 4.1 for the observation [m/s^2].

@@ -53,6 +53,12 @@ struct Command {
   double omega = 0.0;
 };
 
+/// The largest |v| [m/s] and |omega| [rad/s] a controller commands.
+struct CommandLimits {
+  double v_max_mps = 0.0;
+  double omega_max_radps = 0.0;
+};
+
 /// A controller: an observation in, a command out. One instance per robot;
 /// it may keep state between calls (a chosen turning side, say).
 class Controller {
@@ -62,6 +68,9 @@ class Controller {
   virtual Command decide(const Observation& obs) = 0;
   /// The controller's type name as in scenario files.
   virtual std::string_view type() const = 0;
+  /// The bounds it keeps its commands within, from its parameters;
+  /// nullopt when it has none of its own (the drive's limits apply).
+  virtual std::optional<CommandLimits> limits() const { return std::nullopt; }
 };
 
 }  // namespace formation::control

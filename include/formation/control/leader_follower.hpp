@@ -1,5 +1,7 @@
 #pragma once
 
+#include <cmath>
+
 #include "formation/control/controller.hpp"
 #include "formation/control/velocity_potential.hpp"
 #include "formation/geometry/pose2.hpp"
@@ -92,6 +94,7 @@ class FormationFollower final : public Controller {
   FormationFollower(const LeaderFollowerParams& p, const VelocityPotentialParams& avoidance);
   Command decide(const Observation& obs) override;
   std::string_view type() const override { return "leader_follower"; }
+  std::optional<CommandLimits> limits() const override { return CommandLimits{p_.v_max, p_.omega_max}; }
   const LeaderFollowerParams& params() const { return p_; }
 
  private:
@@ -115,6 +118,9 @@ class PrescribedMotion final : public Controller {
   PrescribedMotion(double v, double omega) : cmd_{v, omega} {}
   Command decide(const Observation&) override { return cmd_; }
   std::string_view type() const override { return "prescribed"; }
+  std::optional<CommandLimits> limits() const override {
+    return CommandLimits{std::abs(cmd_.v), std::abs(cmd_.omega)};
+  }
 
  private:
   Command cmd_;

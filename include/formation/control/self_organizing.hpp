@@ -38,6 +38,7 @@ class SelfOrganizing final : public Controller {
       : navigator_(navigation), p_(p) {}
   Command decide(const Observation& obs) override;
   std::string_view type() const override { return "self_organizing"; }
+  std::optional<CommandLimits> limits() const override { return navigator_.limits(); }
   const SelfOrganizingParams& params() const { return p_; }
 
  private:

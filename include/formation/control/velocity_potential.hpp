@@ -60,6 +60,7 @@ class VelocityPotential final : public Controller {
   /// neighbours a self-organizing robot is told of, say).
   Command decide(const Observation& obs, std::span<const RangeObservation> extra);
   std::string_view type() const override { return "velocity_potential"; }
+  std::optional<CommandLimits> limits() const override { return CommandLimits{p_.v_max, p_.omega_max}; }
   const VelocityPotentialParams& params() const { return p_; }
 
  private:

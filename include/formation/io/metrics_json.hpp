@@ -7,13 +7,8 @@
 
 namespace formation::io {
 
-/// What a robot's controller ran with, which the simulation does not know.
+/// What the simulation does not know of a robot.
 struct RobotRunInfo {
-  /// The controller's speed limit [m/s]: its parameters' v_max, or a
-  /// prescribed leader's |v| within the drive's limit; >= 0.
-  double v_max_mps = 0.0;
-  /// The controller's turn-rate limit [rad/s], likewise; >= 0.
-  double omega_max_radps = 0.0;
   /// On real robots, where the robot was reached ("192.168.0.201:10001",
   /// "/dev/ttyUSB0"); empty in simulation.
   std::string address;

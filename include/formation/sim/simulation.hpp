@@ -117,6 +117,11 @@ class Simulation {
   const robot::RobotModel& model(std::size_t id) const { return models_[model_of_[id]]; }
   const std::optional<Goal>& goal(std::size_t id) const { return static_[id].goal; }
   std::string_view controller_type() const;
+  /// The bounds robot id's controller keeps its commands within; nullopt
+  /// for a robot without a controller or one with none of its own.
+  std::optional<control::CommandLimits> command_limits(std::size_t id) const {
+    return static_[id].controller ? static_[id].controller->limits() : std::nullopt;
+  }
 
   /// Poses now, by robot id.
   std::span<const geometry::Pose2> poses() const { return poses_; }
