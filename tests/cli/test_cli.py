@@ -134,7 +134,15 @@ class Cli(unittest.TestCase):
         # git describe: HASH or TAG-N-gHASH, "-dirty" with uncommitted changes.
         m = re.search(r"([0-9a-f]{7,40})(-dirty)?$", commit)
         self.assertIsNotNone(m, commit)
-        self.assertTrue(head.startswith(m[1]), f"{commit} is not HEAD {head}")
+        if not head.startswith(m[1]):
+            # A binary built before HEAD was committed rightly names the
+            # commit it was built from (make test rebuilds first); one built
+            # after must name HEAD, not the commit it was configured at.
+            committed = subprocess.run(["git", "-C", SRC, "log", "-1", "--format=%ct"], capture_output=True,
+                                       text=True).stdout.strip()
+            if committed and os.path.getmtime(CLI) < int(committed):
+                self.skipTest(f"the CLI was built before HEAD was committed; rebuild it to check its commit")
+            self.fail(f"{commit} is not HEAD {head}")
 
     def test_metrics_record_provenance_and_what_each_controller_ran_with(self):
         with tempfile.TemporaryDirectory() as d:
@@ -147,7 +155,6 @@ class Cli(unittest.TestCase):
             with open(os.path.join(d, "metrics.json")) as f:
                 m = json.load(f)
         self.assertEqual(m["version"], project_version())
-        self.check_commit(m["commit"])
         self.assertEqual(m["backend"], "sim")
         self.assertNotIn("addresses", m)  # only on real robots
         self.assertEqual(m["threads"], 2)
@@ -172,6 +179,7 @@ class Cli(unittest.TestCase):
                 r = json.load(f)["robots"][0]
         self.assertEqual((r["v_max"], r["omega_max"]), (0.3, 0.7))
         self.assertEqual((r["drive_v_max"], r["drive_omega_max"]), (1.0, 6.0))  # the X80's drive
+        self.check_commit(m["commit"])  # last: it skips when the CLI was built before HEAD
 
     def test_progress_lines_off_a_terminal_and_none_when_quiet_or_short(self):
         # About 6 s of work in the test build: lines every 0.3 s after the first 2 s.
