@@ -13,11 +13,11 @@
 
 #include "formation/control/param_table.hpp"
 #include "formation/formation/param_table.hpp"
-#include "formation/scenario/keys.hpp"
-#include "formation/sim/config_table.hpp"
 #include "formation/geometry/angle.hpp"
 #include "formation/robot/robot_model.hpp"
+#include "formation/scenario/keys.hpp"
 #include "formation/sensing/noise.hpp"
+#include "formation/sim/config_table.hpp"
 #include "scenario/disc_grid.hpp"
 
 namespace formation::scenario {
@@ -238,7 +238,7 @@ class Reader {
     return Vec2{(*v)[0], (*v)[1]};
   }
   std::optional<Rect> rect(const YAML::Node& n, const std::string& path) {
-    if (!expect_map(n, path, keys_of("world.bounds"))) return std::nullopt;
+    if (!expect_map(n, path, rect_keys_)) return std::nullopt;
     if (!n["min"] || !n["max"]) {
       error(n, path, "needs both min and max");
       return std::nullopt;
@@ -253,7 +253,7 @@ class Reader {
     return Rect{*lo, *hi};
   }
   std::optional<sim::Goal> goal(const YAML::Node& n, const std::string& path) {
-    if (!expect_map(n, path, keys_of("goal"))) return std::nullopt;
+    if (!expect_map(n, path, goal_keys_)) return std::nullopt;
     if (!n["position"]) {
       error(n, path, "needs a position");
       return std::nullopt;
@@ -310,6 +310,9 @@ class Reader {
   }
 
  private:
+  // Asked of every robot's goal and every rectangle: looked up once.
+  const std::vector<std::string> rect_keys_ = keys_of("world.bounds");
+  const std::vector<std::string> goal_keys_ = keys_of("goal");
   std::string file_;
   std::vector<Override> overrides_;
   std::vector<Diagnostic> diags_;
@@ -680,12 +683,13 @@ class Loader {
       r_.error(n, "robots", "expected a non-empty list of robots");
       return;
     }
+    const std::vector<std::string> robot_keys = keys_of("robots[]");  // once: a file may list millions
     std::vector<RobotDecl> decls;  // where each robot was declared, by id
     std::vector<GroupSpec> groups;
     for (std::size_t i = 0; i < n.size(); ++i) {
       const YAML::Node item = n[i];
       const std::string path = "robots." + std::to_string(i);
-      if (!r_.expect_map(item, path, keys_of("robots[]"))) {
+      if (!r_.expect_map(item, path, robot_keys)) {
         continue;
       }
       RobotSpec spec;
