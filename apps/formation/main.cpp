@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -15,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "formation/build_info.hpp"
@@ -178,27 +180,23 @@ void check_outputs(const formation::app::OutputOptions& o) {
 
 // --layers: only the layers named are drawn, in every picture.
 formation::render::Layers parse_layers(const std::string& text) {
-  formation::render::Layers l{false, false, false, false, false, false};
+  using L = formation::render::Layers;
+  static constexpr std::pair<std::string_view, bool L::*> kNames[] = {
+      {"trails", &L::trails}, {"beams", &L::beams}, {"links", &L::links},
+      {"goals", &L::goals},   {"scale", &L::scale_bar}, {"caption", &L::caption}};
+  L l{false, false, false, false, false, false};
   std::stringstream in(text);
   std::string name;
   while (std::getline(in, name, ',')) {
-    if (name == "trails")
-      l.trails = true;
-    else if (name == "beams")
-      l.beams = true;
-    else if (name == "links")
-      l.links = true;
-    else if (name == "goals")
-      l.goals = true;
-    else if (name == "scale")
-      l.scale_bar = true;
-    else if (name == "caption")
-      l.caption = true;
-    else if (name == "all")
-      l = {true, true, true, true, true, true};
-    else
+    const auto* named = std::find_if(std::begin(kNames), std::end(kNames), [&](const auto& n) { return n.first == name; });
+    if (name == "all") {
+      for (const auto& n : kNames) l.*n.second = true;
+    } else if (named != std::end(kNames)) {
+      l.*named->second = true;
+    } else {
       throw UsageError{
           fmt::format("--layers: unknown layer '{}' (trails, beams, links, goals, scale, caption, all)", name)};
+    }
   }
   return l;
 }
@@ -208,8 +206,7 @@ formation::render::Layers parse_layers(const std::string& text) {
 // robots with a goal.
 std::string arrivals_summary(const formation::sim::Simulation& sim) {
   const auto& m = sim.metrics();
-  std::size_t with_goal = 0;
-  for (std::size_t id = 0; id < sim.robot_count(); ++id) with_goal += sim.goal(id).has_value();
+  const std::size_t with_goal = sim.goal_count();
   if (const formation::formation::Team* team = sim.team()) {
     const std::size_t leader = team->leader();
     std::string text = fmt::format("leader '{}' ", sim.name(leader));
@@ -332,8 +329,7 @@ int run_command(RunOptions opt) {
   const bool animated = o.snapshots_every_s > 0.0 || o.video || o.gif || o.plots || o.replay;
   formation::sim::Recorder recorder(*sim, animated ? formation::sim::Recorder::kMaxEntries : 400'000);
 
-  std::size_t with_goal = 0;
-  for (std::size_t id = 0; id < sim->robot_count(); ++id) with_goal += sim->goal(id).has_value();
+  const std::size_t with_goal = sim->goal_count();
   formation::app::Progress progress("formation run", progress_settings);
   progress.stage("simulating", "steps");
   const auto start = std::chrono::steady_clock::now();

@@ -63,8 +63,7 @@ std::string write_metrics_json(const sim::Simulation& sim, const std::string& sc
   j["sim_time"] = sim.time();
   j["wall_time"] = info.wall_time_s;
   j["stop_reason"] = sim.stop_reason() ? std::string(*sim.stop_reason()) : std::string("running");
-  std::size_t with_goal = 0;
-  for (std::size_t id = 0; id < sim.robot_count(); ++id) with_goal += sim.goal(id).has_value();
+  const std::size_t with_goal = sim.goal_count();
   j["all_arrived"] = with_goal > 0 && m.arrived_count == with_goal;
   j["arrived_count"] = m.arrived_count;
   j["obstacle_collisions"] = m.obstacle_collisions;

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -116,6 +117,11 @@ class Simulation {
   const std::string& role(std::size_t id) const { return static_[id].role; }
   const robot::RobotModel& model(std::size_t id) const { return models_[model_of_[id]]; }
   const std::optional<Goal>& goal(std::size_t id) const { return static_[id].goal; }
+  /// How many robots have a goal (those all_arrived counts).
+  std::size_t goal_count() const {
+    return static_cast<std::size_t>(
+        std::count_if(static_.begin(), static_.end(), [](const Static& s) { return s.goal.has_value(); }));
+  }
   std::string_view controller_type() const;
   /// The bounds robot id's controller keeps its commands within; nullopt
   /// for a robot without a controller or one with none of its own.
