@@ -35,6 +35,25 @@ add_test(NAME hardware.fuzz_stream_decoder
   COMMAND ${fuzz_decoder} -max_total_time=30 -seed=1 -print_final_stats=1 -dict=${CMAKE_CURRENT_SOURCE_DIR}/hardware/x80.dict)
 set_tests_properties(hardware.fuzz_stream_decoder PROPERTIES TIMEOUT 120)
 
+# The joystick's byte stream under libFuzzer, from the seeds in
+# hardware/corpus/joystick; what it finds goes to the build tree, never
+# into the sources.
+set(fuzz_joystick ${CMAKE_CURRENT_BINARY_DIR}/fuzz/fuzz_joystick)
+add_custom_command(OUTPUT ${fuzz_joystick}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/fuzz/joystick_found
+  COMMAND ${FORMATION_CLANGXX} -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined,float-cast-overflow
+          -fno-sanitize-recover=undefined,float-cast-overflow -I${CMAKE_SOURCE_DIR}/include
+          ${CMAKE_SOURCE_DIR}/src/hardware/teleop.cpp ${CMAKE_CURRENT_SOURCE_DIR}/hardware/fuzz_joystick.cpp
+          -o ${fuzz_joystick}
+  DEPENDS ${CMAKE_SOURCE_DIR}/src/hardware/teleop.cpp ${CMAKE_SOURCE_DIR}/include/formation/hardware/teleop.hpp
+          ${CMAKE_CURRENT_SOURCE_DIR}/hardware/fuzz_joystick.cpp
+  COMMENT "Building the joystick stream fuzzer with clang")
+add_custom_target(fuzz_joystick_build ALL DEPENDS ${fuzz_joystick})
+add_test(NAME hardware.fuzz_joystick
+  COMMAND ${fuzz_joystick} -max_total_time=10 -seed=1 -print_final_stats=1
+          ${CMAKE_CURRENT_BINARY_DIR}/fuzz/joystick_found ${CMAKE_CURRENT_SOURCE_DIR}/hardware/corpus/joystick)
+set_tests_properties(hardware.fuzz_joystick PROPERTIES TIMEOUT 120)
+
 # End-to-end tests through the CLI, in Python (Debian's python3, with the
 # PyYAML that tools/check_run.py, the independent re-check of a run, needs).
 if(EXISTS /usr/bin/python3)

@@ -22,6 +22,7 @@
 #include "formation/build_info.hpp"
 #include "formation/control/param_table.hpp"
 #include "formation/formation/param_table.hpp"
+#include "formation/hardware/x80_plant.hpp"
 #include "formation/io/metrics_json.hpp"
 #include "formation/io/trajectory_reader.hpp"
 #include "formation/io/trajectory_writer.hpp"
@@ -306,7 +307,8 @@ int run_command(RunOptions opt) {
   std::optional<formation::app::StopOnSignal> interrupt;
   if (opt.backend.backend != "sim") interrupt.emplace();
   const std::vector<std::string> addresses = formation::app::robot_addresses(scn, opt.backend);
-  auto sim = formation::scenario::make_simulation(scn, formation::app::make_plant(scn, opt.backend));
+  auto sim = formation::scenario::make_simulation(
+      scn, formation::app::make_plant(scn, opt.backend, interrupt ? &*interrupt : nullptr));
   std::optional<formation::io::TrajectoryWriter> traj;
   if (!opt.no_trajectory) {
     // A big swarm writes a row per robot per recorded step: unless asked,
@@ -393,6 +395,10 @@ int run_command(RunOptions opt) {
   }
   if (link_lost) {
     fmt::print(stderr, "formation: robot link: {} (at {:.1f} s)\n", *link_lost, sim->time());
+    return kExitLink;
+  }
+  if (const auto* plant = sim->plant(); plant && !plant->unconfirmed_stop().empty()) {
+    fmt::print(stderr, "formation: robot link: {}: the robots may still be moving\n", plant->unconfirmed_stop());
     return kExitLink;
   }
   if (interrupted) {
@@ -897,6 +903,12 @@ int main(int argc, char** argv) {
   } catch (const UsageError& e) {
     fmt::print(stderr, "formation: error: {}\n", e.message);
     return kExitBadInput;
+  } catch (const formation::hardware::AddressError& e) {
+    fmt::print(stderr, "formation: error: {}\n", e.what());
+    return kExitBadInput;
+  } catch (const formation::hardware::Interrupted& e) {
+    fmt::print(stderr, "formation: {}\n", e.what());
+    return kExitInterrupted;
   } catch (const formation::hardware::LinkError& e) {
     fmt::print(stderr, "formation: robot link: {}\n", e.what());
     return kExitLink;

@@ -4,6 +4,7 @@
 
 #include <fcntl.h>
 #include <poll.h>
+#include <sys/stat.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -105,7 +106,7 @@ std::vector<std::string> robot_addresses(const scenario::Scenario& scn, const Ba
   return out;
 }
 
-std::unique_ptr<sim::Plant> make_plant(const scenario::Scenario& scn, const BackendOptions& o) {
+std::unique_ptr<sim::Plant> make_plant(const scenario::Scenario& scn, const BackendOptions& o, StopOnSignal* interrupt) {
   if (o.backend == "sim") {
     if (!o.robots.empty()) throw UsageError{"--robot maps robots to X80s: it needs --backend x80"};
     return nullptr;
@@ -115,8 +116,11 @@ std::unique_ptr<sim::Plant> make_plant(const scenario::Scenario& scn, const Back
   link.link_timeout_s = o.link_timeout_s;
   link.sonar_filter = o.sonar_filter;
   link.infrared_filter = o.infrared_filter;
-  return std::make_unique<hardware::X80Plant>(
-      robots, link, std::chrono::milliseconds(static_cast<long>(o.ready_timeout_s * 1000.0)));
+  auto plant = std::make_unique<hardware::X80Plant>(
+      robots, link, std::chrono::milliseconds(static_cast<long>(o.ready_timeout_s * 1000.0)),
+      interrupt ? &interrupt->flag() : nullptr);
+  if (interrupt) interrupt->on_force(plant->emergency_stop());
+  return plant;
 }
 
 CLI::App* add_teleop_command(CLI::App& app, TeleopCliOptions& o) {
@@ -135,6 +139,10 @@ CLI::App* add_teleop_command(CLI::App& app, TeleopCliOptions& o) {
   cmd->add_option("--rate", o.rate_hz, "commands per second")->check(CLI::Range(1.0, 100.0));
   cmd->add_option("--ready-timeout", o.ready_timeout_s, "how long to wait for the robot to report [s]")
       ->check(CLI::Range(0.1, 600.0));
+  cmd->add_option("--input-timeout", o.input_timeout_s,
+                  "joystick input silent this long stops the robot [s] (default: 0.5 for a FIFO or file, off for a "
+                  "joystick device)")
+      ->check(CLI::Range(0.05, 3600.0));
   cmd->add_flag("--quiet", o.quiet, "print only errors");
   return cmd;
 }
@@ -148,10 +156,15 @@ int teleop_command(const TeleopCliOptions& o) {
 
   // The input first: a joystick FIFO's open waits for its writer.
   hardware::FileDescriptor input;
+  double input_timeout_s = 0.0;  // 0: none
   if (o.joystick) {
     input = hardware::FileDescriptor(::open(o.joystick->c_str(), O_RDONLY | O_CLOEXEC));
     if (!input.valid())
       throw UsageError{fmt::format("--joystick {}: cannot open: {}", *o.joystick, std::strerror(errno))};
+    struct stat st {};
+    if (::fstat(input.get(), &st) != 0 || S_ISDIR(st.st_mode))
+      throw UsageError{fmt::format("--joystick {}: not a joystick device, a FIFO or a file", *o.joystick)};
+    input_timeout_s = o.input_timeout_s.value_or(S_ISCHR(st.st_mode) ? 0.0 : 0.5);
     ::fcntl(input.get(), F_SETFL, ::fcntl(input.get(), F_GETFL) | O_NONBLOCK);
   }
   const int in_fd = o.joystick ? input.get() : STDIN_FILENO;
@@ -159,10 +172,16 @@ int teleop_command(const TeleopCliOptions& o) {
   StopOnSignal stop;
 
   hardware::X80Robot robot(hardware::open_link(*address), {{0.0, 0.0}, 0.0});
+  stop.on_force([link = robot.shared_link()] { hardware::send_stop(*link); });
   const auto start = std::chrono::steady_clock::now();
   auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   robot.start();
   while (!robot.ready() && seconds() < o.ready_timeout_s && !stop.flag()) robot.poll(std::chrono::milliseconds(20));
+  if (stop.flag()) {
+    robot.stop();
+    if (!o.quiet) fmt::print("teleop: interrupted before {} reported; robot stopped\n", robot.describe());
+    return 130;
+  }
   if (!robot.ready())
     throw hardware::LinkError(fmt::format("no feedback within {} s from {}", o.ready_timeout_s, robot.describe()));
   if (!o.quiet) {
@@ -174,12 +193,20 @@ int teleop_command(const TeleopCliOptions& o) {
 
   hardware::JoystickTeleop joystick(o.teleop);
   hardware::KeyboardTeleop keyboard(o.teleop);
-  std::vector<std::uint8_t> pending;  // a joystick event read in part
+  hardware::JoystickStream events;
   const double period = 1.0 / o.rate_hz;
   double next_tick = seconds();
   double next_status = seconds() + 1.0;
+  double last_input = seconds();
   bool ended = false;
+  bool silent = false;
   std::string why_ended = "stopped";
+  auto stop_robot = [&](const std::string& context) {
+    const std::array<hardware::X80Robot*, 1> robots{&robot};
+    const std::array<std::string, 1> names{robot.describe()};
+    const std::string unconfirmed = hardware::stop_and_confirm(robots, names);
+    if (!unconfirmed.empty()) throw hardware::LinkError(context + "; " + unconfirmed);
+  };
   while (!stop.flag() && !ended) {
     const double wait = std::max(0.0, next_tick - seconds());
     pollfd p{in_fd, POLLIN, 0};
@@ -192,22 +219,35 @@ int teleop_command(const TeleopCliOptions& o) {
         ended = true;
         why_ended = "input ended";
       }
-      for (ssize_t k = 0; k < n; ++k) {
-        const std::uint8_t byte = buf[static_cast<std::size_t>(k)];
-        if (o.joystick) {
-          pending.push_back(byte);
-          if (pending.size() == hardware::kJoystickEventBytes) {
-            joystick.feed(hardware::decode_joystick_event(
-                std::span<const std::uint8_t, hardware::kJoystickEventBytes>(pending.data(), pending.size())));
-            pending.clear();
+      if (n > 0) last_input = seconds();
+      const std::span<const std::uint8_t> got(buf.data(), n > 0 ? static_cast<std::size_t>(n) : 0);
+      if (o.joystick) {
+        events.push(got);
+        while (const auto e = events.next()) {
+          // Whatever came before an event that is out of step is forgotten:
+          // the dead-man must be pressed again.
+          if (events.out_of_step()) joystick.release();
+          joystick.feed(*e);
+        }
+        if (events.out_of_step()) joystick.release();
+        if (silent) silent = false;
+      } else {
+        for (const std::uint8_t byte : got) {
+          if (byte == 'q') {
+            ended = true;
+            why_ended = "quit";
+          } else {
+            keyboard.key(static_cast<char>(byte), seconds());
           }
-        } else if (byte == 'q') {
-          ended = true;
-          why_ended = "quit";
-        } else {
-          keyboard.key(static_cast<char>(byte), seconds());
         }
       }
+    }
+    if (o.joystick && input_timeout_s > 0.0 && !silent && seconds() - last_input > input_timeout_s) {
+      // Open but silent: a writer that hangs must not leave the robot moving.
+      joystick.release();
+      silent = true;
+      if (!o.quiet) fmt::print("teleop: no joystick input for {:g} s; robot stopped until the dead-man is pressed again\n",
+                               input_timeout_s);
     }
     if (seconds() < next_tick) continue;
     next_tick += period;
@@ -215,10 +255,12 @@ int teleop_command(const TeleopCliOptions& o) {
     const robot::Twist cmd = ended ? robot::Twist{} : o.joystick ? joystick.command() : keyboard.command(seconds());
     robot.drive(cmd.v, cmd.omega);
     robot.poll(std::chrono::milliseconds(0));
-    if (robot.lost()) {
-      robot.stop();
-      throw hardware::LinkError(fmt::format("{}: no feedback for {:.2f} s; robot stopped", robot.describe(),
-                                            robot.silence_s()));
+    if (robot.lost() || robot.fault()) {
+      const std::string what = robot.fault() ? "implausible feedback: " + *robot.fault()
+                                             : fmt::format("no feedback for {:.2f} s on the {} stream",
+                                                           robot.silence_s(), robot.stalest_stream());
+      stop_robot(robot.describe() + ": " + what);
+      throw hardware::LinkError(fmt::format("{}: {}; robot stopped", robot.describe(), what));
     }
     if (!o.quiet && seconds() >= next_status) {
       const auto& pose = robot.pose();
@@ -229,9 +271,9 @@ int teleop_command(const TeleopCliOptions& o) {
       next_status += 1.0;
     }
   }
-  robot.stop();
+  stop_robot(robot.describe());
   if (!o.quiet) fmt::print("teleop: {}; robot stopped\n", stop.flag() ? "interrupted" : why_ended);
-  return 0;
+  return stop.flag() ? 130 : 0;
 }
 
 CLI::App* add_emulator_command(CLI::App& app, EmulatorOptions& o) {
@@ -249,6 +291,12 @@ CLI::App* add_emulator_command(CLI::App& app, EmulatorOptions& o) {
       ->check(CLI::Range(0.01, 60.0));
   cmd->add_option("--feedback-hz", o.feedback_hz, "how often each requested stream is sent [Hz]")
       ->check(CLI::Range(1.0, 1000.0));
+  cmd->add_option("--peer-timeout", o.peer_timeout_s,
+                  "each robot answers the first host that sends it a frame, until that host is silent this long [s]")
+      ->check(CLI::Range(0.01, 3600.0));
+  cmd->add_option("--report-every", o.report_every_s,
+                  "print each robot's state (frames, wheels, pose) this often as well as at the end [s]")
+      ->check(CLI::Range(0.01, 3600.0));
   cmd->add_flag("--quiet", o.quiet, "print only the ports");
   return cmd;
 }
@@ -271,6 +319,13 @@ int emulator_command(const EmulatorOptions& o) {
   config.faults = o.faults;
   config.board.watchdog_s = o.watchdog_s;
   config.board.feedback_period_s = 1.0 / o.feedback_hz;
+  config.peer_timeout_s = o.peer_timeout_s;
+  if (!hardware::is_loopback(at->host)) {
+    fmt::print(stderr,
+               "x80-emulator: warning: listening on {}, not on loopback: other machines can reach the emulated "
+               "robots (each answers only the first host that talks to it)\n",
+               at->host);
+  }
   if (o.scenario) {
     const auto file = scenario::resolve(*o.scenario);
     if (!file) throw UsageError{fmt::format("--scenario {}: no such file, nor a bundled scenario", *o.scenario)};
@@ -297,17 +352,20 @@ int emulator_command(const EmulatorOptions& o) {
   }
   if (!o.quiet) fmt::print("x80-emulator: serving until Ctrl-C\n");
   std::fflush(stdout);
-  emulator.serve(stop.flag());
-  if (!o.quiet) {
+  auto report = [&emulator] {
     for (std::size_t i = 0; i < emulator.robots(); ++i) {
       const auto s = emulator.snapshot(i);
       fmt::print(
-          "x80-emulator: {} frames {} ignored {} watchdog stops {} dropped bytes {} bad crc {} wheels {:.3f} {:.3f} "
-          "pose {:.3f} {:.3f} {:.3f}\n",
+          "x80-emulator: {} frames {} ignored {} watchdog stops {} dropped bytes {} bad crc {} foreign {} wheels "
+          "{:.3f} {:.3f} pose {:.3f} {:.3f} {:.3f}\n",
           emulator.name(i), s.board.frames, s.board.ignored, s.board.watchdog_trips, s.link.dropped_bytes,
-          s.link.bad_crc, s.wheels.left_mps, s.wheels.right_mps, s.pose.position.x, s.pose.position.y, s.pose.theta);
+          s.link.bad_crc, s.foreign, s.wheels.left_mps, s.wheels.right_mps, s.pose.position.x, s.pose.position.y,
+          s.pose.theta);
     }
-  }
+    std::fflush(stdout);
+  };
+  emulator.serve(stop.flag(), o.report_every_s, report);
+  if (!o.quiet) report();
   return 0;
 }
 

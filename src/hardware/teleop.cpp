@@ -36,6 +36,42 @@ std::array<std::uint8_t, kJoystickEventBytes> encode_joystick_event(const Joysti
           e.type,                                              e.number};
 }
 
+bool plausible(const JoystickEvent& e) {
+  constexpr int kAxes = 64;  // ABS_CNT: the kernel reports no more
+  if ((e.type & ~(JoystickEvent::kInit | JoystickEvent::kButton | JoystickEvent::kAxis)) != 0) return false;
+  if (e.button()) return e.value == 0 || e.value == 1;
+  return e.axis() && e.number < kAxes;
+}
+
+void JoystickStream::push(std::span<const std::uint8_t> bytes) {
+  // What was taken is let go before more comes: the buffer holds at most
+  // one event in part, and what one read brought.
+  buffer_.erase(buffer_.begin(), buffer_.begin() + static_cast<std::ptrdiff_t>(start_));
+  start_ = 0;
+  buffer_.insert(buffer_.end(), bytes.begin(), bytes.end());
+}
+
+std::optional<JoystickEvent> JoystickStream::next() {
+  while (buffer_.size() - start_ >= kJoystickEventBytes) {
+    const JoystickEvent e = decode_joystick_event(
+        std::span<const std::uint8_t, kJoystickEventBytes>(buffer_.data() + start_, kJoystickEventBytes));
+    if (plausible(e)) {
+      start_ += kJoystickEventBytes;
+      return e;
+    }
+    ++start_;
+    ++dropped_;
+    out_of_step_ = true;
+  }
+  return std::nullopt;
+}
+
+bool JoystickStream::out_of_step() {
+  const bool was = out_of_step_;
+  out_of_step_ = false;
+  return was;
+}
+
 void JoystickTeleop::feed(const JoystickEvent& e) {
   if (e.button() && e.number == options_.deadman_button) deadman_ = e.value != 0;
   if (e.axis() && e.number == options_.speed_axis) speed_ = -scaled(e.value, options_.deadzone);

@@ -10,7 +10,7 @@ namespace formation::hardware {
 using Clock = std::chrono::steady_clock;
 
 X80Plant::X80Plant(const std::vector<PlantRobot>& robots, const X80RobotOptions& options,
-                   std::chrono::milliseconds ready_timeout) {
+                   std::chrono::milliseconds ready_timeout, const std::atomic<bool>* interrupt) {
   for (const PlantRobot& r : robots) {
     names_.push_back(r.name);
     robots_.push_back(std::make_unique<X80Robot>(open_link(r.address), r.start, options));
@@ -22,13 +22,18 @@ X80Plant::X80Plant(const std::vector<PlantRobot>& robots, const X80RobotOptions&
   // The set-up goes out again every half second: on a lossy link one copy
   // may not arrive.
   auto next_setup = Clock::now();
-  while (!all_ready() && Clock::now() < deadline) {
+  auto interrupted = [interrupt] { return interrupt && interrupt->load(); };
+  while (!all_ready() && Clock::now() < deadline && !interrupted()) {
     if (Clock::now() >= next_setup) {
       for (auto& r : robots_)
         if (!r->ready()) r->start();
       next_setup = Clock::now() + std::chrono::milliseconds(500);
     }
     poll_all(Clock::now() + std::chrono::milliseconds(20));
+  }
+  if (interrupted()) {
+    stop();
+    throw Interrupted("interrupted while waiting for the robots to report; every robot stopped");
   }
   if (!all_ready()) {
     std::string silent;
@@ -53,11 +58,49 @@ void X80Plant::poll_all(Clock::time_point until) {
 
 void X80Plant::check_links() {
   for (std::size_t i = 0; i < robots_.size(); ++i) {
-    if (!robots_[i]->lost()) continue;
+    const X80Robot& r = *robots_[i];
+    if (!r.lost() && !r.fault()) continue;
+    const std::string what = r.fault() ? "implausible feedback: " + *r.fault()
+                                       : fmt::format("no feedback for {:.2f} s on the {} stream", r.silence_s(), r.stalest_stream());
     stop();
-    throw LinkError(fmt::format("robot {} ({}): no feedback for {:.2f} s; every robot stopped", names_[i],
-                                robots_[i]->describe(), robots_[i]->silence_s()));
+    throw LinkError(fmt::format("robot {} ({}): {}; every robot stopped{}", names_[i], r.describe(), what,
+                                unconfirmed_.empty() ? "" : " (" + unconfirmed_ + ")"));
   }
+}
+
+std::function<void()> X80Plant::emergency_stop() const {
+  std::vector<std::shared_ptr<Transport>> links;
+  for (const auto& r : robots_) links.push_back(r->shared_link());
+  return [links] {
+    for (const auto& l : links) send_stop(*l);
+  };
+}
+
+std::string stop_and_confirm(std::span<X80Robot* const> robots, std::span<const std::string> names) noexcept {
+  assert(robots.size() == names.size());
+  std::string unconfirmed;
+  try {
+    for (X80Robot* r : robots) r->stop();
+    for (int attempt = 1;; ++attempt) {
+      const auto until = Clock::now() + kStopRetry;
+      do {
+        for (X80Robot* r : robots) r->poll(std::chrono::milliseconds(robots.size() > 1 ? 1 : 5));
+      } while (Clock::now() < until);
+      const bool all = std::all_of(robots.begin(), robots.end(), [](X80Robot* r) { return r->stop_confirmed(); });
+      if (all) return {};
+      if (attempt == kStopTries) break;
+      for (X80Robot* r : robots)
+        if (!r->stop_confirmed()) r->stop();
+    }
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+      if (robots[i]->stop_confirmed()) continue;
+      unconfirmed += fmt::format("{}{} did not report standing still after {} stops {:.1f} s apart", unconfirmed.empty() ? "" : "; ",
+                                 names[i], kStopTries, std::chrono::duration<double>(kStopRetry).count());
+    }
+  } catch (const std::exception& e) {
+    unconfirmed = std::string("the stop could not be confirmed: ") + e.what();
+  }
+  return unconfirmed;
 }
 
 void X80Plant::read(std::span<sensing::RangeReading> readings) {
@@ -107,7 +150,9 @@ void X80Plant::act(std::span<const robot::Twist> commands, double dt, std::span<
 }
 
 void X80Plant::stop() noexcept {
-  for (auto& r : robots_) r->stop();
+  std::vector<X80Robot*> robots;
+  for (auto& r : robots_) robots.push_back(r.get());
+  unconfirmed_ = stop_and_confirm(robots, names_);
 }
 
 }  // namespace formation::hardware

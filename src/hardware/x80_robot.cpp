@@ -1,10 +1,20 @@
 #include "formation/hardware/x80_robot.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <cmath>
 
 namespace formation::hardware {
 
 namespace {
+
+enum Stream : std::size_t { motor_stream = 0, sensor_stream = 1, custom_stream = 2 };
+constexpr const char* kStreamNames[3] = {"motor (odometry)", "sensor (sonars)", "custom (infrared)"};
+
+// Packets may arrive bunched after a hold-up on the link: an encoder may
+// have moved this much longer than the gap between two arrivals [s].
+constexpr double kBunchingS = 0.25;
 
 std::array<x80::LowPass, x80::kSonars + x80::kInfrareds> make_filters(const X80RobotOptions& o) {
   std::array<x80::LowPass, x80::kSonars + x80::kInfrareds> f;
@@ -26,7 +36,13 @@ double X80Robot::now() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - epoch_).count();
 }
 
-double X80Robot::silence_s() const { return now() - last_feedback_; }
+double X80Robot::silence_s() const {
+  return now() - *std::min_element(last_packet_.begin(), last_packet_.end());
+}
+
+const char* X80Robot::stalest_stream() const {
+  return kStreamNames[std::min_element(last_packet_.begin(), last_packet_.end()) - last_packet_.begin()];
+}
 
 void X80Robot::send(const x80::Frame& f) {
   link_->send(x80::encode_frame(f));
@@ -46,7 +62,47 @@ void X80Robot::start() {
   send(x80::suspend());
   send(x80::request_feedback(x80::Feedback::all, true));
   send(x80::keep_alive());
-  last_feedback_ = now();
+  last_packet_.fill(now());
+}
+
+bool X80Robot::plausible(const x80::MotorFeedback& m, std::span<const std::uint8_t> payload, double t) {
+  if (!have_motor_) return true;
+  const double dt = std::max(0.0, t - last_motor_at_);
+  const double top_ticks_per_s = x80::kTopWheelSpeedMps / x80::kMetresPerTick;
+  // A quarter more than the top speed, and two ticks, for rounding and jitter.
+  const double allowed = 1.25 * top_ticks_per_s * (dt + kBunchingS) + 2.0;
+  bool moved = false;
+  for (std::size_t i = 0; i < 2; ++i) {
+    const int step = x80::encoder_delta(last_pulse_[i], m.encoder_pulse[i]);
+    moved = moved || step != 0;
+    if (std::abs(step) > allowed) {
+      fault_ = fmt::format(
+          "encoder {} stepped {} ticks ({:.2f} m) in {:.3f} s, more than the top wheel speed allows ({:.0f} ticks): "
+          "the feedback is not this robot's now (replayed, forged or from another robot?)",
+          i + 1, step, step * x80::kMetresPerTick, dt, allowed);
+      return false;
+    }
+  }
+  // The same packet again while it says the wheels turn fast enough that
+  // the counts had to change in between.
+  const double fastest = std::max(m.encoder_speed[0], m.encoder_speed[1]);
+  const bool same = std::equal(payload.begin(), payload.end(), last_motor_payload_.begin(), last_motor_payload_.end());
+  identical_run_ = same && fastest * dt >= 2.0 ? identical_run_ + 1 : 0;
+  if (identical_run_ + 1 >= options_.identical_packets) {
+    fault_ = fmt::format("the same motor packet came {} times in a row while it reports the wheels turning at {:.0f} ticks/s: "
+                         "a replay?",
+                         identical_run_ + 1, fastest);
+    return false;
+  }
+  if (moved) encoders_moved_at_ = t;
+  if (told_to_turn_ && t - told_to_turn_since_ > options_.frozen_timeout_s &&
+      t - encoders_moved_at_ > options_.frozen_timeout_s) {
+    fault_ = fmt::format("the encoders have not moved for {:.2f} s while the wheels were told to turn: "
+                         "a stalled robot, or a link replaying a standing one",
+                         t - encoders_moved_at_);
+    return false;
+  }
+  return true;
 }
 
 void X80Robot::take(const x80::Frame& f) {
@@ -54,9 +110,21 @@ void X80Robot::take(const x80::Frame& f) {
   switch (static_cast<x80::MessageId>(f.id)) {
     case x80::MessageId::motor_feedback:
       if (const auto m = x80::decode_motor_feedback(f.payload)) {
+        const double t = now();
+        if (fault_ || !plausible(*m, f.payload, t)) break;
+        if (stopping_) {
+          const bool still = m->encoder_speed[0] == 0 && m->encoder_speed[1] == 0 && have_motor_ &&
+                             m->encoder_pulse[0] == last_pulse_[0] && m->encoder_pulse[1] == last_pulse_[1];
+          still_samples_ = still ? still_samples_ + 1 : 0;
+        }
         odometry_.update(m->encoder_pulse[0], m->encoder_pulse[1]);
+        last_motor_payload_.assign(f.payload.begin(), f.payload.end());
+        last_pulse_ = m->encoder_pulse;
+        last_motor_at_ = t;
+        if (!have_motor_) encoders_moved_at_ = t;
+        have_motor_ = true;
         ++motor_samples_;
-        last_feedback_ = now();
+        last_packet_[motor_stream] = t;
       }
       break;
     case x80::MessageId::sensor_feedback:
@@ -66,7 +134,7 @@ void X80Robot::take(const x80::Frame& f) {
         // Infrared sensor 1 reports in the sensor packet.
         set_reading(x80::kSonars, x80::infrared_range(x80::ad_volts(s->infrared_range)).range_m, x80::kInfraredMaxM);
         seen_sonar_ = true;
-        last_feedback_ = now();
+        last_packet_[sensor_stream] = now();
       }
       break;
     case x80::MessageId::custom_feedback:
@@ -75,7 +143,7 @@ void X80Robot::take(const x80::Frame& f) {
         for (std::size_t k = 1; k < x80::kInfrareds; ++k)
           set_reading(x80::kSonars + k, x80::infrared_range(x80::ad_volts(c->ad[k + 1])).range_m, x80::kInfraredMaxM);
         seen_custom_ = true;
-        last_feedback_ = now();
+        last_packet_[custom_stream] = now();
       }
       break;
     default:
@@ -92,18 +160,27 @@ void X80Robot::poll(std::chrono::milliseconds timeout) {
   if (now() - last_sent_ >= options_.keep_alive_period_s) send(x80::keep_alive());
   if (link_->receive(decoder_, timeout)) {
     while (auto f = decoder_.next()) take(*f);
-    // Whatever else is already waiting, without waiting more.
-    while (link_->receive(decoder_, std::chrono::milliseconds(0))) {
+    // Whatever else is already waiting, without waiting more; a few
+    // receives at most, so a link that never runs dry cannot hold us.
+    for (int more = 0; more < 8 && link_->receive(decoder_, std::chrono::milliseconds(0)); ++more) {
       while (auto f = decoder_.next()) take(*f);
     }
   }
 }
 
 void X80Robot::drive(double v, double omega) {
+  const x80::WheelSpeeds w = x80::wheel_speeds(v, omega);
+  const bool turning = std::max(std::abs(w.left_mps), std::abs(w.right_mps)) >= options_.frozen_min_speed_mps;
+  if (turning && !told_to_turn_) told_to_turn_since_ = now();
+  told_to_turn_ = turning;
+  stopping_ = false;
   for (const x80::Frame& f : x80::drive(v, omega)) send(f);
 }
 
 void X80Robot::stop() noexcept {
+  told_to_turn_ = false;
+  stopping_ = true;
+  still_samples_ = 0;
   try {
     for (const x80::Frame& f : x80::drive(0.0, 0.0)) send(f);
     send(x80::suspend());
@@ -116,6 +193,14 @@ void X80Robot::shutdown() noexcept {
   stop();
   try {
     send(x80::request_feedback(x80::Feedback::all, false));
+  } catch (...) {
+  }
+}
+
+void send_stop(Transport& link) noexcept {
+  try {
+    for (const x80::Frame& f : x80::drive(0.0, 0.0)) link.send(x80::encode_frame(f));
+    link.send(x80::encode_frame(x80::suspend()));
   } catch (...) {
   }
 }

@@ -3,8 +3,11 @@
 loopback: a scenario reaches its goal in real time, also over a link that
 loses 10 % of its datagrams; a formation of three emulated X80s runs; a
 controller killed outright leaves every robot stopped within one watchdog
-period; Ctrl-C stops them at once; a robot that falls silent stops the run;
-bad mappings are refused. Every run passes tools/check_run.py.
+period; Ctrl-C, SIGHUP and SIGQUIT stop them at once, a second Ctrl-C
+forces the exit; a robot that falls silent, a replaying link and a robot
+that does not hear the stop end the run with exit 3; bad mappings and
+paths that are not serial devices are refused. Every run passes
+tools/check_run.py.
 
 usage: test_x80_backend.py FORMATION_BINARY SOURCE_DIR
 """
@@ -18,6 +21,7 @@ import time
 import unittest
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from udp_proxy import UdpProxy  # noqa: E402
 from x80_emulator_process import EmulatorProcess  # noqa: E402
 
 BINARY = None
@@ -28,8 +32,8 @@ def scenario(name):
     return os.path.join(SOURCE, "scenarios", "hardware", name)
 
 
-def Emulator(scn, *args):
-    return EmulatorProcess(BINARY, "--scenario", scn, *args)
+def Emulator(scn, *args, report_every=None):
+    return EmulatorProcess(BINARY, "--scenario", scn, *args, report_every=report_every)
 
 
 def metrics(out):
@@ -164,6 +168,123 @@ class BackendTest(unittest.TestCase):
         m = metrics(out)
         self.assertEqual(m["stop_reason"], "link_lost")
 
+    def test_sighup_and_sigquit_stop_every_robot_and_write_complete_outputs(self):
+        scn = scenario("x80-platoon.yaml")
+        for sig in (signal.SIGHUP, signal.SIGQUIT):
+            emu = Emulator(scn, "--watchdog", "5")
+            out = os.path.join(self.tmp.name, f"signal{int(sig)}")
+            try:
+                run = subprocess.Popen([BINARY, "run", scn, "--backend", "x80", *emu.robot_args(), "--out", out,
+                                        "--quiet"], stderr=subprocess.PIPE, text=True)
+                time.sleep(2.5)
+                run.send_signal(sig)  # the terminal closed, or Ctrl-backslash
+                _, err_run = run.communicate(timeout=15)
+            finally:
+                code, stats, _, err = emu.finish()
+            self.assertEqual(run.returncode, 130, (sig, err_run))
+            for name, s in stats.items():
+                self.assertEqual(s["wheels"], (0.0, 0.0), (sig, name))
+                self.assertEqual(s["watchdog"], 0, f"{name}: stopped by the driver, not the watchdog")
+            self.assertEqual(metrics(out)["stop_reason"], "interrupted")
+            rc, text = check(scn, out)
+            self.assertEqual(rc, 0, text)
+
+    def test_a_replaying_link_is_caught_and_every_robot_stopped(self):
+        scn = scenario("x80-goal.yaml")
+        emu = Emulator(scn, report_every=0.1)
+        proxy = UdpProxy(emu.port("solo"), "replay", after=2.0)
+        out = os.path.join(self.tmp.name, "replayed")
+        try:
+            # A replay is never silent: only the feedback's checks can end it,
+            # and they must do it well inside the link timeout.
+            r = subprocess.run([BINARY, "run", scn, "--backend", "x80", "--robot", "solo=" + proxy.address, "--out", out,
+                                "--quiet", "--link-timeout", "2"], capture_output=True, text=True, timeout=60)
+            stopped = emu.wait_report()["solo"]
+        finally:
+            proxy.close()
+            emu.finish()
+        self.assertEqual(r.returncode, 3, r.stderr)
+        self.assertIn("implausible feedback", r.stderr)
+        self.assertGreater(proxy.replayed, 0)
+        self.assertIsNotNone(proxy.stop_after_misbehaving, "the host sent a stop")
+        self.assertLess(proxy.stop_after_misbehaving, 2.0, "within the link timeout")
+        self.assertEqual(stopped["wheels"], (0.0, 0.0))
+        m = metrics(out)
+        self.assertEqual(m["stop_reason"], "link_lost")
+        rc, text = check(scn, out)
+        self.assertEqual(rc, 0, text)
+
+    def test_a_robot_that_does_not_hear_the_stop_is_reported_with_exit_3(self):
+        scn = scenario("x80-goal.yaml")
+        emu = Emulator(scn, "--watchdog", "30", report_every=0.1)
+        proxy = UdpProxy(emu.port("solo"), "drop_commands", after=2.0)
+        out = os.path.join(self.tmp.name, "deaf")
+        try:
+            run = subprocess.Popen([BINARY, "run", scn, "--backend", "x80", "--robot", "solo=" + proxy.address,
+                                    "--out", out, "--quiet"], stderr=subprocess.PIPE, text=True)
+            time.sleep(2.5)
+            run.send_signal(signal.SIGINT)
+            _, err_run = run.communicate(timeout=20)
+            moving = emu.wait_report()["solo"]
+        finally:
+            proxy.close()
+            emu.finish()
+        self.assertEqual(run.returncode, 3, err_run)
+        self.assertIn("solo did not report standing still after 10 stops", err_run)
+        self.assertIn("may still be moving", err_run)
+        self.assertNotEqual(moving["wheels"], (0.0, 0.0), "the emulated robot really is still moving")
+
+    def test_a_second_ctrl_c_forces_the_exit(self):
+        scn = scenario("x80-goal.yaml")
+        emu = Emulator(scn, "--watchdog", "30")
+        proxy = UdpProxy(emu.port("solo"), "drop_commands", after=2.0)
+        try:
+            run = subprocess.Popen([BINARY, "run", scn, "--backend", "x80", "--robot", "solo=" + proxy.address,
+                                    "--out", os.path.join(self.tmp.name, "forced"), "--quiet"],
+                                   stderr=subprocess.PIPE, text=True)
+            time.sleep(2.5)
+            run.send_signal(signal.SIGINT)  # the stop goes out, and is not confirmed for a second
+            time.sleep(0.3)
+            run.send_signal(signal.SIGINT)
+            _, err_run = run.communicate(timeout=20)
+        finally:
+            proxy.close()
+            emu.finish()
+        self.assertEqual(run.returncode, 130, err_run)
+        self.assertNotIn("did not report standing still", err_run, "it did not wait out the tries")
+
+    def test_ctrl_c_while_waiting_for_the_robots_ends_at_once(self):
+        run = subprocess.Popen([BINARY, "run", scenario("x80-goal.yaml"), "--backend", "x80", "--robot",
+                                "solo=127.0.0.1:9", "--ready-timeout", "120", "--out", self.tmp.name, "--quiet"],
+                               stderr=subprocess.PIPE, text=True)
+        time.sleep(1.0)
+        run.send_signal(signal.SIGINT)
+        _, err = run.communicate(timeout=20)
+        self.assertEqual(run.returncode, 130, err)
+        self.assertIn("interrupted while waiting for the robots", err)
+
+    def test_a_path_that_is_not_a_serial_device_is_never_written(self):
+        scn = scenario("x80-goal.yaml")
+        victim = os.path.join(self.tmp.name, "victim.yaml")
+        with open(scn) as f, open(victim, "w") as g:
+            g.write(f.read())
+        before = open(victim, "rb").read()
+        fifo = os.path.join(self.tmp.name, "fifo")
+        os.mkfifo(fifo)
+        cases = [(victim, "is a regular file, not a serial device"), (fifo, "is a FIFO"),
+                 ("/dev/zero", "not a terminal"), (self.tmp.name, "is a directory")]
+        for path, text in cases:
+            r = subprocess.run([BINARY, "run", scn, "--backend", "x80", "--robot", "solo=" + path, "--out",
+                                os.path.join(self.tmp.name, "out"), "--quiet", "--ready-timeout", "1"],
+                               capture_output=True, text=True, timeout=30)
+            self.assertEqual(r.returncode, 2, (path, r.stderr))
+            self.assertIn(text, r.stderr, path)
+        self.assertEqual(open(victim, "rb").read(), before)
+        r = subprocess.run([BINARY, "teleop", "--robot", victim, "--quiet"], capture_output=True, text=True,
+                           timeout=30, stdin=subprocess.DEVNULL)
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertEqual(open(victim, "rb").read(), before)
+
     def test_refuses_bad_mappings_and_silent_robots(self):
         scn = scenario("x80-platoon.yaml")
         cases = [
@@ -171,6 +292,8 @@ class BackendTest(unittest.TestCase):
             (["--backend", "x80", "--robot", "nobody=127.0.0.1:9"], 2, "no robot 'nobody'"),
             (["--robot", "leader=127.0.0.1:9"], 2, "needs --backend x80"),
             (["--backend", "x80", "--robot", "leader=127.0.0.1:0"], 2, "bad port"),
+            (["--backend", "x80", "--robot", "leader=no-such-host.invalid:10001", "--robot",
+              "follower1=127.0.0.1:9", "--robot", "follower2=127.0.0.1:9"], 2, "cannot resolve 'no-such-host.invalid'"),
         ]
         for args, want, text in cases:
             r = subprocess.run([BINARY, "run", scn, *args, "--out", self.tmp.name, "--quiet"], capture_output=True,

@@ -8,6 +8,7 @@ watchdog, garbage and unknown messages, Ctrl-C.
 usage: test_x80_emulator.py FORMATION_BINARY SOURCE_DIR
 """
 import os
+import signal
 import socket
 import struct
 import subprocess
@@ -149,6 +150,51 @@ class X80EmulatorTest(unittest.TestCase):
         finally:
             code, _, _, err = emu.finish()
         self.assertEqual(code, 0, err)
+
+    def test_answers_the_host_it_locked_to_and_no_one_else(self):
+        emu = EmulatorProcess(BINARY, "--peer-timeout", "0.5")
+        try:
+            host, thief = Link(emu.port("x80")), Link(emu.port("x80"))
+            host.send(127)
+            self.assertTrue(host.collect(0.3, keep_alive=True), "the first to talk is answered")
+            stolen = []
+            for _ in range(6):  # the host talks on; a local process writes too
+                thief.send(255, b"\x01")
+                thief.send(127)
+                thief.send(26, struct.pack("<Bh", 0, 900))
+                self.assertTrue(host.collect(0.1, keep_alive=True), "the host keeps its robot")
+                stolen += thief.collect(0.01)
+            self.assertEqual(stolen, [], "no replies to the hijacker")
+            # Silent for longer than the peer timeout, the host lets the robot go.
+            time.sleep(0.7)
+            thief.send(255, b"\x01")
+            self.assertTrue(thief.collect(0.3), "a new host is answered once the old one is gone")
+        finally:
+            code, stats, _, err = emu.finish()
+        self.assertEqual(code, 0, err)
+        self.assertGreaterEqual(stats["x80"]["foreign"], 18)
+        self.assertEqual(stats["x80"]["wheels"], (0.0, 0.0), "the hijacker's drive command was not taken")
+
+    def test_warns_when_listening_beyond_loopback(self):
+        emu = subprocess.Popen([BINARY, "x80-emulator", "--listen", "0.0.0.0:0", "--quiet"], stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE, text=True)
+        try:
+            self.assertIn("udp://0.0.0.0:", emu.stdout.readline())
+        finally:
+            emu.send_signal(signal.SIGINT)
+            _, err = emu.communicate(timeout=10)
+        self.assertEqual(emu.returncode, 0, err)
+        self.assertIn("not on loopback", err)
+
+    def test_a_port_in_use_is_a_usage_error(self):
+        emu = EmulatorProcess(BINARY)
+        try:
+            r = subprocess.run([BINARY, "x80-emulator", "--listen", emu.addresses["x80"]], capture_output=True,
+                               text=True, timeout=30)
+        finally:
+            emu.finish()
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("cannot listen on", r.stderr)
 
     def test_refuses_bad_options(self):
         for args in (["--loss", "1.5"], ["--listen", "nowhere:99999"], ["--robot", "r1"],

@@ -86,3 +86,69 @@ TEST(KeyboardTeleop, HoldsAKeyForItsTimeoutThenStops) {
 
 }  // namespace
 }  // namespace formation::hardware
+
+namespace formation::hardware {
+namespace {
+
+std::vector<std::uint8_t> bytes_of(std::initializer_list<JoystickEvent> events) {
+  std::vector<std::uint8_t> out;
+  for (const JoystickEvent& e : events) {
+    const auto b = encode_joystick_event(e);
+    out.insert(out.end(), b.begin(), b.end());
+  }
+  return out;
+}
+
+TEST(JoystickStream, CutsEventsFromAnyPiecesOfTheStream) {
+  const auto wire = bytes_of({{10, 1, JoystickEvent::kButton, 0}, {20, -32767, JoystickEvent::kAxis, 1}});
+  JoystickStream s;
+  std::vector<JoystickEvent> got;
+  for (std::uint8_t b : wire) {
+    s.push(std::span<const std::uint8_t>(&b, 1));
+    while (auto e = s.next()) got.push_back(*e);
+  }
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_TRUE(got[0].button());
+  EXPECT_EQ(got[1].value, -32767);
+  EXPECT_FALSE(s.out_of_step());
+}
+
+TEST(JoystickStream, StepsBackIntoLineAfterStrayBytesAndSaysSo) {
+  std::vector<std::uint8_t> wire = {0xff, 0x00, 0x7f};
+  const auto release = bytes_of({{900, 0, JoystickEvent::kButton, 0}});
+  wire.insert(wire.end(), release.begin(), release.end());
+  JoystickStream s;
+  s.push(wire);
+  const auto e = s.next();
+  ASSERT_TRUE(e);
+  EXPECT_TRUE(e->button());
+  EXPECT_EQ(e->value, 0);
+  EXPECT_EQ(e->time_ms, 900u);
+  EXPECT_EQ(s.dropped_bytes(), 3u);
+  EXPECT_TRUE(s.out_of_step());
+  EXPECT_FALSE(s.out_of_step()) << "said once";
+}
+
+TEST(JoystickStream, TakesOnlyWhatTheKernelCanSend) {
+  EXPECT_TRUE(plausible({0, 1, JoystickEvent::kButton | JoystickEvent::kInit, 200}));
+  EXPECT_TRUE(plausible({0, -32767, JoystickEvent::kAxis, 63}));
+  EXPECT_FALSE(plausible({0, 2, JoystickEvent::kButton, 0})) << "a button is 0 or 1";
+  EXPECT_FALSE(plausible({0, 0, JoystickEvent::kAxis, 64})) << "no axis past ABS_CNT";
+  EXPECT_FALSE(plausible({0, 0, 0x00, 0}));
+  EXPECT_FALSE(plausible({0, 0, 0x03, 0}));
+  EXPECT_FALSE(plausible({0, 0, 0x11, 0}));
+}
+
+TEST(JoystickTeleop, ReleaseForgetsTheDeadManAndTheStick) {
+  JoystickTeleop t(TeleopOptions{});
+  t.feed({0, 1, JoystickEvent::kButton, 0});
+  t.feed({0, -32767, JoystickEvent::kAxis, 1});
+  EXPECT_GT(t.command().v, 0.0);
+  t.release();
+  EXPECT_FALSE(t.deadman());
+  t.feed({0, 1, JoystickEvent::kButton, 0});
+  EXPECT_EQ(t.command().v, 0.0) << "the stick must move again";
+}
+
+}  // namespace
+}  // namespace formation::hardware

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <vector>
 
 #include "formation/robot/kinematics.hpp"
 
@@ -34,6 +35,31 @@ inline constexpr std::size_t kJoystickEventBytes = 8;
 /// Reads one event from its 8 bytes (host byte order, little-endian here).
 JoystickEvent decode_joystick_event(std::span<const std::uint8_t, kJoystickEventBytes> bytes);
 std::array<std::uint8_t, kJoystickEventBytes> encode_joystick_event(const JoystickEvent& e);
+/// Whether an event can be one the kernel sends: a button (value 0 or 1)
+/// or an axis (number below 64, the kernel's ABS_CNT), with no type bits
+/// but those and the init bit.
+bool plausible(const JoystickEvent& e);
+
+/// The joystick's bytes cut into events, checked. Bytes that cannot begin
+/// an event (a stray byte, a writer out of step) are dropped one at a time
+/// until events line up again; the caller learns of it (out_of_step) and
+/// stops the robot, so no misread event can drive it.
+class JoystickStream {
+ public:
+  /// Appends bytes as read, in any pieces.
+  void push(std::span<const std::uint8_t> bytes);
+  /// The next whole, plausible event, if one is there.
+  std::optional<JoystickEvent> next();
+  /// Whether bytes were dropped since the last call; clears it.
+  bool out_of_step();
+  std::uint64_t dropped_bytes() const { return dropped_; }
+
+ private:
+  std::vector<std::uint8_t> buffer_;
+  std::size_t start_ = 0;  // first byte not yet taken
+  std::uint64_t dropped_ = 0;
+  bool out_of_step_ = false;
+};
 
 struct TeleopOptions {
   double max_speed_mps = 0.3;   ///< full stick forward
@@ -51,6 +77,12 @@ class JoystickTeleop {
  public:
   explicit JoystickTeleop(const TeleopOptions& options) : options_(options) {}
   void feed(const JoystickEvent& e);
+  /// Forgets the state (the dead-man released, the stick centred): after
+  /// the input went out of step or silent, only a fresh press moves.
+  void release() {
+    deadman_ = false;
+    speed_ = turn_ = 0.0;
+  }
   robot::Twist command() const;
   bool deadman() const { return deadman_; }
 

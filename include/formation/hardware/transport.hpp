@@ -19,8 +19,21 @@
 namespace formation::hardware {
 
 inline constexpr std::uint16_t kX80DefaultPort = 10001;
+/// The most one receive() takes: about 60 feedback frames, a second of
+/// every stream at 20 Hz.
+inline constexpr std::size_t kMaxReceiveBytes = 4096;
 
+/// The link failed while in use (no feedback, implausible feedback, a
+/// robot that would not stop): the run ends with exit status 3.
 class LinkError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The address cannot be a robot's: it does not resolve, the port cannot
+/// be bound, or the path is not a serial device. A mistake of the caller's,
+/// found before anything was sent (exit status 2).
+class AddressError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
@@ -56,7 +69,9 @@ class Transport {
   virtual void send(std::span<const std::uint8_t> bytes) = 0;
   /// Waits up to `timeout` for bytes and pushes what arrives into the
   /// decoder (a datagram at a time, each marked as a whole message, on
-  /// UDP). Returns whether anything arrived.
+  /// UDP). Returns whether anything arrived. Takes at most
+  /// kMaxReceiveBytes a call, so a peer or a device that never runs dry
+  /// cannot hold the caller.
   virtual bool receive(x80::StreamDecoder& into, std::chrono::milliseconds timeout) = 0;
   /// Where it goes, for messages.
   virtual const std::string& describe() const = 0;
@@ -74,38 +89,53 @@ struct LinkAddress {
 std::optional<LinkAddress> parse_link_address(const std::string& text, std::string* why = nullptr);
 std::string to_string(const LinkAddress& a);
 
-/// A UDP socket connected to the robot.
+/// A UDP socket connected to the robot; AddressError when the host does
+/// not resolve.
 std::unique_ptr<Transport> open_udp(const std::string& host, std::uint16_t port);
-/// A serial line, raw 8N1 at 115200 baud.
+/// A serial line, raw 8N1 at 115200 baud. The path must be a character
+/// device that is a terminal (a serial port, a USB serial adapter, a
+/// pseudo-terminal): anything else (a file, a FIFO, /dev/zero) is refused
+/// with AddressError before it is written to.
 std::unique_ptr<Transport> open_serial(const std::string& device);
 std::unique_ptr<Transport> open_link(const LinkAddress& address);
 
-/// A UDP socket bound to a local address, answering whoever wrote to it
-/// last: the emulator's side of the link.
+/// Who sent a datagram: an IPv4 address and port.
+struct UdpPeer {
+  std::uint32_t address = 0;  ///< host byte order
+  std::uint16_t port = 0;
+  bool operator==(const UdpPeer&) const = default;
+};
+std::string to_string(const UdpPeer& peer);
+
+/// A datagram and its sender.
+struct Datagram {
+  std::vector<std::uint8_t> bytes;
+  UdpPeer from;
+};
+
+/// A UDP socket bound to a local address: the emulator's side of the
+/// link. Whom it answers is the caller's choice (the emulator keeps to one
+/// peer, see Emulator).
 class UdpServer {
  public:
-  /// Binds host:port (port 0: any free one); throws LinkError.
+  /// Binds host:port (port 0: any free one); AddressError when it cannot.
   UdpServer(const std::string& host, std::uint16_t port);
-  ~UdpServer();
-  UdpServer(const UdpServer&) = delete;
-  UdpServer& operator=(const UdpServer&) = delete;
 
   /// The port it is bound to.
   std::uint16_t port() const { return port_; }
   int fd() const { return fd_.get(); }
-  /// The next datagram waiting, if any (does not block); its sender
-  /// becomes the peer replies go to.
-  std::optional<std::vector<std::uint8_t>> receive();
-  /// Sends to the peer, if one has written; false when there is none yet.
-  bool send(std::span<const std::uint8_t> bytes);
-  bool has_peer() const { return has_peer_; }
+  /// The next datagram waiting, if any (does not block).
+  std::optional<Datagram> receive();
+  /// Sends to a peer; a peer gone away is a datagram lost, not an error.
+  void send(const UdpPeer& to, std::span<const std::uint8_t> bytes);
 
  private:
   FileDescriptor fd_;
   std::uint16_t port_ = 0;
-  struct Peer;
-  std::unique_ptr<Peer> peer_;
-  bool has_peer_ = false;
 };
+
+/// Whether an address (a host name or a dotted quad) is this machine's
+/// loopback only, so that no other machine can reach what is bound to it.
+bool is_loopback(const std::string& host);
 
 }  // namespace formation::hardware

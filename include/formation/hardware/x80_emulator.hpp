@@ -16,6 +16,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <span>
@@ -38,7 +39,7 @@ struct BoardOptions {
   double feedback_period_s = 0.05;  ///< each requested stream, this often [s]
   double watchdog_s = 1.0;          ///< host silent this long: motors stop, streams pause [s]
   double step_s = 0.005;            ///< the physics' step [s]
-  double top_wheel_speed_mps = 1.0; ///< set points beyond it are clipped (the X80's top speed)
+  double top_wheel_speed_mps = x80::kTopWheelSpeedMps;  ///< set points beyond it are clipped
 };
 
 /// One emulated robot and its board. Not thread-safe; time is whatever the
@@ -148,21 +149,26 @@ struct EmulatorConfig {
   std::vector<EmulatedRobot> robots;
   BoardOptions board;
   FaultOptions faults;
+  /// Each robot answers one host: the first to send it a valid frame,
+  /// until that host has been silent this long [s]. Datagrams from anyone
+  /// else meanwhile are counted and dropped, unanswered.
+  double peer_timeout_s = 1.0;
 };
 
 /// The emulator: one UDP port and board per robot, all in one world (each
 /// robot an obstacle to the others), against the steady clock.
 class Emulator {
  public:
-  /// Binds every robot's port; throws LinkError.
+  /// Binds every robot's port; throws AddressError.
   explicit Emulator(EmulatorConfig config);
   ~Emulator();
 
   std::size_t robots() const { return robots_.size(); }
   std::uint16_t port(std::size_t i) const;
   const std::string& name(std::size_t i) const;
-  /// Serves until stop is set (looked at every few milliseconds).
-  void serve(const std::atomic<bool>& stop);
+  /// Serves until stop is set (looked at every few milliseconds), calling
+  /// report every report_every_s when both are given.
+  void serve(const std::atomic<bool>& stop, double report_every_s = 0.0, const std::function<void()>& report = {});
 
   /// What a robot is doing now; safe to call while serve() runs.
   struct Snapshot {
@@ -170,6 +176,7 @@ class Emulator {
     x80::WheelSpeeds wheels;
     X80Board::Stats board;
     x80::StreamDecoder::Stats link;
+    std::uint64_t foreign = 0;  ///< datagrams from others than the host it answers, dropped
   };
   Snapshot snapshot(std::size_t i) const;
 

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <span>
+#include <string>
 
 #include "formation/geometry/pose2.hpp"
 #include "formation/robot/kinematics.hpp"
@@ -25,8 +26,12 @@ class Plant {
   /// and writes the poses then reached. Throws when it cannot (a lost link),
   /// after stopping every robot.
   virtual void act(std::span<const robot::Twist> commands, double dt, std::span<geometry::Pose2> poses) = 0;
-  /// Stops every robot at once. Never throws.
+  /// Stops every robot at once, and (real robots) waits a bounded time
+  /// for each to report standing still. Never throws.
   virtual void stop() noexcept = 0;
+  /// After stop(): the robots that did not report standing still, and
+  /// what was seen; empty when every one did.
+  virtual std::string unconfirmed_stop() const { return {}; }
 };
 
 }  // namespace formation::sim

@@ -101,6 +101,8 @@ class Simulation {
   /// Ends the run now, stopping real robots: stop reason "interrupted" (by
   /// the user), or "link_lost" (a robot fell silent).
   void interrupt(bool link_lost = false);
+  /// The real robots' plant; null when the robots are simulated.
+  const Plant* plant() const { return plant_.get(); }
   /// True once the stop condition holds or max_time is reached.
   bool done() const { return stop_reason_.has_value(); }
   /// Why the run ended (nullopt while it runs): "all_arrived", ..., "max_time", "interrupted", "link_lost".
