@@ -87,6 +87,13 @@ std::vector<hardware::PlantRobot> mapped_robots(const scenario::Scenario& scn, c
     std::string why;
     const auto address = hardware::parse_link_address(m.substr(eq + 1), &why);
     if (!address) throw UsageError{fmt::format("--robot {}: {}", m, why)};
+    // One robot a link: a second host on one X80 would fight the first
+    // for it (and the emulator answers only one).
+    for (std::size_t j = 0; j < robots.size(); ++j) {
+      if (mapped[j] && hardware::to_string(robots[j].address) == hardware::to_string(*address))
+        throw UsageError{fmt::format("--robot {}: robot '{}' is already at {}", m, robots[j].name,
+                                     hardware::to_string(*address))};
+    }
     it->address = *address;
     mapped[i] = true;
   }

@@ -12,9 +12,11 @@ namespace {
 enum Stream : std::size_t { motor_stream = 0, sensor_stream = 1, custom_stream = 2 };
 constexpr const char* kStreamNames[3] = {"motor (odometry)", "sensor (sonars)", "custom (infrared)"};
 
-// Packets may arrive bunched after a hold-up on the link: an encoder may
-// have moved this much longer than the gap between two arrivals [s].
-constexpr double kBunchingS = 0.25;
+// Packets may arrive bunched after a hold-up on the link: then each still
+// covers one feedback period of the board's time (50 ms at 20 Hz), though
+// they arrive together. An encoder may so have moved for this much longer
+// than the gap between two arrivals [s]: two periods.
+constexpr double kBunchingS = 0.1;
 
 std::array<x80::LowPass, x80::kSonars + x80::kInfrareds> make_filters(const X80RobotOptions& o) {
   std::array<x80::LowPass, x80::kSonars + x80::kInfrareds> f;

@@ -192,7 +192,7 @@ class BackendTest(unittest.TestCase):
     def test_a_replaying_link_is_caught_and_every_robot_stopped(self):
         scn = scenario("x80-goal.yaml")
         emu = Emulator(scn, report_every=0.1)
-        proxy = UdpProxy(emu.port("solo"), "replay", after=2.0)
+        proxy = UdpProxy(emu.port("solo"), "replay", after=3.0)  # the robot well on its way
         out = os.path.join(self.tmp.name, "replayed")
         try:
             # A replay is never silent: only the feedback's checks can end it,
@@ -292,8 +292,10 @@ class BackendTest(unittest.TestCase):
             (["--backend", "x80", "--robot", "nobody=127.0.0.1:9"], 2, "no robot 'nobody'"),
             (["--robot", "leader=127.0.0.1:9"], 2, "needs --backend x80"),
             (["--backend", "x80", "--robot", "leader=127.0.0.1:0"], 2, "bad port"),
+            (["--backend", "x80", "--robot", "leader=127.0.0.1:9", "--robot", "follower1=127.0.0.1:9"], 2,
+             "robot 'leader' is already at 127.0.0.1:9"),
             (["--backend", "x80", "--robot", "leader=no-such-host.invalid:10001", "--robot",
-              "follower1=127.0.0.1:9", "--robot", "follower2=127.0.0.1:9"], 2, "cannot resolve 'no-such-host.invalid'"),
+              "follower1=127.0.0.1:10", "--robot", "follower2=127.0.0.1:11"], 2, "cannot resolve 'no-such-host.invalid'"),
         ]
         for args, want, text in cases:
             r = subprocess.run([BINARY, "run", scn, *args, "--out", self.tmp.name, "--quiet"], capture_output=True,

@@ -60,12 +60,12 @@ x80::MotorFeedback motor(std::uint16_t left, std::uint16_t right, std::uint16_t 
 
 // A robot on a scripted link, made ready by one packet of each stream.
 struct Scripted {
-  explicit Scripted(X80RobotOptions options = {}) {
+  explicit Scripted(X80RobotOptions options = {}, std::uint16_t count = 1000) {
     auto owned = std::make_unique<ScriptedLink>();
     link = owned.get();
     robot = std::make_unique<X80Robot>(std::move(owned), Pose2{{0.0, 0.0}, 0.0}, options);
     robot->start();
-    feed(motor(1000, 1000));
+    feed(motor(count, count));
     feed(x80::SensorFeedback{});
     feed(x80::CustomFeedback{});
   }
@@ -90,12 +90,13 @@ TEST(FeedbackChecks, AnEncoderStepNoWheelCouldMakeIsAFaultAndIsNotTaken) {
 }
 
 TEST(FeedbackChecks, StepsAWheelCanMakeAreTakenAcrossTheWrap) {
-  Scripted s;
+  Scripted s({}, 32716);
   std::this_thread::sleep_for(100ms);
-  // 100 ticks in 0.1 s is 0.67 m/s, within the X80's 1 m/s.
-  s.feed(motor(1100, 900, 1000));
-  EXPECT_FALSE(s.robot->fault());
-  EXPECT_GT(s.robot->pose().position.x, 0.0);
+  // 100 ticks in 0.1 s is 0.67 m/s, within the X80's 1 m/s; the left
+  // counter wraps past 32766 to 49, the right one counts down.
+  s.feed(motor(49, 32616, 1000));
+  EXPECT_FALSE(s.robot->fault()) << *s.robot->fault();
+  EXPECT_NEAR(s.robot->pose().position.x, 100 * x80::kMetresPerTick, 1e-9);
 }
 
 TEST(FeedbackChecks, TheSamePacketAgainAndAgainWhileTheWheelsTurnIsAReplay) {
