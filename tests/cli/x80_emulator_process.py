@@ -22,7 +22,7 @@ def parse_stats(lines):
             "watchdog": int(at("stops")),
             "dropped": int(at("bytes")),
             "bad_crc": int(at("crc")),
-            "foreign": int(at("foreign")),
+            "foreign": int(at("foreign")) if "foreign" in words else None,
             "wheels": (float(at("wheels")), float(at("wheels", 2))),
             "x": float(at("pose")),
             "y": float(at("pose", 2)),
