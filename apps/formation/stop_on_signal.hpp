@@ -70,9 +70,11 @@ class StopOnSignal {
       ++signals;
       stop_ = true;
     }
-    {
+    try {
       const std::lock_guard lock(mutex_);
       if (force_) force_();
+    } catch (...) {
+      // Exiting matters more than the action: the robots' watchdogs remain.
     }
     std::_Exit(130);
   }
