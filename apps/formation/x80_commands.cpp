@@ -366,8 +366,9 @@ int emulator_command(const EmulatorOptions& o) {
           "x80-emulator: {} frames {} ignored {} watchdog stops {} dropped bytes {} bad crc {} foreign {} wheels "
           "{:.3f} {:.3f} pose {:.3f} {:.3f} {:.3f}\n",
           emulator.name(i), s.board.frames, s.board.ignored, s.board.watchdog_trips, s.link.dropped_bytes,
-          s.link.bad_crc, s.foreign, s.wheels.left_mps, s.wheels.right_mps, s.pose.position.x, s.pose.position.y,
-          s.pose.theta);
+          // + 0.0: a wheel stopped from reverse reads 0.000, not -0.000.
+          s.link.bad_crc, s.foreign, s.wheels.left_mps + 0.0, s.wheels.right_mps + 0.0, s.pose.position.x,
+          s.pose.position.y, s.pose.theta);
     }
     std::fflush(stdout);
   };

@@ -63,8 +63,10 @@ void X80Plant::check_links() {
     const std::string what = r.fault() ? "implausible feedback: " + *r.fault()
                                        : fmt::format("no feedback for {:.2f} s on the {} stream", r.silence_s(), r.stalest_stream());
     stop();
-    throw LinkError(fmt::format("robot {} ({}): {}; every robot stopped{}", names_[i], r.describe(), what,
-                                unconfirmed_.empty() ? "" : " (" + unconfirmed_ + ")"));
+    // With the feedback not to be believed, a stop may be sent but not seen.
+    throw LinkError(fmt::format("robot {} ({}): {}; {}", names_[i], r.describe(), what,
+                                unconfirmed_.empty() ? "every robot stopped"
+                                                     : "a stop sent to every robot, but " + unconfirmed_));
   }
 }
 

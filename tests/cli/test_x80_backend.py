@@ -17,6 +17,7 @@ import signal
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 import unittest
 
@@ -262,6 +263,34 @@ class BackendTest(unittest.TestCase):
         _, err = run.communicate(timeout=20)
         self.assertEqual(run.returncode, 130, err)
         self.assertIn("interrupted while waiting for the robots", err)
+
+    def test_a_serial_line_that_never_runs_dry_does_not_hold_the_host(self):
+        master, slave = os.openpty()
+        flooding = threading.Event()
+        flooding.set()
+
+        def flood():
+            junk = bytes([0x5E, 0x02]) * 2048  # frame starts, never a frame
+            while flooding.is_set():
+                try:
+                    os.write(master, junk)
+                except (BlockingIOError, OSError):
+                    time.sleep(0.001)
+
+        os.set_blocking(master, False)
+        writer = threading.Thread(target=flood, daemon=True)
+        writer.start()
+        try:
+            r = subprocess.run([BINARY, "run", scenario("x80-goal.yaml"), "--backend", "x80", "--robot",
+                                "solo=" + os.ttyname(slave), "--ready-timeout", "1", "--out", self.tmp.name, "--quiet"],
+                               capture_output=True, text=True, timeout=60)
+        finally:
+            flooding.clear()
+            writer.join(timeout=5)
+            os.close(master)
+            os.close(slave)
+        self.assertEqual(r.returncode, 3, r.stderr)
+        self.assertIn("no feedback within 1.0 s", r.stderr)
 
     def test_a_path_that_is_not_a_serial_device_is_never_written(self):
         scn = scenario("x80-goal.yaml")
