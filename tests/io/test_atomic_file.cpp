@@ -1,0 +1,111 @@
+#include "formation/io/atomic_file.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace formation::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A fresh, empty directory for one test.
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("formation_atomic_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string contents(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::size_t entries(const fs::path& dir) {
+  return static_cast<std::size_t>(std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
+}
+
+TEST(AtomicFile, CommitPutsTheWholeFileInPlaceAndLeavesNoTemporary) {
+  const fs::path dir = fresh_dir("commit");
+  const fs::path path = dir / "final.png";
+  {
+    std::ofstream(path) << "the earlier run's";
+    AtomicFile file(path);
+    ASSERT_TRUE(file.ok()) << file.error();
+    EXPECT_EQ(file.temp_path().parent_path(), dir);
+    EXPECT_TRUE(file.temp_path().filename().string().starts_with(".tmp-"));
+    EXPECT_TRUE(file.temp_path().filename().string().ends_with("-final.png")) << "keeps the extension";
+    EXPECT_TRUE(file.write("new "));
+    EXPECT_TRUE(file.write("bytes"));
+    // Until commit the earlier file is untouched.
+    EXPECT_EQ(contents(path), "the earlier run's");
+    EXPECT_EQ(file.commit(), "");
+  }
+  EXPECT_EQ(contents(path), "new bytes");
+  EXPECT_EQ(entries(dir), 1u);
+}
+
+TEST(AtomicFile, DroppedUncommittedItLeavesNothing) {
+  const fs::path dir = fresh_dir("dropped");
+  {
+    AtomicFile file(dir / "metrics.json");
+    ASSERT_TRUE(file.ok());
+    file.write("{\"half\":");
+    EXPECT_TRUE(fs::exists(file.temp_path()));
+  }
+  EXPECT_EQ(entries(dir), 0u);
+  {
+    AtomicFile file(dir / "trajectory.csv", dir / "trajectory.csv.partial");
+    file.write("t,robot,x,y,theta,v,omega\n");
+    EXPECT_EQ(contents(dir / "trajectory.csv.partial"), "t,robot,x,y,theta,v,omega\n");
+  }
+  EXPECT_EQ(entries(dir), 0u);
+}
+
+// /dev/full takes no byte: every write fails with ENOSPC, as on a full disk.
+// The temporary is a symbolic link to it; dropping the file removes the
+// link, never /dev/full.
+TEST(AtomicFile, AFullDiskIsAnErrorNamingThePathAndNothingIsPutInPlace) {
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full on this system";
+  const fs::path dir = fresh_dir("full");
+  const fs::path path = dir / "metrics.json";
+  const fs::path temp = dir / "metrics.json.partial";
+  fs::create_symlink("/dev/full", temp);
+  {
+    AtomicFile file(path, temp);
+    ASSERT_TRUE(file.ok()) << file.error();
+    EXPECT_FALSE(file.write(std::string(100000, 'x')));
+    EXPECT_NE(file.error().find("No space left on device"), std::string::npos) << file.error();
+    EXPECT_NE(file.error().find(path.string()), std::string::npos) << file.error();
+    EXPECT_FALSE(file.write("more"));
+    EXPECT_NE(file.commit(), "");
+  }
+  EXPECT_FALSE(fs::exists(path));
+  EXPECT_FALSE(fs::exists(fs::symlink_status(temp)));
+  EXPECT_TRUE(fs::exists("/dev/full"));
+}
+
+TEST(AtomicFile, AMissingDirectoryIsAnErrorNamingThePath) {
+  const fs::path path = fs::path(::testing::TempDir()) / "formation_no_such_dir" / "final.svg";
+  const std::string err = write_file_atomically(path, "<svg/>");
+  EXPECT_NE(err.find(path.string()), std::string::npos) << err;
+  EXPECT_NE(err.find("No such file or directory"), std::string::npos) << err;
+}
+
+TEST(AtomicFile, WriteFileAtomicallyReplacesAFileAndNotASymlinksTarget) {
+  const fs::path dir = fresh_dir("replace");
+  std::ofstream(dir / "target") << "kept";
+  fs::create_symlink(dir / "target", dir / "scenario.yaml");
+  EXPECT_EQ(write_file_atomically(dir / "scenario.yaml", "name: x\n"), "");
+  EXPECT_EQ(contents(dir / "scenario.yaml"), "name: x\n");
+  EXPECT_FALSE(fs::is_symlink(dir / "scenario.yaml"));
+  EXPECT_EQ(contents(dir / "target"), "kept");
+}
+
+}  // namespace
+}  // namespace formation::io
