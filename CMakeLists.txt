@@ -56,7 +56,7 @@ formation_layer(sim DEPS formation::sensing formation::control formation::format
 target_link_libraries(formation_sim PRIVATE TBB::tbb)
 formation_layer(scenario DEPS formation::sim yaml-cpp fmt::fmt)
 formation_layer(io DEPS formation::sim nlohmann_json::nlohmann_json fmt::fmt)
-formation_layer(render DEPS formation::sim PkgConfig::CAIRO GIF::GIF)
+formation_layer(render DEPS formation::sim formation::io PkgConfig::CAIRO GIF::GIF)
 formation_layer(hardware DEPS formation::sim fmt::fmt)
 # The replay player (src/render/replay/) embedded in the render library as
 # string literals, regenerated whenever one of its files changes.

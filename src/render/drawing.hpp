@@ -1,13 +1,16 @@
 #pragma once
 
 // What the render layer's drawing code shares: cairo handles as RAII
-// types, a colour, and escaping text for XML and HTML.
+// types, cairo's output into an atomic file, a colour, and escaping text
+// for XML and HTML.
 
 #include <cairo.h>
 
 #include <memory>
 #include <string>
 #include <string_view>
+
+#include "formation/io/atomic_file.hpp"
 
 namespace formation::render::detail {
 
@@ -19,6 +22,14 @@ struct ContextDeleter {
 };
 using SurfacePtr = std::unique_ptr<cairo_surface_t, SurfaceDeleter>;
 using ContextPtr = std::unique_ptr<cairo_t, ContextDeleter>;
+
+/// A cairo_write_func_t into the io::AtomicFile given as closure: cairo's
+/// *_for_stream surfaces and PNG writer then write where every output goes,
+/// and the file's error says why a write failed (a full disk, say).
+inline cairo_status_t write_to_atomic_file(void* closure, const unsigned char* data, unsigned int length) {
+  auto* file = static_cast<io::AtomicFile*>(closure);
+  return file->write({reinterpret_cast<const char*>(data), length}) ? CAIRO_STATUS_SUCCESS : CAIRO_STATUS_WRITE_ERROR;
+}
 
 /// A colour, components in [0, 1].
 struct Rgb {

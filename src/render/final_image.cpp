@@ -13,6 +13,7 @@
 #include <limits>
 #include <memory>
 
+#include "formation/io/atomic_file.hpp"
 #include "render/drawing.hpp"
 
 namespace formation::render {
@@ -546,25 +547,29 @@ std::string write_image(const Scene& scene, const std::string& path, ImageFormat
   const std::string what = std::string("cannot write ") + kind + " image '" + path + "': ";
   if (std::string bad = check_options(scene, opt); !bad.empty()) return what + bad;
   const View v = make_view(scene, opt);
+  io::AtomicFile file(path);
+  if (!file.ok()) return file.error();
+  // A failed write shows as cairo's WRITE_ERROR; the file says why.
+  const auto failed = [&](cairo_status_t st) { return file.ok() ? what + cairo_status_to_string(st) : file.error(); };
   if (format == ImageFormat::png) {
     const SurfacePtr surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, v.width_px, v.height_px));
     if (std::string err = draw_on(surface.get(), scene, v, opt.layers); !err.empty()) return what + err;
     cairo_surface_flush(surface.get());
-    if (const cairo_status_t st = cairo_surface_write_to_png(surface.get(), path.c_str()); st != CAIRO_STATUS_SUCCESS) {
-      return what + cairo_status_to_string(st);
+    if (const cairo_status_t st = cairo_surface_write_to_png_stream(surface.get(), detail::write_to_atomic_file, &file);
+        st != CAIRO_STATUS_SUCCESS) {
+      return failed(st);
     }
-    return {};
+  } else {
+    // Vector surfaces: one point per pixel of the PNG, written when finished.
+    const SurfacePtr surface(
+        format == ImageFormat::svg
+            ? cairo_svg_surface_create_for_stream(detail::write_to_atomic_file, &file, v.width_px, v.height_px)
+            : cairo_pdf_surface_create_for_stream(detail::write_to_atomic_file, &file, v.width_px, v.height_px));
+    if (std::string err = draw_on(surface.get(), scene, v, opt.layers); !err.empty()) return what + err;
+    cairo_surface_finish(surface.get());
+    if (const cairo_status_t st = cairo_surface_status(surface.get()); st != CAIRO_STATUS_SUCCESS) return failed(st);
   }
-  // Vector surfaces: one point per pixel of the PNG, written when finished.
-  const SurfacePtr surface(format == ImageFormat::svg
-                               ? cairo_svg_surface_create(path.c_str(), v.width_px, v.height_px)
-                               : cairo_pdf_surface_create(path.c_str(), v.width_px, v.height_px));
-  if (std::string err = draw_on(surface.get(), scene, v, opt.layers); !err.empty()) return what + err;
-  cairo_surface_finish(surface.get());
-  if (const cairo_status_t st = cairo_surface_status(surface.get()); st != CAIRO_STATUS_SUCCESS) {
-    return what + cairo_status_to_string(st);
-  }
-  return {};
+  return file.commit();
 }
 
 std::string draw_pixels(const Scene& scene, const ImageOptions& opt, PixelBuffer& out) {

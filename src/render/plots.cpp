@@ -5,18 +5,17 @@
 
 #include <algorithm>
 #include <array>
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <memory>
 #include <new>
 #include <span>
 
 #include "formation/geometry/angle.hpp"
+#include "formation/io/atomic_file.hpp"
 #include "render/drawing.hpp"
 
 namespace formation::render {
@@ -45,6 +44,7 @@ using detail::kWhite;
 using detail::Rgb;
 using detail::set_colour;
 using detail::SurfacePtr;
+using detail::write_to_atomic_file;
 using detail::xml_escaped;
 constexpr Rgb kMutedText{0.4, 0.4, 0.4};
 constexpr Rgb kGrid{0.88, 0.88, 0.88};
@@ -759,11 +759,13 @@ std::string write_png_plot(const Layout& lay, const Plot& plot, const std::strin
     }
   }
   cairo_surface_flush(surface.get());
-  errno = 0;
-  if (const cairo_status_t st = cairo_surface_write_to_png(surface.get(), path.c_str()); st != CAIRO_STATUS_SUCCESS) {
-    return what + cairo_status_to_string(st) + (errno != 0 ? std::string(" (") + std::strerror(errno) + ")" : "");
+  io::AtomicFile file(path);
+  if (!file.ok()) return file.error();
+  if (const cairo_status_t st = cairo_surface_write_to_png_stream(surface.get(), write_to_atomic_file, &file);
+      st != CAIRO_STATUS_SUCCESS) {
+    return file.ok() ? what + cairo_status_to_string(st) : file.error();
   }
-  return {};
+  return file.commit();
 }
 
 std::string write_svg_plot(const Layout& lay, const Plot& plot, const std::string& path, const std::string& what) {
@@ -796,12 +798,7 @@ std::string write_svg_plot(const Layout& lay, const Plot& plot, const std::strin
     if (root_end == std::string::npos) return what + "cairo wrote no <svg> element";
     doc.insert(root_end + 1, "\n<title>" + xml_escaped(title) + "</title>");
   }
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) return what + std::strerror(errno);
-  out.write(doc.data(), static_cast<std::streamsize>(doc.size()));
-  out.close();
-  if (!out) return what + "write failed";
-  return {};
+  return io::write_file_atomically(path, doc);
 }
 
 PlotOptions clamped(const PlotOptions& opt) {

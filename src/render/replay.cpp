@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <optional>
@@ -14,6 +13,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "formation/io/atomic_file.hpp"
 #include "formation/sensing/noise.hpp"
 #include "formation/sensing/range_sensing.hpp"
 #include "render/drawing.hpp"
@@ -733,12 +733,7 @@ std::string write_replay(const world::World& world, const sim::Recording& rec, c
            std::to_string(opt.max_bytes);
   }
 
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) return path + ": cannot open for writing";
-  out.write(page.data(), static_cast<std::streamsize>(page.size()));
-  out.close();
-  if (!out) return path + ": write failed";
-  return {};
+  return io::write_file_atomically(path, page);
 }
 
 }  // namespace formation::render

@@ -48,11 +48,14 @@ bool write_all(int fd, const unsigned char* data, std::size_t n) {
 }  // namespace
 
 VideoEncoder::VideoEncoder(const std::string& ffmpeg, const std::string& path, double fps)
-    : ffmpeg_(ffmpeg), path_(path), fps_(fps) {
+    : ffmpeg_(ffmpeg), path_(path), file_(std::make_unique<io::AtomicFile>(path)), fps_(fps) {
   if (!(fps_ > 0.0)) error_ = "cannot write video '" + path + "': frames per second must be > 0";
+  if (!file_->ok()) error_ = file_->error();
 }
 
-VideoEncoder::~VideoEncoder() { finish(); }
+// Not finished (an error elsewhere, an exception): ffmpeg is waited for and
+// what it wrote is dropped with file_, never put in place.
+VideoEncoder::~VideoEncoder() { stop_ffmpeg(); }
 
 bool VideoEncoder::start(int width, int height) {
   width_ = width;
@@ -91,7 +94,7 @@ bool VideoEncoder::start(int width, int height) {
                                    "yuv420p",
                                    "-movflags",
                                    "+faststart",
-                                   path_};
+                                   file_->temp_path().string()};
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -133,7 +136,7 @@ void VideoEncoder::add_frame(const PixelBuffer& frame) {
   }
 }
 
-const std::string& VideoEncoder::finish() {
+void VideoEncoder::stop_ffmpeg() {
   if (fd_ >= 0) {
     close(fd_);
     fd_ = -1;
@@ -149,6 +152,16 @@ const std::string& VideoEncoder::finish() {
     }
   } else if (error_.empty() && width_ == 0) {
     error_ = "cannot write video '" + path_ + "': no frames";
+  }
+}
+
+const std::string& VideoEncoder::finish() {
+  stop_ffmpeg();
+  // ffmpeg wrote the temporary by name; ours is the same file, flushed and
+  // renamed here. Dropped on an error, it is removed.
+  if (file_) {
+    if (error_.empty()) error_ = file_->commit();
+    file_.reset();
   }
   return error_;
 }
@@ -172,20 +185,25 @@ GifPixelType palette_index(int r, int g, int b) {
                                    quantize(b, kLevels));
 }
 
+// giflib's OutputFunc: the encoder's bytes into its AtomicFile (UserData).
+int gif_output(GifFileType* gif, const GifByteType* data, int length) {
+  auto* file = static_cast<io::AtomicFile*>(gif->UserData);
+  return file->write({reinterpret_cast<const char*>(data), static_cast<std::size_t>(length)}) ? length : 0;
+}
+
 }  // namespace
 
 GifEncoder::GifEncoder(const std::string& path, double delay_s)
     : path_(path), delay_cs_(std::clamp(static_cast<int>(std::lround(delay_s * 100.0)), 2, 65535)) {
-  // Opened here rather than by giflib, which would make the file private (0600).
-  const int fd = open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) {
-    error_ = "cannot write GIF '" + path + "': " + std::strerror(errno);
+  file_ = std::make_unique<io::AtomicFile>(path);
+  if (!file_->ok()) {
+    error_ = file_->error();
     return;
   }
+  // giflib hands its bytes to gif_output, which writes them to file_.
   int err = 0;
-  GifFileType* gif = EGifOpenFileHandle(fd, &err);
+  GifFileType* gif = EGifOpen(file_.get(), gif_output, &err);
   if (gif == nullptr) {
-    close(fd);
     error_ = "cannot write GIF '" + path + "': " + GifErrorString(err);
     return;
   }
@@ -193,7 +211,8 @@ GifEncoder::GifEncoder(const std::string& path, double delay_s)
   gif_ = gif;
 }
 
-GifEncoder::~GifEncoder() { finish(); }
+// Not finished: giflib's state is freed and the file dropped with file_.
+GifEncoder::~GifEncoder() { close_gif(); }
 
 void GifEncoder::add_frame(const PixelBuffer& frame) {
   if (!error_.empty() || gif_ == nullptr) return;
@@ -254,7 +273,7 @@ void GifEncoder::add_frame(const PixelBuffer& frame) {
   }
 }
 
-const std::string& GifEncoder::finish() {
+void GifEncoder::close_gif() {
   if (gif_ != nullptr) {
     int err = 0;
     if (EGifCloseFile(static_cast<GifFileType*>(gif_), &err) != GIF_OK && error_.empty()) {
@@ -262,6 +281,19 @@ const std::string& GifEncoder::finish() {
     }
     gif_ = nullptr;
     if (error_.empty() && width_ == 0) error_ = "cannot write GIF '" + path_ + "': no frames";
+  }
+}
+
+const std::string& GifEncoder::finish() {
+  close_gif();
+  if (file_) {
+    // A failed write shows in giflib as E_GIF_ERR_WRITE_FAILED; the file says why.
+    if (!file_->ok()) {
+      error_ = file_->error();
+    } else if (error_.empty()) {
+      error_ = file_->commit();
+    }
+    file_.reset();
   }
   return error_;
 }

@@ -23,7 +23,7 @@ USES = {
     "sim": ["sensing", "control", "formation"],
     "scenario": ["sim"],
     "io": ["sim"],
-    "render": ["sim"],
+    "render": ["sim", "io"],
     "hardware": ["robot", "control", "sim"],
 }
 INCLUDE = re.compile(r'^\s*#\s*include\s+"(?:formation/)?([a-z_]+)/')

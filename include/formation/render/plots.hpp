@@ -1,7 +1,9 @@
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -95,6 +97,11 @@ inline constexpr double kClearanceCapM = 3.0;
 /// the world has any geometry; "min_separation" (centre distance minus
 /// both radii, the minimum over all pairs [m]) for two or more robots.
 std::vector<std::pair<std::string, Plot>> standard_plots(const world::World& world, const sim::Recording& rec);
+
+/// Every key standard_plots() may give: what a run into a used directory
+/// removes from its plots/ (a run with fewer robots writes fewer).
+inline constexpr std::array<std::string_view, 5> kStandardPlotKeys = {"speed", "turn_rate", "distance_to_goal",
+                                                                     "clearance", "min_separation"};
 
 /// Writes every standard plot as DIR/<key>.png and DIR/<key>.svg, creating
 /// DIR and its parents; returns an error message naming the path that

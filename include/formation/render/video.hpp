@@ -3,9 +3,11 @@
 #include <sys/types.h>
 
 #include <cstdio>
+#include <memory>
 #include <optional>
 #include <string>
 
+#include "formation/io/atomic_file.hpp"
 #include "formation/render/final_image.hpp"
 
 namespace formation::render {
@@ -16,7 +18,9 @@ std::optional<std::string> find_ffmpeg();
 /// Streams frames into an H.264 MP4 through an ffmpeg child process (no
 /// shell: the path reaches ffmpeg as one argument). Every frame must have
 /// the first frame's size. The caller should ignore SIGPIPE, so a failing
-/// ffmpeg shows as an error here rather than ending the program.
+/// ffmpeg shows as an error here rather than ending the program. ffmpeg
+/// writes a temporary beside path (an io::AtomicFile's), renamed onto path
+/// by finish() once ffmpeg has succeeded.
 class VideoEncoder {
  public:
   /// Starts ffmpeg writing path at fps frames per second; check error().
@@ -28,14 +32,18 @@ class VideoEncoder {
   /// Empty while all is well.
   const std::string& error() const { return error_; }
   void add_frame(const PixelBuffer& frame);
-  /// Closes the stream and waits for ffmpeg; returns error().
+  /// Closes the stream, waits for ffmpeg and puts the file in place;
+  /// returns error().
   const std::string& finish();
 
  private:
   bool start(int width, int height);
+  /// Closes ffmpeg's input and waits for it to end.
+  void stop_ffmpeg();
 
   std::string ffmpeg_;
   std::string path_;
+  std::unique_ptr<io::AtomicFile> file_;
   double fps_;
   int width_ = 0;
   int height_ = 0;
@@ -45,7 +53,8 @@ class VideoEncoder {
 };
 
 /// Writes an animated GIF (looping) with a fixed palette: a 6x6x6 colour
-/// cube and a ramp of 40 greys.
+/// cube and a ramp of 40 greys, through an io::AtomicFile: the file is at
+/// path only once finish() has written it whole.
 class GifEncoder {
  public:
   /// Opens path; frames are shown for delay_s each. Check error().
@@ -56,12 +65,16 @@ class GifEncoder {
 
   const std::string& error() const { return error_; }
   void add_frame(const PixelBuffer& frame);
-  /// Writes the trailer and closes the file; returns error().
+  /// Writes the trailer, closes the file and puts it in place; returns error().
   const std::string& finish();
 
  private:
+  /// Writes the trailer (when frames came) and frees giflib's state.
+  void close_gif();
+
   void* gif_ = nullptr;  // GifFileType*, kept out of this header
   std::string path_;
+  std::unique_ptr<io::AtomicFile> file_;
   int delay_cs_;
   int width_ = 0;
   int height_ = 0;
