@@ -60,11 +60,14 @@ add_test(NAME cli.install
 set_tests_properties(cli.install PROPERTIES ENVIRONMENT "${lsan_env}" TIMEOUT 600)
 add_test(NAME cli.x80_teleop
   COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_x80_teleop.py $<TARGET_FILE:formation> ${CMAKE_SOURCE_DIR})
+# Outputs never lost or mixed: a full disk, signals, kill -9, used directories, render's refusals.
+add_test(NAME cli.outputs_safety
+  COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_outputs_safety.py $<TARGET_FILE:formation> ${CMAKE_SOURCE_DIR})
 # tools/check_run.py catches faults planted into copies of real runs.
 add_test(NAME checker.planted_faults
   COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/checker/test_check_run.py $<TARGET_FILE:formation> ${CMAKE_SOURCE_DIR})
 set_tests_properties(golden.bundled_scenarios cli.commands cli.pictures cli.x80_emulator cli.x80_backend cli.x80_teleop
-  checker.planted_faults PROPERTIES ENVIRONMENT "${lsan_env}" TIMEOUT 1200)
+  cli.outputs_safety checker.planted_faults PROPERTIES ENVIRONMENT "${lsan_env}" TIMEOUT 1200)
 add_test(NAME layers.includes COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py ${CMAKE_SOURCE_DIR})
 
 # The replay player in headless Chromium (Debian's /usr/bin/chromium through

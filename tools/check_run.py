@@ -24,7 +24,11 @@ bitmap map), RUN_DIR/metrics.json and RUN_DIR/trajectory.csv, and checks:
     number of robots, steps and sim_time, and the stop_reason;
   - the trajectory is whole: a row per robot at t = 0 and at every recorded
     step, sorted by t then robot, finite numbers, starting at the scenario's
-    poses.
+    poses;
+  - the files are of one run, finished: metrics.json's run_id is the one in
+    the first line of trajectory.csv ("# run_id: ...") and of the scenario
+    (when it carries one), and its "complete" is true (runs written before
+    these fields existed have neither, and are checked without).
 
 A trajectory written with --record-every K > 1 is checked as far as the
 rows allow: speeds and turns against the limits over each gap, footprints
@@ -96,6 +100,8 @@ LATERAL_ABS = 2e-3
 LATERAL_REL = 0.01
 LATERAL_ABS_SIM = 1e-6
 LATERAL_REL_SIM = 1e-6
+# The comment line that carries a run's id in trajectory.csv and scenario.yaml.
+RUN_ID_PREFIX = "# run_id: "
 # Times in trajectory.csv are printed with 10 significant digits.
 EPS_TIME_REL = 1e-9
 
@@ -937,7 +943,10 @@ def load_metrics(path):
         "min_obstacle_clearance": num(m, "min_obstacle_clearance", nullable=True),
         "min_robot_separation": num(m, "min_robot_separation", nullable=True),
         "backend": m.get("backend"), "formation": m.get("formation"),
+        "run_id": m.get("run_id"),
     }
+    if "complete" in m and m["complete"] is not True:
+        raise InputError(f"metrics.json: complete is {m['complete']!r}, not true: the run did not finish")
     if out["dt"] <= 0:
         raise InputError(f"metrics.json: dt is {out['dt']}")
     robots = need(m, "robots", "")
@@ -990,9 +999,21 @@ class Trajectory:
         if lines[-1] != "":
             raise InputError(f"trajectory.csv:{len(lines)}: the last line is cut short (no newline at the end)")
         lines.pop()
+        # Comment lines before the header: the run id, "# run_id: ID".
+        self.comments = 0
+        self.run_id = None
+        while self.comments < len(lines) and lines[self.comments].startswith("#"):
+            line = lines[self.comments].rstrip("\r")
+            if line.startswith(RUN_ID_PREFIX):
+                self.run_id = line[len(RUN_ID_PREFIX):]
+            self.comments += 1
+        lines = lines[self.comments:]
+        if not lines:
+            raise InputError("trajectory.csv has no header")
         head = lines[0].rstrip("\r").split(",")
         if head[:7] != HEADER:
-            raise InputError(f"trajectory.csv:1: the header is {','.join(head)!r}, not {','.join(HEADER)!r}")
+            raise InputError(f"trajectory.csv:{1 + self.comments}: the header is {','.join(head)!r}, "
+                             f"not {','.join(HEADER)!r}")
         width = len(head)
         rows = len(lines) - 1
         if rows == 0:
@@ -1037,7 +1058,7 @@ class Trajectory:
         names = HEADER[2:]
         t_now = None
         for j in range(rows):
-            lineno = j + 2
+            lineno = j + 2 + self.comments
             parts = lines[j + 1].rstrip("\r").split(",")
             if len(parts) != width:
                 raise InputError(f"trajectory.csv:{lineno}: {len(parts)} fields, not {width}")
@@ -1075,6 +1096,28 @@ class Trajectory:
             raise InputError(f"trajectory.csv ends after {rows % n} of {n} robots' rows at t={t_now:g} "
                              f"(cut short?)")
         self.X, self.Y, self.TH, self.V, self.W = X, Y, TH, V, W
+
+
+def scenario_run_id(path):
+    """The run id in the scenario's first line ("# run_id: ID"), or None."""
+    try:
+        with open(path, "rb") as f:
+            first = f.readline().decode("utf-8", "replace").rstrip("\r\n")
+    except OSError:
+        return None
+    return first[len(RUN_ID_PREFIX):] if first.startswith(RUN_ID_PREFIX) else None
+
+
+def check_one_run(metrics_id, trajectory_id, scenario_id, scn_path):
+    """Files of two runs in one directory cannot be checked against each other."""
+    if metrics_id is None:
+        return  # written before runs had ids
+    if trajectory_id != metrics_id:
+        other = f"of run {trajectory_id}" if trajectory_id is not None else "carries no run id"
+        raise InputError(f"metrics.json is of run {metrics_id} but trajectory.csv {other}: files of different runs")
+    if scenario_id is not None and scenario_id != metrics_id:
+        raise InputError(f"metrics.json is of run {metrics_id} but {os.path.basename(scn_path)} of run "
+                         f"{scenario_id}: files of different runs")
 
 
 def _parses(s, kind):
@@ -1120,6 +1163,7 @@ def check(scn_path, run_dir):
     if abs(dt - scn.dt) > 1e-12 * max(1.0, scn.dt):
         fails.add(RECORD, None, f"metrics.json dt {dt} but the scenario's sim.dt is {scn.dt}")
     traj = Trajectory(os.path.join(run_dir, "trajectory.csv"), n, dt)
+    check_one_run(met["run_id"], traj.run_id, scenario_run_id(scn_path), scn_path)
     robots = met["robots"]
     times, ticks = traj.times, traj.ticks
     K = len(times)

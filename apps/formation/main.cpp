@@ -22,7 +22,9 @@
 #include "formation/build_info.hpp"
 #include "formation/control/param_table.hpp"
 #include "formation/formation/param_table.hpp"
+#include "formation/io/atomic_file.hpp"
 #include "formation/io/metrics_json.hpp"
+#include "formation/io/run_id.hpp"
 #include "formation/io/trajectory_reader.hpp"
 #include "formation/io/trajectory_writer.hpp"
 #include "formation/outputs.hpp"
@@ -48,7 +50,8 @@ constexpr int kExitBadInput = 2;
 // A robot's link failed: no answer at the start, or lost during a run
 // (every robot stopped first).
 constexpr int kExitLink = 3;
-// A run on real robots ended by Ctrl-C (outputs written up to then).
+// A run ended by a signal (Ctrl-C, SIGTERM, ...), simulated or on real
+// robots: the step under way finished, every output written up to then.
 constexpr int kExitInterrupted = 130;
 // Runs of up to this many robots record every step by default.
 constexpr std::size_t kFullTrajectoryRobots = 1000;
@@ -149,10 +152,9 @@ void add_output_options(CLI::App* cmd, formation::app::OutputOptions& o, std::st
   cmd->add_option("--height", o.height_px, "largest picture height [px]")->check(CLI::Range(200, 8000));
 }
 
+// Whole or not at all (io::AtomicFile): a full disk is an error, never a short file.
 void write_file(const fs::path& path, const std::string& text) {
-  std::ofstream out(path);
-  out << text;
-  if (!out) throw UsageError{fmt::format("cannot write '{}'", path.string())};
+  if (std::string err = formation::io::write_file_atomically(path, text); !err.empty()) throw UsageError{err};
 }
 
 void create_dir(const fs::path& dir) {
@@ -279,6 +281,11 @@ void print_summary(const formation::scenario::Scenario& scn, const formation::si
 }
 
 int run_command(RunOptions opt) {
+  // First of all: the stop signals are blocked in every thread started
+  // after this (the loader's and the simulation's TBB workers among them),
+  // so one reaches the waiter rather than ending the process, and the run
+  // finishes its step and writes its outputs, on any backend.
+  const formation::app::StopOnSignal interrupt;
   check_outputs(opt.outputs);
   if (!opt.layers.empty()) opt.outputs.layers = parse_layers(opt.layers);
   const formation::app::ProgressSettings progress_settings = formation::app::progress_settings(opt.quiet);
@@ -297,14 +304,17 @@ int run_command(RunOptions opt) {
   }
   const fs::path out = opt.out.empty() ? fs::path("out") / scn.name : fs::path(opt.out);
   create_dir(out);
+  // No mixing of runs: an earlier run's files go before this one writes any.
+  if (std::string err = formation::app::remove_earlier_run(out); !err.empty()) throw UsageError{err};
+  // In every file of the run, so that `formation render` can tell them apart.
+  const std::string run_id = formation::io::make_run_id();
   // The run directory is self-contained: `formation render` redraws it.
   // (Never over the scenario file itself, when --out is its folder.)
   std::error_code same_ec;
-  if (!fs::equivalent(file, out / "scenario.yaml", same_ec)) write_file(out / "scenario.yaml", scn.effective_yaml);
+  if (!fs::equivalent(file, out / "scenario.yaml", same_ec)) {
+    write_file(out / "scenario.yaml", formation::io::run_id_line(run_id) + scn.effective_yaml);
+  }
 
-  // Real robots run on the clock: Ctrl-C ends the run early, robots stopped.
-  std::optional<formation::app::StopOnSignal> interrupt;
-  if (opt.backend.backend != "sim") interrupt.emplace();
   const std::vector<std::string> addresses = formation::app::robot_addresses(scn, opt.backend);
   auto sim = formation::scenario::make_simulation(scn, formation::app::make_plant(scn, opt.backend));
   std::optional<formation::io::TrajectoryWriter> traj;
@@ -320,7 +330,7 @@ int run_command(RunOptions opt) {
                    every);
       }
     }
-    traj.emplace((out / "trajectory.csv").string(), every);
+    traj.emplace(out / "trajectory.csv", formation::io::TrajectoryOptions{.record_every = every, .run_id = run_id});
     if (!traj->ok()) throw UsageError{traj->error()};
   }
   // Frames for the pictures, thinned as the run goes when it grows large;
@@ -336,7 +346,7 @@ int run_command(RunOptions opt) {
   bool interrupted = false;
   std::optional<std::string> link_lost;
   while (!sim->done()) {
-    if (interrupt && interrupt->flag()) {
+    if (interrupt.flag()) {
       interrupted = true;
       sim->interrupt();
       break;
@@ -349,7 +359,11 @@ int run_command(RunOptions opt) {
       sim->interrupt(true);
       break;
     }
-    if (traj) traj->after_step(*sim);
+    if (traj) {
+      traj->after_step(*sim);
+      // A full disk ends the run now, not at max_time.
+      if (!traj->ok()) throw UsageError{traj->error()};
+    }
     recorder.after_step(*sim);
     progress.update([&] {
       const double max_time = sim->config().max_time_s;
@@ -372,17 +386,19 @@ int run_command(RunOptions opt) {
   info.threads = scn.sim.threads;
   info.host = host_name();
   info.start_time = start_time;
+  info.run_id = run_id;
   info.wall_time_s = wall;
   for (std::size_t id = 0; id < sim->robot_count(); ++id) info.robots.push_back({addresses.empty() ? "" : addresses[id]});
-  if (auto err = formation::io::write_metrics_json(*sim, scn.name, info, (out / "metrics.json").string());
-      !err.empty()) {
-    throw UsageError{err};
-  }
   std::vector<std::string> written = {(out / "metrics.json").string()};
   if (traj) written.push_back((out / "trajectory.csv").string());
   std::vector<std::string> notes;
   if (auto err = formation::app::write_outputs(sim->world(), recorder.recording(), scn.name, out, opt.outputs, written,
                                                notes, &progress);
+      !err.empty()) {
+    throw UsageError{err};
+  }
+  // Last: "complete": true in it says every other file is written.
+  if (auto err = formation::io::write_metrics_json(*sim, scn.name, info, (out / "metrics.json").string());
       !err.empty()) {
     throw UsageError{err};
   }
@@ -396,7 +412,8 @@ int run_command(RunOptions opt) {
     return kExitLink;
   }
   if (interrupted) {
-    fmt::print(stderr, "formation: interrupted at {:.1f} s; every robot stopped\n", sim->time());
+    fmt::print(stderr, "formation: interrupted at {:.1f} s; {}\n", sim->time(),
+               opt.backend.backend == "sim" ? "outputs written" : "every robot stopped");
     return kExitInterrupted;
   }
   return kExitOk;
@@ -420,6 +437,9 @@ int render_command(RenderOptions opt, formation::app::OutputOptions outputs) {
   if (!fs::is_regular_file(scenario, ec)) {
     throw UsageError{fmt::format("'{}' is not a run directory (it has no scenario.yaml)", dir.string())};
   }
+  // One run's files, all written: never a picture of a run cut short, nor
+  // one run's trajectory in another's world.
+  if (std::string err = formation::io::check_one_complete_run(dir); !err.empty()) throw UsageError{err};
   const auto scn = formation::scenario::load(scenario);
   // The robots as the run had them: names, roles, models, goals.
   const auto sim = formation::scenario::make_simulation(scn);

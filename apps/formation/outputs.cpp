@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <string_view>
 
 #include "formation/render/plots.hpp"
 #include "formation/render/replay.hpp"
@@ -123,7 +125,81 @@ std::string write_animation(const world::World& world, const sim::Recording& rec
   return {};
 }
 
+bool all_digits(std::string_view s) {
+  return !s.empty() && std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isdigit(c); });
+}
+
+// A snapshot's name as write_outputs gives it: snap-0010.0s.png.
+bool is_snapshot(std::string_view name) {
+  if (!name.starts_with("snap-") || name.size() < 10) return false;
+  const std::string_view ext = name.substr(name.size() - 4);
+  if (ext != ".png" && ext != ".svg" && ext != ".pdf") return false;
+  const std::string_view time = name.substr(5, name.size() - 5 - 4);
+  const std::size_t dot = time.find('.');
+  return time.ends_with('s') && dot != std::string_view::npos && all_digits(time.substr(0, dot)) &&
+         all_digits(time.substr(dot + 1, time.size() - dot - 2));
+}
+
+// The name of a file a run writes in its directory, but scenario.yaml.
+bool is_run_output(std::string_view name) {
+  static constexpr std::string_view kNames[] = {"metrics.json", "trajectory.csv", "trajectory.csv.partial",
+                                                "final.png",    "final.svg",      "final.pdf",
+                                                "run.mp4",      "run.gif",        "replay.html"};
+  return std::find(std::begin(kNames), std::end(kNames), name) != std::end(kNames) || is_snapshot(name);
+}
+
+bool is_standard_plot(std::string_view name) {
+  return std::any_of(render::kStandardPlotKeys.begin(), render::kStandardPlotKeys.end(), [&](std::string_view key) {
+    return name.size() == key.size() + 4 && name.starts_with(key) &&
+           (name.ends_with(".png") || name.ends_with(".svg"));
+  });
+}
+
+// What io::AtomicFile names a temporary of NAME: ".tmp-XXXXXX-NAME".
+std::optional<std::string_view> temporary_of(std::string_view name) {
+  constexpr std::size_t kTag = 6;
+  if (!name.starts_with(".tmp-") || name.size() < 5 + kTag + 2 || name[5 + kTag] != '-') return std::nullopt;
+  return name.substr(5 + kTag + 1);
+}
+
+// Removes the files (and symbolic links) in dir that `ours` names; never a
+// directory. Appends what could not be removed to `failed`.
+template <class Ours>
+void remove_files(const fs::path& dir, Ours ours, std::string& failed) {
+  std::error_code ec;
+  std::vector<fs::path> doomed;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    const auto temp = temporary_of(name);
+    if (!ours(name) && !(temp && (ours(*temp) || *temp == "scenario.yaml"))) continue;
+    std::error_code st_ec;
+    const fs::file_status st = it->symlink_status(st_ec);
+    if (!st_ec && (fs::is_regular_file(st) || fs::is_symlink(st))) doomed.push_back(it->path());
+  }
+  if (ec) failed = fmt::format("cannot list '{}': {}", dir.string(), ec.message());
+  // metrics.json goes first: until the run writes its own, the directory
+  // claims no complete run, whatever else is left if this stops midway.
+  std::stable_partition(doomed.begin(), doomed.end(), [](const fs::path& p) { return p.filename() == "metrics.json"; });
+  for (const fs::path& p : doomed) {
+    if (!fs::remove(p, ec) && ec && failed.empty()) {
+      failed = fmt::format("cannot remove '{}', left by an earlier run: {}", p.string(), ec.message());
+    }
+  }
+}
+
 }  // namespace
+
+std::string remove_earlier_run(const fs::path& dir) {
+  std::string failed;
+  remove_files(dir, is_run_output, failed);
+  const fs::path plots = dir / "plots";
+  std::error_code ec;
+  if (fs::is_directory(fs::symlink_status(plots, ec))) {
+    remove_files(plots, is_standard_plot, failed);
+    if (fs::is_empty(plots, ec)) fs::remove(plots, ec);
+  }
+  return failed;
+}
 
 std::string write_outputs(const world::World& world, const sim::Recording& rec, const std::string& title,
                           const fs::path& dir, const OutputOptions& opt, std::vector<std::string>& written,

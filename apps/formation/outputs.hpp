@@ -46,4 +46,16 @@ std::string write_outputs(const world::World& world, const sim::Recording& rec, 
                           const std::filesystem::path& dir, const OutputOptions& opt, std::vector<std::string>& written,
                           std::vector<std::string>& notes, Progress* progress = nullptr);
 
+/// Removes from dir what an earlier run wrote there, so that a run into a
+/// used directory leaves none of the earlier run's files beside its own:
+/// metrics.json first (the directory then claims no complete run), then
+/// trajectory.csv and trajectory.csv.partial, final.*, the snapshots,
+/// run.mp4, run.gif, replay.html, the standard plots in plots/ (and plots/
+/// when that empties it), and the temporaries of all these and of
+/// scenario.yaml that a killed run left (.tmp-XXXXXX-NAME). Nothing else:
+/// not scenario.yaml (a run writes its own), no file of another name, no
+/// directory by one of these names. Returns an error naming what could not
+/// be removed, empty on success.
+std::string remove_earlier_run(const std::filesystem::path& dir);
+
 }  // namespace formation::app

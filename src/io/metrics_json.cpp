@@ -3,8 +3,9 @@
 #include <fmt/format.h>
 
 #include <cassert>
-#include <fstream>
 #include <nlohmann/json.hpp>
+
+#include "formation/io/atomic_file.hpp"
 
 namespace formation::io {
 
@@ -55,6 +56,7 @@ std::string write_metrics_json(const sim::Simulation& sim, const std::string& sc
   j["threads"] = info.threads;
   j["host"] = info.host;
   j["start_time"] = info.start_time;
+  j["run_id"] = info.run_id;
   j["scenario"] = scenario_name;
   j["controller"] = std::string(sim.controller_type());
   j["seed"] = sim.config().seed;
@@ -105,13 +107,11 @@ std::string write_metrics_json(const sim::Simulation& sim, const std::string& sc
     j["addresses"] = std::move(addresses);
   }
   if (const formation::Team* team = sim.team(); team && m.formation) j["formation"] = formation_json(*team, *m.formation);
-  std::ofstream out(path);
-  if (!out) return fmt::format("cannot write '{}'", path);
+  // Written last by a run, and whole or not at all: its presence says every
+  // other file of the run is written.
+  j["complete"] = true;
   // Names are checked UTF-8 at load; replace keeps a stray byte from costing the whole file.
-  const std::string text = j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
-  out << text << '\n';
-  if (!out) return fmt::format("cannot write '{}'", path);
-  return {};
+  return write_file_atomically(path, j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + '\n');
 }
 
 }  // namespace formation::io

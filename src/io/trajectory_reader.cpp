@@ -31,8 +31,13 @@ std::string read_trajectory(const std::string& path, sim::Recording& rec) {
   std::ifstream in(path);
   if (!in) return fmt::format("{}: cannot open", path);
   std::string line;
-  if (!std::getline(in, line) || line.rfind("t,robot,x,y,theta,v,omega", 0) != 0) {
-    return fmt::format("{}:1: expected the header t,robot,x,y,theta,v,omega", path);
+  int line_no = 0;
+  // Comment lines before the header: the run id ("# run_id: ...").
+  bool got = false;
+  while ((got = static_cast<bool>(std::getline(in, line))) && line.starts_with('#')) ++line_no;
+  ++line_no;
+  if (!got || line.rfind("t,robot,x,y,theta,v,omega", 0) != 0) {
+    return fmt::format("{}:{}: expected the header t,robot,x,y,theta,v,omega", path, line_no);
   }
   const std::size_t n = rec.robot_count();
   if (n == 0) return fmt::format("{}: the run has no robots", path);
@@ -40,7 +45,6 @@ std::string read_trajectory(const std::string& path, sim::Recording& rec) {
   rec.poses.clear();
   rec.twists.clear();
   std::size_t expect = 0;  // the robot id the next row must have
-  int line_no = 1;
   while (std::getline(in, line)) {
     ++line_no;
     if (line.empty()) continue;

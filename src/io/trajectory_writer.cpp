@@ -2,47 +2,47 @@
 
 #include <fmt/format.h>
 
-#include <cerrno>
-#include <cstring>
 #include <iterator>
+
+#include "formation/io/run_id.hpp"
 
 namespace formation::io {
 
-TrajectoryWriter::TrajectoryWriter(const std::string& path, int record_every)
-    : path_(path), record_every_(record_every < 1 ? 1 : record_every) {
-  file_ = std::fopen(path.c_str(), "wb");
-  if (!file_) {
-    error_ = fmt::format("cannot write '{}': {}", path, std::strerror(errno));
-    return;
-  }
-  buffer_.reserve(1 << 16);
-  buffer_ += "t,robot,x,y,theta,v,omega\n";
-}
+namespace fs = std::filesystem;
 
-TrajectoryWriter::~TrajectoryWriter() {
-  if (file_) {
-    flush();
-    std::fclose(file_);
-  }
+namespace {
+constexpr std::size_t kBlockBytes = 1 << 16;
+}  // namespace
+
+fs::path partial_path(const fs::path& path) { return fs::path(path.string() + ".partial"); }
+
+TrajectoryWriter::TrajectoryWriter(fs::path path, TrajectoryOptions opt)
+    : file_(path, opt.partial.empty() ? partial_path(path) : opt.partial),
+      record_every_(opt.record_every < 1 ? 1 : opt.record_every),
+      flush_every_(opt.flush_every),
+      last_flush_(std::chrono::steady_clock::now()) {
+  buffer_.reserve(kBlockBytes + 4096);
+  if (!opt.run_id.empty()) buffer_ += run_id_line(opt.run_id);
+  buffer_ += "t,robot,x,y,theta,v,omega\n";
 }
 
 void TrajectoryWriter::after_step(const sim::Simulation& sim) {
   const std::int64_t started = sim.tick() - 1;
   if (started % record_every_ != 0) return;
   write_rows(sim, static_cast<double>(started) * sim.config().dt_s, false);
+  // Checked only when rows were added: one clock read per recorded step,
+  // far less than the step itself costs.
+  if (buffer_.size() > kBlockBytes || std::chrono::steady_clock::now() - last_flush_ >= flush_every_) flush();
 }
 
 void TrajectoryWriter::finish(const sim::Simulation& sim) {
   write_rows(sim, sim.time(), true);
-  if (file_) {
-    flush();
-    if (std::fclose(file_) != 0 && error_.empty()) error_ = fmt::format("cannot write '{}'", path_);
-    file_ = nullptr;
-  }
+  flush();
+  if (ok()) file_.commit();
 }
 
 void TrajectoryWriter::write_rows(const sim::Simulation& sim, double t, bool final_rows) {
-  if (!file_) return;
+  if (!ok()) return;
   const auto poses = final_rows ? sim.poses() : sim.previous_poses();
   const auto twists = sim.executed();
   for (std::size_t id = 0; id < poses.size(); ++id) {
@@ -52,14 +52,13 @@ void TrajectoryWriter::write_rows(const sim::Simulation& sim, double t, bool fin
     fmt::format_to(std::back_inserter(buffer_), "{:.10g},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n", t, id,
                    poses[id].position.x, poses[id].position.y, poses[id].theta, v, w);
   }
-  if (buffer_.size() > (1 << 16)) flush();
 }
 
 void TrajectoryWriter::flush() {
-  if (!file_ || buffer_.empty()) return;
-  if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size() && error_.empty()) {
-    error_ = fmt::format("cannot write '{}': {}", path_, std::strerror(errno));
-  }
+  last_flush_ = std::chrono::steady_clock::now();
+  if (buffer_.empty() || !ok()) return;
+  // The buffer ends at a row's end: one write puts whole rows in the file.
+  file_.write(buffer_);
   buffer_.clear();
 }
 

@@ -168,6 +168,9 @@ class Copy:
         self.n = len(self.metrics["robots"])
         with open(os.path.join(self.dir, "trajectory.csv")) as f:
             lines = f.read().splitlines()
+        # The run id's line ("# run_id: ..."), kept as it is.
+        self.comments = [line for line in lines if line.startswith("#")]
+        lines = lines[len(self.comments):]
         self.header = lines[0]
         self.rows = [line.split(",") for line in lines[1:]]
 
@@ -192,7 +195,8 @@ class Copy:
         with open(os.path.join(self.dir, "metrics.json"), "w") as f:
             json.dump(self.metrics, f, indent=2)
         with open(os.path.join(self.dir, "trajectory.csv"), "w") as f:
-            f.write(self.header + "\n" + "".join(",".join(r) + "\n" for r in self.rows))
+            f.write("".join(c + "\n" for c in self.comments) + self.header + "\n" +
+                    "".join(",".join(r) + "\n" for r in self.rows))
         return self.dir
 
     def park(self, robot, x, y):
@@ -478,17 +482,17 @@ class BadInput(unittest.TestCase):
         self.bad(c.save(), "trajectory.csv ends after 3 of 5 robots' rows")
         c = Copy("team")
         del c.rows[12]
-        self.bad(c.save(), "trajectory.csv:14: robot 3 where robot 2 was expected")
+        self.bad(c.save(), "trajectory.csv:15: robot 3 where robot 2 was expected")
         self.bad(self.edit_file(Copy("team"), "trajectory.csv", lambda d: b""), "trajectory.csv is empty")
 
     def test_a_garbled_trajectory(self):
         cases = [
-            (lambda r: r[7].__setitem__(2, "1.2.3"), "trajectory.csv:9: '1.2.3' is not a number"),
-            (lambda r: r[7].__setitem__(1, "one"), "trajectory.csv:9: 'one' is not a robot id"),
-            (lambda r: r[7].__setitem__(4, "nan"), "trajectory.csv:9: theta is nan"),
-            (lambda r: r[7].__setitem__(5, "inf"), "trajectory.csv:9: v is inf"),
-            (lambda r: r[7].pop(), "trajectory.csv:9: 6 fields, not 7"),
-            (lambda r: r[6].__setitem__(0, "0.05"), "trajectory.csv:8: t=0.05 among the rows of t=0.1"),
+            (lambda r: r[7].__setitem__(2, "1.2.3"), "trajectory.csv:10: '1.2.3' is not a number"),
+            (lambda r: r[7].__setitem__(1, "one"), "trajectory.csv:10: 'one' is not a robot id"),
+            (lambda r: r[7].__setitem__(4, "nan"), "trajectory.csv:10: theta is nan"),
+            (lambda r: r[7].__setitem__(5, "inf"), "trajectory.csv:10: v is inf"),
+            (lambda r: r[7].pop(), "trajectory.csv:10: 6 fields, not 7"),
+            (lambda r: r[6].__setitem__(0, "0.05"), "trajectory.csv:9: t=0.05 among the rows of t=0.1"),
         ]
         for plant, words in cases:
             with self.subTest(words=words):
@@ -497,7 +501,7 @@ class BadInput(unittest.TestCase):
                 self.bad(c.save(), words)
         c = Copy("team")
         c.header = "t,robot,x,y,yaw,v,omega"
-        self.bad(c.save(), "trajectory.csv:1: the header is")
+        self.bad(c.save(), "trajectory.csv:2: the header is")  # after the run id
         self.bad(self.edit_file(Copy("team"), "trajectory.csv", lambda d: d.replace(b"0.", b"\xff.", 1)),
                  "is not text")
 
@@ -518,6 +522,28 @@ class BadInput(unittest.TestCase):
         os.remove(os.path.join(c.dir, "trajectory.csv"))
         self.bad(c.dir, "cannot read")
         self.bad(os.path.join(TMP, "no-such-run"), "is not a run directory")
+
+    def test_files_of_two_runs_or_of_an_unfinished_one(self):
+        c = Copy("team")
+        run = c.metrics["run_id"]
+        self.assertEqual(c.comments, [f"# run_id: {run}"])
+        c.comments = ["# run_id: 00000000deadbeef"]
+        self.bad(c.save(), f"metrics.json is of run {run} but trajectory.csv of run 00000000deadbeef")
+        c = Copy("team")
+        c.comments = []
+        self.bad(c.save(), f"metrics.json is of run {run} but trajectory.csv carries no run id")
+        c = Copy("team")
+        self.bad(self.edit_file(c, "scenario.yaml", lambda d: d.replace(run.encode(), b"00000000deadbeef", 1)),
+                 f"metrics.json is of run {run} but scenario.yaml of run 00000000deadbeef")
+        c = Copy("team")
+        c.metrics["complete"] = False
+        self.bad(c.save(), "complete is False, not true: the run did not finish")
+        # Written before runs had ids and a completion mark: checked without them.
+        c = Copy("team")
+        del c.metrics["run_id"], c.metrics["complete"]
+        c.comments = []
+        rc, last, out = check(self.edit_file(c, "scenario.yaml", lambda d: d.split(b"\n", 1)[1]))
+        self.assertEqual(rc, 0, out)
 
     def test_an_unreadable_map(self):
         c = Copy("bitmap")

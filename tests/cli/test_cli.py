@@ -341,7 +341,8 @@ class Cli(unittest.TestCase):
                 outs.append(out)
             with open(os.path.join(outs[0], "trajectory.csv"), "rb") as a, \
                     open(os.path.join(outs[1], "trajectory.csv"), "rb") as b:
-                one, two = a.read(), b.read()
+                # Each run's id in the first line; the rest byte for byte.
+                one, two = a.read().split(b"\n", 1)[1], b.read().split(b"\n", 1)[1]
             self.assertEqual(one, two)
             times = {line.split(b",")[0] for line in one.splitlines()[1:]}
             self.assertEqual(len(times), 6)  # t = 0, then after steps 2, 4, 6, 8, 10

@@ -34,6 +34,12 @@ def run(scenario, out, *extra):
         return json.load(f)
 
 
+def trajectory_lines(out):
+    """trajectory.csv's lines, as bytes, the run id's first."""
+    with open(os.path.join(out, "trajectory.csv"), "rb") as f:
+        return f.read().splitlines()
+
+
 def stop_of(scenario):
     with open(scenario) as f:
         return (yaml.safe_load(f).get("sim") or {}).get("stop", "all_arrived")
@@ -120,9 +126,11 @@ class Bundled(unittest.TestCase):
                     tempfile.TemporaryDirectory() as b:
                 ma, mb = run(scn, a), run(scn, b)
                 self.assertEqual(ma["state_hash"], mb["state_hash"])
-                with open(os.path.join(a, "trajectory.csv"), "rb") as fa, \
-                        open(os.path.join(b, "trajectory.csv"), "rb") as fb:
-                    self.assertEqual(fa.read(), fb.read())
+                # Byte for byte but the first line, each run's own id.
+                ta, tb = trajectory_lines(a), trajectory_lines(b)
+                self.assertTrue(ta[0].startswith(b"# run_id: ") and tb[0].startswith(b"# run_id: "))
+                self.assertNotEqual(ta[0], tb[0])
+                self.assertEqual(ta[1:], tb[1:])
 
     def test_apf_stays_trapped_in_the_concave_obstacle(self):
         scn = os.path.join(SRC, "scenarios", "thesis", "ch8-concave.yaml")
@@ -144,10 +152,7 @@ class Bundled(unittest.TestCase):
         with tempfile.TemporaryDirectory() as full, tempfile.TemporaryDirectory() as thin:
             m = run(scn, full)
             run(scn, thin, "--record-every", "7")
-            with open(os.path.join(full, "trajectory.csv")) as f:
-                rows = f.read().splitlines()
-            with open(os.path.join(thin, "trajectory.csv")) as f:
-                kept = f.read().splitlines()
+            rows, kept = trajectory_lines(full)[1:], trajectory_lines(thin)[1:]  # after the run id
             steps = m["steps"]
             want = [rows[0]] + [rows[1 + k] for k in range(steps) if k % 7 == 0] + [rows[1 + steps]]
             self.assertEqual(kept, want)

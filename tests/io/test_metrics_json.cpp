@@ -48,6 +48,7 @@ RunInfo info_for_two() {
   info.host = "bench-host";
   info.start_time = "2024-05-01T12:34:56Z";
   info.wall_time_s = 0.5;
+  info.run_id = "0123456789abcdef";
   info.robots = {{""}, {""}};
   return info;
 }
@@ -61,6 +62,8 @@ TEST(MetricsJson, RecordsProvenanceAndTheControllersLimitsBesideTheDrives) {
   EXPECT_EQ(m["host"], "bench-host");
   EXPECT_EQ(m["start_time"], "2024-05-01T12:34:56Z");
   EXPECT_EQ(m["wall_time"], 0.5);
+  EXPECT_EQ(m["run_id"], "0123456789abcdef");
+  EXPECT_EQ(m["complete"], true);
   EXPECT_FALSE(m.contains("addresses"));
   ASSERT_EQ(m["robots"].size(), 2u);
   EXPECT_EQ(m["robots"][0]["v_max"], 0.4);
@@ -85,6 +88,19 @@ TEST(MetricsJson, RealRobotsRecordWhereEachWasReached) {
   EXPECT_EQ(m["robots"][0]["address"], "127.0.0.1:10001");
   EXPECT_EQ(m["robots"][1]["address"], "/dev/ttyUSB0");
   EXPECT_EQ(m["addresses"], nlohmann::json::array({"127.0.0.1:10001", "/dev/ttyUSB0"}));
+}
+
+TEST(MetricsJson, AWriteErrorIsReportedAndLeavesNoFile) {
+  std::vector<sim::RobotSetup> robots(1);
+  robots[0].name = "a";
+  robots[0].controller = std::make_unique<::formation::testing::Constant>(0.2, 0.1);
+  sim::Simulation sim(world::World{}, std::move(robots), sim::SimConfig{});
+  RunInfo info = info_for_two();
+  info.robots.resize(1);
+  const fs::path path = fs::path(::testing::TempDir()) / "formation_no_such_dir" / "metrics.json";
+  const std::string err = write_metrics_json(sim, "test/one", info, path.string());
+  EXPECT_NE(err.find(path.string()), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(path));
 }
 
 }  // namespace

@@ -22,13 +22,16 @@ struct RunInfo {
   int threads = 1;              ///< that sensed and decided
   std::string host;             ///< the machine's hostname
   std::string start_time;       ///< UTC, ISO-8601: "2024-05-01T12:34:56Z"
+  std::string run_id;           ///< make_run_id()'s, in every file of the run
   double wall_time_s = 0.0;     ///< the run's wall-clock time [s]
   /// By robot id; one per robot of the simulation.
   std::vector<RobotRunInfo> robots;
 };
 
-/// Writes metrics.json for a finished (or stopped) run. Returns an error
-/// message naming the path, empty on success. Precondition:
+/// Writes metrics.json for a finished (or stopped) run, with "complete":
+/// true: call it after every other file of the run is written. The file is
+/// written atomically (AtomicFile): whole under path, or not there. Returns
+/// an error message naming the path, empty on success. Precondition:
 /// info.robots.size() == sim.robot_count().
 std::string write_metrics_json(const sim::Simulation& sim, const std::string& scenario_name, const RunInfo& info,
                                const std::string& path);

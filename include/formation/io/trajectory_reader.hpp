@@ -6,7 +6,8 @@
 
 namespace formation::io {
 
-/// Reads a trajectory.csv (as TrajectoryWriter writes it) into rec's frames.
+/// Reads a trajectory.csv (as TrajectoryWriter writes it) into rec's frames;
+/// lines starting with '#' before the header (the run id) are skipped.
 /// rec.robots must already list the run's robots (from its scenario); rows
 /// must hold every robot at every time, sorted by time then robot.
 /// Returns an error message "PATH:LINE: ..." on failure, empty on success.

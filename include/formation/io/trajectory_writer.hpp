@@ -1,43 +1,61 @@
 #pragma once
 
-#include <cstdio>
-#include <memory>
+#include <chrono>
+#include <filesystem>
 #include <string>
 
+#include "formation/io/atomic_file.hpp"
 #include "formation/sim/simulation.hpp"
 
 namespace formation::io {
 
-/// Streams trajectory.csv (header t,robot,x,y,theta,v,omega): a row per
-/// robot at t = 0 and after every recorded step, each row the pose at t and
-/// the twist carried out over the step that starts at t. Buffered; one
-/// fwrite per block, never a flush per line.
+/// The name trajectory.csv is streamed under until the run ends.
+std::filesystem::path partial_path(const std::filesystem::path& path);
+
+struct TrajectoryOptions {
+  int record_every = 1;  ///< a row set every this many steps (and the last)
+  /// Written as the first line, "# run_id: ID"; no such line when empty.
+  std::string run_id;
+  /// Where rows go until finish(); empty: partial_path(path).
+  std::filesystem::path partial;
+  /// Rows reach the file at least this often [wall time]; also whenever
+  /// 64 KiB have gathered. Always whole rows.
+  std::chrono::steady_clock::duration flush_every = std::chrono::seconds(1);
+};
+
+/// Streams trajectory.csv (an optional "# run_id: ID" line, then the header
+/// t,robot,x,y,theta,v,omega): a row per robot at t = 0 and after every
+/// recorded step, each row the pose at t and the twist carried out over the
+/// step that starts at t. Rows go to PATH.partial, whole rows at a time,
+/// about once a second of wall time, so a run that is killed leaves whole
+/// rows there; finish() renames the file to PATH. Dropped unfinished (an
+/// error, an exception), the partial file is removed.
 class TrajectoryWriter {
  public:
-  /// Opens path for writing; check ok() / error().
-  TrajectoryWriter(const std::string& path, int record_every);
+  /// Opens the partial file for writing; check ok() / error().
+  TrajectoryWriter(std::filesystem::path path, TrajectoryOptions opt);
   TrajectoryWriter(const TrajectoryWriter&) = delete;
   TrajectoryWriter& operator=(const TrajectoryWriter&) = delete;
-  ~TrajectoryWriter();
 
-  bool ok() const { return error_.empty(); }
-  const std::string& error() const { return error_; }
+  bool ok() const { return file_.ok(); }
+  const std::string& error() const { return file_.error(); }
 
   /// Call after every step: writes the step's start (previous poses with the
   /// twists carried out) when its tick is a multiple of record_every.
   void after_step(const sim::Simulation& sim);
-  /// Call once at the end: the final poses with a zero twist. Closes the file.
+  /// Call once at the end: the final poses with a zero twist; the file is
+  /// flushed, closed and renamed to its path. Check ok() / error().
   void finish(const sim::Simulation& sim);
 
  private:
   void write_rows(const sim::Simulation& sim, double t, bool final_rows);
   void flush();
 
-  std::FILE* file_ = nullptr;
-  std::string path_;
-  std::string error_;
+  AtomicFile file_;
   std::string buffer_;
   int record_every_;
+  std::chrono::steady_clock::duration flush_every_;
+  std::chrono::steady_clock::time_point last_flush_;
 };
 
 }  // namespace formation::io

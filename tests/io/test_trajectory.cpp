@@ -1,0 +1,146 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "formation/io/run_id.hpp"
+#include "formation/io/trajectory_reader.hpp"
+#include "formation/io/trajectory_writer.hpp"
+#include "support/constant_controller.hpp"
+
+namespace formation::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("formation_trajectory_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string contents(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::size_t count_lines(const std::string& text) { return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')); }
+
+// Two robots driving at constant twists for a few steps.
+sim::Simulation two_robots() {
+  std::vector<sim::RobotSetup> robots;
+  for (const char* name : {"a", "b"}) {
+    sim::RobotSetup r;
+    r.name = name;
+    r.pose = {{name[0] == 'a' ? 0.0 : 2.0, 0.0}, 0.0};
+    r.controller = std::make_unique<::formation::testing::Constant>(0.2, 0.1);
+    robots.push_back(std::move(r));
+  }
+  sim::SimConfig cfg;
+  cfg.stop = sim::StopCondition::max_time;
+  cfg.max_time_s = 1.0;
+  cfg.dt_s = 0.1;
+  return sim::Simulation(world::World{}, std::move(robots), cfg);
+}
+
+// Whole rows at every flush: what a run killed at any moment leaves.
+TEST(TrajectoryWriter, StreamsWholeRowsToThePartialFileAndRenamesItAtTheEnd) {
+  const fs::path dir = fresh_dir("stream");
+  const fs::path path = dir / "trajectory.csv";
+  sim::Simulation sim = two_robots();
+  TrajectoryWriter writer(path, {.record_every = 1, .run_id = "00000000000000ab", .flush_every = {}});
+  ASSERT_TRUE(writer.ok()) << writer.error();
+  while (!sim.done()) {
+    sim.step();
+    writer.after_step(sim);
+    const std::string partial = contents(partial_path(path));
+    ASSERT_FALSE(partial.empty());
+    EXPECT_EQ(partial.back(), '\n') << "ends at a row's end";
+    EXPECT_EQ(count_lines(partial), 2 + 2 * static_cast<std::size_t>(sim.tick())) << "run id, header, every row";
+    EXPECT_FALSE(fs::exists(path)) << "not under its name before the run ends";
+  }
+  writer.finish(sim);
+  ASSERT_TRUE(writer.ok()) << writer.error();
+  EXPECT_FALSE(fs::exists(partial_path(path)));
+  const std::string text = contents(path);
+  EXPECT_TRUE(text.starts_with("# run_id: 00000000000000ab\nt,robot,x,y,theta,v,omega\n")) << text;
+  EXPECT_EQ(read_run_id(path), "00000000000000ab");
+
+  sim::Simulation again = two_robots();
+  sim::Recorder recorder(again);
+  sim::Recording rec = recorder.take();
+  EXPECT_EQ(read_trajectory(path.string(), rec), "");
+  EXPECT_EQ(rec.frame_count(), 11u);
+}
+
+TEST(TrajectoryWriter, AFullDiskIsAnErrorAndLeavesNoTrajectory) {
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full on this system";
+  const fs::path dir = fresh_dir("full");
+  const fs::path path = dir / "trajectory.csv";
+  fs::create_symlink("/dev/full", dir / "rows");
+  sim::Simulation sim = two_robots();
+  {
+    TrajectoryWriter writer(path, {.partial = dir / "rows", .flush_every = {}});
+    ASSERT_TRUE(writer.ok()) << writer.error();
+    sim.step();
+    writer.after_step(sim);
+    EXPECT_FALSE(writer.ok());
+    EXPECT_NE(writer.error().find("No space left on device"), std::string::npos) << writer.error();
+    writer.finish(sim);
+    EXPECT_FALSE(writer.ok());
+  }
+  EXPECT_FALSE(fs::exists(path));
+  EXPECT_TRUE(fs::exists("/dev/full"));
+}
+
+TEST(TrajectoryReader, NamesTheLineOfABadHeaderAfterTheRunId) {
+  const fs::path path = fresh_dir("header") / "trajectory.csv";
+  std::ofstream(path) << "# run_id: 00000000000000ab\nt,robot,x,y,yaw\n";
+  sim::Simulation sim = two_robots();
+  sim::Recorder recorder(sim);
+  sim::Recording rec = recorder.take();
+  const std::string err = read_trajectory(path.string(), rec);
+  EXPECT_NE(err.find("trajectory.csv:2: expected the header"), std::string::npos) << err;
+}
+
+// A directory whose files carry two run ids, or whose metrics.json does not
+// say the run is complete, is named as such.
+TEST(RunId, ACompleteRunIsOneRunAndAnythingElseIsNamed) {
+  const fs::path dir = fresh_dir("one_run");
+  const std::string id = make_run_id();
+  EXPECT_EQ(id.size(), 16u);
+  EXPECT_NE(id, make_run_id());
+  const auto write = [&](const char* name, const std::string& text) { std::ofstream(dir / name) << text; };
+  write("scenario.yaml", run_id_line(id) + "name: x\n");
+  write("trajectory.csv", run_id_line(id) + "t,robot,x,y,theta,v,omega\n");
+  EXPECT_NE(check_one_complete_run(dir).find("there is no"), std::string::npos);
+  write("metrics.json", nlohmann::json{{"run_id", id}}.dump());
+  EXPECT_NE(check_one_complete_run(dir).find("does not say \"complete\": true"), std::string::npos);
+  write("metrics.json", nlohmann::json{{"run_id", id}, {"complete", true}}.dump());
+  EXPECT_EQ(check_one_complete_run(dir), "");
+
+  write("trajectory.csv", run_id_line("00000000deadbeef") + "t,robot,x,y,theta,v,omega\n");
+  std::string err = check_one_complete_run(dir);
+  EXPECT_NE(err.find("mixes runs"), std::string::npos) << err;
+  EXPECT_NE(err.find((dir / "metrics.json").string() + " is of run " + id), std::string::npos) << err;
+  EXPECT_NE(err.find((dir / "trajectory.csv").string() + " of run 00000000deadbeef"), std::string::npos) << err;
+  write("trajectory.csv", "t,robot,x,y,theta,v,omega\n");
+  err = check_one_complete_run(dir);
+  EXPECT_NE(err.find("trajectory.csv carries no run id"), std::string::npos) << err;
+
+  write("trajectory.csv", run_id_line(id) + "t,robot,x,y,theta,v,omega\n");
+  write("scenario.yaml", run_id_line("00000000deadbeef") + "name: x\n");
+  err = check_one_complete_run(dir);
+  EXPECT_NE(err.find((dir / "scenario.yaml").string() + " of run 00000000deadbeef"), std::string::npos) << err;
+  // A scenario file run with --out its own folder carries no id of its own.
+  write("scenario.yaml", "name: x\n");
+  EXPECT_EQ(check_one_complete_run(dir), "");
+}
+
+}  // namespace
+}  // namespace formation::io
