@@ -150,8 +150,7 @@ bool is_run_output(std::string_view name) {
 
 bool is_standard_plot(std::string_view name) {
   return std::any_of(render::kStandardPlotKeys.begin(), render::kStandardPlotKeys.end(), [&](std::string_view key) {
-    return name.size() == key.size() + 4 && name.starts_with(key) &&
-           (name.ends_with(".png") || name.ends_with(".svg"));
+    return name.size() == key.size() + 4 && name.starts_with(key) && (name.ends_with(".png") || name.ends_with(".svg"));
   });
 }
 

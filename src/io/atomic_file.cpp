@@ -37,9 +37,7 @@ AtomicFile::AtomicFile(fs::path path) : path_(std::move(path)) {
   }
 }
 
-AtomicFile::AtomicFile(fs::path path, fs::path temp) : path_(std::move(path)), temp_(std::move(temp)) {
-  open(O_TRUNC);
-}
+AtomicFile::AtomicFile(fs::path path, fs::path temp) : path_(std::move(path)), temp_(std::move(temp)) { open(O_TRUNC); }
 
 int AtomicFile::open(int flags) {
   fd_ = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC | flags, 0666);

@@ -1,10 +1,10 @@
-#include "formation/io/atomic_file.hpp"
-
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include "formation/io/atomic_file.hpp"
 
 namespace formation::io {
 namespace {

@@ -29,7 +29,9 @@ std::string contents(const fs::path& path) {
   return s.str();
 }
 
-std::size_t count_lines(const std::string& text) { return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')); }
+std::size_t count_lines(const std::string& text) {
+  return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+}
 
 // Two robots driving at constant twists for a few steps.
 sim::Simulation two_robots() {

@@ -101,7 +101,7 @@ std::vector<std::pair<std::string, Plot>> standard_plots(const world::World& wor
 /// Every key standard_plots() may give: what a run into a used directory
 /// removes from its plots/ (a run with fewer robots writes fewer).
 inline constexpr std::array<std::string_view, 5> kStandardPlotKeys = {"speed", "turn_rate", "distance_to_goal",
-                                                                     "clearance", "min_separation"};
+                                                                      "clearance", "min_separation"};
 
 /// Writes every standard plot as DIR/<key>.png and DIR/<key>.svg, creating
 /// DIR and its parents; returns an error message naming the path that
