@@ -357,7 +357,7 @@ class Cli(unittest.TestCase):
         return path, formation("new", *args, "--out", path)
 
     def test_new_writes_scenarios_that_validate_and_run(self):
-        check = os.path.join(os.path.dirname(SRC), "shared", "tools", "check_run.py")
+        check = os.path.join(SRC, "tools", "check_run.py")
         with tempfile.TemporaryDirectory() as d:
             for world in ("open", "cave", "clutter"):
                 path, p = self.new(d, world + ".yaml", "--robots", "20", "--world", world, "--seed", "3")
@@ -383,10 +383,9 @@ class Cli(unittest.TestCase):
                     m = json.load(f)
                 self.assertEqual(m["steps"], 20)
                 self.assertEqual(len(m["robots"]), 20)
-                if os.path.exists(check):
-                    c = subprocess.run([sys.executable, check, path, out], capture_output=True, text=True, cwd=SRC,
-                                       timeout=300)
-                    self.assertEqual(c.returncode, 0, c.stdout + c.stderr)
+                # The run's own scenario.yaml: the scenario as run, --set applied.
+                c = subprocess.run([sys.executable, check, out], capture_output=True, text=True, cwd=SRC, timeout=300)
+                self.assertEqual(c.returncode, 0, c.stdout + c.stderr)
 
     def test_new_in_a_scenario_files_world(self):
         with tempfile.TemporaryDirectory() as d:
