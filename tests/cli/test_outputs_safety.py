@@ -67,12 +67,6 @@ def start_endless(out, *extra):
     raise AssertionError(f"no rows reached {partial}: exit {proc.returncode}, {err_text}")
 
 
-def stop_takes(sig):
-    """Whether this tree's StopOnSignal takes sig (SIGHUP and SIGQUIT came later than SIGINT and SIGTERM)."""
-    with open(os.path.join(SRC, "apps", "formation", "stop_on_signal.hpp")) as f:
-        return signal.Signals(sig).name in f.read()
-
-
 def tiny_tmpfs_works():
     if not shutil.which("unshare"):
         return False
@@ -151,13 +145,9 @@ class Signals(unittest.TestCase):
         self.interrupt(signal.SIGTERM, "--threads", "3")
 
     def test_sighup_ends_a_simulated_run_with_complete_outputs(self):
-        if not stop_takes(signal.SIGHUP):
-            self.skipTest("this tree's StopOnSignal does not take SIGHUP")
         self.interrupt(signal.SIGHUP, "--threads", "2")
 
     def test_sigquit_ends_a_simulated_run_with_complete_outputs(self):
-        if not stop_takes(signal.SIGQUIT):
-            self.skipTest("this tree's StopOnSignal does not take SIGQUIT")
         self.interrupt(signal.SIGQUIT)
 
     def test_a_killed_run_leaves_whole_rows_and_nothing_complete(self):
