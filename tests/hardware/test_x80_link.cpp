@@ -14,6 +14,7 @@
 
 #include "formation/hardware/x80_emulator.hpp"
 #include "formation/hardware/x80_robot.hpp"
+#include "support/running_emulator.hpp"
 
 namespace formation::hardware {
 namespace {
@@ -27,22 +28,7 @@ std::shared_ptr<const world::World> room() {
                                               geometry::Rect{{-5.0, -5.0}, {5.0, 5.0}}, std::nullopt);
 }
 
-// An emulator serving on its own thread while in scope.
-class Running {
- public:
-  explicit Running(EmulatorConfig c) : emulator_(std::move(c)), thread_([this] { emulator_.serve(stop_); }) {}
-  ~Running() {
-    stop_ = true;
-    thread_.join();
-  }
-  Emulator& operator*() { return emulator_; }
-  Emulator* operator->() { return &emulator_; }
-
- private:
-  Emulator emulator_;
-  std::atomic<bool> stop_{false};
-  std::thread thread_;
-};
+using Running = ::formation::testing::RunningEmulator;
 
 EmulatorConfig one_robot(const Pose2& start, FaultOptions faults = {}) {
   EmulatorConfig c;

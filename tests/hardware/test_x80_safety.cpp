@@ -23,6 +23,8 @@
 #include "formation/hardware/x80_emulator.hpp"
 #include "formation/hardware/x80_plant.hpp"
 #include "formation/hardware/x80_robot.hpp"
+#include "support/files.hpp"
+#include "support/running_emulator.hpp"
 
 namespace formation::hardware {
 namespace {
@@ -183,20 +185,6 @@ TEST(StopConfirmation, ARobotThatKeepsMovingIsNamedAfterTheTries) {
 
 // --- the serial path ----------------------------------------------------
 
-class TempDir {
- public:
-  TempDir() {
-    char name[] = "/tmp/formation-safety-XXXXXX";
-    if (!::mkdtemp(name)) throw std::runtime_error("mkdtemp");
-    path_ = name;
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
-
 std::string address_error(const std::string& path) {
   try {
     open_serial(path);
@@ -207,18 +195,18 @@ std::string address_error(const std::string& path) {
 }
 
 TEST(SerialPath, AnythingButATerminalIsRefusedAndNotWritten) {
-  TempDir dir;
-  const fs::path file = dir.path() / "scenario.yaml";
+  const fs::path dir = ::formation::testing::fresh_dir("serial_path");
+  const fs::path file = dir / "scenario.yaml";
   std::ofstream(file) << "name: precious\n";
   EXPECT_NE(address_error(file).find("is a regular file, not a serial device"), std::string::npos);
   EXPECT_EQ(fs::file_size(file), 15u);
-  const fs::path fifo = dir.path() / "fifo";
+  const fs::path fifo = dir / "fifo";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   EXPECT_NE(address_error(fifo).find("is a FIFO"), std::string::npos);
-  EXPECT_NE(address_error(dir.path()).find("is a directory"), std::string::npos);
+  EXPECT_NE(address_error(dir).find("is a directory"), std::string::npos);
   EXPECT_NE(address_error("/dev/zero").find("not a terminal"), std::string::npos);
   EXPECT_NE(address_error("/dev/null").find("not a terminal"), std::string::npos);
-  EXPECT_NE(address_error((dir.path() / "missing").string()).find("No such file"), std::string::npos);
+  EXPECT_NE(address_error((dir / "missing").string()).find("No such file"), std::string::npos);
 }
 
 TEST(SerialPath, APseudoTerminalIsOneAndAFloodOnItDoesNotHoldTheHost) {
@@ -254,20 +242,7 @@ std::shared_ptr<const world::World> open_floor() {
                                               std::nullopt, std::nullopt);
 }
 
-class Running {
- public:
-  explicit Running(EmulatorConfig c) : emulator_(std::move(c)), thread_([this] { emulator_.serve(stop_); }) {}
-  ~Running() {
-    stop_ = true;
-    thread_.join();
-  }
-  Emulator* operator->() { return &emulator_; }
-
- private:
-  Emulator emulator_;
-  std::atomic<bool> stop_{false};
-  std::thread thread_;
-};
+using Running = ::formation::testing::RunningEmulator;
 
 // A bare UDP socket on loopback: the hijacker.
 class Peer {

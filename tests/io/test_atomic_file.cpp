@@ -5,26 +5,15 @@
 #include <sstream>
 
 #include "formation/io/atomic_file.hpp"
+#include "support/files.hpp"
 
 namespace formation::io {
 namespace {
 
 namespace fs = std::filesystem;
 
-// A fresh, empty directory for one test.
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("formation_atomic_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string contents(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+fs::path fresh_dir(const std::string& name) { return ::formation::testing::fresh_dir("atomic_" + name); }
+using ::formation::testing::read_file;
 
 std::size_t entries(const fs::path& dir) {
   return static_cast<std::size_t>(std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
@@ -43,10 +32,10 @@ TEST(AtomicFile, CommitPutsTheWholeFileInPlaceAndLeavesNoTemporary) {
     EXPECT_TRUE(file.write("new "));
     EXPECT_TRUE(file.write("bytes"));
     // Until commit the earlier file is untouched.
-    EXPECT_EQ(contents(path), "the earlier run's");
+    EXPECT_EQ(read_file(path), "the earlier run's");
     EXPECT_EQ(file.commit(), "");
   }
-  EXPECT_EQ(contents(path), "new bytes");
+  EXPECT_EQ(read_file(path), "new bytes");
   EXPECT_EQ(entries(dir), 1u);
 }
 
@@ -62,7 +51,7 @@ TEST(AtomicFile, DroppedUncommittedItLeavesNothing) {
   {
     AtomicFile file(dir / "trajectory.csv", dir / "trajectory.csv.partial");
     file.write("t,robot,x,y,theta,v,omega\n");
-    EXPECT_EQ(contents(dir / "trajectory.csv.partial"), "t,robot,x,y,theta,v,omega\n");
+    EXPECT_EQ(read_file(dir / "trajectory.csv.partial"), "t,robot,x,y,theta,v,omega\n");
   }
   EXPECT_EQ(entries(dir), 0u);
 }
@@ -102,9 +91,9 @@ TEST(AtomicFile, WriteFileAtomicallyReplacesAFileAndNotASymlinksTarget) {
   std::ofstream(dir / "target") << "kept";
   fs::create_symlink(dir / "target", dir / "scenario.yaml");
   EXPECT_EQ(write_file_atomically(dir / "scenario.yaml", "name: x\n"), "");
-  EXPECT_EQ(contents(dir / "scenario.yaml"), "name: x\n");
+  EXPECT_EQ(read_file(dir / "scenario.yaml"), "name: x\n");
   EXPECT_FALSE(fs::is_symlink(dir / "scenario.yaml"));
-  EXPECT_EQ(contents(dir / "target"), "kept");
+  EXPECT_EQ(read_file(dir / "target"), "kept");
 }
 
 }  // namespace

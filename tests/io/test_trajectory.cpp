@@ -9,25 +9,15 @@
 #include "formation/io/trajectory_reader.hpp"
 #include "formation/io/trajectory_writer.hpp"
 #include "support/constant_controller.hpp"
+#include "support/files.hpp"
 
 namespace formation::io {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("formation_trajectory_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string contents(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+fs::path fresh_dir(const std::string& name) { return ::formation::testing::fresh_dir("trajectory_" + name); }
+using ::formation::testing::read_file;
 
 std::size_t count_lines(const std::string& text) {
   return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
@@ -60,7 +50,7 @@ TEST(TrajectoryWriter, StreamsWholeRowsToThePartialFileAndRenamesItAtTheEnd) {
   while (!sim.done()) {
     sim.step();
     writer.after_step(sim);
-    const std::string partial = contents(partial_path(path));
+    const std::string partial = read_file(partial_path(path));
     ASSERT_FALSE(partial.empty());
     EXPECT_EQ(partial.back(), '\n') << "ends at a row's end";
     EXPECT_EQ(count_lines(partial), 2 + 2 * static_cast<std::size_t>(sim.tick())) << "run id, header, every row";
@@ -69,7 +59,7 @@ TEST(TrajectoryWriter, StreamsWholeRowsToThePartialFileAndRenamesItAtTheEnd) {
   writer.finish(sim);
   ASSERT_TRUE(writer.ok()) << writer.error();
   EXPECT_FALSE(fs::exists(partial_path(path)));
-  const std::string text = contents(path);
+  const std::string text = read_file(path);
   EXPECT_TRUE(text.starts_with("# run_id: 00000000000000ab\nt,robot,x,y,theta,v,omega\n")) << text;
   EXPECT_EQ(read_run_id(path), "00000000000000ab");
 

@@ -19,6 +19,7 @@
 #include "formation/sim/recording.hpp"
 #include "formation/sim/simulation.hpp"
 #include "support/constant_controller.hpp"
+#include "support/files.hpp"
 #include "support/png_probe.hpp"
 
 namespace formation::render {
@@ -45,12 +46,7 @@ using ::formation::testing::PngImage;
 
 std::string temp_path(const std::string& name) { return (std::filesystem::path(::testing::TempDir()) / name).string(); }
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using ::formation::testing::read_file;
 
 // A small XML well-formedness check, enough for what cairo writes: every
 // tag closed in order, attribute values quoted, entities terminated, one
