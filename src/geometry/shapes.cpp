@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
+#include <set>
 
 namespace formation::geometry {
 
@@ -41,6 +43,102 @@ bool segments_intersect(const Segment& s, const Segment& t) {
   return false;
 }
 
+namespace {
+
+// Lexicographic order of points: x, then y (the sweep's order).
+bool before(Vec2 p, Vec2 q) { return p.x < q.x || (p.x == q.x && p.y < q.y); }
+
+// Whether the vertices are all different: sorted, equal ones are neighbours.
+bool all_distinct(const std::vector<Vec2>& v) {
+  std::vector<Vec2> sorted = v;
+  std::sort(sorted.begin(), sorted.end(), before);
+  return std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end();
+}
+
+// Whether two edges meeting at a vertex fold back onto each other (they
+// overlap along a line): the only way adjacent edges of distinct vertices
+// share more than that vertex.
+bool folds_back(Vec2 before_shared, Vec2 shared, Vec2 after_shared) {
+  const Vec2 d1 = before_shared - shared;
+  const Vec2 d2 = after_shared - shared;
+  return cross(d1, d2) == 0.0 && dot(d1, d2) > 0.0;
+}
+
+// Shamos and Hoey's sweep: whether any two non-adjacent edges of the closed
+// ring v (distinct vertices) share a point, in O(n log n). A line sweeps
+// left to right over the edges' endpoints; the edges it crosses are kept in
+// their order along it, and every pair that becomes neighbours there is
+// tested. The first pair of edges to meet are neighbours before the sweep
+// passes where they meet, so testing neighbours finds a crossing if there
+// is one, touching and collinear ones included.
+bool non_adjacent_edges_meet(const std::vector<Vec2>& v) {
+  const std::size_t n = v.size();
+  struct Edge {
+    Vec2 left;   // the endpoint the sweep meets first
+    Vec2 right;
+  };
+  std::vector<Edge> edges(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 a = v[i];
+    const Vec2 b = v[(i + 1) % n];
+    edges[i] = before(a, b) ? Edge{a, b} : Edge{b, a};
+  }
+  auto adjacent = [n](std::size_t i, std::size_t j) {
+    return (i + 1) % n == j || (j + 1) % n == i;
+  };
+  // Edge i below edge j where both cross the sweep line, judged from the
+  // line of the one the sweep met first (the other's endpoints are not to
+  // its left); ties (collinear edges, which then meet) by index, so the
+  // order stays strict.
+  auto below = [&edges](std::size_t i, std::size_t j) {
+    if (i == j) return false;
+    const Edge& a = edges[i];
+    const Edge& b = edges[j];
+    const bool a_first = before(a.left, b.left) || (a.left == b.left && i < j);
+    const Edge& base = a_first ? a : b;
+    const Edge& other = a_first ? b : a;
+    int side = orientation(base.left, base.right, other.left);
+    if (side == 0) side = orientation(base.left, base.right, other.right);
+    if (side == 0) return i < j;
+    // side > 0: the other edge is above the base.
+    return a_first ? side > 0 : side < 0;
+  };
+  std::set<std::size_t, decltype(below)> status(below);
+  std::vector<std::set<std::size_t, decltype(below)>::iterator> where(n, status.end());
+  // Events: 2i is edge i's left endpoint, 2i + 1 its right. At one point,
+  // edges start before others end, so edges touching there are in the
+  // status together.
+  std::vector<std::size_t> events(2 * n);
+  for (std::size_t k = 0; k < events.size(); ++k) events[k] = k;
+  auto point_of = [&edges](std::size_t e) { return e % 2 == 0 ? edges[e / 2].left : edges[e / 2].right; };
+  std::sort(events.begin(), events.end(), [&](std::size_t e, std::size_t f) {
+    const Vec2 p = point_of(e);
+    const Vec2 q = point_of(f);
+    if (p != q) return before(p, q);
+    if (e % 2 != f % 2) return e % 2 == 0;
+    return e < f;
+  });
+  auto meet = [&](std::size_t i, std::size_t j) {
+    return !adjacent(i, j) && segments_intersect({edges[i].left, edges[i].right}, {edges[j].left, edges[j].right});
+  };
+  for (const std::size_t e : events) {
+    const std::size_t i = e / 2;
+    if (e % 2 == 0) {
+      const auto [it, inserted] = status.insert(i);
+      where[i] = it;
+      if (std::next(it) != status.end() && meet(i, *std::next(it))) return true;
+      if (it != status.begin() && meet(i, *std::prev(it))) return true;
+    } else {
+      const auto it = where[i];
+      if (it != status.begin() && std::next(it) != status.end() && meet(*std::prev(it), *std::next(it))) return true;
+      status.erase(it);
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
 std::optional<Polygon> make_polygon(std::vector<Vec2> v, std::string* why) {
   auto reject = [why](const char* msg) -> std::optional<Polygon> {
     if (why) *why = msg;
@@ -51,34 +149,17 @@ std::optional<Polygon> make_polygon(std::vector<Vec2> v, std::string* why) {
     if (!std::isfinite(p.x) || !std::isfinite(p.y)) return reject("a polygon vertex is not finite");
   }
   const std::size_t n = v.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t j = i + 1; j < n; ++j) {
-      if (v[i] == v[j]) return reject("a polygon has a repeated vertex");
-    }
-  }
+  if (!all_distinct(v)) return reject("a polygon has a repeated vertex");
   // All vertices on one line: say so, rather than which edges overlap.
   double spread = 0.0;
   for (std::size_t i = 1; i + 1 < n; ++i) spread += std::abs(cross(v[i] - v[0], v[i + 1] - v[0]));
   if (spread <= 2e-12) return reject("a polygon has zero area");
-  // Non-adjacent edges must not touch; adjacent ones share only their vertex.
   for (std::size_t i = 0; i < n; ++i) {
-    const Segment ei{v[i], v[(i + 1) % n]};
-    for (std::size_t j = i + 1; j < n; ++j) {
-      const bool adjacent = (j == i + 1) || (i == 0 && j == n - 1);
-      const Segment ej{v[j], v[(j + 1) % n]};
-      if (!adjacent) {
-        if (segments_intersect(ei, ej)) return reject("a polygon's edges cross (it must be simple)");
-      } else {
-        // Adjacent edges folding back onto each other overlap along a line.
-        const Vec2 shared = (j == i + 1) ? ei.b : ei.a;
-        const Vec2 other_i = (j == i + 1) ? ei.a : ei.b;
-        const Vec2 other_j = (j == i + 1) ? ej.b : ej.a;
-        const Vec2 d1 = other_i - shared;
-        const Vec2 d2 = other_j - shared;
-        if (cross(d1, d2) == 0.0 && dot(d1, d2) > 0.0) return reject("a polygon's edges overlap (it must be simple)");
-      }
+    if (folds_back(v[(i + n - 1) % n], v[i], v[(i + 1) % n])) {
+      return reject("a polygon's edges overlap (it must be simple)");
     }
   }
+  if (non_adjacent_edges_meet(v)) return reject("a polygon's edges cross (it must be simple)");
   // After the crossing test: a bow-tie can have zero signed area, and
   // "edges cross" says why.
   const double area = signed_area(v);
