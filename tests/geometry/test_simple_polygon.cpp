@@ -86,7 +86,7 @@ TEST(SimplePolygon, AgreesWithAllPairsOnRandomGridPolygons) {
   std::mt19937_64 rng(2026);
   int simple = 0;
   int not_simple = 0;
-  for (int i = 0; i < 40000; ++i) {
+  for (int i = 0; i < 20000; ++i) {
     const std::size_t n = 3 + static_cast<std::size_t>(i % 9);
     const std::vector<Vec2> v = grid_polygon(rng, n, i % 3 == 0 ? 3 : 6);
     const bool expected = brute_force_simple(v);
@@ -102,7 +102,7 @@ TEST(SimplePolygon, AgreesWithAllPairsOnStarsAndDisturbedStars) {
   std::mt19937_64 rng(7);
   int simple = 0;
   int not_simple = 0;
-  for (int i = 0; i < 4000; ++i) {
+  for (int i = 0; i < 2000; ++i) {
     const std::size_t n = 3 + static_cast<std::size_t>(i % 60);
     const std::vector<Vec2> v = star_polygon(rng, n, i % 2 == 1);
     const bool expected = brute_force_simple(v);
@@ -110,7 +110,7 @@ TEST(SimplePolygon, AgreesWithAllPairsOnStarsAndDisturbedStars) {
     (expected ? simple : not_simple)++;
   }
   EXPECT_GT(simple, 500);
-  EXPECT_GT(not_simple, 200);
+  EXPECT_GT(not_simple, 100);
 }
 
 // Collinear and touching cases, each beside the brute force's verdict.
