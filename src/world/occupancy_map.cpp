@@ -7,9 +7,11 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <memory>
+#include <span>
 #include <string>
 
 #include "world/grid_walk.hpp"
@@ -62,58 +64,116 @@ std::string not_png_because(const unsigned char* head, std::size_t n) {
 }
 }  // namespace
 
+namespace {
+
+// A 4-byte big-endian number, as PNG writes them.
+std::uint32_t big_endian(const std::uint8_t* p) {
+  return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) | std::uint32_t{p[3]};
+}
+
+// Feeds cairo the bytes of a PNG held in memory.
+struct PngReader {
+  std::span<const std::uint8_t> bytes;
+  std::size_t at = 0;
+};
+
+cairo_status_t read_png_bytes(void* closure, unsigned char* out, unsigned int length) {
+  auto* r = static_cast<PngReader*>(closure);
+  if (r->bytes.size() - r->at < length) return CAIRO_STATUS_READ_ERROR;
+  std::copy_n(r->bytes.data() + r->at, length, out);
+  r->at += length;
+  return CAIRO_STATUS_SUCCESS;
+}
+
+}  // namespace
+
 std::optional<OccupancyMap> OccupancyMap::load_png(const std::string& path, Vec2 origin, Vec2 size, std::string* why) {
-  // Cairo says "out of memory" of a file that is not a PNG: look first.
-  {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-      if (why) *why = "cannot open the map image '" + path + "': " + std::strerror(errno);
-      return std::nullopt;
-    }
-    unsigned char head[8] = {};
-    in.read(reinterpret_cast<char*>(head), sizeof head);
-    const std::string because = not_png_because(head, static_cast<std::size_t>(in.gcount()));
-    if (!because.empty()) {
-      if (why) *why = "the map image '" + path + "' is not a PNG file: " + because + " (maps are read as PNG only)";
-      return std::nullopt;
-    }
-  }
-  std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface(
-      cairo_image_surface_create_from_png(path.c_str()), &cairo_surface_destroy);
-  if (const cairo_status_t st = cairo_surface_status(surface.get()); st != CAIRO_STATUS_SUCCESS) {
-    if (why) {
-      // A PNG signature on a file cairo cannot decode: cut short or damaged
-      // (cairo reports those as out of memory or a read error too).
-      *why = "cannot read the PNG image '" + path + "': " +
-             (st == CAIRO_STATUS_NO_MEMORY || st == CAIRO_STATUS_READ_ERROR
-                  ? std::string("the file is damaged or cut short, or too large to hold in memory")
-                  : std::string(cairo_status_to_string(st)));
-    }
+  auto fail = [why](std::string msg) -> std::optional<OccupancyMap> {
+    if (why) *why = std::move(msg);
     return std::nullopt;
+  };
+  // Only a regular file: a FIFO or a device would block or never end.
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec) return fail("cannot open the map image '" + path + "': " + ec.message());
+  if (!std::filesystem::is_regular_file(status)) {
+    return fail("the map image '" + path + "' is not a regular file" +
+                (std::filesystem::is_directory(status) ? " (it is a directory)" : ""));
+  }
+  const auto bytes_on_disk = std::filesystem::file_size(path, ec);
+  if (ec) return fail("cannot read the map image '" + path + "': " + ec.message());
+  if (bytes_on_disk > kMaxPngBytes) {
+    return fail("the map image '" + path + "' is " + std::to_string(bytes_on_disk) + " bytes; at most " +
+                std::to_string(kMaxPngBytes) + " are read");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return fail("cannot open the map image '" + path + "': " + std::strerror(errno));
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(bytes_on_disk));
+  in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  if (in.gcount() != static_cast<std::streamsize>(bytes.size())) {
+    return fail("cannot read the map image '" + path + "': " + std::strerror(errno));
+  }
+  return decode_png(bytes, origin, size, why, "'" + path + "'");
+}
+
+std::optional<OccupancyMap> OccupancyMap::decode_png(std::span<const std::uint8_t> bytes, Vec2 origin, Vec2 size,
+                                                     std::string* why, const std::string& name) {
+  auto fail = [why](std::string msg) -> std::optional<OccupancyMap> {
+    if (why) *why = std::move(msg);
+    return std::nullopt;
+  };
+  // Cairo says "out of memory" of a file that is not a PNG: look first.
+  const std::string because = not_png_because(bytes.data(), bytes.size());
+  if (!because.empty()) return fail("the map image " + name + " is not a PNG file: " + because + " (maps are read as PNG only)");
+  // The image's size, from its header (the first chunk, IHDR), before
+  // anything is decoded: a small file can claim a huge image.
+  constexpr std::size_t kHeaderEnd = 8 + 4 + 4 + 8;  // signature, length, type, width and height
+  if (bytes.size() < kHeaderEnd || big_endian(bytes.data() + 8) != 13 ||
+      !std::equal(bytes.begin() + 12, bytes.begin() + 16, "IHDR")) {
+    return fail("cannot read the PNG image " + name + ": it does not start with an IHDR header (damaged or cut short)");
+  }
+  const std::uint32_t w = big_endian(bytes.data() + 16);
+  const std::uint32_t h = big_endian(bytes.data() + 20);
+  if (w == 0 || h == 0) return fail("the PNG image " + name + " is empty (" + std::to_string(w) + " x " + std::to_string(h) + " px)");
+  if (w > kMaxMapSide || h > kMaxMapSide || std::uint64_t{w} * h > kMaxMapPixels) {
+    return fail("the PNG image " + name + " is " + std::to_string(w) + " x " + std::to_string(h) +
+                " px; a map has at most " + std::to_string(kMaxMapPixels) + " pixels and " +
+                std::to_string(kMaxMapSide) + " on a side");
+  }
+  PngReader reader{bytes, 0};
+  std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface(
+      cairo_image_surface_create_from_png_stream(&read_png_bytes, &reader), &cairo_surface_destroy);
+  if (const cairo_status_t st = cairo_surface_status(surface.get()); st != CAIRO_STATUS_SUCCESS) {
+    // A PNG signature on a file cairo cannot decode: cut short or damaged
+    // (cairo reports those as out of memory or a read error too).
+    return fail("cannot read the PNG image " + name + ": " +
+                (st == CAIRO_STATUS_NO_MEMORY || st == CAIRO_STATUS_READ_ERROR
+                     ? std::string("the file is damaged or cut short")
+                     : std::string(cairo_status_to_string(st))));
   }
   cairo_surface_t* s = surface.get();
-  const int w = cairo_image_surface_get_width(s);
-  const int h = cairo_image_surface_get_height(s);
-  if (w <= 0 || h <= 0) {
-    if (why) *why = "PNG image '" + path + "' is empty";
-    return std::nullopt;
+  const int cols = cairo_image_surface_get_width(s);
+  const int rows = cairo_image_surface_get_height(s);
+  if (cols <= 0 || rows <= 0 || static_cast<std::uint32_t>(cols) != w || static_cast<std::uint32_t>(rows) != h) {
+    return fail("cannot read the PNG image " + name + ": its size does not match its header");
   }
   const cairo_format_t format = cairo_image_surface_get_format(s);
   const int stride = cairo_image_surface_get_stride(s);
   cairo_surface_flush(s);
   const unsigned char* data = cairo_image_surface_get_data(s);
-  std::vector<std::uint8_t> cells(static_cast<std::size_t>(w) * h, 0);
-  for (int y = 0; y < h; ++y) {
-    const int row = h - 1 - y;  // image rows run top-down, map rows bottom-up
-    for (int x = 0; x < w; ++x) {
+  std::vector<std::uint8_t> cells(static_cast<std::size_t>(cols) * rows, 0);
+  for (int y = 0; y < rows; ++y) {
+    const int row = rows - 1 - y;  // image rows run top-down, map rows bottom-up
+    const unsigned char* line = data + static_cast<std::ptrdiff_t>(y) * stride;
+    for (int x = 0; x < cols; ++x) {
       double lum = 1.0;
       double alpha = 1.0;
       if (format == CAIRO_FORMAT_A8) {
-        alpha = data[y * stride + x] / 255.0;
+        alpha = line[x] / 255.0;
         lum = 0.0;
       } else if (format == CAIRO_FORMAT_ARGB32 || format == CAIRO_FORMAT_RGB24) {
         std::uint32_t px = 0;
-        std::copy_n(data + y * stride + 4 * x, 4, reinterpret_cast<unsigned char*>(&px));
+        std::copy_n(line + 4 * x, 4, reinterpret_cast<unsigned char*>(&px));
         const double a = (format == CAIRO_FORMAT_ARGB32) ? ((px >> 24) & 0xff) / 255.0 : 1.0;
         const double r = ((px >> 16) & 0xff) / 255.0;
         const double g = ((px >> 8) & 0xff) / 255.0;
@@ -122,14 +182,14 @@ std::optional<OccupancyMap> OccupancyMap::load_png(const std::string& path, Vec2
         // Cairo stores premultiplied colour; undo it before judging darkness.
         lum = (a > 0.0) ? (0.2126 * r + 0.7152 * g + 0.0722 * b) / a : 1.0;
       } else if (format == CAIRO_FORMAT_A1) {
-        const unsigned char byte = data[y * stride + x / 8];
+        const unsigned char byte = line[x / 8];
         alpha = ((byte >> (x % 8)) & 1) ? 1.0 : 0.0;
         lum = 0.0;
       }
-      cells[static_cast<std::size_t>(row) * w + x] = (alpha >= 0.5 && lum < 0.5) ? 1 : 0;
+      cells[static_cast<std::size_t>(row) * cols + x] = (alpha >= 0.5 && lum < 0.5) ? 1 : 0;
     }
   }
-  return OccupancyMap(w, h, std::move(cells), origin, size);
+  return OccupancyMap(cols, rows, std::move(cells), origin, size);
 }
 
 bool OccupancyMap::save_png(const std::string& path, std::string* why) const {

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -18,10 +19,23 @@ class OccupancyMap {
   /// cols x rows cells, row-major from the bottom row; occupied[i] != 0 is occupied.
   OccupancyMap(int cols, int rows, std::vector<std::uint8_t> occupied, geometry::Vec2 origin, geometry::Vec2 size);
 
+  /// The most pixels a map image may have: 50 million (about 300 MB while
+  /// it is read, 100 MB once held), and at most this many on a side (what
+  /// cairo decodes). Larger images are refused from their header, before
+  /// anything is decoded.
+  static constexpr std::uint64_t kMaxMapPixels = 50'000'000;
+  static constexpr std::uint32_t kMaxMapSide = 32767;
+  /// The largest map file read [bytes]; a PNG of kMaxMapPixels is far smaller.
+  static constexpr std::uintmax_t kMaxPngBytes = 256u << 20;
+
   /// Loads a PNG: a pixel is occupied when it is dark (luminance < 0.5) and
-  /// opaque (alpha >= 0.5). Returns nullopt with *why set when unreadable.
+  /// opaque (alpha >= 0.5). Only a regular file of at most kMaxPngBytes is
+  /// read. Returns nullopt with *why set when unreadable or too large.
   static std::optional<OccupancyMap> load_png(const std::string& path, geometry::Vec2 origin, geometry::Vec2 size,
                                               std::string* why);
+  /// The same from the bytes of a PNG file; `name` names it in *why.
+  static std::optional<OccupancyMap> decode_png(std::span<const std::uint8_t> bytes, geometry::Vec2 origin,
+                                                geometry::Vec2 size, std::string* why, const std::string& name);
 
   /// Writes the map as a PNG that load_png reads back cell for cell: black
   /// occupied, white free, the top row first. False with *why set when the
