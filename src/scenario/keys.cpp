@@ -4,10 +4,14 @@
 
 #include <algorithm>
 #include <cassert>
+#include <string_view>
+#include <utility>
 
 #include "formation/control/param_table.hpp"
 #include "formation/formation/param_table.hpp"
+#include "formation/scenario/scenario.hpp"
 #include "formation/sim/config_table.hpp"
+#include "formation/world/occupancy_map.hpp"
 
 namespace formation::scenario {
 
@@ -26,6 +30,18 @@ void add_fields(std::vector<KeyInfo>& out, const std::string& section, std::span
     out.push_back({section + "." + std::string(f.key), f.type_text(), flag ? std::string() : std::string(f.unit),
                    f.value_text(defaults), f.range_text(), std::move(doc)});
   }
+}
+
+// A limit as the tables write numbers: 1e6, 1.6e7, 1e-6.
+std::string short_number(double v) {
+  std::string t = fmt::format("{:g}", v);
+  for (const auto& [from, to] : {std::pair{"e+0", "e"}, std::pair{"e+", "e"}, std::pair{"e-0", "e-"}}) {
+    if (const auto at = t.find(from); at != std::string::npos) {
+      t.replace(at, std::string_view(from).size(), to);
+      break;
+    }
+  }
+  return t;
 }
 
 std::vector<KeyInfo> make_keys() {
@@ -47,7 +63,9 @@ std::vector<KeyInfo> make_keys() {
       {"world.bounds.max", point, "m", "", "", "the upper-right corner"},
       {"world.obstacles", "list of obstacles", "", "none", "",
        "each item has exactly one of polygon, circle or rect"},
-      {"world.obstacles[].polygon", "list of [x, y]", "m", "", "at least 3 vertices, not self-intersecting",
+      {"world.obstacles[].polygon", "list of [x, y]", "m", "",
+       fmt::format("3 to {} vertices ({} in all polygons), not self-intersecting", kLimits.max_polygon_vertices,
+                   short_number(static_cast<double>(kLimits.max_total_vertices))),
        "a simple polygon, its vertices in either order"},
       {"world.obstacles[].circle", "mapping {center, radius}", "", "", "", "a disc"},
       {"world.obstacles[].circle.center", point, "m", "", "", "the disc's centre"},
@@ -57,8 +75,12 @@ std::vector<KeyInfo> make_keys() {
       {"world.obstacles[].rect.max", point, "m", "", "", "the upper-right corner"},
       {"world.map", "mapping {image, size, origin}", "", "none", "",
        "an occupancy bitmap, as in Stage: dark or opaque pixels are walls (see Maps)"},
-      {"world.map.image", "text", "", "", "a PNG file", "the image's path, relative to the scenario file"},
-      {"world.map.size", point, "m", "", "both > 0", "the metres covered by the whole image, width and height"},
+      {"world.map.image", "text", "", "", fmt::format("a PNG file of at most {} pixels, {} on a side",
+                   short_number(static_cast<double>(world::OccupancyMap::kMaxMapPixels)),
+                   world::OccupancyMap::kMaxMapSide),
+       "the image's path, relative to the scenario file"},
+      {"world.map.size", point, "m", "", fmt::format("both > 0; cells of at least {} m", short_number(kLimits.min_map_cell_m)),
+       "the metres covered by the whole image, width and height"},
       {"world.map.origin", point, "m", "[0, 0]", "", "the world position of the image's lower-left corner"},
       {"goal", "mapping {position, tolerance}", "", "none", "",
        "the goal of every robot that has none of its own"},
@@ -69,17 +91,18 @@ std::vector<KeyInfo> make_keys() {
       {"robots[].name", "text", "", "robot1, robot2, ... by id", "unique",
        "the robot's name; a group's members get it with 1, 2, ... appended"},
       {"robots[].model", "x80", "", "x80", "", "the robot model: the Dr Robot X80 (0.19 m radius, 6 sonars, 7 IR)"},
-      {"robots[].pose", "[x, y, yaw]", "m, m, deg", "", "",
+      {"robots[].pose", "[x, y, yaw]", "m, m, deg", "", fmt::format("x, y within +-{}; yaw within +-{}", short_number(kLimits.max_coordinate_m),
+                   short_number(kLimits.max_yaw_deg)),
        "a single robot's start pose (required unless count is given)"},
       {"robots[].goal", "mapping {position, tolerance}", "", "the scenario's goal", "", "the robot's own goal"},
       {"robots[].goal.position", point, "m", "", "", "where this robot goes"},
       {"robots[].goal.tolerance", "number", "m", "0.1", "> 0", "its arrival distance"},
-      {"robots[].count", "integer", "", "", ">= 1 and <= 1e7",
+      {"robots[].count", "integer", "", "", fmt::format(">= 1; at most {} robots in all", short_number(static_cast<double>(kLimits.max_robots))),
        "a group of this many robots, placed at random in region, no two overlapping, none touching an obstacle"},
       {"robots[].region", rect, "m", "", "min < max", "where a group's robots are placed (required with count)"},
       {"robots[].region.min", point, "m", "", "", "the region's lower-left corner"},
       {"robots[].region.max", point, "m", "", "", "the region's upper-right corner"},
-      {"robots[].yaw", "number | random", "deg", "random", "", "a group's heading: every member the same, or random"},
+      {"robots[].yaw", "number | random", "deg", "random", fmt::format("within +-{}", short_number(kLimits.max_yaw_deg)), "a group's heading: every member the same, or random"},
       {"robots[].range_noise_sd", "number", "m", "0", ">= 0 and <= 10",
        "Gaussian noise on every range reading, seeded by the scenario's seed"},
       {"controller", "mapping", "", "", "", "the robots' controller and its parameters"},

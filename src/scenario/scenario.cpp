@@ -1,13 +1,17 @@
 #include "formation/scenario/scenario.hpp"
 
 #include <fmt/format.h>
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -70,9 +74,37 @@ std::vector<std::string> split_path(const std::string& key) {
 
 // The arena is at most this far from the origin in x and y [m]; beyond it
 // grids, placement and rendering would only spend memory on nothing.
-constexpr double kMaxCoordinate = 1e6;
+constexpr double kMaxCoordinate = kLimits.max_coordinate_m;
 // No scenario runs for more steps than this (max_time / dt).
 constexpr double kMaxTicks = 1e9;
+// How many robots the placement errors suggest a free point for: each is a
+// search, and a file may put millions of robots in a wall.
+constexpr int kMaxFreePointHints = 20;
+// The search for a free point: rings this far apart around the point [m],
+// out to this many rings (5 m).
+constexpr double kFreePointStep = 0.05;
+constexpr int kFreePointRings = 100;
+
+// A yaw's range in words.
+std::string yaw_range() { return fmt::format("within +-{:g} degrees", kLimits.max_yaw_deg); }
+
+// The point nearest p (to within kFreePointStep) where `fits` holds, on
+// rings around p, rounded to millimetres and checked again after rounding,
+// so the point said is one that fits; nullopt when none is within reach.
+template <class Fits>
+std::optional<Vec2> nearest_fitting(Vec2 p, const Fits& fits) {
+  auto mm = [](double v) { return std::round(v * 1000.0) / 1000.0; };
+  for (int k = 1; k <= kFreePointRings; ++k) {
+    const double r = k * kFreePointStep;
+    const int around = static_cast<int>(std::ceil(geometry::kTwoPi * k));
+    for (int j = 0; j < around; ++j) {
+      const double a = geometry::kTwoPi * j / around;
+      const Vec2 c{mm(p.x + r * std::cos(a)), mm(p.y + r * std::sin(a))};
+      if (fits(c)) return c;
+    }
+  }
+  return std::nullopt;
+}
 
 bool is_utf8(const std::string& s) {
   std::size_t i = 0;
@@ -160,10 +192,30 @@ class Reader {
     return path.empty() ? key : path + "." + key;
   }
 
+  // A scalar in quotes ("3", '0.1') is text in YAML: a number or a flag
+  // written so is refused, not read as one.
+  bool quoted(const YAML::Node& n, const std::string& path, const char* what) {
+    if (!n.IsScalar() || n.Tag() != "!") return false;
+    error(n, path, fmt::format("expected {}, not text in quotes (write it without the quotes)", what));
+    return true;
+  }
+
   std::optional<double> number(const YAML::Node& n, const std::string& path) {
+    if (quoted(n, path, "a number")) return std::nullopt;
     double v = 0.0;
     if (!n.IsScalar() || !YAML::convert<double>::decode(n, v) || !std::isfinite(v)) {
       error(n, path, "expected a finite number");
+      return std::nullopt;
+    }
+    return v;
+  }
+  // A whole number within [lo, hi]; `what` says what is expected in words.
+  template <class Int>
+  std::optional<Int> integer(const YAML::Node& n, const std::string& path, Int lo, Int hi, const char* what) {
+    if (quoted(n, path, "a whole number")) return std::nullopt;
+    Int v{};
+    if (!n.IsScalar() || !YAML::convert<Int>::decode(n, v) || v < lo || v > hi) {
+      error(n, path, fmt::format("expected {}", what));
       return std::nullopt;
     }
     return v;
@@ -180,6 +232,7 @@ class Reader {
     return v;
   }
   std::optional<bool> boolean(const YAML::Node& n, const std::string& path) {
+    if (quoted(n, path, "true or false")) return std::nullopt;
     bool v = false;
     if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v)) {
       error(n, path, "expected true or false");
@@ -319,6 +372,15 @@ class Reader {
   std::vector<Diagnostic> warnings_;
 };
 
+// What a YAML error says, in words: yaml-cpp calls nesting beyond its
+// parser's depth limit a "bad file".
+std::string yaml_message(const YAML::Exception& e) {
+  if (dynamic_cast<const YAML::DeepRecursion*>(&e)) {
+    return "the YAML nests too deeply (lists and mappings inside each other, hundreds of levels)";
+  }
+  return e.msg;
+}
+
 // Applies one override to the document, creating maps on the way as needed.
 bool apply_override(YAML::Node root, const Override& o, std::vector<Diagnostic>& diags) {
   const std::string where = o.where();
@@ -326,7 +388,7 @@ bool apply_override(YAML::Node root, const Override& o, std::vector<Diagnostic>&
   try {
     value = YAML::Load(o.value);
   } catch (const YAML::Exception& e) {
-    diags.push_back({where, 0, 0, fmt::format("the value is not valid YAML: {}", e.msg)});
+    diags.push_back({where, 0, 0, fmt::format("the value is not valid YAML: {}", yaml_message(e))});
     return false;
   }
   const auto parts = split_path(o.key);
@@ -419,11 +481,9 @@ class Loader {
       if (auto v = r_.string(root["description"], "description")) s.description = *v;
     }
     if (root["seed"]) {
-      std::uint64_t seed = 0;
-      if (!root["seed"].IsScalar() || !YAML::convert<std::uint64_t>::decode(root["seed"], seed)) {
-        r_.error(root["seed"], "seed", "expected a non-negative integer");
-      } else {
-        s.seed = seed;
+      if (auto seed = r_.integer<std::uint64_t>(root["seed"], "seed", 0, std::numeric_limits<std::uint64_t>::max(),
+                                                "a non-negative integer")) {
+        s.seed = *seed;
       }
     }
     s.sim.seed = s.seed;
@@ -464,7 +524,9 @@ class Loader {
       if (!obs.IsSequence()) {
         r_.error(obs, "world.obstacles", "expected a list of obstacles");
       } else {
-        for (std::size_t i = 0; i < obs.size(); ++i) read_obstacle(obs[i], "world.obstacles." + std::to_string(i), s);
+        for (std::size_t i = 0; i < obs.size() && vertices_ <= kLimits.max_total_vertices; ++i) {
+          read_obstacle(obs[i], "world.obstacles." + std::to_string(i), s);
+        }
       }
     }
     if (n["map"]) read_map(n["map"], s);
@@ -483,7 +545,31 @@ class Loader {
         r_.error(p, pp, "expected a list of [x, y] vertices");
         return;
       }
+      if (p.size() > kLimits.max_polygon_vertices) {
+        r_.error(p, pp,
+                 fmt::format("a polygon of {} vertices; at most {} are allowed", p.size(), kLimits.max_polygon_vertices));
+        return;
+      }
+      // Counted over all polygons, one repeated by aliases each time.
+      vertices_ += p.size();
+      if (vertices_ > kLimits.max_total_vertices) {
+        r_.error(p, pp,
+                 fmt::format("the polygons up to here have {} vertices; at most {} are allowed in all", vertices_,
+                             kLimits.max_total_vertices));
+        return;
+      }
+      // A polygon repeated by an alias is the node read before, at the same
+      // place in the text: checked once (its error said once).
+      const int at = p.Mark().pos;
+      if (at >= 0) {
+        const auto [seen, first] = polygon_at_.try_emplace(at, std::nullopt);
+        if (!first) {
+          if (seen->second) s.polygons.push_back(s.polygons[*seen->second]);
+          return;
+        }
+      }
       std::vector<Vec2> vs;
+      vs.reserve(p.size());
       for (std::size_t i = 0; i < p.size(); ++i) {
         auto v = r_.point(p[i], pp + "." + std::to_string(i));
         if (!v) return;
@@ -491,6 +577,7 @@ class Loader {
       }
       std::string why;
       if (auto poly = geometry::make_polygon(vs, &why)) {
+        if (at >= 0) polygon_at_[at] = s.polygons.size();
         s.polygons.push_back(std::move(*poly));
       } else {
         r_.error(p, pp, why);
@@ -529,6 +616,16 @@ class Loader {
     std::string why;
     if (auto m = world::OccupancyMap::load_png(path.string(), *origin, *size, &why)) {
       const geometry::Vec2 cell = m->cell_size();
+      // Cells too small for a double to measure make every distance on the
+      // map meaningless (a size of 5e-324 m makes them zero).
+      if (!(std::isnormal(cell.x) && std::isnormal(cell.y) && cell.x >= kLimits.min_map_cell_m &&
+            cell.y >= kLimits.min_map_cell_m)) {
+        r_.error(n["size"], "world.map.size",
+                 fmt::format("a {} x {} px image over {} m x {} m has cells of {:g} m x {:g} m; they must be at "
+                             "least {:g} m",
+                             m->cols(), m->rows(), size->x, size->y, cell.x, cell.y, kLimits.min_map_cell_m));
+        return;
+      }
       // Stage's and ROS's maps have square cells; other ones mostly mean a
       // size that does not match the image's shape.
       if (std::abs(cell.x - cell.y) > 1e-3 * std::max(cell.x, cell.y)) {
@@ -649,8 +746,10 @@ class Loader {
         for (std::size_t i = 0; i < sl.size(); ++i) {
           const std::string path = "formation.slots." + std::to_string(i);
           if (auto v = r_.numbers(sl[i], path, 2, "[rho_d m, alpha_d deg]")) {
-            if (!((*v)[0] > 0.0) || std::abs((*v)[1]) > 180.0) {
-              r_.error(sl[i], path, "rho_d must be > 0 (metres) and alpha_d within [-180, 180] degrees");
+            if (!((*v)[0] > 0.0) || (*v)[0] > kMaxCoordinate || std::abs((*v)[1]) > 180.0) {
+              r_.error(sl[i], path,
+                       fmt::format("rho_d must be > 0 and <= {:g} (metres) and alpha_d within [-180, 180] degrees",
+                                   kMaxCoordinate));
               continue;
             }
             p.custom.push_back({(*v)[0], geometry::deg_to_rad((*v)[1])});
@@ -674,6 +773,31 @@ class Loader {
     s.formation = f;
   }
 
+  // Whether the robots the list asks for, groups counted, are at most
+  // kLimits.max_robots; said at the item that goes beyond. Counted before
+  // any group is expanded: groups repeated by aliases could otherwise ask
+  // for many times the limit, each within it.
+  bool within_robot_limit(const YAML::Node& n) {
+    std::uint64_t total = 0;
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      const YAML::Node count = n[i].IsMap() ? n[i]["count"] : YAML::Node();
+      std::uint64_t c = 1;
+      std::uint64_t given = 0;
+      if (count && count.IsScalar() && YAML::convert<std::uint64_t>::decode(count, given)) {
+        if (given > kLimits.max_robots) return true;  // the item's own range check says so
+        c = given;
+      }
+      total += c;
+      if (total > kLimits.max_robots) {
+        r_.error(count ? count : n[i], "robots." + std::to_string(i) + (count ? ".count" : ""),
+                 fmt::format("the list asks for {} robots up to here; at most {} are allowed in all", total,
+                             kLimits.max_robots));
+        return false;
+      }
+    }
+    return true;
+  }
+
   void read_robots(const YAML::Node& n, Scenario& s) {
     if (!n) {
       r_.error_at_file("the scenario needs a robots list");
@@ -684,6 +808,7 @@ class Loader {
       return;
     }
     const std::vector<std::string> robot_keys = keys_of("robots[]");  // once: a file may list millions
+    if (!within_robot_limit(n)) return;
     std::vector<RobotDecl> decls;  // where each robot was declared, by id
     std::vector<GroupSpec> groups;
     for (std::size_t i = 0; i < n.size(); ++i) {
@@ -705,12 +830,11 @@ class Loader {
       std::optional<std::string> name;
       if (item["name"]) name = r_.string(item["name"], path + ".name");
       if (item["count"]) {
-        long long count = 0;
-        if (!item["count"].IsScalar() || !YAML::convert<long long>::decode(item["count"], count) || count < 1 ||
-            count > 10'000'000) {
-          r_.error(item["count"], path + ".count", "expected a whole number >= 1");
-          continue;
-        }
+        const auto cap = static_cast<long long>(kLimits.max_robots);
+        const auto given = r_.integer<long long>(item["count"], path + ".count", 1, cap,
+                                                 fmt::format("a whole number >= 1 and <= {}", cap).c_str());
+        if (!given) continue;
+        const long long count = *given;
         if (item["pose"]) r_.error(item["pose"], path + ".pose", "a group is placed at random: give region, not pose");
         if (!item["region"]) {
           r_.error(item, path, "a group (count) needs a region to place its robots in");
@@ -719,7 +843,8 @@ class Loader {
         auto region = r_.rect(item["region"], path + ".region");
         std::optional<double> yaw;
         if (item["yaw"] && !(item["yaw"].IsScalar() && item["yaw"].Scalar() == "random")) {
-          auto y = r_.number(item["yaw"], path + ".yaw");
+          auto y = r_.number(item["yaw"], path + ".yaw", -kLimits.max_yaw_deg, kLimits.max_yaw_deg, false,
+                             yaw_range().c_str());
           if (!y) continue;
           yaw = geometry::deg_to_rad(*y);
         }
@@ -752,6 +877,14 @@ class Loader {
         }
         auto p = r_.numbers(item["pose"], path + ".pose", 3, "a pose [x, y, yaw] (metres, metres, degrees)");
         if (!p) continue;
+        if (std::abs((*p)[0]) > kMaxCoordinate || std::abs((*p)[1]) > kMaxCoordinate) {
+          r_.error(item["pose"], path + ".pose", fmt::format("x and y must be within +-{:g} m", kMaxCoordinate));
+          continue;
+        }
+        if (std::abs((*p)[2]) > kLimits.max_yaw_deg) {
+          r_.error(item["pose"][2], path + ".pose.2", fmt::format("the yaw {} must be {}", (*p)[2], yaw_range()));
+          continue;
+        }
         spec.pose = {{(*p)[0], (*p)[1]}, geometry::wrap_angle(geometry::deg_to_rad((*p)[2]))};
         if (name) spec.name = *name;
         s.robots.push_back(spec);
@@ -809,19 +942,28 @@ class Loader {
       if (has_world && w.clearance({c, radius}, radius) < 0.0) return false;
       return !placed.any_overlapping(c, radius);
     };
+    int hints = kMaxFreePointHints;
+    // Where a robot in contact could start instead: clear of the world and
+    // of the robots checked before it.
+    auto free_point = [&](Vec2 c) -> std::string {
+      if (hints <= 0) return "";
+      --hints;
+      if (auto f = nearest_fitting(c, fits)) return fmt::format("; the nearest free point is ({:g}, {:g})", f->x, f->y);
+      return fmt::format("; no free point is within {:g} m", kFreePointStep * kFreePointRings);
+    };
     for (std::size_t id = 0; id < s.robots.size(); ++id) {
       if (in_group[id]) continue;
       const Vec2 c = s.robots[id].pose.position;
       if (has_world && w.clearance({c, radius}, radius) < 0.0) {
         r_.error(decls[id].where, decls[id].where_path,
-                 fmt::format("robot '{}' at ({}, {}) overlaps an obstacle or lies outside the bounds",
-                             s.robots[id].name, c.x, c.y));
+                 fmt::format("robot '{}' at ({}, {}) overlaps an obstacle or lies outside the bounds{}",
+                             s.robots[id].name, c.x, c.y, free_point(c)));
         continue;
       }
       if (auto other = placed.overlapping(c, radius)) {
         r_.error(decls[id].where, decls[id].where_path,
-                 fmt::format("robot '{}' overlaps robot '{}'", s.robots[id].name,
-                             s.robots[placed_robot[*other]].name));
+                 fmt::format("robot '{}' overlaps robot '{}'{}", s.robots[id].name,
+                             s.robots[placed_robot[*other]].name, free_point(c)));
       }
       place_disc(c, id);
     }
@@ -856,22 +998,31 @@ class Loader {
     }
     // A goal no robot's centre can come within tolerance of (inside an
     // obstacle, hard against a wall, beyond the bounds) is a run that
-    // cannot end in arrival: say so before it runs. signed_distance is
+    // cannot end in arrival: refused before it runs. signed_distance is
     // 1-Lipschitz, so no point within tolerance of the goal has more room
     // than its clearance plus the tolerance.
+    auto footprint_fits = [&](Vec2 c) { return w.clearance({c, radius}, radius) >= 0.0; };
     if (has_world) {
-      std::vector<Vec2> checked;
+      // Each goal once: a file may give a million robots a goal each.
+      std::set<std::pair<double, double>> checked;
       for (std::size_t id = 0; id < s.robots.size(); ++id) {
         const std::optional<sim::Goal>& g = s.robots[id].goal;
-        if (!g || std::find(checked.begin(), checked.end(), g->position) != checked.end()) continue;
-        checked.push_back(g->position);
+        if (!g || !checked.insert({g->position.x, g->position.y}).second) continue;
         const double room = w.signed_distance(g->position, radius + g->tolerance_m + 1.0);
         if (room + g->tolerance_m < radius) {
           const bool own = decls[id].item["goal"].IsDefined();
-          r_.warn(own ? decls[id].item["goal"] : goal_node_, own ? decls[id].path + ".goal" : "goal",
-                  fmt::format("no robot can arrive at ({}, {}): a footprint of radius {} m centred within {} m of it "
-                              "would overlap an obstacle or a wall",
-                              g->position.x, g->position.y, radius, g->tolerance_m));
+          std::string hint;
+          if (hints > 0) {
+            --hints;
+            const auto f = nearest_fitting(g->position, footprint_fits);
+            hint = f ? fmt::format("; the nearest free point is ({:g}, {:g})", f->x, f->y)
+                     : fmt::format("; no free point is within {:g} m", kFreePointStep * kFreePointRings);
+          }
+          const YAML::Node at = own ? decls[id].item["goal"]["position"] : goal_node_["position"];
+          r_.error(at, own ? decls[id].path + ".goal.position" : "goal.position",
+                   fmt::format("no robot can arrive at ({}, {}): a footprint of radius {} m centred within {} m of it "
+                               "would overlap an obstacle or a wall, or leave the bounds{}",
+                               g->position.x, g->position.y, radius, g->tolerance_m, hint));
         }
       }
     }
@@ -931,6 +1082,10 @@ class Loader {
 
   fs::path file_;
   Reader r_;
+  std::size_t vertices_ = 0;  // of the polygons read so far
+  // Each polygon node read, by its place in the text: its index in
+  // Scenario::polygons, or nullopt when it was refused.
+  std::map<int, std::optional<std::size_t>> polygon_at_;
   YAML::Node leader_node_;
   YAML::Node formation_node_;
   YAML::Node goal_node_;
@@ -956,11 +1111,37 @@ std::string effective_yaml(YAML::Node root, const fs::path& file, const std::str
 }  // namespace
 
 Scenario load(const fs::path& file, const std::vector<Override>& overrides) {
-  std::vector<Diagnostic> diags;
+  auto refuse = [&file](const std::string& why) { return ScenarioError({{file.string(), 0, 0, why}}); };
+  // Only a regular file of bounded size: a FIFO or a device (/dev/zero)
+  // would block or never end.
+  std::error_code ec;
+  const fs::file_status status = fs::status(file, ec);
+  if (ec) throw refuse("cannot open the scenario file: " + ec.message());
+  if (!fs::is_regular_file(status)) {
+    throw refuse(fs::is_directory(status) ? "cannot read the scenario file: it is a directory"
+                                          : "cannot read the scenario file: it is not a regular file");
+  }
+  const std::uintmax_t bytes = fs::file_size(file, ec);
+  if (ec) throw refuse("cannot read the scenario file: " + ec.message());
+  if (bytes > kLimits.max_file_bytes) {
+    throw refuse(fmt::format("the scenario file is {} bytes; at most {} are read", bytes, kLimits.max_file_bytes));
+  }
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw ScenarioError({{file.string(), 0, 0, "cannot open the scenario file"}});
-  std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  if (in.bad()) throw ScenarioError({{file.string(), 0, 0, "cannot read the scenario file"}});
+  if (!in) throw refuse(fmt::format("cannot open the scenario file: {}", std::strerror(errno)));
+  std::string text(static_cast<std::size_t>(bytes), '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  if (in.bad() || in.gcount() != static_cast<std::streamsize>(text.size())) {
+    throw refuse("cannot read the scenario file");
+  }
+  return load_text(std::move(text), file, overrides);
+}
+
+Scenario load_text(std::string text, const fs::path& file, const std::vector<Override>& overrides) {
+  std::vector<Diagnostic> diags;
+  if (text.size() > kLimits.max_file_bytes) {
+    throw ScenarioError(
+        {{file.string(), 0, 0, fmt::format("the scenario is {} bytes; at most {} are read", text.size(), kLimits.max_file_bytes)}});
+  }
   // YAML counts a lone CR (old Mac line endings) as a line break, as it
   // does CR LF; yaml-cpp does not, so make them LF (lines keep their numbers).
   for (std::size_t i = 0; i < text.size(); ++i) {
@@ -977,7 +1158,7 @@ Scenario load(const fs::path& file, const std::vector<Override>& overrides) {
     }
     if (!docs.empty()) root = docs[0];
   } catch (const YAML::Exception& e) {
-    throw ScenarioError({{file.string(), e.mark.line + 1, e.mark.column + 1, e.msg}});
+    throw ScenarioError({{file.string(), e.mark.line + 1, e.mark.column + 1, yaml_message(e)}});
   }
   if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   for (const Override& o : overrides) apply_override(root, o, diags);
@@ -1074,6 +1255,9 @@ std::optional<fs::path> resolve(const std::string& arg) {
   if (fs::is_regular_file(bundled, ec)) return bundled;
   bundled = bundled_dir() / arg;
   if (fs::is_regular_file(bundled, ec)) return bundled;
+  // Something that is there but no regular file (a directory, a FIFO): as
+  // it is, so that load says what it is rather than that nothing is there.
+  if (fs::exists(fs::symlink_status(arg, ec)) && !arg.empty()) return fs::path(arg);
   return std::nullopt;
 }
 

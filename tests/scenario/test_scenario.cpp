@@ -851,9 +851,10 @@ TEST(Loader, AMapWithNonSquareCellsIsAWarning) {
   EXPECT_NE(errs[0].message.find("is not a PNG file"), std::string::npos) << errs[0].message;
 }
 
-// A goal inside an obstacle, against a wall or beyond the bounds is run,
-// with a warning that no robot can arrive there; one a robot fits at is not.
-TEST(Loader, AGoalNoRobotCanReachIsAWarning) {
+// A goal inside an obstacle, against a wall or beyond the bounds is
+// refused at its position, with the nearest free point; one a robot fits
+// at is not.
+TEST(Loader, AGoalNoRobotCanReachIsAnError) {
   const std::string world =
       "robots:\n  - pose: [0, 0, 0]\nworld:\n  bounds: {min: [-1, -1], max: [6, 1]}\n"
       "  obstacles:\n    - circle: {center: [3, 0], radius: 0.5}\n";
@@ -863,18 +864,24 @@ TEST(Loader, AGoalNoRobotCanReachIsAWarning) {
       load(temp_scenario("goal_rim", world + "goal: {position: [3.5, 0], tolerance: 0.2}\n")).warnings.empty());
   for (const char* goal : {"[3, 0]", "[5.95, 0]", "[8, 0]"}) {
     SCOPED_TRACE(goal);
-    const Scenario s = load(temp_scenario("goal_bad", world + "goal: {position: " + std::string(goal) + "}\n"));
-    ASSERT_EQ(s.warnings.size(), 1u);
-    EXPECT_EQ(s.warnings[0].line, 7);
-    EXPECT_NE(s.warnings[0].message.find("goal: no robot can arrive at"), std::string::npos)
-        << s.warnings[0].message;
+    const auto errs = errors_of(temp_scenario("goal_bad", world + "goal: {position: " + std::string(goal) + "}\n"));
+    ASSERT_EQ(errs.size(), 1u);
+    EXPECT_EQ(errs[0].line, 7);
+    EXPECT_EQ(errs[0].column, 18);
+    EXPECT_NE(errs[0].message.find("goal.position: no robot can arrive at"), std::string::npos) << errs[0].message;
+    // The point it names is one a footprint fits at, inside the bounds.
+    const std::regex point(R"(the nearest free point is \((-?[0-9.e+-]+), (-?[0-9.e+-]+)\))");
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(errs[0].message, m, point)) << errs[0].message;
+    const Scenario ok = load(temp_scenario(
+        "goal_fixed", world + "goal: {position: [" + m[1].str() + ", " + m[2].str() + "]}\n"));
+    EXPECT_TRUE(ok.warnings.empty());
   }
-  const Scenario own = load(temp_scenario(
+  const auto own = errors_of(temp_scenario(
       "goal_own", "robots:\n  - {pose: [0, 0, 0], goal: {position: [3, 0.1]}}\nworld:\n"
                   "  obstacles:\n    - circle: {center: [3, 0], radius: 0.5}\n"));
-  ASSERT_EQ(own.warnings.size(), 1u);
-  EXPECT_NE(own.warnings[0].message.find("robots.0.goal: no robot can arrive"), std::string::npos)
-      << own.warnings[0].message;
+  ASSERT_EQ(own.size(), 1u);
+  EXPECT_NE(own[0].message.find("robots.0.goal.position: no robot can arrive"), std::string::npos) << own[0].message;
 }
 
 TEST(Loader, OverridesWithATrailingDotOrALabelAreReported) {

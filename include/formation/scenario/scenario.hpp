@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -18,6 +19,21 @@
 #include "formation/world/world.hpp"
 
 namespace formation::scenario {
+
+/// The most a scenario may ask for. Larger input is refused with its
+/// place in the file, before the time or memory it would cost is spent
+/// (docs/scenario-format.md, "Limits"); `formation new` writes nothing
+/// beyond them. A map image's pixels are limited by world::OccupancyMap.
+struct Limits {
+  double max_coordinate_m = 1e6;         ///< |x| and |y| of every point, pose and corner [m]
+  double max_yaw_deg = 1e4;              ///< |yaw| of a pose or a group [deg]
+  std::size_t max_robots = 10'000'000;   ///< robots in all, groups expanded
+  std::size_t max_polygon_vertices = 100'000;   ///< of one polygon
+  std::size_t max_total_vertices = 16'000'000;  ///< of all polygons: what a file of max_file_bytes holds
+  std::uintmax_t max_file_bytes = 256u << 20;  ///< a scenario file's size
+  double min_map_cell_m = 1e-6;          ///< a map cell's width and height [m]
+};
+inline constexpr Limits kLimits{};
 
 /// One problem found in the input, where it is.
 struct Diagnostic {
@@ -110,9 +126,14 @@ struct Scenario {
 };
 
 /// Loads and validates a scenario file, applying overrides first. Throws
-/// ScenarioError listing every problem found (unreadable file, YAML syntax,
-/// unknown key, wrong type, impossible value, unplaceable robot).
+/// ScenarioError listing every problem found (unreadable file, not a
+/// regular file, larger than kLimits, YAML syntax, unknown key, wrong type,
+/// impossible value, unplaceable robot).
 Scenario load(const std::filesystem::path& file, const std::vector<Override>& overrides = {});
+
+/// The same from the text of a scenario file; `file` names it in errors,
+/// and a map image's path is relative to its folder.
+Scenario load_text(std::string text, const std::filesystem::path& file, const std::vector<Override>& overrides = {});
 
 /// Builds the simulation a scenario describes: world, robots, controllers.
 std::unique_ptr<sim::Simulation> make_simulation(const Scenario& scenario);
@@ -125,7 +146,9 @@ std::unique_ptr<sim::Simulation> make_simulation(const Scenario& scenario, std::
 std::filesystem::path bundled_dir();
 
 /// Resolves a scenario argument: an existing file as it is, else a bundled
-/// name such as "thesis/ch8-concave". nullopt when neither exists.
+/// name such as "thesis/ch8-concave", else anything else at that path (a
+/// directory, a FIFO: load refuses it, saying what it is). nullopt when
+/// nothing is there.
 std::optional<std::filesystem::path> resolve(const std::string& arg);
 
 /// A bundled scenario: its name (path under bundled_dir() without .yaml) and description.
