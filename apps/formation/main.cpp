@@ -698,9 +698,23 @@ int new_command(const NewOptions& opt) {
   namespace sc = formation::scenario;
   std::optional<formation::geometry::Vec2> goal;
   if (!opt.goal.empty()) goal = parse_point(opt.goal, "--goal");
+  // What validate would refuse is refused here, before the work and before
+  // anything is written.
+  if (opt.robots > sc::kLimits.max_robots) {
+    throw UsageError{fmt::format("--robots {}: at most {} robots are allowed in a scenario", opt.robots,
+                                 sc::kLimits.max_robots)};
+  }
+  const bool standard = sc::is_standard_world(opt.world);
+  if (!standard) {
+    // Written over, the world's own file would be lost with its world.
+    std::error_code ec;
+    const auto source = sc::resolve(opt.world);
+    if (source && fs::equivalent(*source, opt.out, ec)) {
+      throw UsageError{fmt::format("--out '{}' is the --world file itself; write the new scenario elsewhere", opt.out)};
+    }
+  }
   formation::app::Progress progress("formation new", formation::app::progress_settings(opt.quiet));
   sc::Scenario scn;
-  const bool standard = sc::is_standard_world(opt.world);
   try {
     if (standard) {
       sc::StandardWorldOptions o;
@@ -754,16 +768,40 @@ int new_command(const NewOptions& opt) {
     yaml.comments.push_back("The leader starts where the world's file has it, the followers in their slots.");
   }
   std::string also;
+  const fs::path png = out.parent_path() / (out.stem().string() + (standard ? "-" + opt.world : "-map") + ".png");
   if (scn.map) {
+    const auto pixels = static_cast<std::uint64_t>(scn.map->cols()) * static_cast<std::uint64_t>(scn.map->rows());
+    if (pixels > formation::world::OccupancyMap::kMaxMapPixels) {
+      throw UsageError{fmt::format("the world's map would be {} x {} px; a map has at most {} pixels (fewer robots, "
+                                   "or another world)",
+                                   scn.map->cols(), scn.map->rows(), formation::world::OccupancyMap::kMaxMapPixels)};
+    }
     // Beside the scenario, named after it; the file refers to it relatively.
-    const fs::path png = out.parent_path() / (out.stem().string() + (standard ? "-" + opt.world : "-map") + ".png");
+    yaml.map_image = png.filename().string();
+  }
+  // Followers in their slots can land beyond the coordinates a scenario
+  // may have (a leader far out, a wide formation).
+  auto far = [](formation::geometry::Vec2 p) {
+    return !(std::abs(p.x) <= sc::kLimits.max_coordinate_m && std::abs(p.y) <= sc::kLimits.max_coordinate_m);
+  };
+  for (const sc::RobotSpec& r : scn.robots) {
+    if (far(r.pose.position) || (r.goal && far(r.goal->position))) {
+      throw UsageError{fmt::format("robot '{}' would start or end beyond +-{:g} m, which no scenario may", r.name,
+                                   sc::kLimits.max_coordinate_m)};
+    }
+  }
+  const std::string text = sc::to_yaml(scn, yaml);
+  if (text.size() > sc::kLimits.max_file_bytes) {
+    throw UsageError{fmt::format("the scenario would be {} bytes; a scenario file has at most {} (fewer robots)",
+                                 text.size(), sc::kLimits.max_file_bytes)};
+  }
+  if (scn.map) {
     std::string why;
     if (!scn.map->save_png(png.string(), &why)) throw UsageError{why};
-    yaml.map_image = png.filename().string();
     also = fmt::format(" and {}", png.string());
   }
   progress.stage("writing " + out.string(), "");
-  write_file(out, sc::to_yaml(scn, yaml));
+  write_file(out, text);
   progress.clear();
   if (!opt.quiet) fmt::print("wrote {}{}: {}\n", out.string(), also, scn.description);
   return kExitOk;
