@@ -35,6 +35,65 @@ add_test(NAME hardware.fuzz_stream_decoder
   COMMAND ${fuzz_decoder} -max_total_time=30 -seed=1 -print_final_stats=1 -dict=${CMAKE_CURRENT_SOURCE_DIR}/hardware/x80.dict)
 set_tests_properties(hardware.fuzz_stream_decoder PROPERTIES TIMEOUT 120)
 
+# ---- Input fuzzers: the scenario loader and the PNG map reader ----------
+# libFuzzer targets under clang's ASan and UBSan (float-cast-overflow too),
+# as the decoder's above, but over several layers: each source is compiled
+# by clang into an object of its own (in parallel, rebuilt when a header it
+# includes changes), and each fuzzer linked from those with Debian's
+# libraries. Each runs for a bounded time from a seed corpus committed in
+# tests/fuzz/corpus/<target>/; what it finds new goes to the build tree.
+set(fuzz_dir ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
+set(fuzz_out ${CMAKE_CURRENT_BINARY_DIR}/fuzz)
+set(fuzz_flags -std=c++20 -O1 -g -ffp-contract=off -fno-omit-frame-pointer
+    -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=undefined,float-cast-overflow)
+set(fuzz_includes -I${CMAKE_SOURCE_DIR}/include -I${CMAKE_SOURCE_DIR}/src)
+foreach(dir ${CAIRO_INCLUDE_DIRS})
+  list(APPEND fuzz_includes -I${dir})
+endforeach()
+# The objects of the layers the loader needs, by layer.
+set(fuzz_objects_by_layer)
+foreach(layer geometry world robot sensing control formation sim scenario)
+  file(GLOB layer_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${layer}/*.cpp)
+  set(fuzz_${layer}_objects)
+  foreach(src ${layer_srcs})
+    get_filename_component(stem ${src} NAME_WE)
+    set(obj ${fuzz_out}/obj/${layer}_${stem}.o)
+    add_custom_command(OUTPUT ${obj}
+      COMMAND ${FORMATION_CLANGXX} ${fuzz_flags} -fsanitize=fuzzer-no-link ${fuzz_includes}
+              -MD -MF ${obj}.d -c ${src} -o ${obj}
+      DEPENDS ${src} DEPFILE ${obj}.d
+      COMMENT "Compiling src/${layer}/${stem}.cpp for the fuzzers (clang)" VERBATIM)
+    list(APPEND fuzz_${layer}_objects ${obj})
+  endforeach()
+endforeach()
+set(fuzz_libs $<TARGET_LINKER_FILE:yaml-cpp> $<TARGET_LINKER_FILE:fmt::fmt> $<TARGET_LINKER_FILE:TBB::tbb>
+    ${CAIRO_LINK_LIBRARIES} -lpthread)
+# formation_fuzzer(NAME TEST_NAME SECONDS LAYERS...): builds fuzz/NAME.cpp
+# against the layers' objects, and runs it as ctest TEST_NAME.
+function(formation_fuzzer name test seconds)
+  set(objs)
+  foreach(layer ${ARGN})
+    list(APPEND objs ${fuzz_${layer}_objects})
+  endforeach()
+  set(exe ${fuzz_out}/fuzz_${name})
+  add_custom_command(OUTPUT ${exe}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${fuzz_out}/found_${name}
+    COMMAND ${FORMATION_CLANGXX} ${fuzz_flags} -fsanitize=fuzzer ${fuzz_includes}
+            "-DFORMATION_FUZZ_FILE=\"${fuzz_dir}/scenario.yaml\""
+            ${fuzz_dir}/fuzz_${name}.cpp ${objs} ${fuzz_libs} -o ${exe}
+    DEPENDS ${fuzz_dir}/fuzz_${name}.cpp ${objs}
+    COMMENT "Linking the ${name} fuzzer (clang)" VERBATIM)
+  add_custom_target(fuzz_${name}_build ALL DEPENDS ${exe})
+  add_test(NAME ${test}
+    COMMAND ${exe} -max_total_time=${seconds} -seed=1 -print_final_stats=1 -dict=${fuzz_dir}/${name}.dict
+            ${fuzz_out}/found_${name} ${fuzz_dir}/corpus/${name})
+  set_tests_properties(${test} PROPERTIES TIMEOUT 300
+    ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp" WORKING_DIRECTORY ${fuzz_out})
+endfunction()
+formation_fuzzer(scenario_loader scenario.fuzz_loader 10 geometry world robot sensing control formation sim scenario)
+formation_fuzzer(png_map world.fuzz_png_map 10 geometry world)
+# ---- end of the input fuzzers ---------------------------------------------
+
 # End-to-end tests through the CLI, in Python (Debian's python3, with the
 # PyYAML that tools/check_run.py, the independent re-check of a run, needs).
 if(EXISTS /usr/bin/python3)
@@ -48,6 +107,8 @@ add_test(NAME golden.bundled_scenarios
   COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/golden/test_bundled.py $<TARGET_FILE:formation> ${CMAKE_SOURCE_DIR})
 add_test(NAME cli.commands
   COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.py $<TARGET_FILE:formation> ${CMAKE_SOURCE_DIR})
+add_test(NAME cli.bad_input
+  COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bad_input.py $<TARGET_FILE:formation> ${CMAKE_SOURCE_DIR})
 add_test(NAME cli.pictures
   COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_pictures.py $<TARGET_FILE:formation> ${CMAKE_SOURCE_DIR})
 add_test(NAME cli.x80_emulator
@@ -63,7 +124,7 @@ add_test(NAME cli.x80_teleop
 # tools/check_run.py catches faults planted into copies of real runs.
 add_test(NAME checker.planted_faults
   COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/checker/test_check_run.py $<TARGET_FILE:formation> ${CMAKE_SOURCE_DIR})
-set_tests_properties(golden.bundled_scenarios cli.commands cli.pictures cli.x80_emulator cli.x80_backend cli.x80_teleop
+set_tests_properties(golden.bundled_scenarios cli.commands cli.bad_input cli.pictures cli.x80_emulator cli.x80_backend cli.x80_teleop
   checker.planted_faults PROPERTIES ENVIRONMENT "${lsan_env}" TIMEOUT 1200)
 add_test(NAME layers.includes COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py ${CMAKE_SOURCE_DIR})
 
