@@ -41,7 +41,8 @@ set_tests_properties(hardware.fuzz_stream_decoder PROPERTIES TIMEOUT 120)
 # by clang into an object of its own (in parallel, rebuilt when a header it
 # includes changes), and each fuzzer linked from those with Debian's
 # libraries. Each runs for a bounded time from a seed corpus committed in
-# tests/fuzz/corpus/<target>/; what it finds new goes to the build tree.
+# tests/fuzz/corpus/<target>/ (tests/fuzz/run_fuzzer.cmake); what it finds
+# new goes to the build tree, emptied before each run.
 set(fuzz_dir ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
 set(fuzz_out ${CMAKE_CURRENT_BINARY_DIR}/fuzz)
 set(fuzz_flags -std=c++20 -O1 -g -ffp-contract=off -fno-omit-frame-pointer
@@ -77,7 +78,6 @@ function(formation_fuzzer name test seconds)
   endforeach()
   set(exe ${fuzz_out}/fuzz_${name})
   add_custom_command(OUTPUT ${exe}
-    COMMAND ${CMAKE_COMMAND} -E make_directory ${fuzz_out}/found_${name}
     COMMAND ${FORMATION_CLANGXX} ${fuzz_flags} -fsanitize=fuzzer ${fuzz_includes}
             "-DFORMATION_FUZZ_FILE=\"${fuzz_dir}/scenario.yaml\""
             ${fuzz_dir}/fuzz_${name}.cpp ${objs} ${fuzz_libs} -o ${exe}
@@ -85,8 +85,8 @@ function(formation_fuzzer name test seconds)
     COMMENT "Linking the ${name} fuzzer (clang)" VERBATIM)
   add_custom_target(fuzz_${name}_build ALL DEPENDS ${exe})
   add_test(NAME ${test}
-    COMMAND ${exe} -max_total_time=${seconds} -seed=1 -print_final_stats=1 -dict=${fuzz_dir}/${name}.dict
-            ${fuzz_out}/found_${name} ${fuzz_dir}/corpus/${name})
+    COMMAND ${CMAKE_COMMAND} -DFUZZER=${exe} -DFOUND=${fuzz_out}/found_${name} -DSEEDS=${fuzz_dir}/corpus/${name}
+            -DDICT=${fuzz_dir}/${name}.dict -DSECONDS=${seconds} -P ${fuzz_dir}/run_fuzzer.cmake)
   set_tests_properties(${test} PROPERTIES TIMEOUT 300
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp" WORKING_DIRECTORY ${fuzz_out})
 endfunction()

@@ -32,7 +32,7 @@ void add_fields(std::vector<KeyInfo>& out, const std::string& section, std::span
   }
 }
 
-// A limit as the tables write numbers: 1e6, 1.6e7, 1e-6.
+// A limit as the tables write numbers: 1e6, 4e6, 1e-6.
 std::string short_number(double v) {
   std::string t = fmt::format("{:g}", v);
   for (const auto& [from, to] : {std::pair{"e+0", "e"}, std::pair{"e+", "e"}, std::pair{"e-0", "e-"}}) {

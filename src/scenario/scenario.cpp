@@ -2,11 +2,12 @@
 
 #include <fmt/format.h>
 #include <yaml-cpp/depthguard.h>
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <cmath>
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -72,9 +73,6 @@ std::vector<std::string> split_path(const std::string& key) {
   return parts;
 }
 
-// The arena is at most this far from the origin in x and y [m]; beyond it
-// grids, placement and rendering would only spend memory on nothing.
-constexpr double kMaxCoordinate = kLimits.max_coordinate_m;
 // No scenario runs for more steps than this (max_time / dt).
 constexpr double kMaxTicks = 1e9;
 // How many robots the placement errors suggest a free point for: each is a
@@ -86,7 +84,7 @@ constexpr double kFreePointStep = 0.05;
 constexpr int kFreePointRings = 100;
 
 // A yaw's range in words.
-std::string yaw_range() { return fmt::format("within +-{:g} degrees", kLimits.max_yaw_deg); }
+std::string yaw_range(double max_yaw_deg) { return fmt::format("within +-{:g} degrees", max_yaw_deg); }
 
 // The point nearest p (to within kFreePointStep) where `fits` holds, on
 // rings around p, rounded to millimetres and checked again after rounding,
@@ -136,8 +134,10 @@ bool is_index(const std::string& s) {
 // reported against the --set that put it there.
 class Reader {
  public:
-  Reader(std::string file, std::vector<Override> overrides)
-      : file_(std::move(file)), overrides_(std::move(overrides)) {}
+  Reader(std::string file, std::vector<Override> overrides, const Limits& limits)
+      : file_(std::move(file)), overrides_(std::move(overrides)), limits_(limits) {}
+
+  const Limits& limits() const { return limits_; }
 
   std::vector<Diagnostic>& diagnostics() { return diags_; }
 
@@ -284,8 +284,8 @@ class Reader {
   std::optional<Vec2> point(const YAML::Node& n, const std::string& path) {
     auto v = numbers(n, path, 2, "a point [x, y] in metres");
     if (!v) return std::nullopt;
-    if (std::abs((*v)[0]) > kMaxCoordinate || std::abs((*v)[1]) > kMaxCoordinate) {
-      error(n, path, fmt::format("coordinates must be within +-{:g} m", kMaxCoordinate));
+    if (std::abs((*v)[0]) > limits_.max_coordinate_m || std::abs((*v)[1]) > limits_.max_coordinate_m) {
+      error(n, path, fmt::format("coordinates must be within +-{:g} m", limits_.max_coordinate_m));
       return std::nullopt;
     }
     return Vec2{(*v)[0], (*v)[1]};
@@ -368,6 +368,7 @@ class Reader {
   const std::vector<std::string> goal_keys_ = keys_of("goal");
   std::string file_;
   std::vector<Override> overrides_;
+  Limits limits_;
   std::vector<Diagnostic> diags_;
   std::vector<Diagnostic> warnings_;
 };
@@ -379,6 +380,36 @@ std::string yaml_message(const YAML::Exception& e) {
     return "the YAML nests too deeply (lists and mappings inside each other, hundreds of levels)";
   }
   return e.msg;
+}
+
+// Where a second YAML document starts, if the text has one. Every document
+// after the first starts or follows a marker line (--- or ...), so only
+// then is the text parsed again, by a parser that builds nothing and stops
+// at the second.
+std::optional<YAML::Mark> second_document(const std::string& text) {
+  auto marker = [&text](std::string_view m) { return text.starts_with(m) || text.find("\n" + std::string(m)) != std::string::npos; };
+  if (!marker("---") && !marker("...")) return std::nullopt;
+  struct Starts : YAML::EventHandler {
+    int documents = 0;
+    YAML::Mark second;
+    void OnDocumentStart(const YAML::Mark& mark) override {
+      if (++documents == 2) second = mark;
+    }
+    void OnDocumentEnd() override {}
+    void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+    void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+    void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+    void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+    void OnSequenceEnd() override {}
+    void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+    void OnMapEnd() override {}
+  } starts;
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  while (starts.documents < 2 && parser.HandleNextDocument(starts)) {
+  }
+  if (starts.documents < 2) return std::nullopt;
+  return starts.second;
 }
 
 // Applies one override to the document, creating maps on the way as needed.
@@ -455,7 +486,8 @@ struct GroupSpec {
 
 class Loader {
  public:
-  Loader(const fs::path& file, const std::vector<Override>& overrides) : file_(file), r_(file.string(), overrides) {}
+  Loader(const fs::path& file, const std::vector<Override>& overrides, const Limits& limits)
+      : file_(file), r_(file.string(), overrides, limits), limits_(limits) {}
 
   Scenario run(YAML::Node root) {
     Scenario s;
@@ -524,7 +556,7 @@ class Loader {
       if (!obs.IsSequence()) {
         r_.error(obs, "world.obstacles", "expected a list of obstacles");
       } else {
-        for (std::size_t i = 0; i < obs.size() && vertices_ <= kLimits.max_total_vertices; ++i) {
+        for (std::size_t i = 0; i < obs.size() && vertices_ <= limits_.max_total_vertices; ++i) {
           read_obstacle(obs[i], "world.obstacles." + std::to_string(i), s);
         }
       }
@@ -545,17 +577,17 @@ class Loader {
         r_.error(p, pp, "expected a list of [x, y] vertices");
         return;
       }
-      if (p.size() > kLimits.max_polygon_vertices) {
+      if (p.size() > limits_.max_polygon_vertices) {
         r_.error(p, pp,
-                 fmt::format("a polygon of {} vertices; at most {} are allowed", p.size(), kLimits.max_polygon_vertices));
+                 fmt::format("a polygon of {} vertices; at most {} are allowed", p.size(), limits_.max_polygon_vertices));
         return;
       }
       // Counted over all polygons, one repeated by aliases each time.
       vertices_ += p.size();
-      if (vertices_ > kLimits.max_total_vertices) {
+      if (vertices_ > limits_.max_total_vertices) {
         r_.error(p, pp,
                  fmt::format("the polygons up to here have {} vertices; at most {} are allowed in all", vertices_,
-                             kLimits.max_total_vertices));
+                             limits_.max_total_vertices));
         return;
       }
       // A polygon repeated by an alias is the node read before, at the same
@@ -590,7 +622,7 @@ class Loader {
         return;
       }
       auto center = r_.point(c["center"], cp + ".center");
-      auto radius = r_.number(c["radius"], cp + ".radius", 0.0, kMaxCoordinate, true, "> 0 and <= 1e6 (metres)");
+      auto radius = r_.number(c["radius"], cp + ".radius", 0.0, limits_.max_coordinate_m, true, "> 0 and <= 1e6 (metres)");
       if (center && radius) s.circles.push_back({*center, *radius});
     } else if (auto rc = r_.rect(n["rect"], path + ".rect")) {
       s.polygons.push_back(geometry::rect_polygon(*rc));
@@ -618,12 +650,12 @@ class Loader {
       const geometry::Vec2 cell = m->cell_size();
       // Cells too small for a double to measure make every distance on the
       // map meaningless (a size of 5e-324 m makes them zero).
-      if (!(std::isnormal(cell.x) && std::isnormal(cell.y) && cell.x >= kLimits.min_map_cell_m &&
-            cell.y >= kLimits.min_map_cell_m)) {
+      if (!(std::isnormal(cell.x) && std::isnormal(cell.y) && cell.x >= limits_.min_map_cell_m &&
+            cell.y >= limits_.min_map_cell_m)) {
         r_.error(n["size"], "world.map.size",
                  fmt::format("a {} x {} px image over {} m x {} m has cells of {:g} m x {:g} m; they must be at "
                              "least {:g} m",
-                             m->cols(), m->rows(), size->x, size->y, cell.x, cell.y, kLimits.min_map_cell_m));
+                             m->cols(), m->rows(), size->x, size->y, cell.x, cell.y, limits_.min_map_cell_m));
         return;
       }
       // Stage's and ROS's maps have square cells; other ones mostly mean a
@@ -746,10 +778,10 @@ class Loader {
         for (std::size_t i = 0; i < sl.size(); ++i) {
           const std::string path = "formation.slots." + std::to_string(i);
           if (auto v = r_.numbers(sl[i], path, 2, "[rho_d m, alpha_d deg]")) {
-            if (!((*v)[0] > 0.0) || (*v)[0] > kMaxCoordinate || std::abs((*v)[1]) > 180.0) {
+            if (!((*v)[0] > 0.0) || (*v)[0] > limits_.max_coordinate_m || std::abs((*v)[1]) > 180.0) {
               r_.error(sl[i], path,
                        fmt::format("rho_d must be > 0 and <= {:g} (metres) and alpha_d within [-180, 180] degrees",
-                                   kMaxCoordinate));
+                                   limits_.max_coordinate_m));
               continue;
             }
             p.custom.push_back({(*v)[0], geometry::deg_to_rad((*v)[1])});
@@ -774,7 +806,7 @@ class Loader {
   }
 
   // Whether the robots the list asks for, groups counted, are at most
-  // kLimits.max_robots; said at the item that goes beyond. Counted before
+  // limits_.max_robots; said at the item that goes beyond. Counted before
   // any group is expanded: groups repeated by aliases could otherwise ask
   // for many times the limit, each within it.
   bool within_robot_limit(const YAML::Node& n) {
@@ -784,14 +816,14 @@ class Loader {
       std::uint64_t c = 1;
       std::uint64_t given = 0;
       if (count && count.IsScalar() && YAML::convert<std::uint64_t>::decode(count, given)) {
-        if (given > kLimits.max_robots) return true;  // the item's own range check says so
+        if (given > limits_.max_robots) return true;  // the item's own range check says so
         c = given;
       }
       total += c;
-      if (total > kLimits.max_robots) {
+      if (total > limits_.max_robots) {
         r_.error(count ? count : n[i], "robots." + std::to_string(i) + (count ? ".count" : ""),
                  fmt::format("the list asks for {} robots up to here; at most {} are allowed in all", total,
-                             kLimits.max_robots));
+                             limits_.max_robots));
         return false;
       }
     }
@@ -830,7 +862,7 @@ class Loader {
       std::optional<std::string> name;
       if (item["name"]) name = r_.string(item["name"], path + ".name");
       if (item["count"]) {
-        const auto cap = static_cast<long long>(kLimits.max_robots);
+        const auto cap = static_cast<long long>(limits_.max_robots);
         const auto given = r_.integer<long long>(item["count"], path + ".count", 1, cap,
                                                  fmt::format("a whole number >= 1 and <= {}", cap).c_str());
         if (!given) continue;
@@ -843,8 +875,8 @@ class Loader {
         auto region = r_.rect(item["region"], path + ".region");
         std::optional<double> yaw;
         if (item["yaw"] && !(item["yaw"].IsScalar() && item["yaw"].Scalar() == "random")) {
-          auto y = r_.number(item["yaw"], path + ".yaw", -kLimits.max_yaw_deg, kLimits.max_yaw_deg, false,
-                             yaw_range().c_str());
+          auto y = r_.number(item["yaw"], path + ".yaw", -limits_.max_yaw_deg, limits_.max_yaw_deg, false,
+                             yaw_range(limits_.max_yaw_deg).c_str());
           if (!y) continue;
           yaw = geometry::deg_to_rad(*y);
         }
@@ -877,12 +909,12 @@ class Loader {
         }
         auto p = r_.numbers(item["pose"], path + ".pose", 3, "a pose [x, y, yaw] (metres, metres, degrees)");
         if (!p) continue;
-        if (std::abs((*p)[0]) > kMaxCoordinate || std::abs((*p)[1]) > kMaxCoordinate) {
-          r_.error(item["pose"], path + ".pose", fmt::format("x and y must be within +-{:g} m", kMaxCoordinate));
+        if (std::abs((*p)[0]) > limits_.max_coordinate_m || std::abs((*p)[1]) > limits_.max_coordinate_m) {
+          r_.error(item["pose"], path + ".pose", fmt::format("x and y must be within +-{:g} m", limits_.max_coordinate_m));
           continue;
         }
-        if (std::abs((*p)[2]) > kLimits.max_yaw_deg) {
-          r_.error(item["pose"][2], path + ".pose.2", fmt::format("the yaw {} must be {}", (*p)[2], yaw_range()));
+        if (std::abs((*p)[2]) > limits_.max_yaw_deg) {
+          r_.error(item["pose"][2], path + ".pose.2", fmt::format("the yaw {} must be {}", (*p)[2], yaw_range(limits_.max_yaw_deg)));
           continue;
         }
         spec.pose = {{(*p)[0], (*p)[1]}, geometry::wrap_angle(geometry::deg_to_rad((*p)[2]))};
@@ -1082,6 +1114,7 @@ class Loader {
 
   fs::path file_;
   Reader r_;
+  Limits limits_;
   std::size_t vertices_ = 0;  // of the polygons read so far
   // Each polygon node read, by its place in the text: its index in
   // Scenario::polygons, or nullopt when it was refused.
@@ -1110,7 +1143,7 @@ std::string effective_yaml(YAML::Node root, const fs::path& file, const std::str
 
 }  // namespace
 
-Scenario load(const fs::path& file, const std::vector<Override>& overrides) {
+Scenario load(const fs::path& file, const std::vector<Override>& overrides, const Limits& limits) {
   auto refuse = [&file](const std::string& why) { return ScenarioError({{file.string(), 0, 0, why}}); };
   // Only a regular file of bounded size: a FIFO or a device (/dev/zero)
   // would block or never end.
@@ -1123,8 +1156,8 @@ Scenario load(const fs::path& file, const std::vector<Override>& overrides) {
   }
   const std::uintmax_t bytes = fs::file_size(file, ec);
   if (ec) throw refuse("cannot read the scenario file: " + ec.message());
-  if (bytes > kLimits.max_file_bytes) {
-    throw refuse(fmt::format("the scenario file is {} bytes; at most {} are read", bytes, kLimits.max_file_bytes));
+  if (bytes > limits.max_file_bytes) {
+    throw refuse(fmt::format("the scenario file is {} bytes; at most {} are read", bytes, limits.max_file_bytes));
   }
   std::ifstream in(file, std::ios::binary);
   if (!in) throw refuse(fmt::format("cannot open the scenario file: {}", std::strerror(errno)));
@@ -1133,37 +1166,37 @@ Scenario load(const fs::path& file, const std::vector<Override>& overrides) {
   if (in.bad() || in.gcount() != static_cast<std::streamsize>(text.size())) {
     throw refuse("cannot read the scenario file");
   }
-  return load_text(std::move(text), file, overrides);
+  return load_text(std::move(text), file, overrides, limits);
 }
 
-Scenario load_text(std::string text, const fs::path& file, const std::vector<Override>& overrides) {
+Scenario load_text(std::string text, const fs::path& file, const std::vector<Override>& overrides,
+                   const Limits& limits) {
   std::vector<Diagnostic> diags;
-  if (text.size() > kLimits.max_file_bytes) {
+  if (text.size() > limits.max_file_bytes) {
     throw ScenarioError(
-        {{file.string(), 0, 0, fmt::format("the scenario is {} bytes; at most {} are read", text.size(), kLimits.max_file_bytes)}});
+        {{file.string(), 0, 0, fmt::format("the scenario is {} bytes; at most {} are read", text.size(), limits.max_file_bytes)}});
   }
   // YAML counts a lone CR (old Mac line endings) as a line break, as it
   // does CR LF; yaml-cpp does not, so make them LF (lines keep their numbers).
   for (std::size_t i = 0; i < text.size(); ++i) {
     if (text[i] == '\r' && (i + 1 == text.size() || text[i + 1] != '\n')) text[i] = '\n';
   }
-  std::istringstream doc_in(text);
   YAML::Node root;
   try {
-    std::vector<YAML::Node> docs = YAML::LoadAll(doc_in);
-    if (docs.size() > 1) {
-      const YAML::Mark m = docs[1].Mark();
-      throw ScenarioError(
-          {{file.string(), m.line + 1, m.column + 1, "a scenario file holds one YAML document; this is a second"}});
+    // The first document alone: yaml-cpp's LoadAll can run without end
+    // (stray flow tokens such as ", 0]" make empty documents forever).
+    root = YAML::Load(text);
+    if (const auto second = second_document(text)) {
+      throw ScenarioError({{file.string(), second->line + 1, second->column + 1,
+                            "a scenario file holds one YAML document; this is a second"}});
     }
-    if (!docs.empty()) root = docs[0];
   } catch (const YAML::Exception& e) {
     throw ScenarioError({{file.string(), e.mark.line + 1, e.mark.column + 1, yaml_message(e)}});
   }
   if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   for (const Override& o : overrides) apply_override(root, o, diags);
   if (!diags.empty()) throw ScenarioError(diags);
-  Loader loader(file, overrides);
+  Loader loader(file, overrides, limits);
   Scenario s;
   try {
     s = loader.run(root);

@@ -136,8 +136,8 @@ class BadInput(unittest.TestCase):
 
     def test_new_refuses_more_robots_than_a_scenario_may_have_and_writes_nothing(self):
         out = os.path.join(self.dir, "many.yaml")
-        self.refused("new", "--world", "open", "--robots", "10000001", "--out", out, "--quiet",
-                     words="10000000")
+        self.refused("new", "--world", "open", "--robots", "1000001", "--out", out, "--quiet",
+                     words="at most 1000000 robots are allowed")
         self.assertFalse(os.path.exists(out))
 
     # -------------------------------------------------------------- point 12
@@ -170,9 +170,9 @@ class BadInput(unittest.TestCase):
         laughs = "a0: &a0 [x, x, x, x, x, x, x, x, x, x]\n" + "".join(
             f"a{i}: &a{i} [" + ", ".join([f"*a{i - 1}"] * 10) + "]\n" for i in range(1, 10))
         self.refused("validate", self.write("laughs.yaml", ONE_ROBOT + laughs), words="unknown key 'a0'")
-        groups = ("goal: {position: [5, 5]}\nrobots:\n  - &r {count: 10000000, region: {min: [-1000000, -1000000], "
+        groups = ("goal: {position: [5, 5]}\nrobots:\n  - &r {count: 1000000, region: {min: [-1000000, -1000000], "
                   "max: [1000000, 1000000]}}\n" + "  - *r\n" * 1000)
-        self.refused("validate", self.write("groups.yaml", groups), words="at most 10000000 are allowed in all")
+        self.refused("validate", self.write("groups.yaml", groups), words="at most 1000000 are allowed in all")
         deep = ONE_ROBOT + "world: " + "[" * 100000 + "]" * 100000 + "\n"
         self.refused("validate", self.write("deep.yaml", deep), words="nests too deeply")
 

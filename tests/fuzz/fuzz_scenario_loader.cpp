@@ -1,6 +1,6 @@
 // libFuzzer target for the scenario loader: any text, loaded as a scenario
-// file, must either load into a scenario within the limits the loader
-// promises or be refused with diagnostics; nothing else may escape, crash
+// file (within a budget of work, kBudget), must either load into a
+// scenario within those limits or be refused with diagnostics; nothing else may escape, crash
 // or trip a sanitizer. Built with clang (-fsanitize=fuzzer,address,
 // undefined,float-cast-overflow) and run for a bounded time by `make test`
 // (tests/CMakeLists.txt). FORMATION_FUZZ_FILE names the text as a file in
@@ -17,9 +17,20 @@ namespace sc = formation::scenario;
 
 namespace {
 
+// The loader's limits, but a smaller budget of work per input: at the real
+// limits one input (a million robots to place) would take the whole run.
+constexpr sc::Limits kBudget = [] {
+  sc::Limits l;
+  l.max_robots = 2000;
+  l.max_polygon_vertices = 2000;
+  l.max_total_vertices = 20000;
+  l.max_file_bytes = 1 << 16;
+  return l;
+}();
+
 bool within_limits(formation::geometry::Vec2 p) {
-  return std::isfinite(p.x) && std::isfinite(p.y) && std::abs(p.x) <= sc::kLimits.max_coordinate_m &&
-         std::abs(p.y) <= sc::kLimits.max_coordinate_m;
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::abs(p.x) <= kBudget.max_coordinate_m &&
+         std::abs(p.y) <= kBudget.max_coordinate_m;
 }
 
 }  // namespace
@@ -27,8 +38,8 @@ bool within_limits(formation::geometry::Vec2 p) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::string text(reinterpret_cast<const char*>(data), size);
   try {
-    const sc::Scenario s = sc::load_text(std::move(text), FORMATION_FUZZ_FILE);
-    if (s.robots.empty() || s.robots.size() > sc::kLimits.max_robots) __builtin_trap();
+    const sc::Scenario s = sc::load_text(std::move(text), FORMATION_FUZZ_FILE, {}, kBudget);
+    if (s.robots.empty() || s.robots.size() > kBudget.max_robots) __builtin_trap();
     for (const sc::RobotSpec& r : s.robots) {
       if (!within_limits(r.pose.position) || !std::isfinite(r.pose.theta)) __builtin_trap();
       if (r.goal && !within_limits(r.goal->position)) __builtin_trap();

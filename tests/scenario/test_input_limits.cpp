@@ -56,6 +56,14 @@ TEST(LoadText, ReadsAScenarioFromText) {
   EXPECT_EQ(errs[0].line, 4);
 }
 
+// Stray flow tokens make yaml-cpp's LoadAll return empty documents without
+// end (the loader's fuzzer found it): the load ends, refusing the text.
+TEST(LoadText, StrayFlowTokensDoNotLoadForever) {
+  EXPECT_FALSE(errors_of("# a comment\n, 0]\n").empty());
+  EXPECT_FALSE(errors_of("---\n, 0]\n").empty());
+  EXPECT_FALSE(errors_of(kOneRobot + "---\nseed: 2\n").empty());
+}
+
 // 20,000 vertices are read and checked (the time is printed, not
 // asserted); one more than the limit is refused at the polygon.
 TEST(InputLimits, PolygonVertices) {
@@ -87,7 +95,7 @@ TEST(InputLimits, PolygonsRepeatedByAliases) {
   for (std::size_t k = 0; k < repeats; ++k) text += "    - polygon: *p\n";
   const auto errs = errors_of(text);
   ASSERT_EQ(errs.size(), 1u);
-  EXPECT_NE(errs[0].message.find("at most 16000000 are allowed in all"), std::string::npos) << errs[0].message;
+  EXPECT_NE(errs[0].message.find("at most 4000000 are allowed in all"), std::string::npos) << errs[0].message;
   // Within the limit the repeats are obstacles like any other.
   std::string few = kOneRobot + "world:\n  obstacles:\n    - polygon: &p [[0, 0], [1, 0], [1, 1]]\n";
   for (int k = 0; k < 3; ++k) few += "    - polygon: *p\n";

@@ -27,10 +27,15 @@ namespace formation::scenario {
 struct Limits {
   double max_coordinate_m = 1e6;         ///< |x| and |y| of every point, pose and corner [m]
   double max_yaw_deg = 1e4;              ///< |yaw| of a pose or a group [deg]
-  std::size_t max_robots = 10'000'000;   ///< robots in all, groups expanded
+  /// Robots in all, groups expanded: a group of a million takes the
+  /// sanitized debug build 0.9 GB and 41 s to load and place.
+  std::size_t max_robots = 1'000'000;
   std::size_t max_polygon_vertices = 100'000;   ///< of one polygon
-  std::size_t max_total_vertices = 16'000'000;  ///< of all polygons: what a file of max_file_bytes holds
-  std::uintmax_t max_file_bytes = 256u << 20;  ///< a scenario file's size
+  std::size_t max_total_vertices = 4'000'000;  ///< of all polygons: about what a file of max_file_bytes holds
+  /// A scenario file's size: yaml-cpp holds some 75 bytes per byte read,
+  /// so this is about 5 GB and a minute or two of parsing; room for
+  /// 700,000 robots listed one by one (`formation new` writes 89 bytes each).
+  std::uintmax_t max_file_bytes = 64u << 20;
   double min_map_cell_m = 1e-6;          ///< a map cell's width and height [m]
 };
 inline constexpr Limits kLimits{};
@@ -128,12 +133,15 @@ struct Scenario {
 /// Loads and validates a scenario file, applying overrides first. Throws
 /// ScenarioError listing every problem found (unreadable file, not a
 /// regular file, larger than kLimits, YAML syntax, unknown key, wrong type,
-/// impossible value, unplaceable robot).
-Scenario load(const std::filesystem::path& file, const std::vector<Override>& overrides = {});
+/// impossible value, unplaceable robot). `limits` are kLimits but for a
+/// caller with a smaller budget (a fuzzer).
+Scenario load(const std::filesystem::path& file, const std::vector<Override>& overrides = {},
+              const Limits& limits = kLimits);
 
 /// The same from the text of a scenario file; `file` names it in errors,
 /// and a map image's path is relative to its folder.
-Scenario load_text(std::string text, const std::filesystem::path& file, const std::vector<Override>& overrides = {});
+Scenario load_text(std::string text, const std::filesystem::path& file, const std::vector<Override>& overrides = {},
+                   const Limits& limits = kLimits);
 
 /// Builds the simulation a scenario describes: world, robots, controllers.
 std::unique_ptr<sim::Simulation> make_simulation(const Scenario& scenario);
