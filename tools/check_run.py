@@ -25,10 +25,11 @@ bitmap map), RUN_DIR/metrics.json and RUN_DIR/trajectory.csv, and checks:
   - the trajectory is whole: a row per robot at t = 0 and at every recorded
     step, sorted by t then robot, finite numbers, starting at the scenario's
     poses;
-  - the files are of one run, finished: metrics.json's run_id is the one in
-    the first line of trajectory.csv ("# run_id: ...") and of the scenario
-    (when it carries one), and its "complete" is true (runs written before
-    these fields existed have neither, and are checked without).
+  - the files are of one run, finished: trajectory.csv is the one
+    metrics.json names (trajectory_bytes, trajectory_crc32), the scenario's
+    first line, when it carries a run id ("# run_id: ..."), carries
+    metrics.json's run_id, and its "complete" is true (runs written before
+    these fields existed have none, and are checked without).
 
 A trajectory written with --record-every K > 1 is checked as far as the
 rows allow: speeds and turns against the limits over each gap, footprints
@@ -944,6 +945,7 @@ def load_metrics(path):
         "min_robot_separation": num(m, "min_robot_separation", nullable=True),
         "backend": m.get("backend"), "formation": m.get("formation"),
         "run_id": m.get("run_id"),
+        "trajectory_bytes": m.get("trajectory_bytes"), "trajectory_crc32": m.get("trajectory_crc32"),
     }
     if "complete" in m and m["complete"] is not True:
         raise InputError(f"metrics.json: complete is {m['complete']!r}, not true: the run did not finish")
@@ -989,6 +991,7 @@ class Trajectory:
                 data = f.read()
         except OSError as e:
             raise InputError(f"cannot read {path}: {e.strerror}") from None
+        self.bytes, self.crc32 = len(data), zlib.crc32(data)
         try:
             text = data.decode("ascii")
         except UnicodeDecodeError as e:
@@ -1108,13 +1111,18 @@ def scenario_run_id(path):
     return first[len(RUN_ID_PREFIX):] if first.startswith(RUN_ID_PREFIX) else None
 
 
-def check_one_run(metrics_id, trajectory_id, scenario_id, scn_path):
+def check_one_run(met, traj, scenario_id, scn_path):
     """Files of two runs in one directory cannot be checked against each other."""
+    metrics_id = met["run_id"]
     if metrics_id is None:
         return  # written before runs had ids
-    if trajectory_id != metrics_id:
-        other = f"of run {trajectory_id}" if trajectory_id is not None else "carries no run id"
-        raise InputError(f"metrics.json is of run {metrics_id} but trajectory.csv {other}: files of different runs")
+    named_crc, named_bytes = met["trajectory_crc32"], met["trajectory_bytes"]
+    if named_crc is None:
+        raise InputError(f"metrics.json of run {metrics_id} names no trajectory.csv (a run with --no-trajectory), "
+                         f"but one is there: files of different runs")
+    if named_crc != f"0x{traj.crc32:08x}" or named_bytes != traj.bytes:
+        raise InputError(f"trajectory.csv ({traj.bytes} bytes, CRC-32 0x{traj.crc32:08x}) is not the one metrics.json "
+                         f"of run {metrics_id} names ({named_bytes} bytes, CRC-32 {named_crc}): files of different runs")
     if scenario_id is not None and scenario_id != metrics_id:
         raise InputError(f"metrics.json is of run {metrics_id} but {os.path.basename(scn_path)} of run "
                          f"{scenario_id}: files of different runs")
@@ -1163,7 +1171,7 @@ def check(scn_path, run_dir):
     if abs(dt - scn.dt) > 1e-12 * max(1.0, scn.dt):
         fails.add(RECORD, None, f"metrics.json dt {dt} but the scenario's sim.dt is {scn.dt}")
     traj = Trajectory(os.path.join(run_dir, "trajectory.csv"), n, dt)
-    check_one_run(met["run_id"], traj.run_id, scenario_run_id(scn_path), scn_path)
+    check_one_run(met, traj, scenario_run_id(scn_path), scn_path)
     robots = met["robots"]
     times, ticks = traj.times, traj.ticks
     K = len(times)

@@ -332,7 +332,7 @@ int run_command(RunOptions opt) {
                    every);
       }
     }
-    traj.emplace(out / "trajectory.csv", formation::io::TrajectoryOptions{.record_every = every, .run_id = run_id});
+    traj.emplace(out / "trajectory.csv", formation::io::TrajectoryOptions{.record_every = every});
     if (!traj->ok()) throw UsageError{traj->error()};
   }
   // Frames for the pictures, thinned as the run goes when it grows large;
@@ -389,6 +389,10 @@ int run_command(RunOptions opt) {
   info.host = host_name();
   info.start_time = start_time;
   info.run_id = run_id;
+  if (traj) {
+    info.trajectory_bytes = traj->bytes();
+    info.trajectory_crc32 = traj->crc32();
+  }
   info.wall_time_s = wall;
   for (std::size_t id = 0; id < sim->robot_count(); ++id) info.robots.push_back({addresses.empty() ? "" : addresses[id]});
   std::vector<std::string> written = {(out / "metrics.json").string()};

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "formation/io/atomic_file.hpp"
+#include "formation/io/run_id.hpp"
 
 namespace formation::io {
 
@@ -57,6 +58,10 @@ std::string write_metrics_json(const sim::Simulation& sim, const std::string& sc
   j["host"] = info.host;
   j["start_time"] = info.start_time;
   j["run_id"] = info.run_id;
+  if (info.trajectory_bytes) {
+    j["trajectory_bytes"] = *info.trajectory_bytes;
+    j["trajectory_crc32"] = crc32_text(info.trajectory_crc32);
+  }
   j["scenario"] = scenario_name;
   j["controller"] = std::string(sim.controller_type());
   j["seed"] = sim.config().seed;

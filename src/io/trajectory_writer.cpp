@@ -22,7 +22,6 @@ TrajectoryWriter::TrajectoryWriter(fs::path path, TrajectoryOptions opt)
       flush_every_(opt.flush_every),
       last_flush_(std::chrono::steady_clock::now()) {
   buffer_.reserve(kBlockBytes + 4096);
-  if (!opt.run_id.empty()) buffer_ += run_id_line(opt.run_id);
   buffer_ += "t,robot,x,y,theta,v,omega\n";
 }
 
@@ -58,7 +57,10 @@ void TrajectoryWriter::flush() {
   last_flush_ = std::chrono::steady_clock::now();
   if (buffer_.empty() || !ok()) return;
   // The buffer ends at a row's end: one write puts whole rows in the file.
-  file_.write(buffer_);
+  if (file_.write(buffer_)) {
+    bytes_ += buffer_.size();
+    crc_ = io::crc32(buffer_, crc_);
+  }
   buffer_.clear();
 }
 

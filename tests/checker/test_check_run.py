@@ -168,7 +168,7 @@ class Copy:
         self.n = len(self.metrics["robots"])
         with open(os.path.join(self.dir, "trajectory.csv")) as f:
             lines = f.read().splitlines()
-        # The run id's line ("# run_id: ..."), kept as it is.
+        # Comment lines before the header (a reader takes them), kept as they are.
         self.comments = [line for line in lines if line.startswith("#")]
         lines = lines[len(self.comments):]
         self.header = lines[0]
@@ -191,12 +191,17 @@ class Copy:
         for key, v in values.items():
             row[["t", "robot", "x", "y", "theta", "v", "omega"].index(key)] = repr(float(v))
 
-    def save(self):
+    def save(self, name_trajectory=True):
+        """Writes the copy; metrics.json names the trajectory as written
+        (name_trajectory False keeps the run's own size and CRC-32)."""
+        data = ("".join(c + "\n" for c in self.comments) + self.header + "\n" +
+                "".join(",".join(r) + "\n" for r in self.rows)).encode()
+        with open(os.path.join(self.dir, "trajectory.csv"), "wb") as f:
+            f.write(data)
+        if name_trajectory and "trajectory_crc32" in self.metrics:
+            self.metrics["trajectory_bytes"], self.metrics["trajectory_crc32"] = len(data), f"0x{zlib.crc32(data):08x}"
         with open(os.path.join(self.dir, "metrics.json"), "w") as f:
             json.dump(self.metrics, f, indent=2)
-        with open(os.path.join(self.dir, "trajectory.csv"), "w") as f:
-            f.write("".join(c + "\n" for c in self.comments) + self.header + "\n" +
-                    "".join(",".join(r) + "\n" for r in self.rows))
         return self.dir
 
     def park(self, robot, x, y):
@@ -482,17 +487,17 @@ class BadInput(unittest.TestCase):
         self.bad(c.save(), "trajectory.csv ends after 3 of 5 robots' rows")
         c = Copy("team")
         del c.rows[12]
-        self.bad(c.save(), "trajectory.csv:15: robot 3 where robot 2 was expected")
+        self.bad(c.save(), "trajectory.csv:14: robot 3 where robot 2 was expected")
         self.bad(self.edit_file(Copy("team"), "trajectory.csv", lambda d: b""), "trajectory.csv is empty")
 
     def test_a_garbled_trajectory(self):
         cases = [
-            (lambda r: r[7].__setitem__(2, "1.2.3"), "trajectory.csv:10: '1.2.3' is not a number"),
-            (lambda r: r[7].__setitem__(1, "one"), "trajectory.csv:10: 'one' is not a robot id"),
-            (lambda r: r[7].__setitem__(4, "nan"), "trajectory.csv:10: theta is nan"),
-            (lambda r: r[7].__setitem__(5, "inf"), "trajectory.csv:10: v is inf"),
-            (lambda r: r[7].pop(), "trajectory.csv:10: 6 fields, not 7"),
-            (lambda r: r[6].__setitem__(0, "0.05"), "trajectory.csv:9: t=0.05 among the rows of t=0.1"),
+            (lambda r: r[7].__setitem__(2, "1.2.3"), "trajectory.csv:9: '1.2.3' is not a number"),
+            (lambda r: r[7].__setitem__(1, "one"), "trajectory.csv:9: 'one' is not a robot id"),
+            (lambda r: r[7].__setitem__(4, "nan"), "trajectory.csv:9: theta is nan"),
+            (lambda r: r[7].__setitem__(5, "inf"), "trajectory.csv:9: v is inf"),
+            (lambda r: r[7].pop(), "trajectory.csv:9: 6 fields, not 7"),
+            (lambda r: r[6].__setitem__(0, "0.05"), "trajectory.csv:8: t=0.05 among the rows of t=0.1"),
         ]
         for plant, words in cases:
             with self.subTest(words=words):
@@ -501,7 +506,7 @@ class BadInput(unittest.TestCase):
                 self.bad(c.save(), words)
         c = Copy("team")
         c.header = "t,robot,x,y,yaw,v,omega"
-        self.bad(c.save(), "trajectory.csv:2: the header is")  # after the run id
+        self.bad(c.save(), "trajectory.csv:1: the header is")
         self.bad(self.edit_file(Copy("team"), "trajectory.csv", lambda d: d.replace(b"0.", b"\xff.", 1)),
                  "is not text")
 
@@ -526,12 +531,13 @@ class BadInput(unittest.TestCase):
     def test_files_of_two_runs_or_of_an_unfinished_one(self):
         c = Copy("team")
         run = c.metrics["run_id"]
-        self.assertEqual(c.comments, [f"# run_id: {run}"])
-        c.comments = ["# run_id: 00000000deadbeef"]
-        self.bad(c.save(), f"metrics.json is of run {run} but trajectory.csv of run 00000000deadbeef")
+        self.assertEqual(c.comments, [], "trajectory.csv starts with its header")
+        # Another run's trajectory: one row differs by a millimetre.
+        c.set(1, 0, x=float(c.row(1, 0)[2]) + 0.001)
+        self.bad(c.save(name_trajectory=False), f"is not the one metrics.json of run {run} names")
         c = Copy("team")
-        c.comments = []
-        self.bad(c.save(), f"metrics.json is of run {run} but trajectory.csv carries no run id")
+        del c.metrics["trajectory_bytes"], c.metrics["trajectory_crc32"]
+        self.bad(c.save(), f"metrics.json of run {run} names no trajectory.csv")
         c = Copy("team")
         self.bad(self.edit_file(c, "scenario.yaml", lambda d: d.replace(run.encode(), b"00000000deadbeef", 1)),
                  f"metrics.json is of run {run} but scenario.yaml of run 00000000deadbeef")
@@ -540,8 +546,8 @@ class BadInput(unittest.TestCase):
         self.bad(c.save(), "complete is False, not true: the run did not finish")
         # Written before runs had ids and a completion mark: checked without them.
         c = Copy("team")
-        del c.metrics["run_id"], c.metrics["complete"]
-        c.comments = []
+        for key in ("run_id", "complete", "trajectory_bytes", "trajectory_crc32"):
+            del c.metrics[key]
         rc, last, out = check(self.edit_file(c, "scenario.yaml", lambda d: d.split(b"\n", 1)[1]))
         self.assertEqual(rc, 0, out)
 

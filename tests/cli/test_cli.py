@@ -341,8 +341,7 @@ class Cli(unittest.TestCase):
                 outs.append(out)
             with open(os.path.join(outs[0], "trajectory.csv"), "rb") as a, \
                     open(os.path.join(outs[1], "trajectory.csv"), "rb") as b:
-                # Each run's id in the first line; the rest byte for byte.
-                one, two = a.read().split(b"\n", 1)[1], b.read().split(b"\n", 1)[1]
+                one, two = a.read(), b.read()
             self.assertEqual(one, two)
             times = {line.split(b",")[0] for line in one.splitlines()[1:]}
             self.assertEqual(len(times), 6)  # t = 0, then after steps 2, 4, 6, 8, 10

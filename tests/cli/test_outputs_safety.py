@@ -129,7 +129,8 @@ class Signals(unittest.TestCase):
             m = metrics(out)
             self.assertEqual(m["stop_reason"], "interrupted")
             self.assertTrue(m["complete"])
-            self.assertEqual(first_line(os.path.join(out, "trajectory.csv")), f"# run_id: {m['run_id']}")
+            self.assertEqual(first_line(os.path.join(out, "trajectory.csv")), "t,robot,x,y,theta,v,omega")
+            self.assertEqual(m["trajectory_bytes"], os.path.getsize(os.path.join(out, "trajectory.csv")))
             self.assertFalse(os.path.exists(os.path.join(out, "trajectory.csv.partial")))
             self.assertTrue(os.path.exists(os.path.join(out, "final.png")))
             rc, text = check_run(out)
@@ -162,9 +163,8 @@ class Signals(unittest.TestCase):
                 data = f.read()
             self.assertTrue(data.endswith(b"\n"), "ends at a row's end")
             lines = data.decode().splitlines()
-            self.assertTrue(lines[0].startswith("# run_id: "))
-            self.assertEqual(lines[1], "t,robot,x,y,theta,v,omega")
-            for line in lines[2:]:
+            self.assertEqual(lines[0], "t,robot,x,y,theta,v,omega")
+            for line in lines[1:]:
                 fields = line.split(",")
                 self.assertEqual(len(fields), 7, line)
                 [float(v) for v in fields]
@@ -215,9 +215,9 @@ class RenderRefuses(unittest.TestCase):
     def setUpClass(cls):
         cls.tmp = tempfile.mkdtemp()
         cls.runs = []
-        for name in ("a", "b"):
+        for name, seed in (("a", "1"), ("b", "2")):  # two runs that differ
             out = os.path.join(cls.tmp, name)
-            p = formation("run", "thesis/ch8-one-obstacle", "--out", out, "--quiet")
+            p = formation("run", "thesis/ch8-one-obstacle", "--out", out, "--quiet", "--set", "sim.max_time=" + seed)
             assert p.returncode == 0, p.stderr
             cls.runs.append(out)
 
@@ -246,7 +246,7 @@ class RenderRefuses(unittest.TestCase):
         a, b = metrics(self.runs[0])["run_id"], metrics(self.runs[1])["run_id"]
         d = self.copy()
         shutil.copy(os.path.join(self.runs[1], "trajectory.csv"), d)
-        self.refused(d, "mixes runs", f"{d}/metrics.json is of run {a}", f"{d}/trajectory.csv of run {b}")
+        self.refused(d, "mixes runs", f"{d}/trajectory.csv is not the trajectory {d}/metrics.json of run {a}")
         d = self.copy()
         shutil.copy(os.path.join(self.runs[1], "scenario.yaml"), d)
         self.refused(d, "mixes runs", f"{d}/scenario.yaml of run {b}")

@@ -35,7 +35,7 @@ def run(scenario, out, *extra):
 
 
 def trajectory_lines(out):
-    """trajectory.csv's lines, as bytes, the run id's first."""
+    """trajectory.csv's lines, as bytes."""
     with open(os.path.join(out, "trajectory.csv"), "rb") as f:
         return f.read().splitlines()
 
@@ -126,11 +126,12 @@ class Bundled(unittest.TestCase):
                     tempfile.TemporaryDirectory() as b:
                 ma, mb = run(scn, a), run(scn, b)
                 self.assertEqual(ma["state_hash"], mb["state_hash"])
-                # Byte for byte but the first line, each run's own id.
+                # Byte for byte, the header first (each run's own id is in metrics.json).
                 ta, tb = trajectory_lines(a), trajectory_lines(b)
-                self.assertTrue(ta[0].startswith(b"# run_id: ") and tb[0].startswith(b"# run_id: "))
-                self.assertNotEqual(ta[0], tb[0])
-                self.assertEqual(ta[1:], tb[1:])
+                self.assertEqual(ta[0], b"t,robot,x,y,theta,v,omega")
+                self.assertEqual(ta, tb)
+                self.assertNotEqual(ma["run_id"], mb["run_id"])
+                self.assertEqual(ma["trajectory_crc32"], mb["trajectory_crc32"])
 
     def test_apf_stays_trapped_in_the_concave_obstacle(self):
         scn = os.path.join(SRC, "scenarios", "thesis", "ch8-concave.yaml")

@@ -45,7 +45,7 @@ TEST(TrajectoryWriter, StreamsWholeRowsToThePartialFileAndRenamesItAtTheEnd) {
   const fs::path dir = fresh_dir("stream");
   const fs::path path = dir / "trajectory.csv";
   sim::Simulation sim = two_robots();
-  TrajectoryWriter writer(path, {.record_every = 1, .run_id = "00000000000000ab", .flush_every = {}});
+  TrajectoryWriter writer(path, {.record_every = 1, .flush_every = {}});
   ASSERT_TRUE(writer.ok()) << writer.error();
   while (!sim.done()) {
     sim.step();
@@ -53,15 +53,17 @@ TEST(TrajectoryWriter, StreamsWholeRowsToThePartialFileAndRenamesItAtTheEnd) {
     const std::string partial = read_file(partial_path(path));
     ASSERT_FALSE(partial.empty());
     EXPECT_EQ(partial.back(), '\n') << "ends at a row's end";
-    EXPECT_EQ(count_lines(partial), 2 + 2 * static_cast<std::size_t>(sim.tick())) << "run id, header, every row";
+    EXPECT_EQ(count_lines(partial), 1 + 2 * static_cast<std::size_t>(sim.tick())) << "header, every row";
     EXPECT_FALSE(fs::exists(path)) << "not under its name before the run ends";
   }
   writer.finish(sim);
   ASSERT_TRUE(writer.ok()) << writer.error();
   EXPECT_FALSE(fs::exists(partial_path(path)));
   const std::string text = read_file(path);
-  EXPECT_TRUE(text.starts_with("# run_id: 00000000000000ab\nt,robot,x,y,theta,v,omega\n")) << text;
-  EXPECT_EQ(read_run_id(path), "00000000000000ab");
+  EXPECT_TRUE(text.starts_with("t,robot,x,y,theta,v,omega\n")) << "the header first, as the contract has it";
+  // What metrics.json names it by: the size and CRC-32 of what was written.
+  EXPECT_EQ(writer.bytes(), text.size());
+  EXPECT_EQ(writer.crc32(), crc32(text));
 
   sim::Simulation again = two_robots();
   sim::Recorder recorder(again);
@@ -102,30 +104,55 @@ TEST(TrajectoryReader, NamesTheLineOfABadHeaderAfterTheRunId) {
 
 // A directory whose files carry two run ids, or whose metrics.json does not
 // say the run is complete, is named as such.
+TEST(RunId, Crc32IsZlibs) {
+  // The check value of CRC-32 (IEEE): "123456789" -> 0xCBF43926, as zlib.crc32.
+  EXPECT_EQ(crc32("123456789"), 0xCBF43926u);
+  EXPECT_EQ(crc32("56789", crc32("1234")), 0xCBF43926u) << "continued over pieces";
+  EXPECT_EQ(crc32(""), 0u);
+  EXPECT_EQ(crc32_text(0xCBF43926u), "0xcbf43926");
+}
+
 TEST(RunId, ACompleteRunIsOneRunAndAnythingElseIsNamed) {
   const fs::path dir = fresh_dir("one_run");
   const std::string id = make_run_id();
   EXPECT_EQ(id.size(), 16u);
   EXPECT_NE(id, make_run_id());
   const auto write = [&](const char* name, const std::string& text) { std::ofstream(dir / name) << text; };
+  const std::string trajectory = "t,robot,x,y,theta,v,omega\n0,0,0,0,0,0,0\n";
+  const auto metrics = [&](bool complete, const std::string& rows) {
+    return nlohmann::json{{"run_id", id},
+                          {"complete", complete},
+                          {"trajectory_bytes", rows.size()},
+                          {"trajectory_crc32", crc32_text(crc32(rows))}}
+        .dump();
+  };
   write("scenario.yaml", run_id_line(id) + "name: x\n");
-  write("trajectory.csv", run_id_line(id) + "t,robot,x,y,theta,v,omega\n");
+  write("trajectory.csv", trajectory);
   EXPECT_NE(check_one_complete_run(dir).find("there is no"), std::string::npos);
-  write("metrics.json", nlohmann::json{{"run_id", id}}.dump());
+  write("metrics.json", metrics(false, trajectory));
   EXPECT_NE(check_one_complete_run(dir).find("does not say \"complete\": true"), std::string::npos);
-  write("metrics.json", nlohmann::json{{"run_id", id}, {"complete", true}}.dump());
+  write("metrics.json", metrics(true, trajectory));
   EXPECT_EQ(check_one_complete_run(dir), "");
 
-  write("trajectory.csv", run_id_line("00000000deadbeef") + "t,robot,x,y,theta,v,omega\n");
+  // Another run's trajectory: one digit differs.
+  write("trajectory.csv", "t,robot,x,y,theta,v,omega\n0,0,1,0,0,0,0\n");
   std::string err = check_one_complete_run(dir);
   EXPECT_NE(err.find("mixes runs"), std::string::npos) << err;
-  EXPECT_NE(err.find((dir / "metrics.json").string() + " is of run " + id), std::string::npos) << err;
-  EXPECT_NE(err.find((dir / "trajectory.csv").string() + " of run 00000000deadbeef"), std::string::npos) << err;
-  write("trajectory.csv", "t,robot,x,y,theta,v,omega\n");
+  EXPECT_NE(err.find((dir / "trajectory.csv").string() + " is not the trajectory " + (dir / "metrics.json").string() +
+                     " of run " + id),
+            std::string::npos)
+      << err;
+  // A run with --no-trajectory names none; one lying there is another run's.
+  write("metrics.json", nlohmann::json{{"run_id", id}, {"complete", true}}.dump());
   err = check_one_complete_run(dir);
-  EXPECT_NE(err.find("trajectory.csv carries no run id"), std::string::npos) << err;
+  EXPECT_NE(err.find("names no trajectory"), std::string::npos) << err;
+  fs::remove(dir / "trajectory.csv");
+  EXPECT_EQ(check_one_complete_run(dir), "");
+  write("metrics.json", metrics(true, trajectory));
+  err = check_one_complete_run(dir);
+  EXPECT_NE(err.find("names a trajectory but"), std::string::npos) << err;
 
-  write("trajectory.csv", run_id_line(id) + "t,robot,x,y,theta,v,omega\n");
+  write("trajectory.csv", trajectory);
   write("scenario.yaml", run_id_line("00000000deadbeef") + "name: x\n");
   err = check_one_complete_run(dir);
   EXPECT_NE(err.find((dir / "scenario.yaml").string() + " of run 00000000deadbeef"), std::string::npos) << err;

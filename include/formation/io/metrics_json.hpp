@@ -1,5 +1,7 @@
 #pragma once
 
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,7 +24,10 @@ struct RunInfo {
   int threads = 1;              ///< that sensed and decided
   std::string host;             ///< the machine's hostname
   std::string start_time;       ///< UTC, ISO-8601: "2024-05-01T12:34:56Z"
-  std::string run_id;           ///< make_run_id()'s, in every file of the run
+  std::string run_id;           ///< make_run_id()'s, also in the scenario.yaml copy
+  /// trajectory.csv's size and CRC-32 (run_id.hpp); none with --no-trajectory.
+  std::optional<std::uint64_t> trajectory_bytes;
+  std::uint32_t trajectory_crc32 = 0;
   double wall_time_s = 0.0;     ///< the run's wall-clock time [s]
   /// By robot id; one per robot of the simulation.
   std::vector<RobotRunInfo> robots;

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <chrono>
+#include <cstdint>
 #include <filesystem>
 #include <string>
 
@@ -14,8 +15,6 @@ std::filesystem::path partial_path(const std::filesystem::path& path);
 
 struct TrajectoryOptions {
   int record_every = 1;  ///< a row set every this many steps (and the last)
-  /// Written as the first line, "# run_id: ID"; no such line when empty.
-  std::string run_id;
   /// Where rows go until finish(); empty: partial_path(path).
   std::filesystem::path partial;
   /// Rows reach the file at least this often [wall time]; also whenever
@@ -23,8 +22,7 @@ struct TrajectoryOptions {
   std::chrono::steady_clock::duration flush_every = std::chrono::seconds(1);
 };
 
-/// Streams trajectory.csv (an optional "# run_id: ID" line, then the header
-/// t,robot,x,y,theta,v,omega): a row per robot at t = 0 and after every
+/// Streams trajectory.csv (the header t,robot,x,y,theta,v,omega first): a row per robot at t = 0 and after every
 /// recorded step, each row the pose at t and the twist carried out over the
 /// step that starts at t. Rows go to PATH.partial, whole rows at a time,
 /// about once a second of wall time, so a run that is killed leaves whole
@@ -46,6 +44,9 @@ class TrajectoryWriter {
   /// Call once at the end: the final poses with a zero twist; the file is
   /// flushed, closed and renamed to its path. Check ok() / error().
   void finish(const sim::Simulation& sim);
+  /// What went into the file so far: its size and CRC-32, for metrics.json.
+  std::uint64_t bytes() const { return bytes_; }
+  std::uint32_t crc32() const { return crc_; }
 
  private:
   void write_rows(const sim::Simulation& sim, double t, bool final_rows);
@@ -56,6 +57,8 @@ class TrajectoryWriter {
   int record_every_;
   std::chrono::steady_clock::duration flush_every_;
   std::chrono::steady_clock::time_point last_flush_;
+  std::uint64_t bytes_ = 0;
+  std::uint32_t crc_ = 0;
 };
 
 }  // namespace formation::io
