@@ -153,7 +153,7 @@ class Bundled(unittest.TestCase):
         with tempfile.TemporaryDirectory() as full, tempfile.TemporaryDirectory() as thin:
             m = run(scn, full)
             run(scn, thin, "--record-every", "7")
-            rows, kept = trajectory_lines(full)[1:], trajectory_lines(thin)[1:]  # after the run id
+            rows, kept = trajectory_lines(full), trajectory_lines(thin)  # the header first
             steps = m["steps"]
             want = [rows[0]] + [rows[1 + k] for k in range(steps) if k % 7 == 0] + [rows[1 + steps]]
             self.assertEqual(kept, want)
