@@ -16,8 +16,11 @@ option(FORMATION_BUILD_BENCH "Build the benchmarks" ON)
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Wno-missing-field-initializers -Werror -ffp-contract=off)
 # GCC 12 reports -Wrestrict on std::string appends at -O3 that cannot
 # overlap (GCC bug 105329); keep the warning off rather than the build red.
+# It also reports -Wfree-nonheap-object on a std::vector freed after
+# std::sort at -O3 (the polygon sweep's events), a pointer it cannot follow
+# (a false positive of GCC 12); the sanitized build runs that code clean.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-  add_compile_options(-Wno-restrict)
+  add_compile_options(-Wno-restrict -Wno-free-nonheap-object)
 endif()
 if(FORMATION_SANITIZE)
   # float-cast-overflow: a double out of an integer's range cast to it (a
