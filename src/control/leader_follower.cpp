@@ -117,6 +117,9 @@ VelocityPotentialParams avoidance_params(VelocityPotentialParams vp, const Leade
   vp.omega_max = p.omega_max;
   vp.obstacle_radius = p.avoid_radius;
   vp.brake_distance = p.stop_distance;
+  // A reflex toward the slot, from this step's readings: the way there is
+  // the formation's business, not a path of the follower's own.
+  vp.variant = NavigatorVariant::thesis;
   return vp;
 }
 }  // namespace

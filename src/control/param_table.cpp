@@ -14,8 +14,12 @@ using LF = LeaderFollowerParams;
 using SO = SelfOrganizingParams;
 
 constexpr std::string_view kNeighbourSources[] = {"sensed", "communicated"};
+constexpr std::string_view kNavigatorVariants[] = {"memory", "thesis"};
 
-const std::array<ParamField<VP>, 16> kVelocityPotential{{
+const std::array<ParamField<VP>, 23> kVelocityPotential{{
+    {"variant", "", "memory: the field steered by a local map of what was sensed and a path over it; thesis: the "
+     "thesis' navigator, each step from that step's readings alone",
+     choice_of<VP, NavigatorVariant, &VP::variant>(kNavigatorVariants)},
     {"v_max", "m/s", "v_max: speed of the attractive flow and the speed limit (eq. 4.57)", &VP::v_max, 0, kInf, true},
     {"omega_max", "rad/s", "omega_max: turn-rate limit (eq. 4.52)", &VP::omega_max, 0, kInf, true},
     {"k_a", "", "k_a: attractive gain (eq. 4.59-4.60)", &VP::k_a, 0, kInf, false},
@@ -41,6 +45,17 @@ const std::array<ParamField<VP>, 16> kVelocityPotential{{
      &VP::ignore_goal_near_obstacle},
     {"view_half_angle_deg", "deg", "ignore sensors mounted farther than this off the nose (thesis: the rear ones)",
      &VP::view_half_angle_deg, 0, 180, false},
+    {"map_cell", "m", "memory: cell side of the local map", &VP::map_cell, 0.01, 1, false},
+    {"map_margin", "m", "memory: paths keep this far beyond the footprint from what was sensed", &VP::map_margin, 0, 2,
+     false},
+    {"map_hit_range", "m", "memory: readings farther than this clear the map but mark nothing", &VP::map_hit_range, 0,
+     kInf, false},
+    {"lookahead", "m", "memory: the attraction heads for the farthest point in sight this far along the path",
+     &VP::lookahead, 0, kInf, true},
+    {"path_obstacle_radius", "m", "memory: rho_OR (eq. 4.62) while a path is followed", &VP::path_obstacle_radius, 0,
+     kInf, true},
+    {"replan_period", "s", "memory: the path is planned again at least this often", &VP::replan_period, 0, kInf,
+     true},
 }};
 
 const std::array<ParamField<AP>, 7> kApf{{

@@ -1,6 +1,8 @@
 #include "formation/control/velocity_potential.hpp"
 
 #include <algorithm>
+#include <array>
+#include <utility>
 #include <cmath>
 #include <limits>
 
@@ -47,6 +49,10 @@ int nearest_obstacle(const Observation& obs, double max_range_m, double view_hal
 
 Command VelocityPotential::decide(const Observation& obs, std::span<const RangeObservation> extra) {
   if (!obs.goal) return {};
+  return p_.variant == NavigatorVariant::thesis ? decide_thesis(obs, extra) : decide_with_memory(obs, extra);
+}
+
+Command VelocityPotential::decide_thesis(const Observation& obs, std::span<const RangeObservation> extra) {
   const Vec2 to_goal = *obs.goal - obs.pose.position;
   const double theta = obs.pose.theta;
   const double rho_g = norm(to_goal);                       // eq. 4.53
@@ -108,6 +114,23 @@ Command VelocityPotential::decide(const Observation& obs, std::span<const RangeO
     const double rho_near = std::max(nearest->range_m, 1e-3);
     turn_gain = p_.k_o * std::exp(-rho_near / p_.obstacle_radius);  // eq. 4.71, with the obstacle relation
   }
+  Command c = steer(obs, resultant, turn_gain);
+  // Never drive faster than lets it stop short of what is ahead.
+  if (p_.brake_distance > 0.0) {
+    double ahead = std::numeric_limits<double>::infinity();
+    auto note_ahead = [&ahead](const RangeObservation& r) {
+      if (r.hit && std::abs(geometry::wrap_angle(r.bearing_rad)) <= kAheadHalfAngleRad)
+        ahead = std::min(ahead, r.range_m);
+    };
+    for (const RangeObservation& r : obs.ranges) note_ahead(r);
+    for (const RangeObservation& r : extra) note_ahead(r);
+    c.v = std::min(c.v, std::max(0.0, ahead - p_.brake_distance) / p_.turn_time);
+  }
+  return c;
+}
+
+Command VelocityPotential::steer(const Observation& obs, Vec2 resultant, double turn_gain) {
+  const double theta = obs.pose.theta;
   const double desired = std::atan2(resultant.y, resultant.x);  // eq. 4.54 / 4.67, atan2 for every quadrant
   double heading_error = angle_diff(desired, theta);            // eq. 4.55 / 4.68, wrapped
   // A heading more than a quarter turn away is turned to on the spot, and
@@ -122,19 +145,266 @@ Command VelocityPotential::decide(const Observation& obs, std::span<const RangeO
   // turns (it sweeps its sensors, as the fluid particle it imitates would)
   // and stops it only for a heading straight behind.
   if (p_.align_speed) v *= 0.5 * (1.0 + std::cos(heading_error));
-  // Never drive faster than lets it stop short of what is ahead.
-  if (p_.brake_distance > 0.0) {
-    double ahead = std::numeric_limits<double>::infinity();
-    auto note_ahead = [&ahead](const RangeObservation& r) {
-      if (r.hit && std::abs(geometry::wrap_angle(r.bearing_rad)) <= kAheadHalfAngleRad)
-        ahead = std::min(ahead, r.range_m);
-    };
-    for (const RangeObservation& r : obs.ranges) note_ahead(r);
-    for (const RangeObservation& r : extra) note_ahead(r);
-    v = std::min(v, std::max(0.0, ahead - p_.brake_distance) / p_.turn_time);
-  }
   const double omega = std::clamp(turn_gain * heading_error / p_.turn_time, -p_.omega_max, p_.omega_max);
   return {v, omega};
+}
+
+namespace {
+// The path is searched within the map's extent and the robot and goal
+// grown by this [m] (room to go round what was sensed near either).
+constexpr double kPlanMargin = 3.0;
+// The most cells a search covers (a box 50 m square at 0.05 m cells).
+constexpr std::size_t kMaxPlanCells = 1'000'000;
+// The path ahead checked every step for what was sensed on it since it was
+// planned [m], and the points searched for the robot's place on it.
+constexpr double kCheckAheadM = 3.0;
+constexpr std::size_t kPlaceSearch = 80;
+// A carrot's line of sight ignores the cells this near the robot [m]: the
+// robot may be nearer a wall than the path's margin, and the line from it
+// must still count as free.
+constexpr double kSightSkipM = 0.3;
+// A remembered point within this of a beam's edge counts as in the beam [rad].
+constexpr double kBeamSlackRad = 2.0 * kPi / 180.0;
+// Readings nearer than this push the robot off whatever the target's
+// direction [m].
+constexpr double kCloseM = 0.2;
+// A reading that ends this near a teammate's footprint is of that teammate [m].
+constexpr double kTeammateSlackM = 0.1;
+// Held below this speed [m/s] by the cone brake for this long [s], the
+// robot brakes only for what is in its own way.
+constexpr double kMovingMps = 0.01;
+constexpr double kHeldS = 2.0;
+}  // namespace
+
+Vec2 VelocityPotential::carrot(const Observation& obs) {
+  const Vec2 p = obs.pose.position;
+  const Vec2 goal = *obs.goal;
+  auto in_sight = [&](Vec2 to) {
+    const double d = distance(p, to);
+    const Vec2 from = d > kSightSkipM ? p + (to - p) * (kSightSkipM / d) : to;
+    return memory_->map.segment_below(from, to, CellCost::inflated) && memory_->map.segment_below(p, to, CellCost::lethal);
+  };
+  if (!memory_) return goal;
+  if (memory_->map.empty() || in_sight(goal)) {
+    memory_->path.clear();
+    return goal;
+  }
+  bool replan = memory_->path.empty() || obs.time_s - memory_->planned_at_s >= p_.replan_period - 1e-9;
+  if (!replan) {
+    // Where the robot is along the path, then whether what was sensed since
+    // it was planned lies on the way ahead.
+    const std::size_t end = std::min(memory_->path.size(), memory_->path_index + kPlaceSearch);
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t k = memory_->path_index; k < end; ++k) {
+      const double d = norm2(memory_->path[k] - p);
+      if (d < best) {
+        best = d;
+        memory_->path_index = k;
+      }
+    }
+    double along = 0.0;
+    for (std::size_t k = memory_->path_index + 1; k < memory_->path.size() && along < kCheckAheadM; ++k) {
+      along += distance(memory_->path[k - 1], memory_->path[k]);
+      if (memory_->map.cost(memory_->map.cell_of(memory_->path[k])) == CellCost::lethal) {
+        replan = true;
+        break;
+      }
+    }
+  }
+  if (replan) {
+    auto planned = plan_path(memory_->map, p, goal, kPlanMargin, kMaxPlanCells);
+    if (!planned) {
+      // Nothing passable in what is remembered (a gap the beams' spread
+      // closed, a robot that stood in it): forget, and sense afresh.
+      memory_->map.clear();
+      memory_->path.clear();
+      return goal;
+    }
+    memory_->path = std::move(*planned);
+    memory_->path_index = 0;
+    memory_->planned_at_s = obs.time_s;
+  }
+  // The farthest point within the lookahead that the robot can head for
+  // straight; at least the next one.
+  Vec2 target = memory_->path[std::min(memory_->path_index + 1, memory_->path.size() - 1)];
+  double along = 0.0;
+  for (std::size_t k = memory_->path_index + 1; k < memory_->path.size(); ++k) {
+    along += distance(memory_->path[k - 1], memory_->path[k]);
+    if (along > p_.lookahead) break;
+    if (in_sight(memory_->path[k])) target = memory_->path[k];
+  }
+  return target;
+}
+
+namespace {
+// Whether reading r ends on the footprint of a teammate it is told of.
+bool on_teammate(const Observation& obs, const RangeObservation& r) {
+  if (!r.hit || obs.teammates.empty()) return false;
+  const Vec2 end = obs.pose.position + rotate(r.mount + r.range_m * unit(r.bearing_rad), obs.pose.theta);
+  return std::any_of(obs.teammates.begin(), obs.teammates.end(), [&](const geometry::Circle& t) {
+    return distance(end, t.center) <= t.radius + kTeammateSlackM;
+  });
+}
+}  // namespace
+
+std::span<const RangeObservation> VelocityPotential::remembered_readings(const Observation& obs, double reach) {
+  std::size_t n = 0;
+  if (!memory_ || memory_->map.empty()) return {};
+  // The nearest remembered point in each sector around the robot, as a
+  // reading from its rim, where no beam of this step looks (what a beam
+  // sees, it reads now, and a cell it passes through it has cleared).
+  std::array<double, kMemorySectors> best;
+  best.fill(std::numeric_limits<double>::infinity());
+  std::array<double, kMemorySectors> bearing{};
+  const double r = obs.radius_m;
+  memory_->map.visit_occupied(obs.pose.position, r + reach, [&](Vec2 q) {
+    const Vec2 local = obs.pose.to_local(q);
+    const double d = norm(local);
+    const double b = std::atan2(local.y, local.x);
+    for (const RangeObservation& beam : obs.ranges) {
+      if (std::abs(angle_diff(b, beam.bearing_rad)) <= 0.5 * beam.fov_rad + kBeamSlackRad) return;
+    }
+    const auto k = static_cast<std::size_t>(
+        std::clamp((b + kPi) / (2.0 * kPi) * kMemorySectors, 0.0, kMemorySectors - 1.0));
+    if (d < best[k]) {
+      best[k] = d;
+      bearing[k] = b;
+    }
+  });
+  for (std::size_t k = 0; k < kMemorySectors; ++k) {
+    if (!std::isfinite(best[k])) continue;
+    RangeObservation& m = memory_->remembered[n++];
+    m.bearing_rad = bearing[k];
+    m.mount = r * unit(bearing[k]);
+    // A cell's centre lies up to half its diagonal from what was sensed.
+    m.range_m = std::max(0.0, best[k] - r - 0.5 * std::sqrt(2.0) * p_.map_cell);
+    m.max_range_m = reach;
+    m.hit = true;
+  }
+  return {memory_->remembered.data(), n};
+}
+
+Command VelocityPotential::decide_with_memory(const Observation& obs, std::span<const RangeObservation> extra) {
+  // What is sensed now goes into the map before deciding. The map is made
+  // at the first obstacle within reach, so a robot in the open keeps none.
+  if (!memory_) {
+    const bool near = std::any_of(obs.ranges.begin(), obs.ranges.end(),
+                                  [&](const RangeObservation& r) { return r.hit && r.range_m <= p_.map_hit_range; });
+    if (near) {
+      LocalMapParams mp;
+      mp.cell_m = p_.map_cell;
+      mp.lethal_radius_m = obs.radius_m;
+      mp.inflation_m = p_.map_margin;
+      mp.max_hit_range_m = p_.map_hit_range;
+      memory_ = std::make_unique<Memory>(Memory{LocalMap(mp), {}, 0, -1e300, {}});
+    }
+  }
+  if (memory_) memory_->map.integrate(obs.pose, obs.ranges, obs.teammates);
+  const Vec2 target = carrot(obs);
+
+  const Vec2 p = obs.pose.position;
+  const double theta = obs.pose.theta;
+  const Vec2 to_target = target - p;
+  const double rho_g = distance(*obs.goal, p);                  // eq. 4.53, to the goal itself
+  const double theta_a = std::atan2(to_target.y, to_target.x);  // eq. 4.54, toward the target
+  const double f_g = std::exp(-rho_g / p_.goal_radius);         // eq. 4.56
+  Vec2 resultant = p_.k_a * (1.0 - f_g) * p_.v_max * unit(theta_a);  // eq. 4.57-4.59
+  double turn_gain = p_.k_a * (1.0 - f_g);                           // eq. 4.60
+
+  // Every reading in range adds its source and vortex (potential flows
+  // superpose). A sensed obstacle's vortex turns the way the target lies,
+  // so the robot goes round it on the side its path takes; a neighbour's
+  // turns as in the thesis (by the side it is on), which lets two robots
+  // pass each other. The terms reach only path_obstacle_radius: the path
+  // keeps the robot clear of the rest, and near a wall the vortex no
+  // longer outweighs the attraction from a metre off.
+  const double reach = p_.path_obstacle_radius;
+  double nearest = reach;
+  auto add_vortex = [&](const RangeObservation& r, Sensed what) {
+    const double b = geometry::wrap_angle(r.bearing_rad);
+    if (!r.hit || r.range_m >= reach || std::abs(b) > view_half_angle_rad_ + 1e-9) return;
+    const double rho_o = std::max(r.range_m, 1e-3);
+    const double theta_o = theta + b;
+    const double f_o = std::exp(-rho_o / reach);  // eq. 4.62
+    const double mag = 1.0 / rho_o;              // eq. 4.61
+    const double theta_n = theta_o - kPi;        // eq. 4.63
+    int side = b > 0.0 ? 1 : -1;
+    if (what != Sensed::neighbour) {
+      // The tangent nearer the target's direction (eq. 4.64's open sign).
+      const double ahead = std::cos(theta_n + kPi / 2.0 - theta_a);
+      side = ahead > 1e-6 ? 1 : ahead < -1e-6 ? -1 : (side_ != 0 ? side_ : side);
+      side_ = side;
+    }
+    // Each sensed obstacle's term is weighted by how much the flow toward
+    // the target runs into it: a wall alongside the way is already a
+    // streamline of that flow and needs no correction, and one behind must
+    // not keep the robot off a goal beside it. Nearer than kCloseM every
+    // obstacle counts in full: the path's margin was lost.
+    // What may be a robot (with neighbours sensed, not told of) counts in
+    // full too: it may be coming.
+    const double weight = what != Sensed::obstacle
+                              ? 1.0
+                              : std::max({0.0, std::cos(theta_o - theta_a), 1.0 - rho_o / kCloseM});
+    const Vec2 u_n = mag * unit(theta_n);                     // eq. 4.65
+    const Vec2 u_t = mag * unit(theta_n + side * kPi / 2.0);  // eq. 4.64, 4.66
+    resultant += weight * f_o * (p_.k_n * u_n + p_.k_t * u_t);  // eq. 4.69
+    nearest = std::min(nearest, rho_o);
+  };
+  for (const RangeObservation& r : obs.ranges) {
+    add_vortex(r, on_teammate(obs, r) ? Sensed::neighbour : sensed_neighbours_ ? Sensed::unknown : Sensed::obstacle);
+  }
+  for (const RangeObservation& r : extra) add_vortex(r, Sensed::neighbour);
+  for (const RangeObservation& r : remembered_readings(obs, reach)) add_vortex(r, sensed_neighbours_ ? Sensed::unknown : Sensed::obstacle);
+  if (nearest < reach) turn_gain = std::max(turn_gain, p_.k_o * std::exp(-nearest / reach));  // eq. 4.71
+  Command c = steer(obs, resultant, turn_gain);
+  if (c.v <= 0.0 || p_.brake_distance <= 0.0) return c;
+  // Brake, as the thesis variant does, for the nearest reading within
+  // kAheadHalfAngleRad of the nose: what comes from the side (a neighbour)
+  // is slowed for before it is in the way. Where that holds the robot
+  // still for kHeldS while its own footprint's way is clear (a passage
+  // barely wider than the robot), brake only for what is in that way:
+  // live readings, and what the map holds there (obstacles in the beams'
+  // blind sectors, seen before).
+  double in_cone = std::numeric_limits<double>::infinity();
+  auto note_cone = [&in_cone](const RangeObservation& r) {
+    if (r.hit && std::abs(geometry::wrap_angle(r.bearing_rad)) <= kAheadHalfAngleRad) in_cone = std::min(in_cone, r.range_m);
+  };
+  for (const RangeObservation& r : obs.ranges) note_cone(r);
+  for (const RangeObservation& r : extra) note_cone(r);
+  double ahead = std::numeric_limits<double>::infinity();
+  // How far a disc of radius `half_width` about the robot's centre goes
+  // straight ahead before it touches a point (robot frame).
+  auto note_hit = [&](Vec2 local, double half_width) {
+    const double y = std::abs(local.y);
+    if (local.x <= 0.0 || y >= half_width) return;
+    ahead = std::min(ahead, std::max(0.0, local.x - std::sqrt(half_width * half_width - y * y)));
+  };
+  auto note_reading = [&](const RangeObservation& r) {
+    if (r.hit) note_hit(r.mount + r.range_m * unit(r.bearing_rad), obs.radius_m);
+  };
+  for (const RangeObservation& r : obs.ranges) note_reading(r);
+  for (const RangeObservation& r : extra) note_reading(r);
+  if (memory_ && !memory_->map.empty()) {
+    // A cell's centre may lie up to half a cell off what was sensed: the
+    // map's corridor is narrower by that, so a passage that fits the
+    // footprint is not braked shut by its walls' cells.
+    const double map_half_width = obs.radius_m - 0.5 * p_.map_cell;
+    const double look = obs.radius_m + c.v * p_.turn_time + p_.brake_distance;
+    for (double s = 0.0; s <= look + 1e-9; s += p_.map_cell) {
+      const Vec2 at = p + s * unit(theta);
+      if (const auto q = memory_->map.nearest_occupied(at, obs.radius_m)) note_hit(obs.pose.to_local(*q), map_half_width);
+    }
+  }
+  auto cap = [&](double range) { return std::max(0.0, range - p_.brake_distance) / p_.turn_time; };
+  const double by_cone = cap(std::min(in_cone, ahead));
+  const double by_way = cap(ahead);
+  if (by_cone >= kMovingMps || by_way < kMovingMps) {
+    held_s_ = 0.0;
+  } else {
+    held_s_ += obs.dt_s;
+  }
+  c.v = std::min(c.v, held_s_ > kHeldS ? by_way : by_cone);
+  return c;
 }
 
 }  // namespace formation::control

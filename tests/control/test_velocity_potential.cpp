@@ -13,6 +13,13 @@ using geometry::Vec2;
 
 constexpr double kTol = 1e-9;
 
+// The thesis' navigator: these tests check its equations.
+VelocityPotentialParams thesis() {
+  VelocityPotentialParams p;
+  p.variant = NavigatorVariant::thesis;
+  return p;
+}
+
 // An X80-like observation with nothing in range on any of its 13 sensors.
 Observation open_field(geometry::Pose2 pose, Vec2 goal) {
   Observation obs;
@@ -24,7 +31,7 @@ Observation open_field(geometry::Pose2 pose, Vec2 goal) {
 }
 
 TEST(VelocityPotential, FacingTheGoalFarAwayDrivesStraightAtTheAttractiveSpeed) {
-  VelocityPotentialParams p;
+  VelocityPotentialParams p = thesis();
   VelocityPotential vp(p);
   const Command c = vp.decide(open_field({{0, 0}, 0.0}, {10, 0}));
   // eq. 4.59: |v_a| = k_a (1 - exp(-rho_G / rho_GR)) v_max.
@@ -33,7 +40,7 @@ TEST(VelocityPotential, FacingTheGoalFarAwayDrivesStraightAtTheAttractiveSpeed) 
 }
 
 TEST(VelocityPotential, SlowsDownInsideTheGoalRadiusAsEq456Says) {
-  VelocityPotentialParams p;
+  VelocityPotentialParams p = thesis();
   for (double rho : {0.05, 0.2, 0.5, 1.0, 2.0}) {
     VelocityPotential vp(p);
     const Command c = vp.decide(open_field({{0, 0}, 0.0}, {rho, 0}));
@@ -46,7 +53,7 @@ TEST(VelocityPotential, SlowsDownInsideTheGoalRadiusAsEq456Says) {
 }
 
 TEST(VelocityPotential, TurnsTowardAGoalOnEitherSideWithAtan2) {
-  VelocityPotential vp;
+  VelocityPotential vp(thesis());
   // Goal behind-left and behind-right: atan(dy/dx) would point the wrong way.
   const Command left = vp.decide(open_field({{0, 0}, 0.0}, {-3, 1}));
   VelocityPotential vp2;
@@ -56,7 +63,7 @@ TEST(VelocityPotential, TurnsTowardAGoalOnEitherSideWithAtan2) {
 }
 
 TEST(VelocityPotential, AGoalStraightBehindIsTurnedToOnTheSpotNotDrivenAwayFrom) {
-  VelocityPotentialParams p;
+  VelocityPotentialParams p = thesis();
   VelocityPotential vp(p);
   const Command c = vp.decide(open_field({{0, 0}, 0.0}, {-3, 1e-9}));
   EXPECT_NEAR(c.v, 0.0, 1e-6);
@@ -64,7 +71,7 @@ TEST(VelocityPotential, AGoalStraightBehindIsTurnedToOnTheSpotNotDrivenAwayFrom)
 }
 
 TEST(VelocityPotential, TheThesisKeepsItsSpeedWhateverTheHeading) {
-  VelocityPotentialParams p;
+  VelocityPotentialParams p = thesis();
   p.align_speed = false;
   VelocityPotential vp(p);
   const Command c = vp.decide(open_field({{0, 0}, 0.0}, {-3, 0.5}));
@@ -72,7 +79,7 @@ TEST(VelocityPotential, TheThesisKeepsItsSpeedWhateverTheHeading) {
 }
 
 TEST(VelocityPotential, TurnRateIsTheWrappedHeadingErrorOverTurnTimeClamped) {
-  VelocityPotentialParams p;
+  VelocityPotentialParams p = thesis();
   p.omega_max = 10.0;
   VelocityPotential vp(p);
   const double theta = deg_to_rad(170.0);
@@ -84,7 +91,7 @@ TEST(VelocityPotential, TurnRateIsTheWrappedHeadingErrorOverTurnTimeClamped) {
 }
 
 TEST(VelocityPotential, AnObstacleOnTheLeftTurnsTheRobotRightToKeepItOnTheLeft) {
-  VelocityPotentialParams p;
+  VelocityPotentialParams p = thesis();
   VelocityPotential vp(p);
   Observation obs = open_field({{0, 0}, 0.0}, {10, 0});
   obs.ranges[0].range_m = 0.5;  // the +45 deg sonar
@@ -102,7 +109,7 @@ TEST(VelocityPotential, AnObstacleOnTheLeftTurnsTheRobotRightToKeepItOnTheLeft) 
 }
 
 TEST(VelocityPotential, AnObstacleOnTheRightTurnsTheRobotLeft) {
-  VelocityPotential vp;
+  VelocityPotential vp(thesis());
   Observation obs = open_field({{0, 0}, 0.0}, {10, 0});
   obs.ranges[9].range_m = 0.4;  // the -40 deg infrared
   obs.ranges[9].hit = true;
@@ -110,7 +117,7 @@ TEST(VelocityPotential, AnObstacleOnTheRightTurnsTheRobotLeft) {
 }
 
 TEST(VelocityPotential, ReadingsBeyondTheObstacleRadiusOrBehindAreIgnored) {
-  VelocityPotentialParams p;
+  VelocityPotentialParams p = thesis();
   VelocityPotential vp(p);
   Observation obs = open_field({{0, 0}, 0.0}, {10, 0});
   obs.ranges[1].range_m = p.obstacle_radius + 0.01;  // front sonar, out of the radius
@@ -132,7 +139,7 @@ TEST(VelocityPotential, PicksTheNearestReadingNotTheLastUnderTheLimit) {
 }
 
 TEST(VelocityPotential, AWallDeadAheadStopsTheRobotShortOfIt) {
-  VelocityPotentialParams p;
+  VelocityPotentialParams p = thesis();
   VelocityPotential vp(p);
   Observation obs = open_field({{0, 0}, 0.0}, {10, 0});
   obs.ranges[1] = {{0.19, 0}, 0.0, p.brake_distance * 0.5, 2.55, true};
@@ -140,7 +147,7 @@ TEST(VelocityPotential, AWallDeadAheadStopsTheRobotShortOfIt) {
 }
 
 TEST(VelocityPotential, NoGoalNoMotion) {
-  VelocityPotential vp;
+  VelocityPotential vp(thesis());
   Observation obs = open_field({{0, 0}, 0.0}, {1, 1});
   obs.goal.reset();
   const Command c = vp.decide(obs);
@@ -155,7 +162,7 @@ namespace formation::control {
 namespace {
 
 TEST(VelocityPotentialOptions, SumReadingsAddsAVortexPerReadingSoOpposedWallsBalance) {
-  VelocityPotentialParams p;
+  VelocityPotentialParams p = thesis();
   p.sum_readings = true;
   p.brake_distance = 0.0;
   Observation obs = open_field({{0, 0}, 0.0}, {10, 0});
@@ -172,7 +179,7 @@ TEST(VelocityPotentialOptions, SumReadingsAddsAVortexPerReadingSoOpposedWallsBal
 }
 
 TEST(VelocityPotentialOptions, IgnoringTheGoalNearAnObstacleFollowsTheVortexAlone) {
-  VelocityPotentialParams p;
+  VelocityPotentialParams p = thesis();
   p.ignore_goal_near_obstacle = true;
   p.omega_max = 100.0;
   Observation obs = open_field({{0, 0}, 0.0}, {10, 0});

@@ -35,7 +35,7 @@ class SelfOrganizing final : public Controller {
   static constexpr std::size_t kMaxNeighbours = 16;
 
   SelfOrganizing(const VelocityPotentialParams& navigation, const SelfOrganizingParams& p)
-      : navigator_(navigation), p_(p) {}
+      : navigator_(navigation, p.neighbours == NeighbourSource::sensed), p_(p) {}
   Command decide(const Observation& obs) override;
   std::string_view type() const override { return "self_organizing"; }
   std::optional<CommandLimits> limits() const override { return navigator_.limits(); }

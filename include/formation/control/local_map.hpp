@@ -1,0 +1,129 @@
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <unordered_map>
+#include <vector>
+
+#include "formation/control/controller.hpp"
+#include "formation/geometry/vec2.hpp"
+
+namespace formation::control {
+
+/// How a LocalMap accumulates what a robot sensed.
+struct LocalMapParams {
+  double cell_m = 0.05;         ///< side of a square cell [m]; > 0
+  double lethal_radius_m = 0.19;  ///< a cell this near an occupied one would put the footprint in contact [m]
+  double inflation_m = 0.05;    ///< cells within lethal + this of an occupied one are costly [m]
+  double soft_m = 0.3;          ///< cells within lethal + inflation + this cost a little more [m]
+  double max_hit_range_m = 1.6; ///< readings farther than this clear cells but mark none (beam spread) [m]
+};
+
+/// The occupancy of a cell in the robot's memory.
+enum class CellCost : std::uint8_t {
+  free,      ///< nothing sensed near it (or nothing at all: unknown is free)
+  soft,      ///< within soft_m of the inflation: passable, preferred less
+  inflated,  ///< within inflation_m of the lethal zone: passable, avoided
+  lethal,    ///< the footprint centred here would touch an occupied cell
+};
+
+/// A sparse occupancy grid of what one robot has sensed, in the world
+/// frame: evidence for a cell rises where a reading ends and falls where a
+/// beam passes through it, so moving things (other robots) fade and walls
+/// stay. Stored in tiles that exist only where something was sensed, so a
+/// robot in the open keeps nothing. Unknown space is free.
+class LocalMap {
+ public:
+  explicit LocalMap(const LocalMapParams& p = {});
+
+  /// Takes one control period's readings from `pose`: each reading clears
+  /// the cells along its axis up to the hit and, when it hit within
+  /// max_hit_range_m, adds evidence at its end. Readings that end on a
+  /// teammate's footprint (communicated) clear but mark nothing.
+  void integrate(const geometry::Pose2& pose, std::span<const RangeObservation> ranges,
+                 std::span<const geometry::Circle> teammates);
+
+  /// The cell that holds world point p.
+  struct Cell {
+    std::int32_t x = 0;
+    std::int32_t y = 0;
+    bool operator==(const Cell&) const = default;
+  };
+  Cell cell_of(geometry::Vec2 p) const;
+  geometry::Vec2 centre_of(Cell c) const;
+  double cell_m() const { return p_.cell_m; }
+
+  bool occupied(Cell c) const;
+  CellCost cost(Cell c) const;
+  /// Whether no cell on the segment a-b is at least `worst` (the segment
+  /// is walked cell by cell).
+  bool segment_below(geometry::Vec2 a, geometry::Vec2 b, CellCost worst) const;
+  /// Whether nothing was ever marked occupied (and still is).
+  bool empty() const { return occupied_count_ == 0; }
+  std::size_t occupied_count() const { return occupied_count_; }
+
+  /// The box of cells [min, max] that holds every tile, if any.
+  std::optional<std::pair<Cell, Cell>> extent() const;
+
+  /// Forgets everything.
+  void clear();
+
+  /// The nearest occupied cell's centre within `radius_m` of p, if any
+  /// (visits the cells of the disc: keep radius small).
+  std::optional<geometry::Vec2> nearest_occupied(geometry::Vec2 p, double radius_m) const;
+
+  /// Calls visit(centre) for every occupied cell whose centre is within
+  /// `radius_m` of p (visits the cells of the disc: keep radius small).
+  template <class Visit>
+  void visit_occupied(geometry::Vec2 p, double radius_m, Visit&& visit) const {
+    if (occupied_count_ == 0) return;
+    const Cell c = cell_of(p);
+    const auto reach = static_cast<std::int32_t>(radius_m / p_.cell_m) + 1;
+    for (std::int32_t dy = -reach; dy <= reach; ++dy) {
+      for (std::int32_t dx = -reach; dx <= reach; ++dx) {
+        const Cell n{c.x + dx, c.y + dy};
+        if (!occupied(n)) continue;
+        const geometry::Vec2 q = centre_of(n);
+        if (norm2(q - p) <= radius_m * radius_m) visit(q);
+      }
+    }
+  }
+
+ private:
+  static constexpr int kTileBits = 4;  // 16 x 16 cells a tile
+  static constexpr int kTileSide = 1 << kTileBits;
+  struct Tile {
+    std::int8_t evidence[kTileSide * kTileSide] = {};
+    std::uint16_t lethal[kTileSide * kTileSide] = {};    // occupied cells within the lethal radius
+    std::uint16_t inflated[kTileSide * kTileSide] = {};  // ... within lethal + inflation
+    std::uint16_t soft[kTileSide * kTileSide] = {};      // ... within lethal + inflation + soft
+  };
+  struct Offset {
+    std::int32_t dx, dy;
+    std::uint8_t level;  // 0 lethal, 1 inflated, 2 soft
+  };
+  static std::uint64_t key(std::int32_t tx, std::int32_t ty);
+  const Tile* tile(Cell c) const;
+  Tile& tile_for(Cell c);
+  void add_evidence(Cell c, int delta);
+  void spread(Cell c, int sign);
+
+  LocalMapParams p_;
+  std::vector<Offset> disc_;  // the cells an occupied one makes costly, by level
+  std::unordered_map<std::uint64_t, std::unique_ptr<Tile>> tiles_;
+  std::size_t occupied_count_ = 0;
+  std::int32_t min_tx_ = 0, min_ty_ = 0, max_tx_ = -1, max_ty_ = -1;
+};
+
+/// A path over a LocalMap from `from` to `to` (world points, the first and
+/// last of the result), the cheapest by length weighted by cell cost
+/// (A* over 8-connected cells, unknown cells free, lethal cells impassable
+/// except to leave them when `from` is in one), searching within the map's
+/// extent and the two points grown by `margin_m`; nullopt when none exists
+/// there or the search would exceed `max_cells` cells.
+std::optional<std::vector<geometry::Vec2>> plan_path(const LocalMap& map, geometry::Vec2 from, geometry::Vec2 to,
+                                                     double margin_m, std::size_t max_cells);
+
+}  // namespace formation::control

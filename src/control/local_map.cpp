@@ -1,0 +1,323 @@
+#include "formation/control/local_map.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <limits>
+#include <queue>
+
+#include "formation/geometry/angle.hpp"
+
+namespace formation::control {
+
+using geometry::Vec2;
+
+namespace {
+// Evidence a reading's end adds to its cell, and a beam through a cell
+// takes away; a cell is occupied from kOccupied on. One hit marks a cell, so
+// an obstacle counts from the first reading of it; a wall seen for a while
+// (kMaxEvidence) takes several beams through it to be forgotten, a robot
+// that passed by only a few.
+constexpr int kHit = 2;
+constexpr int kMiss = -1;
+constexpr int kOccupied = 2;
+constexpr int kMaxEvidence = 8;
+constexpr int kMinEvidence = -2;
+
+// Visits the cells the segment a-b passes through, in order from a's
+// (Amanatides and Woo's grid walk); stops early when visit returns false.
+template <class Visit>
+void walk_cells(Vec2 a, Vec2 b, double cell, Visit&& visit) {
+  auto index = [cell](double v) { return static_cast<std::int32_t>(std::floor(v / cell)); };
+  std::int32_t x = index(a.x), y = index(a.y);
+  const std::int32_t x_end = index(b.x), y_end = index(b.y);
+  const Vec2 d = b - a;
+  const int step_x = d.x > 0 ? 1 : -1, step_y = d.y > 0 ? 1 : -1;
+  const double inf = std::numeric_limits<double>::infinity();
+  // Distance along the segment (as a fraction of it) to the next vertical
+  // and horizontal cell border, and between borders.
+  const double delta_x = d.x != 0.0 ? cell / std::abs(d.x) : inf;
+  const double delta_y = d.y != 0.0 ? cell / std::abs(d.y) : inf;
+  double next_x = d.x != 0.0 ? ((d.x > 0 ? (x + 1) * cell : x * cell) - a.x) / d.x : inf;
+  double next_y = d.y != 0.0 ? ((d.y > 0 ? (y + 1) * cell : y * cell) - a.y) / d.y : inf;
+  // A segment crosses at most |dx| + |dy| borders; the bound keeps rounding
+  // from walking past the end.
+  const std::int64_t most = std::int64_t{std::abs(x_end - x)} + std::abs(y_end - y);
+  for (std::int64_t k = 0;; ++k) {
+    if (!visit(LocalMap::Cell{x, y})) return;
+    if (k >= most || (x == x_end && y == y_end)) return;
+    if (next_x < next_y) {
+      x += step_x;
+      next_x += delta_x;
+    } else {
+      y += step_y;
+      next_y += delta_y;
+    }
+  }
+}
+
+double weight_of(CellCost c) {
+  switch (c) {
+    case CellCost::free: return 1.0;
+    case CellCost::soft: return 1.6;
+    case CellCost::inflated: return 6.0;
+    case CellCost::lethal: return 50.0;
+  }
+  return 1.0;
+}
+}  // namespace
+
+LocalMap::LocalMap(const LocalMapParams& p) : p_(p) {
+  assert(p.cell_m > 0.0 && p.lethal_radius_m >= 0.0 && p.inflation_m >= 0.0 && p.soft_m >= 0.0);
+  const double r_lethal = p.lethal_radius_m;
+  const double r_inflated = r_lethal + p.inflation_m;
+  const double r_soft = r_inflated + p.soft_m;
+  const auto reach = static_cast<std::int32_t>(std::ceil(r_soft / p.cell_m));
+  for (std::int32_t dy = -reach; dy <= reach; ++dy) {
+    for (std::int32_t dx = -reach; dx <= reach; ++dx) {
+      const double d = std::hypot(dx, dy) * p.cell_m;
+      if (d > r_soft) continue;
+      disc_.push_back({dx, dy, static_cast<std::uint8_t>(d <= r_lethal ? 0 : d <= r_inflated ? 1 : 2)});
+    }
+  }
+}
+
+std::uint64_t LocalMap::key(std::int32_t tx, std::int32_t ty) {
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(tx)) << 32) | static_cast<std::uint32_t>(ty);
+}
+
+LocalMap::Cell LocalMap::cell_of(Vec2 p) const {
+  return {static_cast<std::int32_t>(std::floor(p.x / p_.cell_m)),
+          static_cast<std::int32_t>(std::floor(p.y / p_.cell_m))};
+}
+
+Vec2 LocalMap::centre_of(Cell c) const { return {(c.x + 0.5) * p_.cell_m, (c.y + 0.5) * p_.cell_m}; }
+
+const LocalMap::Tile* LocalMap::tile(Cell c) const {
+  const auto it = tiles_.find(key(c.x >> kTileBits, c.y >> kTileBits));
+  return it == tiles_.end() ? nullptr : it->second.get();
+}
+
+LocalMap::Tile& LocalMap::tile_for(Cell c) {
+  const std::int32_t tx = c.x >> kTileBits, ty = c.y >> kTileBits;
+  auto& slot = tiles_[key(tx, ty)];
+  if (!slot) {
+    slot = std::make_unique<Tile>();
+    if (max_tx_ < min_tx_) {
+      min_tx_ = max_tx_ = tx;
+      min_ty_ = max_ty_ = ty;
+    } else {
+      min_tx_ = std::min(min_tx_, tx);
+      max_tx_ = std::max(max_tx_, tx);
+      min_ty_ = std::min(min_ty_, ty);
+      max_ty_ = std::max(max_ty_, ty);
+    }
+  }
+  return *slot;
+}
+
+namespace {
+int index_in_tile(LocalMap::Cell c, int bits) {
+  const int mask = (1 << bits) - 1;
+  return ((c.y & mask) << bits) | (c.x & mask);
+}
+}  // namespace
+
+bool LocalMap::occupied(Cell c) const {
+  const Tile* t = tile(c);
+  return t && t->evidence[index_in_tile(c, kTileBits)] >= kOccupied;
+}
+
+CellCost LocalMap::cost(Cell c) const {
+  const Tile* t = tile(c);
+  if (!t) return CellCost::free;
+  const int i = index_in_tile(c, kTileBits);
+  if (t->lethal[i]) return CellCost::lethal;
+  if (t->inflated[i]) return CellCost::inflated;
+  if (t->soft[i]) return CellCost::soft;
+  return CellCost::free;
+}
+
+void LocalMap::spread(Cell c, int sign) {
+  for (const Offset& o : disc_) {
+    const Cell n{c.x + o.dx, c.y + o.dy};
+    Tile& t = tile_for(n);
+    const int i = index_in_tile(n, kTileBits);
+    std::uint16_t* layer = o.level == 0 ? t.lethal : o.level == 1 ? t.inflated : t.soft;
+    // A count of the occupied cells within reach; it cannot pass the disc's size.
+    assert(sign > 0 || layer[i] > 0);
+    layer[i] = static_cast<std::uint16_t>(layer[i] + sign);
+  }
+}
+
+void LocalMap::add_evidence(Cell c, int delta) {
+  Tile* t = delta > 0 ? &tile_for(c) : const_cast<Tile*>(tile(c));
+  if (!t) return;  // a beam through unknown space: it stays unknown, i.e. free
+  std::int8_t& e = t->evidence[index_in_tile(c, kTileBits)];
+  const bool was = e >= kOccupied;
+  e = static_cast<std::int8_t>(std::clamp(e + delta, kMinEvidence, kMaxEvidence));
+  const bool now = e >= kOccupied;
+  if (was == now) return;
+  spread(c, now ? 1 : -1);
+  if (now) {
+    ++occupied_count_;
+  } else {
+    --occupied_count_;
+  }
+}
+
+void LocalMap::integrate(const geometry::Pose2& pose, std::span<const RangeObservation> ranges,
+                         std::span<const geometry::Circle> teammates) {
+  for (const RangeObservation& r : ranges) {
+    if (!std::isfinite(r.range_m) || r.range_m < 0.0) continue;
+    const Vec2 origin = pose.position + rotate(r.mount, pose.theta);
+    const Vec2 axis = geometry::unit(pose.theta + r.bearing_rad);
+    const double reach = r.hit ? r.range_m : r.max_range_m;
+    const Vec2 end = origin + reach * axis;
+    const Cell end_cell = cell_of(end);
+    // Nothing is nearer than the reading anywhere in the beam: clear its
+    // axis and both edges up to the cell before where it ends. (Where in
+    // the beam the echo came from is unknown; its end is marked on the axis.)
+    const double clear = std::max(0.0, reach - p_.cell_m);
+    const double half_fov = 0.5 * std::max(0.0, r.fov_rad);
+    for (const double off : {0.0, -half_fov, half_fov}) {
+      if (off != 0.0 && half_fov == 0.0) break;
+      const Vec2 clear_to = origin + clear * geometry::unit(pose.theta + r.bearing_rad + off);
+      walk_cells(origin, clear_to, p_.cell_m, [&](Cell c) {
+        if (!(r.hit && c == end_cell)) add_evidence(c, kMiss);
+        return true;
+      });
+    }
+    if (!r.hit || r.range_m > p_.max_hit_range_m) continue;
+    const bool on_teammate = std::any_of(teammates.begin(), teammates.end(), [&](const geometry::Circle& t) {
+      return distance(end, t.center) <= t.radius + 2.0 * p_.cell_m;
+    });
+    if (!on_teammate) add_evidence(end_cell, kHit);
+  }
+}
+
+bool LocalMap::segment_below(Vec2 a, Vec2 b, CellCost worst) const {
+  bool below = true;
+  walk_cells(a, b, p_.cell_m, [&](Cell c) {
+    below = cost(c) < worst;
+    return below;
+  });
+  return below;
+}
+
+std::optional<std::pair<LocalMap::Cell, LocalMap::Cell>> LocalMap::extent() const {
+  if (tiles_.empty()) return std::nullopt;
+  return std::pair<Cell, Cell>{{min_tx_ * kTileSide, min_ty_ * kTileSide},
+                               {(max_tx_ + 1) * kTileSide - 1, (max_ty_ + 1) * kTileSide - 1}};
+}
+
+void LocalMap::clear() {
+  tiles_.clear();
+  occupied_count_ = 0;
+  min_tx_ = min_ty_ = 0;
+  max_tx_ = max_ty_ = -1;
+}
+
+std::optional<Vec2> LocalMap::nearest_occupied(Vec2 p, double radius_m) const {
+  std::optional<Vec2> best;
+  double best_d2 = std::numeric_limits<double>::infinity();
+  visit_occupied(p, radius_m, [&](Vec2 q) {
+    const double d2 = norm2(q - p);
+    if (d2 < best_d2) {
+      best_d2 = d2;
+      best = q;
+    }
+  });
+  return best;
+}
+
+std::optional<std::vector<Vec2>> plan_path(const LocalMap& map, Vec2 from, Vec2 to, double margin_m,
+                                           std::size_t max_cells) {
+  using Cell = LocalMap::Cell;
+  const Cell a = map.cell_of(from), b = map.cell_of(to);
+  const auto grow = static_cast<std::int32_t>(std::ceil(margin_m / map.cell_m()));
+  Cell lo{std::min(a.x, b.x) - grow, std::min(a.y, b.y) - grow};
+  Cell hi{std::max(a.x, b.x) + grow, std::max(a.y, b.y) + grow};
+  if (const auto e = map.extent()) {
+    lo = {std::min(lo.x, e->first.x), std::min(lo.y, e->first.y)};
+    hi = {std::max(hi.x, e->second.x), std::max(hi.y, e->second.y)};
+  }
+  const std::int64_t w = std::int64_t{hi.x} - lo.x + 1, h = std::int64_t{hi.y} - lo.y + 1;
+  if (w <= 0 || h <= 0 || static_cast<double>(w) * static_cast<double>(h) > static_cast<double>(max_cells)) {
+    return std::nullopt;
+  }
+  const auto n = static_cast<std::size_t>(w * h);
+  auto index = [&](Cell c) { return static_cast<std::size_t>((std::int64_t{c.y} - lo.y) * w + (c.x - lo.x)); };
+  // The costs of the box, read once: the search looks each cell up ~8 times.
+  std::vector<CellCost> cost(n, CellCost::free);
+  if (const auto e = map.extent()) {
+    for (std::int32_t y = std::max(lo.y, e->first.y); y <= std::min(hi.y, e->second.y); ++y) {
+      for (std::int32_t x = std::max(lo.x, e->first.x); x <= std::min(hi.x, e->second.x); ++x) {
+        cost[index({x, y})] = map.cost({x, y});
+      }
+    }
+  }
+  constexpr float kUnseen = std::numeric_limits<float>::infinity();
+  std::vector<float> g(n, kUnseen);
+  std::vector<std::int32_t> parent(n, -1);
+  std::vector<std::uint8_t> closed(n, 0);
+  auto heuristic = [&](Cell c) {
+    const double dx = std::abs(c.x - b.x), dy = std::abs(c.y - b.y);
+    return static_cast<float>(std::max(dx, dy) + (std::sqrt(2.0) - 1.0) * std::min(dx, dy));
+  };
+  using Entry = std::pair<float, std::int32_t>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+  const std::size_t ia = index(a), ib = index(b);
+  g[ia] = 0.0f;
+  open.push({heuristic(a), static_cast<std::int32_t>(ia)});
+  constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
+  constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+  bool found = false;
+  while (!open.empty()) {
+    const auto [f, i] = open.top();
+    open.pop();
+    const auto ui = static_cast<std::size_t>(i);
+    if (closed[ui]) continue;
+    closed[ui] = 1;
+    if (ui == ib) {
+      found = true;
+      break;
+    }
+    const Cell c{static_cast<std::int32_t>(lo.x + static_cast<std::int64_t>(ui) % w),
+                 static_cast<std::int32_t>(lo.y + static_cast<std::int64_t>(ui) / w)};
+    const bool leaving = cost[ui] == CellCost::lethal;
+    for (int k = 0; k < 8; ++k) {
+      const Cell m{c.x + kDx[k], c.y + kDy[k]};
+      if (m.x < lo.x || m.x > hi.x || m.y < lo.y || m.y > hi.y) continue;
+      const std::size_t j = index(m);
+      if (closed[j]) continue;
+      // Into contact only on the way out of it, and never across a corner
+      // both of whose sides are in contact.
+      if (cost[j] == CellCost::lethal && !leaving) continue;
+      if (k >= 4 && !leaving && cost[index({c.x + kDx[k], c.y})] == CellCost::lethal &&
+          cost[index({c.x, c.y + kDy[k]})] == CellCost::lethal) {
+        continue;
+      }
+      const float step = static_cast<float>((k < 4 ? 1.0 : std::sqrt(2.0)) * weight_of(cost[j]));
+      const float gj = g[ui] + step;
+      if (gj < g[j]) {
+        g[j] = gj;
+        parent[j] = i;
+        open.push({gj + heuristic(m), static_cast<std::int32_t>(j)});
+      }
+    }
+  }
+  if (!found) return std::nullopt;
+  std::vector<Vec2> path;
+  for (std::int32_t i = static_cast<std::int32_t>(ib); i >= 0; i = parent[static_cast<std::size_t>(i)]) {
+    const auto ui = static_cast<std::size_t>(i);
+    path.push_back(map.centre_of({static_cast<std::int32_t>(lo.x + static_cast<std::int64_t>(ui) % w),
+                                  static_cast<std::int32_t>(lo.y + static_cast<std::int64_t>(ui) / w)}));
+  }
+  std::reverse(path.begin(), path.end());
+  path.front() = from;
+  path.back() = to;
+  return path;
+}
+
+}  // namespace formation::control

@@ -1,0 +1,150 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <optional>
+#include <random>
+
+#include "formation/control/local_map.hpp"
+#include "formation/geometry/angle.hpp"
+
+namespace formation::control {
+namespace {
+
+using geometry::Pose2;
+using geometry::Vec2;
+
+// One reading from a robot at `pose`, its sensor at the centre, along
+// `bearing_deg`, ending at `range` (a hit) or seeing nothing to max range.
+RangeObservation reading(double bearing_deg, double range, bool hit, double fov_deg = 0.0) {
+  RangeObservation r;
+  r.bearing_rad = geometry::deg_to_rad(bearing_deg);
+  r.range_m = range;
+  r.max_range_m = 2.0;
+  r.hit = hit;
+  r.fov_rad = geometry::deg_to_rad(fov_deg);
+  return r;
+}
+
+// Marks the cell at world point p by a reading that ends there, taken
+// from `from` (default: 0.5 m west of p).
+void mark(LocalMap& map, Vec2 p, std::optional<Vec2> from = std::nullopt) {
+  const Vec2 o = from.value_or(p - Vec2{0.5, 0.0});
+  const RangeObservation r = reading(0.0, distance(o, p), true);
+  map.integrate({o, geometry::angle_of(p - o)}, std::span(&r, 1), {});
+}
+
+TEST(LocalMap, AReadingMarksWhereItEndsAndABeamThroughClearsIt) {
+  LocalMap map;
+  EXPECT_TRUE(map.empty());
+  mark(map, {1.03, 0.02});
+  EXPECT_TRUE(map.occupied(map.cell_of({1.03, 0.02})));
+  EXPECT_EQ(map.occupied_count(), 1u);
+  // The same cell seen through, from elsewhere, a few times: forgotten (a
+  // robot that passed by, not a wall).
+  const RangeObservation through = reading(90.0, 2.0, false);
+  for (int k = 0; k < 4; ++k) map.integrate({{1.03, -1.0}, 0.0}, std::span(&through, 1), {});
+  EXPECT_FALSE(map.occupied(map.cell_of({1.03, 0.02})));
+  EXPECT_TRUE(map.empty());
+}
+
+TEST(LocalMap, ReadingsOfTeammatesAndBeyondTheHitRangeMarkNothing) {
+  LocalMapParams p;
+  LocalMap map(p);
+  const RangeObservation far = reading(0.0, p.max_hit_range_m + 0.1, true);
+  map.integrate({{0, 0}, 0.0}, std::span(&far, 1), {});
+  EXPECT_TRUE(map.empty());
+  const RangeObservation near = reading(0.0, 0.6, true);
+  const geometry::Circle mate{{0.8, 0.0}, 0.19};
+  map.integrate({{0, 0}, 0.0}, std::span(&near, 1), std::span(&mate, 1));
+  EXPECT_TRUE(map.empty());
+  map.integrate({{0, 0}, 0.0}, std::span(&near, 1), {});
+  EXPECT_FALSE(map.empty());
+}
+
+TEST(LocalMap, CostsGrowFromAMarkedCellAsItsParametersSay) {
+  LocalMapParams p;
+  LocalMap map(p);
+  const Vec2 at{2.01, -0.99};
+  mark(map, at);
+  const auto c = map.cell_of(at);
+  // Brute force: every cell's cost from its centre's distance to the mark's.
+  for (int dy = -15; dy <= 15; ++dy) {
+    for (int dx = -15; dx <= 15; ++dx) {
+      const LocalMap::Cell n{c.x + dx, c.y + dy};
+      const double d = distance(map.centre_of(n), map.centre_of(c));
+      const CellCost want = d <= p.lethal_radius_m                               ? CellCost::lethal
+                            : d <= p.lethal_radius_m + p.inflation_m             ? CellCost::inflated
+                            : d <= p.lethal_radius_m + p.inflation_m + p.soft_m ? CellCost::soft
+                                                                                 : CellCost::free;
+      EXPECT_EQ(map.cost(n), want) << dx << "," << dy;
+    }
+  }
+}
+
+TEST(LocalMap, SegmentBelowAgreesWithDenseSamplingOfTheSegment) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  LocalMap map;
+  for (int k = 0; k < 6; ++k) mark(map, {u(rng), u(rng)});
+  for (int trial = 0; trial < 400; ++trial) {
+    const Vec2 a{2 * u(rng), 2 * u(rng)}, b{2 * u(rng), 2 * u(rng)};
+    bool dense = true;
+    for (int s = 0; s <= 20000 && dense; ++s) {
+      const Vec2 q = a + (b - a) * (s / 20000.0);
+      dense = map.cost(map.cell_of(q)) < CellCost::lethal;
+    }
+    // The walk visits every cell the segment crosses, so it can only be
+    // stricter than sampling (corner grazes sampling steps over).
+    if (!dense) {
+      EXPECT_FALSE(map.segment_below(a, b, CellCost::lethal)) << trial;
+    }
+  }
+}
+
+TEST(PlanPath, GoesRoundAWallThroughNoLethalCellAndNotMuchLongerThanTheWayRound) {
+  LocalMap map;
+  for (double y = -2.0; y <= 2.0; y += 0.025) mark(map, {1.0, y});  // a wall x = 1, |y| <= 2
+  const auto path = plan_path(map, {0, 0}, {2, 0}, 3.0, 1'000'000);
+  ASSERT_TRUE(path);
+  EXPECT_EQ(path->front(), (Vec2{0, 0}));
+  EXPECT_EQ(path->back(), (Vec2{2, 0}));
+  double length = 0.0;
+  for (std::size_t k = 1; k < path->size(); ++k) {
+    length += distance((*path)[k - 1], (*path)[k]);
+    EXPECT_LT(map.cost(map.cell_of((*path)[k])), CellCost::lethal) << k;
+    // Neighbouring cells, but for the ends (the points themselves).
+    if (k > 1 && k + 1 < path->size()) {
+      EXPECT_LE(distance((*path)[k - 1], (*path)[k]), std::sqrt(2.0) * map.cell_m() + 1e-9);
+    }
+  }
+  // Round an end: at least twice the way from (0, 0) to (1, +-(2 + r)); the
+  // costs keep it off by the soft margin where there is room, and 8
+  // neighbours make it up to 8 % longer than straight, with the arc round
+  // the soft margin at the end.
+  const LocalMapParams p;
+  EXPECT_GT(length, 2.0 * std::hypot(1.0, 2.0 + p.lethal_radius_m));
+  EXPECT_LT(length, 1.15 * 2.0 * std::hypot(1.0, 2.0 + p.lethal_radius_m + p.inflation_m + p.soft_m));
+}
+
+TEST(PlanPath, NoneOutOfARingAndOneOnceARobotLeftInsideWalksOut) {
+  LocalMap map;
+  for (int k = 0; k < 400; ++k) {
+    const double a = 2.0 * geometry::kPi * k / 400.0;
+    mark(map, {1.5 * std::cos(a), 1.5 * std::sin(a)}, Vec2{0, 0});
+  }
+  EXPECT_FALSE(plan_path(map, {0, 0}, {4, 0}, 3.0, 1'000'000));
+  // Inside a lethal zone, a path leaves it.
+  LocalMap near;
+  mark(near, {0.1, 0.0});
+  ASSERT_EQ(near.cost(near.cell_of({0, 0})), CellCost::lethal);
+  EXPECT_TRUE(plan_path(near, {0, 0}, {-2, 0}, 3.0, 1'000'000));
+}
+
+TEST(PlanPath, RefusesABoxLargerThanItsBudget) {
+  LocalMap map;
+  mark(map, {0.5, 0.0});
+  EXPECT_FALSE(plan_path(map, {0, 0}, {100, 100}, 3.0, 10'000));
+}
+
+}  // namespace
+}  // namespace formation::control
