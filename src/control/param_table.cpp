@@ -52,7 +52,7 @@ const std::array<ParamField<VP>, 23> kVelocityPotential{{
      kInf, false},
     {"lookahead", "m", "memory: the attraction heads for the farthest point in sight this far along the path",
      &VP::lookahead, 0, kInf, true},
-    {"path_obstacle_radius", "m", "memory: rho_OR (eq. 4.62) while a path is followed", &VP::path_obstacle_radius, 0,
+    {"path_obstacle_radius", "m", "memory: rho_OR of eq. 4.62 (the path keeps the robot clear of what is farther)", &VP::path_obstacle_radius, 0,
      kInf, true},
     {"replan_period", "s", "memory: the path is planned again at least this often", &VP::replan_period, 0, kInf,
      true},

@@ -23,6 +23,9 @@ import yaml
 
 CLI = SRC = CHECK = None
 EXPECTED = os.path.join(os.path.dirname(os.path.abspath(__file__)), "expected.json")
+# Runs of the thesis' navigator (controller.params.variant: thesis) as they
+# were before the memory variant became the default; kept by hand.
+EXPECTED_THESIS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "expected_thesis.json")
 
 
 def run(scenario, out, *extra):
@@ -89,6 +92,14 @@ class Bundled(unittest.TestCase):
             with self.subTest(scenario=name), tempfile.TemporaryDirectory() as out:
                 m = run(scn, out)
                 self.assertEqual({"steps": m["steps"], "state_hash": m["state_hash"]}, expected[name])
+
+    def test_the_thesis_variant_runs_as_the_navigator_did_before_it_had_memory(self):
+        with open(EXPECTED_THESIS) as f:
+            expected = json.load(f)
+        for name, want in sorted(expected.items()):
+            with self.subTest(scenario=name), tempfile.TemporaryDirectory() as out:
+                m = run(os.path.join(SRC, name), out, "--set", "controller.params.variant=thesis")
+                self.assertEqual({"steps": m["steps"], "state_hash": m["state_hash"]}, want)
 
     def test_formations_in_open_terrain_settle_in_their_slots(self):
         open_terrain = [s for s in self.scenarios() if os.path.basename(s).startswith("ch9-")

@@ -73,9 +73,9 @@ struct VelocityPotentialParams {
   /// The attraction is toward the farthest point of the path this far
   /// ahead (along it) that is in line of sight over the map [m].
   double lookahead = 1.5;
-  /// Readings nearer than this add their source and vortex while a path is
-  /// followed (rho_OR of eq. 4.62 in that mode: the path keeps the robot
-  /// clear of the rest) [m].
+  /// Readings nearer than this add their source and vortex: rho_OR of
+  /// eq. 4.62 for the memory variant, which the path keeps clear of what
+  /// is farther [m].
   double path_obstacle_radius = 0.5;
   /// The path is planned again at least this often while followed [s].
   double replan_period = 1.0;
