@@ -18,7 +18,7 @@ constexpr std::string_view kNavigatorVariants[] = {"memory", "thesis"};
 
 const std::array<ParamField<VP>, 23> kVelocityPotential{{
     {"variant", "", "memory: the field steered by a local map of what was sensed and a path over it; thesis: the "
-     "thesis' navigator, each step from that step's readings alone",
+     "thesis' navigator, each step from that step's readings alone (the default for self_organizing)",
      choice_of<VP, NavigatorVariant, &VP::variant>(kNavigatorVariants)},
     {"v_max", "m/s", "v_max: speed of the attractive flow and the speed limit (eq. 4.57)", &VP::v_max, 0, kInf, true},
     {"omega_max", "rad/s", "omega_max: turn-rate limit (eq. 4.52)", &VP::omega_max, 0, kInf, true},

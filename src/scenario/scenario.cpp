@@ -698,6 +698,12 @@ class Loader {
         if (n[key]) ignore(n[key], "controller." + key);
       }
     }
+    // A swarm's members navigate with the thesis' navigator unless the file
+    // asks for memory: every member would keep a map and plan over it, which
+    // in swarms of thousands costs hundreds of times the step.
+    if (type == "self_organizing" && !(n["params"] && n["params"].IsMap() && n["params"]["variant"])) {
+      s.controller.velocity_potential.variant = control::NavigatorVariant::thesis;
+    }
     if (const YAML::Node p = n["params"]) {
       if (type == "apf") {
         read_params(p, control::apf_fields(), control::velocity_potential_fields(), type, s.controller.apf, ignore);

@@ -220,6 +220,8 @@ void set_standard_run(Scenario& s, std::uint64_t seed) {
   s.sim.seed = seed;
   s.controller = ControllerSpec{};
   s.controller.type = "self_organizing";
+  // As a file without `variant` gives a swarm (docs/controllers.md).
+  s.controller.velocity_potential.variant = control::NavigatorVariant::thesis;
   s.formation.reset();
 }
 
