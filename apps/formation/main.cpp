@@ -394,7 +394,9 @@ int run_command(RunOptions opt) {
     info.trajectory_crc32 = traj->crc32();
   }
   info.wall_time_s = wall;
-  for (std::size_t id = 0; id < sim->robot_count(); ++id) info.robots.push_back({addresses.empty() ? "" : addresses[id]});
+  for (std::size_t id = 0; id < sim->robot_count(); ++id) {
+    info.robots.push_back({addresses.empty() ? "" : addresses[id], scn.robots[id].shortest_path_m});
+  }
   std::vector<std::string> written = {(out / "metrics.json").string()};
   if (traj) written.push_back((out / "trajectory.csv").string());
   std::vector<std::string> notes;

@@ -99,6 +99,11 @@ std::string write_metrics_json(const sim::Simulation& sim, const std::string& sc
     rj["arrived"] = r.arrived;
     rj["arrival_time"] = optional_number(r.arrival_time_s);
     rj["path_length"] = r.path_length_m;
+    // How much farther than the shortest way it drove; unknown without a
+    // shortest way, or with one of zero length (it started at its goal).
+    const std::optional<double>& shortest = info.robots[id].shortest_path_m;
+    rj["shortest_path"] = optional_number(shortest);
+    rj["path_ratio"] = shortest && *shortest > 0.0 ? nlohmann::json(r.path_length_m / *shortest) : nlohmann::json(nullptr);
     rj["obstacle_collisions"] = r.obstacle_collisions;
     rj["robot_collisions"] = r.robot_collisions;
     const geometry::Pose2& p = sim.poses()[id];

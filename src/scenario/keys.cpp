@@ -105,6 +105,9 @@ std::vector<KeyInfo> make_keys() {
       {"robots[].yaw", "number | random", "deg", "random", fmt::format("within +-{}", short_number(kLimits.max_yaw_deg)), "a group's heading: every member the same, or random"},
       {"robots[].range_noise_sd", "number", "m", "0", ">= 0 and <= 10",
        "Gaussian noise on every range reading, seeded by the scenario's seed"},
+      {"robots[].shortest_path", "number", "m", "unknown", fmt::format(">= 0 and <= {}", short_number(kMaxShortestPathM)),
+       "the length of the shortest way from a single robot's start to its goal for its footprint, as `formation new` "
+       "certifies it; metrics.json's path_ratio divides the path driven by it"},
       {"controller", "mapping", "", "", "", "the robots' controller and its parameters"},
       {"controller.type", "velocity_potential | apf | leader_follower | self_organizing", "", "velocity_potential",
        "", "which controller drives the robots (docs/controllers.md)"},

@@ -858,6 +858,17 @@ class Loader {
       if (item["model"]) {
         if (auto m = r_.choice(item["model"], path + ".model", {"x80"})) spec.model = *m;
       }
+      if (item["shortest_path"]) {
+        if (item["count"]) {
+          // Its members start anywhere in the region: no one length fits them all.
+          r_.error(item["shortest_path"], path + ".shortest_path", "shortest_path is for a single robot, not a group");
+          continue;
+        }
+        auto len = r_.number(item["shortest_path"], path + ".shortest_path", 0.0, kMaxShortestPathM, false,
+                             fmt::format(">= 0 and <= {:g} (metres)", kMaxShortestPathM).c_str());
+        if (!len) continue;
+        spec.shortest_path_m = *len;
+      }
       if (item["goal"]) spec.goal = r_.goal(item["goal"], path + ".goal");
       std::optional<std::string> name;
       if (item["name"]) name = r_.string(item["name"], path + ".name");

@@ -143,6 +143,7 @@ std::string to_yaml(const Scenario& s, const YamlOptions& options) {
     item += fmt::format("pose: [{}, {}, {}]", r.pose.position.x, r.pose.position.y, yaw_deg);
     if (r.goal && !same_goal(r.goal, s.goal)) item += ", goal: " + goal_text(*r.goal);
     if (r.range_noise_sd_m != 0.0) item += fmt::format(", range_noise_sd: {}", r.range_noise_sd_m);
+    if (r.shortest_path_m) item += fmt::format(", shortest_path: {}", *r.shortest_path_m);
     out += "  - {" + item + "}\n";
   }
   out += fmt::format("controller:\n  type: {}\n", s.controller.type);

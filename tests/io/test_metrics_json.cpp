@@ -90,6 +90,25 @@ TEST(MetricsJson, RealRobotsRecordWhereEachWasReached) {
   EXPECT_EQ(m["addresses"], nlohmann::json::array({"127.0.0.1:10001", "/dev/ttyUSB0"}));
 }
 
+TEST(MetricsJson, ThePathIsMeasuredAgainstTheShortestWayWhenKnown) {
+  RunInfo info = info_for_two();
+  info.robots[0].shortest_path_m = 0.02;
+  const nlohmann::json m = written(info);
+  const nlohmann::json& a = m["robots"][0];
+  EXPECT_EQ(a["shortest_path"], 0.02);
+  ASSERT_TRUE(a["path_ratio"].is_number());
+  EXPECT_DOUBLE_EQ(a["path_ratio"].get<double>(), a["path_length"].get<double>() / 0.02);
+  EXPECT_GT(a["path_length"].get<double>(), 0.0);
+  // Unknown: both null, and every other key as before.
+  EXPECT_TRUE(m["robots"][1]["shortest_path"].is_null());
+  EXPECT_TRUE(m["robots"][1]["path_ratio"].is_null());
+  // A shortest way of 0 (it starts at its goal): no ratio.
+  info.robots[1].shortest_path_m = 0.0;
+  const nlohmann::json z = written(info);
+  EXPECT_EQ(z["robots"][1]["shortest_path"], 0.0);
+  EXPECT_TRUE(z["robots"][1]["path_ratio"].is_null());
+}
+
 TEST(MetricsJson, AWriteErrorIsReportedAndLeavesNoFile) {
   std::vector<sim::RobotSetup> robots(1);
   robots[0].name = "a";

@@ -15,6 +15,7 @@
 #include "formation/control/param_table.hpp"
 #include "formation/geometry/angle.hpp"
 #include "formation/scenario/scenario.hpp"
+#include "formation/scenario/writer.hpp"
 
 namespace fs = std::filesystem;
 using formation::geometry::kPi;
@@ -828,6 +829,23 @@ TEST(Loader, CarriageReturnLineEndingsAreRead) {
   const std::string crlf =
       temp_scenario("crlf", "goal: {position: [3, 0]}\r\nrobots:\r\n  - pose: [0, 0, 0]\r\nsim: {dt: 0.05}\r\n");
   EXPECT_NEAR(load(crlf).sim.dt_s, 0.05, 1e-12);
+}
+
+// robots[].shortest_path is read, written back exactly, and absent where
+// not given (tests/scenarios/bad/shortest_path_* are the refusals).
+TEST(Loader, TheShortestPathOfARobotRoundTrips) {
+  const std::string p = temp_scenario("shortest", "goal: {position: [3, 0]}\nrobots:\n"
+                                                  "  - {pose: [0, 0, 0], shortest_path: 3.0000000000000004}\n"
+                                                  "  - {pose: [0, 1, 0], shortest_path: 0}\n  - pose: [0, 2, 0]\n");
+  const sc::Scenario s = load(p);
+  ASSERT_EQ(s.robots.size(), 3u);
+  EXPECT_EQ(s.robots[0].shortest_path_m, 3.0000000000000004);
+  EXPECT_EQ(s.robots[1].shortest_path_m, 0.0);
+  EXPECT_FALSE(s.robots[2].shortest_path_m);
+  const std::string text = sc::to_yaml(s);
+  EXPECT_NE(text.find("shortest_path: 3.0000000000000004"), std::string::npos) << text;
+  const sc::Scenario back = load(temp_scenario("shortest_back", text));
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(back.robots[i].shortest_path_m, s.robots[i].shortest_path_m) << i;
 }
 
 // A map stretched over a size of another shape than its image is read,

@@ -14,6 +14,9 @@ struct RobotRunInfo {
   /// On real robots, where the robot was reached ("192.168.0.201:10001",
   /// "/dev/ttyUSB0"); empty in simulation.
   std::string address;
+  /// The length of its shortest way to the goal (the scenario's
+  /// robots[].shortest_path), when known [m].
+  std::optional<double> shortest_path_m;
 };
 
 /// Where, when and by what a run was made: metrics.json's provenance.

@@ -40,6 +40,10 @@ struct Limits {
 };
 inline constexpr Limits kLimits{};
 
+/// The longest `robots[].shortest_path` a file may give [m]: a path
+/// across the largest world, many times over.
+inline constexpr double kMaxShortestPathM = 1e9;
+
 /// One problem found in the input, where it is.
 struct Diagnostic {
   std::string file;  ///< the scenario file, or "--set KEY=VALUE" for an override
@@ -102,6 +106,11 @@ struct RobotSpec {
   geometry::Pose2 pose;           ///< yaw in radians
   std::optional<sim::Goal> goal;  ///< its own goal, or the scenario's
   double range_noise_sd_m = 0.0;  ///< Gaussian noise on every range reading [m]
+  /// The length of the shortest way from the start to the goal that the
+  /// robot's footprint (and a margin) fits along [m], when known (a
+  /// generated world certifies it); metrics.json's path_ratio is measured
+  /// against it.
+  std::optional<double> shortest_path_m;
 };
 
 /// A validated scenario: plain data, SI units, radians.
