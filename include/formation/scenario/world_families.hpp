@@ -2,9 +2,12 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 #include "formation/scenario/scenario.hpp"
 
@@ -23,6 +26,9 @@ struct FamilyParam {
   /// The widest range a user may ask for (outside: bad input).
   double limit_min = 0.0;
   double limit_max = 0.0;
+  /// A whole number (a count, a choice): drawn uniformly among the whole
+  /// numbers of its range, whose ends must be whole.
+  bool integer = false;
 };
 
 /// A world family: a generator of randomized worlds of one kind (a trap, a
@@ -61,7 +67,27 @@ struct FamilyOptions {
   /// their default ranges.
   std::map<std::string, ParamRange, std::less<>> params;
   Travellers travellers = Travellers::single;
-  std::size_t robots = 1;      ///< >= 1; >= 2 for a formation
+  std::size_t robots = 1;      ///< 1 for single; >= 1 for a swarm, >= 2 for a formation; <= kMaxFamilyRobots
+};
+
+/// The most robots generate_world places: every one is given a certified
+/// shortest path of its own.
+inline constexpr std::size_t kMaxFamilyRobots = 100;
+
+/// The name of a kind of travellers ("single", "swarm", "v", "platoon"),
+/// and the kind of a name (nullopt when unknown).
+std::string_view to_string(Travellers t);
+std::optional<Travellers> travellers_from(std::string_view name);
+
+/// How an instance came about.
+struct GenerationReport {
+  /// Instances drawn until one was certified (1: the first was): the
+  /// others had a robot that could not reach its goal, a team that did not
+  /// fit at the start, or geometry that did not come out (a maze folding
+  /// onto itself).
+  std::size_t draws = 0;
+  /// The parameters the instance drew, by name, in the family's order.
+  std::vector<std::pair<std::string, double>> values;
 };
 
 /// Builds an instance of a world family: the obstacles, start poses and a
@@ -70,7 +96,18 @@ struct FamilyOptions {
 /// that shortest path (RobotSpec::shortest_path_m, the scenario key
 /// `robots[].shortest_path`). Deterministic in o. Throws
 /// std::invalid_argument for options out of range (an unknown family or
-/// parameter, a range outside the parameter's limits).
-Scenario generate_world(const FamilyOptions& o);
+/// parameter, a range outside the parameter's limits or the wrong way
+/// round, a bad number of robots), PlacementError (standard_world.hpp) when
+/// kMaxFamilyDraws draws in a row give no certified instance (ranges that
+/// cannot work together, a team too wide for the corridors).
+Scenario generate_world(const FamilyOptions& o, GenerationReport* report = nullptr);
+
+/// Draws generate_world makes before it gives up.
+inline constexpr std::size_t kMaxFamilyDraws = 200;
+
+/// The robots' footprint is certified to clear every obstacle by this much
+/// along its path [m], and the search runs on cells of kFamilyCell [m].
+inline constexpr double kFamilyMargin = 0.02;
+inline constexpr double kFamilyCell = 0.05;
 
 }  // namespace formation::scenario

@@ -62,6 +62,8 @@ class FreeSpaceGrid {
   /// when it reaches none. Two points with the same id are joined by a
   /// free path.
   int component(geometry::Vec2 p) const;
+  /// How many components there are: their ids are 0 to this less one.
+  int component_count() const { return static_cast<int>(component_size_.size()); }
   /// How many safe cells the component `id` has.
   std::size_t component_cells(int id) const { return component_size_.at(static_cast<std::size_t>(id)); }
   /// The centre of every safe cell of component `id`, row by row.
