@@ -621,6 +621,7 @@ Builder builder_of(std::string_view family) {
 
 struct Certified {
   std::vector<RobotSpec> robots;
+  std::vector<world::Path> paths;
   std::optional<sim::Goal> goal;  // the common goal, when there is one
 };
 
@@ -647,30 +648,47 @@ std::vector<Vec2> lattice_near(Vec2 centre, std::size_t n, const world::FreeSpac
   return out;
 }
 
-std::optional<Certified> place_team(const Layout& l, const Team& team, const world::World& w,
-                                    const world::FreeSpaceGrid& grid, double radius) {
+// The leader's pose: at the start, its heading in whole tenths of a degree.
+geometry::Pose2 leader_pose(const Layout& l) {
+  const double yaw = std::round(geometry::rad_to_deg(l.heading) * 10.0) / 10.0;
+  return {l.start, geometry::wrap_angle(geometry::deg_to_rad(yaw))};
+}
+
+// The start and the goal free, and a formation's slots too (the world
+// alone tells, before the search's grid is built); nullopt when not.
+std::optional<std::vector<Vec2>> formation_starts(const Layout& l, const Team& team, const world::World& w,
+                                                  double radius) {
   auto clear = [&](Vec2 p) {
     return w.clearance({p, radius}, radius + kFamilyMargin + kPlaceClear) >= kFamilyMargin + kPlaceClear;
   };
   if (!clear(l.start) || !clear(l.goal)) return std::nullopt;
+  std::vector<Vec2> starts{l.start};
+  const geometry::Pose2 leader = leader_pose(l);
+  for (const formation::Slot& s : team.slots) {
+    const Vec2 p = to_mm(formation::slot_position(leader, s));
+    if (!clear(p)) return std::nullopt;
+    for (const Vec2& q : starts) {
+      if (distance(p, q) < 2.0 * radius + kPlaceClear) return std::nullopt;
+    }
+    starts.push_back(p);
+  }
+  return starts;
+}
+
+std::optional<Certified> place_team(const Layout& l, const Team& team, const world::World& w,
+                                    const world::FreeSpaceGrid& grid, double radius) {
   Certified c;
   std::vector<Vec2> starts, goals;
-  const double yaw = std::round(geometry::rad_to_deg(l.heading) * 10.0) / 10.0;  // tenths of a degree
-  const geometry::Pose2 leader{l.start, geometry::wrap_angle(geometry::deg_to_rad(yaw))};
+  const geometry::Pose2 leader = leader_pose(l);
   if (team.kind == Travellers::swarm) {
+    if (!formation_starts(l, Team{}, w, radius)) return std::nullopt;
     starts = lattice_near(l.start, team.robots, grid, w, radius);
     goals = lattice_near(l.goal, team.robots, grid, w, radius);
     if (starts.size() < team.robots || goals.size() < team.robots) return std::nullopt;
   } else {
-    starts.push_back(l.start);
-    for (const formation::Slot& s : team.slots) {
-      const Vec2 p = to_mm(formation::slot_position(leader, s));
-      if (!clear(p)) return std::nullopt;
-      for (const Vec2& q : starts) {
-        if (distance(p, q) < 2.0 * radius + kPlaceClear) return std::nullopt;
-      }
-      starts.push_back(p);
-    }
+    auto in_slots = formation_starts(l, team, w, radius);
+    if (!in_slots) return std::nullopt;
+    starts = std::move(*in_slots);
     goals.assign(starts.size(), l.goal);
     c.goal = sim::Goal{l.goal, kGoalTolerance};
   }
@@ -688,6 +706,7 @@ std::optional<Certified> place_team(const Layout& l, const Team& team, const wor
     // Rounded up to a tenth of a millimetre: still no shorter than the path found.
     r.shortest_path_m = std::ceil(path->length_m * 1e4) / 1e4;
     c.robots.push_back(std::move(r));
+    c.paths.push_back(*path);
   }
   return c;
 }
@@ -824,6 +843,10 @@ Scenario generate_world(const FamilyOptions& o, GenerationReport* report) {
     s.bounds = l->bounds;
     s.map = std::move(l->map);
     const world::World w = s.make_world();
+    // A team that does not fit at its start is known before the grid is built.
+    if (!l->ends_in_largest_region && !formation_starts(*l, team.kind == Travellers::swarm ? Team{} : team, w, radius)) {
+      continue;
+    }
     const world::FreeSpaceGrid grid(w, inflation, kFamilyCell, l->bounds);
     if (l->ends_in_largest_region && !choose_cave_ends(*l, grid, rng)) continue;
     std::optional<Certified> c = place_team(*l, team, w, grid, radius);
@@ -851,7 +874,11 @@ Scenario generate_world(const FamilyOptions& o, GenerationReport* report) {
       s.formation = f;
     }
     std::string values;
-    for (const auto& [name, v] : d.values) values += fmt::format("{}{} {:g}", values.empty() ? "" : ", ", name, v);
+    for (std::size_t k = 0; k < d.values.size(); ++k) {
+      const std::string_view unit = family->params[k].unit;
+      values += fmt::format("{}{} {:g}{}{}", k ? ", " : "", d.values[k].first, d.values[k].second,
+                            unit.empty() ? "" : " ", unit);
+    }
     double shortest = std::numeric_limits<double>::infinity();
     for (const RobotSpec& r : s.robots) shortest = std::min(shortest, *r.shortest_path_m);
     s.name = fmt::format("worlds/{}-{}", family->name, o.seed);
@@ -860,6 +887,7 @@ Scenario generate_world(const FamilyOptions& o, GenerationReport* report) {
     if (report) {
       report->draws = draw + 1;
       report->values = d.values;
+      report->paths = std::move(c->paths);
     }
     return s;
   }

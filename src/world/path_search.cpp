@@ -20,6 +20,9 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // at least kMinReach): far enough that a segment in the open is walked in
 // long strides, near enough that a query looks at few obstacles.
 constexpr double kReachCells = 8.0;
+// The grid's clearance is first bounded a block of this many cells on a
+// side at a time.
+constexpr int kBlock = 4;
 constexpr double kMinReach = 0.25;
 // Tightening: at most kTightenRounds rounds, ending once a round shortens
 // the path by less than kConverged of it. A segment is split at its
@@ -90,10 +93,26 @@ FreeSpaceGrid::FreeSpaceGrid(const World& world, double inflation_m, double cell
   // A point of a cell is at most half its diagonal from the centre, and the
   // signed distance changes no faster than the point moves.
   const double safe_from = inflation_ + cell_ * std::sqrt(0.5);
-  for (int k = 0; k < static_cast<int>(n); ++k) {
-    const double d = world_.signed_distance(centre(k), inflation_ + reach_);
-    clearance_[static_cast<std::size_t>(k)] = round_down(d);
-    safe_[static_cast<std::size_t>(k)] = d >= safe_from ? 1 : 0;
+  const double cap = inflation_ + reach_;
+  // Blocks of kBlock x kBlock cells: one query at the block's middle, capped
+  // farther out, bounds the clearance of every cell in it from below; only
+  // the cells that bound cannot vouch for (near obstacles) are asked one by one.
+  const double block_reach = kBlock * cell_ * std::sqrt(0.5);
+  for (int br = 0; br < rows_; br += kBlock) {
+    for (int bc = 0; bc < cols_; bc += kBlock) {
+      const int r1 = std::min(rows_, br + kBlock), c1 = std::min(cols_, bc + kBlock);
+      const Vec2 middle{region_.min.x + 0.5 * (bc + c1) * cell_, region_.min.y + 0.5 * (br + r1) * cell_};
+      const double dm = world_.signed_distance(middle, cap + block_reach);
+      for (int r = br; r < r1; ++r) {
+        for (int c = bc; c < c1; ++c) {
+          const int k = index(c, r);
+          const double bound = std::min(cap, dm - dist(middle, centre(k)));
+          const double d = bound >= safe_from ? bound : world_.signed_distance(centre(k), cap);
+          clearance_[static_cast<std::size_t>(k)] = round_down(d);
+          safe_[static_cast<std::size_t>(k)] = d >= safe_from ? 1 : 0;
+        }
+      }
+    }
   }
   label_components();
 }

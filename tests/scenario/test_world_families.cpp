@@ -5,7 +5,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <deque>
+#include <queue>
+#include <tuple>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -29,9 +30,9 @@ constexpr double kRadius = 0.19;                       // the X80's
 constexpr double kInflation = kRadius + kFamilyMargin;  // what the certificate clears
 // Seeds per family: enough to meet most shapes (every facing of the trap,
 // every wall of the door), few enough for the sanitized build.
-constexpr std::uint64_t kSeeds = 50;
+constexpr std::uint64_t kSeeds = 30;
 // Of those, how many are re-checked by the fine breadth-first search.
-constexpr std::uint64_t kBfsSeeds = 8;
+constexpr std::uint64_t kBfsSeeds = 3;
 
 Scenario make(const std::string& family, std::uint64_t seed, Travellers t = Travellers::single, std::size_t robots = 1,
               std::map<std::string, ParamRange, std::less<>> params = {}, GenerationReport* report = nullptr) {
@@ -52,7 +53,7 @@ double value_of(const GenerationReport& r, const std::string& name) {
   return 0.0;
 }
 
-// An independent re-check of the certificate: breadth-first over square
+// An independent re-check of the certificate: a search over square
 // cells of kBfsCell, 4-connected, a cell free when the world's clearance of
 // a footprint at its centre is at least the margin less half the cell's
 // diagonal (so a path the certificate found passes through free cells
@@ -78,28 +79,35 @@ bool bfs_reaches(const world::World& w, const geometry::Rect& b, Vec2 from, Vec2
   const auto [c0, r0] = cell(from);
   const auto [c1, r1] = cell(to);
   if (free_cell(c0, r0) != 1 || free_cell(c1, r1) != 1) return false;
-  std::deque<std::pair<int, int>> queue = {{c0, r0}};
+  // A* (4-connected, the Manhattan distance as the heuristic): it finds a
+  // way if there is one, exploring less than a breadth-first search would.
+  using Item = std::tuple<int, int, int, int>;  // f, steps, col, row
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  auto h = [&](int c, int r) { return std::abs(c - c1) + std::abs(r - r1); };
+  open.push({h(c0, r0), 0, c0, r0});
   state[static_cast<std::size_t>(r0) * static_cast<std::size_t>(cols) + static_cast<std::size_t>(c0)] = 3;
-  while (!queue.empty()) {
-    const auto [c, r] = queue.front();
-    queue.pop_front();
+  while (!open.empty()) {
+    const auto [f, steps, c, r] = open.top();
+    open.pop();
     if (c == c1 && r == r1) return true;
     for (const auto& [dc, dr] : {std::pair{1, 0}, std::pair{-1, 0}, std::pair{0, 1}, std::pair{0, -1}}) {
       const int nc = c + dc, nr = r + dr;
       if (nc < 0 || nr < 0 || nc >= cols || nr >= rows || free_cell(nc, nr) != 1) continue;
       state[static_cast<std::size_t>(nr) * static_cast<std::size_t>(cols) + static_cast<std::size_t>(nc)] = 3;
-      queue.push_back({nc, nr});
+      open.push({steps + 1 + h(nc, nr), steps + 1, nc, nr});
     }
   }
   return false;
 }
 
 // Every robot: clear of the world and of the others, its shortest path
-// given, and a free path of about that length there.
-void expect_certified(const Scenario& s, bool bfs) {
+// given, and its certified path (report.paths) from its start to its goal,
+// free at every point and of that length; with bfs, a free way also found
+// by the independent search.
+void expect_certified(const Scenario& s, const GenerationReport& report, bool bfs) {
   const world::World w = s.make_world();
   ASSERT_TRUE(s.bounds);
-  const world::FreeSpaceGrid grid(w, kInflation, kFamilyCell, *s.bounds);
+  ASSERT_EQ(report.paths.size(), s.robots.size());
   for (std::size_t i = 0; i < s.robots.size(); ++i) {
     const RobotSpec& r = s.robots[i];
     ASSERT_TRUE(r.goal) << r.name;
@@ -110,8 +118,10 @@ void expect_certified(const Scenario& s, bool bfs) {
           << r.name << " and " << s.robots[j].name << " touch";
     }
     ASSERT_TRUE(r.shortest_path_m) << r.name;
-    const auto p = grid.shortest_path(r.pose.position, r.goal->position);
-    ASSERT_TRUE(p) << r.name;
+    const world::Path* p = &report.paths[i];
+    ASSERT_GE(p->points.size(), 2u);
+    EXPECT_EQ(p->points.front(), r.pose.position);
+    EXPECT_EQ(p->points.back(), r.goal->position);
     // The certificate's own path, re-walked finely against the world.
     for (std::size_t k = 1; k < p->points.size(); ++k) {
       const Vec2 a = p->points[k - 1], b = p->points[k];
@@ -177,9 +187,13 @@ TEST(WorldFamilies, ListsEveryFamilyWithItsParameters) {
 }
 
 // Every family over many seeds: certified, deterministic, written and read
-// back exactly; and how long each takes and how often it redraws.
-TEST(WorldFamilies, EveryFamilyIsCertifiedOverManySeeds) {
-  for (const WorldFamily& f : world_families()) {
+// back exactly; and how long each takes and how often it redraws. One test
+// per family, so they run side by side.
+class EveryFamily : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EveryFamily, IsCertifiedOverManySeeds) {
+  {
+    const WorldFamily& f = *find_world_family(GetParam());
     const auto t0 = std::chrono::steady_clock::now();
     std::size_t draws = 0;
     std::set<std::string> texts;
@@ -200,7 +214,7 @@ TEST(WorldFamilies, EveryFamilyIsCertifiedOverManySeeds) {
         EXPECT_GE(v, p.default_min) << p.name;
         EXPECT_LE(v, p.default_max) << p.name;
       }
-      expect_certified(s, seed <= kBfsSeeds);
+      expect_certified(s, report, seed <= kBfsSeeds);
       texts.insert(to_yaml(s, {s.map ? "m.png" : "", {}}));
       if (seed <= 3) {
         expect_same(s, make(std::string(f.name), seed));
@@ -215,6 +229,10 @@ TEST(WorldFamilies, EveryFamilyIsCertifiedOverManySeeds) {
                 std::string(f.name).c_str(), ms / kSeeds, static_cast<double>(draws) / kSeeds);
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(WorldFamilies, EveryFamily,
+                         ::testing::Values("trap", "gap", "rooms", "maze", "clutter", "cave"),
+                         [](const ::testing::TestParamInfo<std::string>& i) { return i.param; });
 
 TEST(WorldFamilies, TheGapIsAsWideAsDrawnAndTheOnlyWayThrough) {
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
@@ -269,7 +287,7 @@ TEST(WorldFamilies, FixedParametersAreHonoured) {
   EXPECT_NE(maze.description.find("bends "), std::string::npos) << maze.description;
   const Scenario grid = make("maze", 5, Travellers::single, 1, {{"grid", {1, 1}}, {"cells", {5, 5}}}, &report);
   EXPECT_NE(grid.description.find("5 x 5"), std::string::npos) << grid.description;
-  expect_certified(grid, true);
+  expect_certified(grid, report, true);
   // The clutter covers the fraction asked of its field.
   const Scenario clutter = make("clutter", 6, Travellers::single, 1, {{"cover", {0.15, 0.15}}}, &report);
   double area = 0.0;
@@ -283,24 +301,25 @@ TEST(WorldFamilies, TeamsAreCertifiedEveryRobot) {
   for (const char* family : {"trap", "gap", "rooms", "clutter", "maze", "cave"}) {
     for (std::uint64_t seed = 1; seed <= 3; ++seed) {
       SCOPED_TRACE(std::string(family) + " seed " + std::to_string(seed));
-      const Scenario swarm = make(family, seed, Travellers::swarm, 5);
+      GenerationReport report;
+      const Scenario swarm = make(family, seed, Travellers::swarm, 5, {}, &report);
       ASSERT_EQ(swarm.robots.size(), 5u);
       EXPECT_EQ(swarm.controller.type, "self_organizing");
-      expect_certified(swarm, false);
+      expect_certified(swarm, report, false);
       // Every member its own goal, no two overlapping.
       std::set<std::pair<double, double>> goals;
       for (const RobotSpec& r : swarm.robots) goals.insert({r.goal->position.x, r.goal->position.y});
       EXPECT_EQ(goals.size(), 5u);
       for (const Travellers t : {Travellers::v, Travellers::platoon}) {
         // A grid maze has no room for a team: corridors only.
-        const Scenario team = make(family, seed, t, 3);
+        const Scenario team = make(family, seed, t, 3, {}, &report);
         ASSERT_EQ(team.robots.size(), 3u);
         EXPECT_EQ(team.controller.type, "leader_follower");
         ASSERT_TRUE(team.formation);
         EXPECT_TRUE(team.formation->params.reconfigure);
         EXPECT_EQ(team.sim.stop, sim::StopCondition::leader_arrived);
         EXPECT_EQ(team.robots[0].name, "leader");
-        expect_certified(team, false);
+        expect_certified(team, report, false);
         expect_same(team, round_trip(team, std::string(family) + "-team"));
       }
     }

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "formation/scenario/scenario.hpp"
+#include "formation/world/path_search.hpp"
 
 namespace formation::scenario {
 
@@ -88,6 +89,9 @@ struct GenerationReport {
   std::size_t draws = 0;
   /// The parameters the instance drew, by name, in the family's order.
   std::vector<std::pair<std::string, double>> values;
+  /// Each robot's certified path, by robot: free for its footprint and the
+  /// margin at every point, of length its shortest_path_m (to 1e-4 m).
+  std::vector<world::Path> paths;
 };
 
 /// Builds an instance of a world family: the obstacles, start poses and a
