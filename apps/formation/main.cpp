@@ -13,6 +13,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -34,6 +35,7 @@
 #include "formation/scenario/keys.hpp"
 #include "formation/scenario/scenario.hpp"
 #include "formation/scenario/standard_world.hpp"
+#include "formation/scenario/world_families.hpp"
 #include "formation/scenario/writer.hpp"
 #include "formation/stop_on_signal.hpp"
 #include "formation/usage_error.hpp"
@@ -699,14 +701,68 @@ int bench_command(const BenchOptions& opt) {
 }
 
 struct NewOptions {
-  std::size_t robots = 0;
-  std::string world = "open";  // a standard world, or a scenario file
+  std::size_t robots = 0;      // 0: not given
+  std::string world = "open";  // a standard world, a world family, or a scenario file
   std::string goal;            // "x,y"; empty: each robot its own
   std::uint64_t seed = 1;
   std::optional<double> area_per_robot;
   std::string out;
   bool quiet = false;
+  // A world family's (docs/worlds.md, "Families"): any of them given, or a
+  // family's own name, selects the family's generator.
+  bool family = false;
+  std::string team;                 // single | swarm | v | platoon; empty: single
+  std::vector<std::string> params;  // NAME=VALUE or NAME=MIN:MAX
+  bool list_worlds = false;
 };
+
+// The families and their parameters, as --list-worlds prints them.
+void print_world_families() {
+  namespace sc = formation::scenario;
+  fmt::print("World families (formation new --world NAME --seed S [--team single|swarm|v|platoon] [--robots N]\n"
+             "[--param NAME=VALUE|NAME=MIN:MAX]...; docs/worlds.md). Each instance draws every parameter uniformly\n"
+             "from its range; --param fixes it or narrows the range, within the limits.\n");
+  for (const sc::WorldFamily& f : sc::world_families()) {
+    fmt::print("\n{}: {}\n", f.name, f.doc);
+    for (const sc::FamilyParam& p : f.params) {
+      const std::string unit = p.unit.empty() ? "" : " " + std::string(p.unit);
+      fmt::print("  {:<10} {:>6g} to {:<6g}{:<4} {} (limits {:g} to {:g}{})\n", p.name, p.default_min, p.default_max,
+                 unit, p.doc, p.limit_min, p.limit_max, p.integer ? ", whole numbers" : "");
+    }
+  }
+}
+
+// --param NAME=VALUE or NAME=MIN:MAX, each name once.
+std::map<std::string, formation::scenario::ParamRange, std::less<>> parse_family_params(
+    const std::vector<std::string>& params) {
+  std::map<std::string, formation::scenario::ParamRange, std::less<>> out;
+  for (const std::string& text : params) {
+    const UsageError bad{fmt::format("--param '{}': expected NAME=VALUE or NAME=MIN:MAX, e.g. --param width=1.2 or "
+                                     "--param width=0.8:1.5 (formation new --list-worlds lists the names)",
+                                     text)};
+    const auto eq = text.find('=');
+    if (eq == std::string::npos || eq == 0) throw bad;
+    auto number = [&](std::string_view part) {
+      double v = 0.0;
+      const auto [end, ec] = std::from_chars(part.data(), part.data() + part.size(), v);
+      if (part.empty() || ec != std::errc() || end != part.data() + part.size() || !std::isfinite(v)) throw bad;
+      return v;
+    };
+    const std::string_view value = std::string_view(text).substr(eq + 1);
+    const auto colon = value.find(':');
+    formation::scenario::ParamRange r;
+    if (colon == std::string_view::npos) {
+      r.min = r.max = number(value);
+    } else {
+      r.min = number(value.substr(0, colon));
+      r.max = number(value.substr(colon + 1));
+    }
+    if (!out.emplace(text.substr(0, eq), r).second) {
+      throw UsageError{fmt::format("--param {}: given twice", text.substr(0, eq))};
+    }
+  }
+  return out;
+}
 
 // "x,y" in metres, as --goal takes it.
 formation::geometry::Vec2 parse_point(const std::string& text, const char* option) {
@@ -728,6 +784,22 @@ formation::geometry::Vec2 parse_point(const std::string& text, const char* optio
 // world with them placed in it; the robots listed one by one.
 int new_command(const NewOptions& opt) {
   namespace sc = formation::scenario;
+  if (opt.list_worlds) {
+    print_world_families();
+    return kExitOk;
+  }
+  if (opt.out.empty()) throw UsageError{"--out is required: the scenario file to write"};
+  // The family's generator for a family's own name, or for any family
+  // option; open, cave and clutter without one are the standard worlds, as
+  // they always were.
+  const bool family = sc::find_world_family(opt.world) != nullptr &&
+                      (!sc::is_standard_world(opt.world) || opt.family || !opt.team.empty() || !opt.params.empty());
+  if (!family && (opt.family || !opt.team.empty() || !opt.params.empty())) {
+    throw UsageError{fmt::format("--family, --team and --param are for a world family (trap, gap, rooms, maze, clutter, "
+                                 "cave), not --world {}",
+                                 opt.world)};
+  }
+  if (!family && opt.robots == 0) throw UsageError{"--robots is required (robots to place)"};
   std::optional<formation::geometry::Vec2> goal;
   if (!opt.goal.empty()) goal = parse_point(opt.goal, "--goal");
   // What validate would refuse is refused here, before the work and before
@@ -736,8 +808,8 @@ int new_command(const NewOptions& opt) {
     throw UsageError{fmt::format("--robots {}: at most {} robots are allowed in a scenario", opt.robots,
                                  sc::kLimits.max_robots)};
   }
-  const bool standard = sc::is_standard_world(opt.world);
-  if (!standard) {
+  const bool standard = !family && sc::is_standard_world(opt.world);
+  if (!standard && !family) {
     // Written over, the world's own file would be lost with its world.
     std::error_code ec;
     const auto source = sc::resolve(opt.world);
@@ -747,8 +819,32 @@ int new_command(const NewOptions& opt) {
   }
   formation::app::Progress progress("formation new", formation::app::progress_settings(opt.quiet));
   sc::Scenario scn;
+  std::string made;
   try {
-    if (standard) {
+    if (family) {
+      if (opt.area_per_robot || goal) {
+        throw UsageError{"--area-per-robot and --goal are for the standard worlds; a family draws its own size and goal"};
+      }
+      sc::FamilyOptions o;
+      o.family = opt.world;
+      o.seed = opt.seed;
+      const std::string team = opt.team.empty() ? "single" : opt.team;
+      const auto travellers = sc::travellers_from(team);
+      if (!travellers) throw UsageError{fmt::format("--team '{}': expected single, swarm, v or platoon", opt.team)};
+      o.travellers = *travellers;
+      // A swarm of five by default; a formation of three, as the thesis' X80 runs.
+      o.robots = opt.robots != 0 ? opt.robots : *travellers == sc::Travellers::single ? 1
+                                            : *travellers == sc::Travellers::swarm  ? 5
+                                                                                     : 3;
+      o.params = parse_family_params(opt.params);
+      progress.stage(fmt::format("building a {} world", opt.world), "");
+      sc::GenerationReport report;
+      scn = sc::generate_world(o, &report);
+      made = fmt::format("formation new --world {} --seed {} --team {} --robots {}", opt.world, opt.seed, team, o.robots);
+      for (const auto& [name, r] : o.params) {
+        made += r.min == r.max ? fmt::format(" --param {}={}", name, r.min) : fmt::format(" --param {}={}:{}", name, r.min, r.max);
+      }
+    } else if (standard) {
       sc::StandardWorldOptions o;
       o.world = opt.world;
       o.robots = opt.robots;
@@ -789,18 +885,27 @@ int new_command(const NewOptions& opt) {
   const fs::path out = opt.out;
   if (out.has_parent_path()) create_dir(out.parent_path());
   sc::YamlOptions yaml;
-  std::string made = fmt::format("formation new --robots {} --world {} --seed {}", opt.robots, opt.world, opt.seed);
-  if (goal) made += fmt::format(" --goal {},{}", goal->x, goal->y);
-  if (opt.area_per_robot) made += fmt::format(" --area-per-robot {}", *opt.area_per_robot);
+  if (!family) {
+    made = fmt::format("formation new --robots {} --world {} --seed {}", opt.robots, opt.world, opt.seed);
+    if (goal) made += fmt::format(" --goal {},{}", goal->x, goal->y);
+    if (opt.area_per_robot) made += fmt::format(" --area-per-robot {}", *opt.area_per_robot);
+  }
   yaml.comments = {
       fmt::format("Written by {}: robots listed by pose [x m, y m, yaw deg], each with its goal "
                   "unless they share the scenario's.",
                   made)};
+  if (family) {
+    yaml.comments.push_back(
+        "Every robot is certified to reach its goal; shortest_path is the length of its shortest way there for its "
+        "footprint and a 0.02 m margin (docs/worlds.md).");
+  }
   if (scn.formation) {
-    yaml.comments.push_back("The leader starts where the world's file has it, the followers in their slots.");
+    yaml.comments.push_back(family ? "The leader starts at the start, the followers in their slots behind it."
+                                   : "The leader starts where the world's file has it, the followers in their slots.");
   }
   std::string also;
-  const fs::path png = out.parent_path() / (out.stem().string() + (standard ? "-" + opt.world : "-map") + ".png");
+  const fs::path png =
+      out.parent_path() / (out.stem().string() + (standard || family ? "-" + opt.world : "-map") + ".png");
   if (scn.map) {
     const auto pixels = static_cast<std::uint64_t>(scn.map->cols()) * static_cast<std::uint64_t>(scn.map->rows());
     if (pixels > formation::world::OccupancyMap::kMaxMapPixels) {
@@ -917,13 +1022,22 @@ int main(int argc, char** argv) {
   bench_cmd->add_flag("--quiet", bench.quiet, "no progress on stderr");
 
   NewOptions new_opt;
-  auto* new_cmd = app.add_subcommand("new", "write a scenario of N robots in a standard world or a scenario's world");
-  new_cmd->add_option("--robots", new_opt.robots, "robots to place")
-      ->required()
+  auto* new_cmd = app.add_subcommand(
+      "new", "write a scenario: N robots in a standard world or a scenario's world, or a certified world of a family");
+  new_cmd->add_option("--robots", new_opt.robots,
+                      "robots to place (required but for a family: single 1, swarm 5, v and platoon 3)")
       ->check(CLI::Range(1, 10000000))
-      ->default_str("");  // required: no default to show
+      ->default_str("");  // the default depends on the world; the text says what it is
   new_cmd->add_option("--world", new_opt.world,
-                      "open | cave | clutter (docs/worlds.md), or a scenario file whose world to use");
+                      "open | cave | clutter (standard worlds), trap | gap | rooms | maze | clutter | cave (world "
+                      "families: with --family, --team or --param for clutter and cave), or a scenario file whose "
+                      "world to use (docs/worlds.md)");
+  new_cmd->add_flag("--family", new_opt.family, "build clutter or cave as a world family, not the standard world");
+  new_cmd->add_option("--team", new_opt.team, "a family's travellers: single | swarm | v | platoon (default single)");
+  new_cmd->add_option("--param", new_opt.params,
+                      "a family's parameter: NAME=VALUE fixes it, NAME=MIN:MAX narrows its range (repeatable)")
+      ->allow_extra_args(false);
+  new_cmd->add_flag("--list-worlds", new_opt.list_worlds, "list the world families and their parameters, and exit");
   new_cmd->add_option("--goal", new_opt.goal,
                       "x,y: one goal for every robot [m] (default: each its start mirrored through the centre)");
   // Checked as text: parsed, "-1" would wrap to 2^64 - 1.
@@ -937,7 +1051,7 @@ int main(int argc, char** argv) {
   new_cmd->add_option("--seed", new_opt.seed, "seed for the world and the placement")->check(whole_number);
   new_cmd->add_option("--area-per-robot", new_opt.area_per_robot,
                       "free area per robot in a standard world [m^2] (default 2.5)");
-  new_cmd->add_option("--out", new_opt.out, "the scenario file to write (a cave's bitmap goes beside it)")->required();
+  new_cmd->add_option("--out", new_opt.out, "the scenario file to write (a cave's bitmap goes beside it); required");
   new_cmd->add_flag("--quiet", new_opt.quiet, "print nothing on success, and no progress");
 
   formation::app::EmulatorOptions emulator_opt;

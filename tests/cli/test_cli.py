@@ -466,6 +466,82 @@ formation:
             self.assertIn("  type: velocity_potential", text)
             self.assertNotIn("self_organizing", text)
 
+    def test_new_world_families_are_certified_runnable_scenarios(self):
+        check = os.path.join(SRC, "tools", "check_run.py")
+        with tempfile.TemporaryDirectory() as d:
+            p = formation("new", "--list-worlds")
+            self.assertEqual(p.returncode, 0, p.stderr)
+            for family in ("trap", "gap", "rooms", "maze", "clutter", "cave"):
+                self.assertRegex(p.stdout, rf"(?m)^{family}: ", family)
+            self.assertIn("  mouth ", p.stdout)
+            for family, extra in (("trap", []), ("gap", []), ("rooms", ["--team", "swarm", "--robots", "3"]),
+                                  ("maze", ["--team", "platoon"]), ("clutter", ["--family"]), ("cave", ["--family"])):
+                path, p = self.new(d, family + ".yaml", "--world", family, "--seed", "3", *extra)
+                self.assertEqual(p.returncode, 0, p.stderr)
+                self.assertIn(path, p.stdout)
+                self.assertIn(family + " world (", p.stdout)  # the family's, not the standard world
+                with open(path) as f:
+                    text = f.read()
+                self.assertIn("certified", text)
+                lengths = [float(x) for x in re.findall(r"shortest_path: ([0-9.]+)", text)]
+                self.assertEqual(len(lengths), len(re.findall(r"pose: \[", text)))
+                self.assertTrue(all(x > 0 for x in lengths), lengths)
+                if family == "cave":
+                    self.assertTrue(os.path.exists(os.path.join(d, "cave-cave.png")))
+                v = formation("validate", path)
+                self.assertEqual(v.returncode, 0, v.stderr)
+                out = os.path.join(d, "run-" + family)
+                r = formation("run", path, "--out", out, "--quiet", "--set", "sim.max_time=3")
+                self.assertEqual(r.returncode, 0, r.stderr)
+                with open(os.path.join(out, "metrics.json")) as f:
+                    m = json.load(f)
+                for rb, length in zip(m["robots"], lengths):
+                    self.assertEqual(rb["shortest_path"], length)
+                    self.assertAlmostEqual(rb["path_ratio"], rb["path_length"] / length, places=12)
+                self.assertEqual(m["obstacle_collisions"], 0)
+                c = subprocess.run([sys.executable, check, out], capture_output=True, text=True, cwd=SRC, timeout=300)
+                self.assertEqual(c.returncode, 0, c.stdout + c.stderr)
+            # The gap, seed 3, run to its end (its 0.66 m gap holds the
+            # velocity potential for the 600 s: certified solvable is not solved).
+            out = os.path.join(d, "run-gap-full")
+            r = formation("run", os.path.join(d, "gap.yaml"), "--out", out, "--quiet", "--no-trajectory")
+            self.assertEqual(r.returncode, 0, r.stderr)
+            with open(os.path.join(out, "metrics.json")) as f:
+                m = json.load(f)
+            self.assertIn(m["stop_reason"], ("all_arrived", "max_time"))
+            self.assertGreater(m["robots"][0]["path_ratio"], 0.0)
+            # The same options give the same file; another seed another.
+            texts = []
+            for name, seed in (("a.yaml", "5"), ("b.yaml", "5"), ("c.yaml", "6")):
+                path, p = self.new(d, name, "--world", "trap", "--seed", seed, "--param", "depth=2:3", "--quiet")
+                self.assertEqual(p.returncode, 0, p.stderr)
+                with open(path) as f:
+                    texts.append(f.read())
+            self.assertEqual(texts[0], texts[1])
+            self.assertNotEqual(texts[0], texts[2])
+            self.assertIn("--param depth=2:3", texts[0])
+            # Bad options: exit 2, a message, nothing written.
+            target = os.path.join(d, "bad.yaml")
+            for args in (["--world", "gap", "--param", "depth=2"],        # not the gap's
+                         ["--world", "gap", "--param", "width=2:1"],      # the wrong way round
+                         ["--world", "gap", "--param", "width=0.1"],      # below its limit
+                         ["--world", "gap", "--param", "width=wide"],
+                         ["--world", "gap", "--param", "width"],
+                         ["--world", "gap", "--param", "width=1", "--param", "width=2"],
+                         ["--world", "rooms", "--param", "rooms=1.5"],
+                         ["--world", "trap", "--team", "crowd"],
+                         ["--world", "trap", "--robots", "3"],            # single is one robot
+                         ["--world", "trap", "--team", "v", "--robots", "1"],
+                         ["--world", "trap", "--team", "swarm", "--robots", "101"],
+                         ["--world", "trap", "--goal", "1,1"],
+                         ["--world", "open", "--team", "swarm", "--robots", "3"],
+                         ["--world", "maze", "--param", "grid=1", "--team", "v", "--robots", "5"],
+                         ["--world", "gap"]):                             # no --out
+                p = formation("new", *args, *(["--out", target] if args != ["--world", "gap"] else []))
+                self.assertEqual(p.returncode, 2, f"{args}: {p.stdout} {p.stderr}")
+                self.assertIn("error", p.stderr, args)
+                self.assertFalse(os.path.exists(target), args)
+
     def test_new_is_deterministic_in_its_seed(self):
         with tempfile.TemporaryDirectory() as d:
             texts = []
