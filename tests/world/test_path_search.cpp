@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <optional>
 #include <queue>
 #include <random>
@@ -249,6 +250,119 @@ TEST(PathSearch, MatchesTheExactTangentGraphAmongDiscs) {
   }
   EXPECT_EQ(compared, 12);
   RecordProperty("worst_excess", std::to_string(worst));
+}
+
+// Brute force on small worlds of rectangles and a bitmap: Dijkstra over a
+// lattice of 0.05 m, each node joined to its 16 neighbours (steps of up to
+// two cells and one), segments sampled every millimetre against the
+// world's clearance. Its length is an upper bound the search must not
+// exceed (beyond its own 0.1 %); where the lattice finds a way with 0.05 m
+// to spare, the search finds one too.
+std::optional<double> brute_force(const World& w, const Rect& b, Vec2 from, Vec2 to, double inflation) {
+  const double h = 0.05;
+  const int cols = static_cast<int>(std::round((b.max.x - b.min.x) / h)) + 1;
+  const int rows = static_cast<int>(std::round((b.max.y - b.min.y) / h)) + 1;
+  auto node = [&](int c, int r) { return Vec2{b.min.x + c * h, b.min.y + r * h}; };
+  auto free_segment = [&](Vec2 a, Vec2 q) {
+    const int n = std::max(1, static_cast<int>(std::ceil(distance(a, q) / 1e-3)));
+    for (int k = 0; k <= n; ++k) {
+      if (w.signed_distance(a + (static_cast<double>(k) / n) * (q - a), inflation + 0.1) < inflation) return false;
+    }
+    return true;
+  };
+  // The ends join the lattice nodes of their own cell's corners.
+  const int n = cols * rows;
+  std::vector<double> dist(static_cast<std::size_t>(n) + 1, std::numeric_limits<double>::infinity());
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  auto corners = [&](Vec2 p) {
+    std::vector<int> out;
+    const int c = static_cast<int>(std::floor((p.x - b.min.x) / h)), r = static_cast<int>(std::floor((p.y - b.min.y) / h));
+    for (int dr = 0; dr <= 1; ++dr) {
+      for (int dc = 0; dc <= 1; ++dc) {
+        if (c + dc >= 0 && r + dr >= 0 && c + dc < cols && r + dr < rows) out.push_back((r + dr) * cols + c + dc);
+      }
+    }
+    return out;
+  };
+  if (free_segment(from, to)) return distance(from, to);
+  for (const int k : corners(from)) {
+    const Vec2 p = node(k % cols, k / cols);
+    if (free_segment(from, p)) {
+      dist[static_cast<std::size_t>(k)] = distance(from, p);
+      open.push({dist[static_cast<std::size_t>(k)], k});
+    }
+  }
+  std::vector<std::uint8_t> at_goal(static_cast<std::size_t>(n), 0);
+  for (const int k : corners(to)) at_goal[static_cast<std::size_t>(k)] = 1;
+  double best = std::numeric_limits<double>::infinity();
+  while (!open.empty()) {
+    const auto [d, k] = open.top();
+    open.pop();
+    if (d > dist[static_cast<std::size_t>(k)] || d >= best) continue;
+    const Vec2 p = node(k % cols, k / cols);
+    if (at_goal[static_cast<std::size_t>(k)] && free_segment(p, to)) best = std::min(best, d + distance(p, to));
+    for (int dr = -2; dr <= 2; ++dr) {
+      for (int dc = -2; dc <= 2; ++dc) {
+        // The 16 steps of whole cells that no shorter step divides.
+        if ((dc == 0 && dr == 0) || std::gcd(std::abs(dc), std::abs(dr)) != 1) continue;
+        const int c = k % cols + dc, r = k / cols + dr;
+        if (c < 0 || r < 0 || c >= cols || r >= rows) continue;
+        const int m = r * cols + c;
+        const Vec2 q = node(c, r);
+        const double nd = d + distance(p, q);
+        if (nd < dist[static_cast<std::size_t>(m)] && free_segment(p, q)) {
+          dist[static_cast<std::size_t>(m)] = nd;
+          open.push({nd, m});
+        }
+      }
+    }
+  }
+  if (!std::isfinite(best)) return std::nullopt;
+  return best;
+}
+
+TEST(PathSearch, AgreesWithBruteForceOnSmallWorlds) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> pos(0.3, 2.7), side(0.2, 0.9);
+  int found = 0;
+  for (int trial = 0; trial < 6; ++trial) {
+    std::vector<geometry::Polygon> rects;
+    for (int i = 0; i < 3; ++i) {
+      const Vec2 c{pos(rng), pos(rng)};
+      const Vec2 half{0.5 * side(rng), 0.5 * side(rng)};
+      rects.push_back(geometry::rect_polygon({c - half, c + half}));
+    }
+    // Half the worlds also have a bitmap: a blob of 0.1 m cells.
+    std::optional<OccupancyMap> map;
+    if (trial % 2 == 1) {
+      std::vector<std::uint8_t> cells(30 * 30, 0);
+      const int bc = static_cast<int>(pos(rng) * 10.0), br = static_cast<int>(pos(rng) * 10.0);
+      for (int r = 0; r < 30; ++r) {
+        for (int c = 0; c < 30; ++c) {
+          if ((c - bc) * (c - bc) + (r - br) * (r - br) <= 16) cells[static_cast<std::size_t>(r * 30 + c)] = 1;
+        }
+      }
+      map = OccupancyMap(30, 30, std::move(cells), {0.0, 0.0}, {3.0, 3.0});
+    }
+    const Rect bounds{{0.0, 0.0}, {3.0, 3.0}};
+    const World w(rects, {}, bounds, map);
+    const Vec2 a{0.3, 0.3}, b{2.7, 2.7};
+    const auto mine = shortest_path(w, a, b, kInflation, kCell);
+    const auto brute = brute_force(w, bounds, a, b, kInflation);
+    const auto roomy = brute_force(w, bounds, a, b, kInflation + 0.05);
+    if (mine) {
+      expect_clear(w, *mine, kInflation);
+      ++found;
+      if (brute) {
+        EXPECT_LE(mine->length_m, *brute * 1.001) << trial;
+      }
+    }
+    if (roomy) {
+      EXPECT_TRUE(mine) << trial << ": the lattice finds a way with room to spare";
+    }
+  }
+  EXPECT_GT(found, 0);
 }
 
 }  // namespace
