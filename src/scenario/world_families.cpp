@@ -752,7 +752,10 @@ std::string team_text(const Team& t) {
 }
 
 void check_options(const FamilyOptions& o, const WorldFamily& f) {
-  for (const auto& [name, r] : o.params) {
+  for (const auto& [key, r] : o.params) {
+    // Named again: the clang that builds the fuzzers cannot capture a
+    // structured binding in a lambda.
+    const std::string& name = key;
     const auto p = std::find_if(f.params.begin(), f.params.end(), [&](const FamilyParam& q) { return q.name == name; });
     if (p == f.params.end()) {
       std::string known;
