@@ -1025,7 +1025,8 @@ int main(int argc, char** argv) {
   auto* new_cmd = app.add_subcommand(
       "new", "write a scenario: N robots in a standard world or a scenario's world, or a certified world of a family");
   new_cmd->add_option("--robots", new_opt.robots,
-                      "robots to place (required but for a family: single 1, swarm 5, v and platoon 3)")
+                      "robots to place (required for a standard world or a file's; a family's default: single 1, "
+                      "swarm 5, v and platoon 3)")
       ->check(CLI::Range(1, 10000000))
       ->default_str("");  // the default depends on the world; the text says what it is
   new_cmd->add_option("--world", new_opt.world,
@@ -1035,7 +1036,8 @@ int main(int argc, char** argv) {
   new_cmd->add_flag("--family", new_opt.family, "build clutter or cave as a world family, not the standard world");
   new_cmd->add_option("--team", new_opt.team, "a family's travellers: single | swarm | v | platoon (default single)");
   new_cmd->add_option("--param", new_opt.params,
-                      "a family's parameter: NAME=VALUE fixes it, NAME=MIN:MAX narrows its range (repeatable)")
+                      "a family's parameter: NAME=VALUE fixes it, NAME=MIN:MAX narrows its range (repeatable; default: "
+                      "every parameter drawn from its default range, see --list-worlds)")
       ->allow_extra_args(false);
   new_cmd->add_flag("--list-worlds", new_opt.list_worlds, "list the world families and their parameters, and exit");
   new_cmd->add_option("--goal", new_opt.goal,
@@ -1051,7 +1053,9 @@ int main(int argc, char** argv) {
   new_cmd->add_option("--seed", new_opt.seed, "seed for the world and the placement")->check(whole_number);
   new_cmd->add_option("--area-per-robot", new_opt.area_per_robot,
                       "free area per robot in a standard world [m^2] (default 2.5)");
-  new_cmd->add_option("--out", new_opt.out, "the scenario file to write (a cave's bitmap goes beside it); required");
+  new_cmd->add_option("--out", new_opt.out,
+                      "the scenario file to write (a cave's bitmap goes beside it); no default: required but with "
+                      "--list-worlds");
   new_cmd->add_flag("--quiet", new_opt.quiet, "print nothing on success, and no progress");
 
   formation::app::EmulatorOptions emulator_opt;
