@@ -36,6 +36,7 @@
 #include "formation/scenario/standard_world.hpp"
 #include "formation/scenario/writer.hpp"
 #include "formation/stop_on_signal.hpp"
+#include "formation/sweep_command.hpp"
 #include "formation/usage_error.hpp"
 #include "formation/x80_commands.hpp"
 
@@ -942,6 +943,8 @@ int main(int argc, char** argv) {
   auto* emulator_cmd = formation::app::add_emulator_command(app, emulator_opt);
   formation::app::TeleopCliOptions teleop_opt;
   auto* teleop_cmd = formation::app::add_teleop_command(app, teleop_opt);
+  formation::app::SweepCliOptions sweep_opt;
+  const formation::app::SweepCommands sweep_cmds = formation::app::add_sweep_command(app, sweep_opt);
 
   try {
     app.parse(argc, argv);
@@ -959,6 +962,7 @@ int main(int argc, char** argv) {
     if (*new_cmd) return new_command(new_opt);
     if (*emulator_cmd) return formation::app::emulator_command(emulator_opt);
     if (*teleop_cmd) return formation::app::teleop_command(teleop_opt);
+    if (*sweep_cmds.sweep) return formation::app::sweep_command(sweep_opt, sweep_cmds);
   } catch (const ScenarioError& e) {
     for (const auto& d : e.diagnostics()) fmt::print(stderr, "{}\n", formation::scenario::format(d));
     return kExitBadInput;

@@ -186,6 +186,15 @@ bool is_flat(double lo, double hi) { return !(hi - lo > 1e-12 * std::max(std::ab
 // middle of an axis with readable ticks.
 double flat_pad(double v) { return v != 0.0 ? 0.1 * std::abs(v) : 1.0; }
 
+// Point i's error bar, when it has one that can be drawn.
+bool has_error_bar(const Series& s, std::size_t i) {
+  return i < s.y_low.size() && i < s.y_high.size() && usable(s.y_low[i]) && usable(s.y_high[i]);
+}
+
+bool usable(const Box& b) {
+  return usable(b.x) && usable(b.low) && usable(b.q1) && usable(b.median) && usable(b.q3) && usable(b.high);
+}
+
 void data_ranges(const Plot& plot, Range& xr, Range& yr) {
   for (const Series& s : plot.series) {
     const std::size_t n = point_count(s);
@@ -193,7 +202,16 @@ void data_ranges(const Plot& plot, Range& xr, Range& yr) {
       if (!usable(s.x[i]) || !usable(s.y[i])) continue;
       xr.add(s.x[i]);
       yr.add(s.y[i]);
+      if (has_error_bar(s, i)) {
+        yr.add(s.y_low[i]);
+        yr.add(s.y_high[i]);
+      }
     }
+  }
+  for (const Box& b : plot.boxes) {
+    if (!usable(b)) continue;
+    xr.add(b.x);
+    for (double v : {b.low, b.q1, b.median, b.q3, b.high}) yr.add(v);
   }
 }
 
@@ -383,7 +401,9 @@ Layout compute_layout(cairo_t* measure, const Plot& plot, int width_px, int heig
   Range yr;
   data_ranges(plot, xr, yr);
   lay.has_data = !xr.empty();
-  const Range x_axis = x_axis_range(xr);
+  const std::size_t categories = plot.x_categories.size();
+  // Categories sit half a slot in from either end.
+  const Range x_axis = categories > 0 ? Range{-0.5, static_cast<double>(categories) - 0.5} : x_axis_range(xr);
   const Range y_axis = y_axis_range(plot, yr);
 
   // Vertical: title, plot area, x tick labels, x label.
@@ -451,8 +471,17 @@ Layout compute_layout(cairo_t* measure, const Plot& plot, int width_px, int heig
 
   use_font(measure, lay.tick_font_px);
   const double x_gap = 1.5 * lay.tick_font_px;
-  lay.x_ticks = choose_ticks(measure, x_axis, right - left, (right - left) / 10.0, x_gap, true);
-  if (!has_legend && !lay.x_ticks.labels.empty()) {
+  if (categories > 0) {
+    // Every category named, each within its slot.
+    const double slot = (right - left) / static_cast<double>(categories);
+    for (std::size_t i = 0; i < categories; ++i) {
+      lay.x_ticks.values.push_back(static_cast<double>(i));
+      lay.x_ticks.labels.push_back(fit_text(measure, printable(plot.x_categories[i]), std::max(slot - x_gap, 1.0)));
+    }
+  } else {
+    lay.x_ticks = choose_ticks(measure, x_axis, right - left, (right - left) / 10.0, x_gap, true);
+  }
+  if (categories == 0 && !has_legend && !lay.x_ticks.labels.empty()) {
     // The last tick label is centred on its tick and may reach past the edge.
     const double half = 0.5 * text_width(measure, lay.x_ticks.labels.back());
     if (right + half > w - 2.0) {
@@ -609,6 +638,82 @@ void draw_series(cairo_t* cr, const Layout& lay, const Series& s, Rgb colour) {
 // The pixel centre nearest v, so a one-pixel line is crisp.
 double crisp(double v) { return std::floor(v) + 0.5; }
 
+double clamp_x(const PlotFrame& f, double x) {
+  return std::clamp(f.x_to_px(x), f.left_px - kPxLimit, f.right_px + kPxLimit);
+}
+double clamp_y(const PlotFrame& f, double y) {
+  return std::clamp(f.y_to_px(y), f.top_px - kPxLimit, f.bottom_px + kPxLimit);
+}
+
+// Vertical bars with caps, in the series' colour.
+void draw_error_bars(cairo_t* cr, const Layout& lay, const Series& s, Rgb colour) {
+  const PlotFrame& f = lay.frame;
+  const double cap = 0.35 * lay.base_px;
+  set_colour(cr, colour, series_alpha(lay));
+  cairo_set_line_width(cr, 1.5);
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
+  const std::size_t n = point_count(s);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!usable(s.x[i]) || !has_error_bar(s, i)) continue;
+    const double x = clamp_x(f, s.x[i]);
+    const double lo = clamp_y(f, s.y_low[i]);
+    const double hi = clamp_y(f, s.y_high[i]);
+    cairo_move_to(cr, x, lo);
+    cairo_line_to(cr, x, hi);
+    cairo_move_to(cr, x - cap, lo);
+    cairo_line_to(cr, x + cap, lo);
+    cairo_move_to(cr, x - cap, hi);
+    cairo_line_to(cr, x + cap, hi);
+  }
+  cairo_stroke(cr);
+}
+
+// Boxes a third of the way to their neighbours wide (of a category slot on
+// a categorical axis), filled pale, edged and split at the median in the
+// first palette colour.
+void draw_boxes(cairo_t* cr, const Layout& lay, const Plot& plot) {
+  const PlotFrame& f = lay.frame;
+  std::vector<double> xs;
+  for (const Box& b : plot.boxes) {
+    if (usable(b)) xs.push_back(b.x);
+  }
+  std::sort(xs.begin(), xs.end());
+  double spacing = plot.x_categories.empty() ? (f.x_max - f.x_min) / 4.0 : 1.0;
+  for (std::size_t i = 1; i < xs.size(); ++i) {
+    if (xs[i] > xs[i - 1]) spacing = std::min(spacing, xs[i] - xs[i - 1]);
+  }
+  const double half_px = std::max(1.5, 0.3 * spacing * (f.right_px - f.left_px) / (f.x_max - f.x_min));
+  const Rgb edge = kPalette[0];
+  const Rgb fill{0.78 + 0.22 * edge.r, 0.78 + 0.22 * edge.g, 0.78 + 0.22 * edge.b};
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
+  for (const Box& b : plot.boxes) {
+    if (!usable(b)) continue;
+    const double x = clamp_x(f, b.x);
+    const double q1 = clamp_y(f, b.q1);
+    const double q3 = clamp_y(f, b.q3);
+    cairo_rectangle(cr, x - half_px, q3, 2.0 * half_px, q1 - q3);
+    set_colour(cr, fill);
+    cairo_fill_preserve(cr);
+    set_colour(cr, edge);
+    cairo_set_line_width(cr, 1.5);
+    cairo_stroke(cr);
+    // Whiskers with caps half the box wide.
+    cairo_move_to(cr, x, q1);
+    cairo_line_to(cr, x, clamp_y(f, b.low));
+    cairo_move_to(cr, x, q3);
+    cairo_line_to(cr, x, clamp_y(f, b.high));
+    for (double v : {b.low, b.high}) {
+      cairo_move_to(cr, x - 0.5 * half_px, clamp_y(f, v));
+      cairo_line_to(cr, x + 0.5 * half_px, clamp_y(f, v));
+    }
+    cairo_stroke(cr);
+    cairo_set_line_width(cr, 2.5);
+    cairo_move_to(cr, x - half_px, clamp_y(f, b.median));
+    cairo_line_to(cr, x + half_px, clamp_y(f, b.median));
+    cairo_stroke(cr);
+  }
+}
+
 void draw_grid_and_ticks(cairo_t* cr, const Layout& lay) {
   const PlotFrame& f = lay.frame;
   cairo_set_line_width(cr, 1.0);
@@ -720,10 +825,13 @@ void draw_plot(cairo_t* cr, const Layout& lay, const Plot& plot) {
   cairo_save(cr);
   cairo_rectangle(cr, f.left_px, f.top_px, f.right_px - f.left_px, f.bottom_px - f.top_px);
   cairo_clip(cr);
+  draw_boxes(cr, lay, plot);
   // In reverse, so the first series (the first robot, usually the leader)
   // is drawn on top.
-  for (std::size_t i = plot.series.size(); i-- > 0;)
+  for (std::size_t i = plot.series.size(); i-- > 0;) {
     draw_series(cr, lay, plot.series[i], kPalette[i % kPalette.size()]);
+    draw_error_bars(cr, lay, plot.series[i], kPalette[i % kPalette.size()]);
+  }
   cairo_restore(cr);
 
   if (!lay.has_data) {

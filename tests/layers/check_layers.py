@@ -25,6 +25,7 @@ USES = {
     "io": ["sim"],
     "render": ["sim", "io"],
     "hardware": ["robot", "control", "sim"],
+    "study": ["scenario", "io", "render"],
 }
 INCLUDE = re.compile(r'^\s*#\s*include\s+"(?:formation/)?([a-z_]+)/')
 

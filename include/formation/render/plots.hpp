@@ -22,6 +22,21 @@ struct Series {
   std::vector<double> x;
   /// Ordinates, in the unit of the plot's y_label.
   std::vector<double> y;
+  /// Error bars, optional: point i gets a bar from y_low[i] to y_high[i]
+  /// where both vectors reach i and both ends are finite.
+  std::vector<double> y_low;
+  std::vector<double> y_high;
+};
+
+/// One box of a box plot, at abscissa x, in the y axis' unit: the box from
+/// q1 to q3 with a line at the median, whiskers out to low and high.
+struct Box {
+  double x = 0.0;
+  double low = 0.0;
+  double q1 = 0.0;
+  double median = 0.0;
+  double q3 = 0.0;
+  double high = 0.0;
 };
 
 /// A line plot with axes, units and a legend: plain data, so any layer's
@@ -39,6 +54,11 @@ struct Plot {
   std::optional<double> y_min;
   /// Top of the y axis; unset: the data's maximum plus a margin.
   std::optional<double> y_max;
+  /// A categorical x axis when not empty: category i at x = i, its name
+  /// under it (shortened to fit) in place of numeric ticks.
+  std::vector<std::string> x_categories;
+  /// Boxes drawn in the first palette colour, behind the lines.
+  std::vector<Box> boxes;
 };
 
 /// Picture size; the same numbers serve PNG (pixels) and SVG (user units = px).
