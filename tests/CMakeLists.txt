@@ -160,3 +160,7 @@ add_test(NAME browser.replay
   COMMAND ${FORMATION_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/test_replay.mjs
           $<TARGET_FILE:formation> ${CMAKE_SOURCE_DIR} $<TARGET_FILE:write_test_replay>)
 set_tests_properties(browser.replay PROPERTIES ENVIRONMENT "${lsan_env}" TIMEOUT 600)
+# formation sweep: rows, summary and plots; --jobs, resume after kill -9 and Ctrl-C, shards and merge, bad specs.
+add_test(NAME cli.sweep
+  COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_sweep.py $<TARGET_FILE:formation> ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli.sweep PROPERTIES ENVIRONMENT "${lsan_env}" TIMEOUT 1200)
