@@ -523,3 +523,48 @@ TEST(render_plots, WriteStandardPlotsReportsADirectoryThatCannotBeMade) {
 
 }  // namespace
 }  // namespace formation::render
+
+namespace formation::render {
+namespace {
+
+// Error bars, a categorical axis and boxes: what a sweep's plots draw.
+TEST(render_plots, ErrorBarsBoxesAndCategoriesAreDrawnWhereTheFrameMapsThem) {
+  Plot plot;
+  plot.title = "success";
+  plot.x_categories = {"thesis", "apf", "a very long controller name that cannot fit under its slot"};
+  plot.y_min = 0.0;
+  plot.y_max = 10.0;
+  Series s;
+  s.name = "rate";
+  s.x = {0.0, 1.0, 2.0};
+  s.y = {5.0, 5.0, 5.0};
+  s.y_low = {1.0, kNaN, 2.0};  // the second point has no bar
+  s.y_high = {9.0, kNaN, 8.0};
+  plot.series.push_back(s);
+  plot.boxes.push_back({1.0, 2.0, 3.0, 4.0, 6.0, 8.0});
+  const PlotOptions opt{640, 360};
+  const std::string path = temp_path("plots_bars.png");
+  ASSERT_EQ(write_plot(plot, path, PlotFormat::png, opt), "");
+  const PngImage png(path);
+  ASSERT_TRUE(png.ok());
+  const PlotFrame f = plot_frame(plot, opt);
+  // Categories sit half a slot in from the ends.
+  EXPECT_NEAR(f.x_min, -0.5, kTol);
+  EXPECT_NEAR(f.x_max, 2.5, kTol);
+  // The bar of the first point runs from 1 to 9; the second point has none.
+  for (const double y : {1.5, 3.0, 7.0, 8.5}) {
+    EXPECT_TRUE(png.any_near(f.x_to_px(0.0), f.y_to_px(y), 1, is_first_series_colour)) << "y " << y;
+    EXPECT_FALSE(png.any_near(f.x_to_px(1.0) + 0.45 * (f.x_to_px(1.0) - f.x_to_px(0.0)), f.y_to_px(y), 1,
+                              is_first_series_colour));
+  }
+  // The box between q1 and q3 is filled pale, with its median line drawn.
+  const Rgb8 inside = png.at(f.x_to_px(1.0) + 10.0, f.y_to_px(3.5));
+  EXPECT_TRUE(inside.b > inside.r && !is_white(inside)) << inside;
+  EXPECT_TRUE(png.any_near(f.x_to_px(1.0) + 10.0, f.y_to_px(4.0), 1, is_first_series_colour));
+  EXPECT_TRUE(is_light(png.at(f.x_to_px(1.0) + 10.0, f.y_to_px(9.5))));
+  ASSERT_EQ(write_plot(plot, temp_path("plots_bars.svg"), PlotFormat::svg, opt), "");
+  EXPECT_EQ(xml_problem(read_file(temp_path("plots_bars.svg"))), "");
+}
+
+}  // namespace
+}  // namespace formation::render
