@@ -92,8 +92,9 @@ struct SweepSpec {
   Draws draws;
 };
 
-/// The most a spec may ask for: a sweep larger than this is a mistake.
-inline constexpr std::size_t kMaxRuns = 10'000'000;
+/// The most a spec may ask for: a sweep larger than this is a mistake (its
+/// plan alone, some hundreds of bytes a run, would take gigabytes).
+inline constexpr std::size_t kMaxRuns = 1'000'000;
 
 /// Reads and validates a spec file; every problem is a scenario::Diagnostic
 /// at its FILE:LINE:COLUMN in a scenario::ScenarioError (unknown keys,
