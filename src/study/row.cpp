@@ -13,7 +13,6 @@ namespace formation::study {
 using json = nlohmann::ordered_json;
 
 Outcome measure(const scenario::Scenario& scn, const sim::Simulation& sim) {
-  (void)scn;
   const sim::RunMetrics& m = sim.metrics();
   Outcome o;
   o.stop_reason = std::string(sim.stop_reason().value_or("running"));
@@ -39,6 +38,9 @@ Outcome measure(const scenario::Scenario& scn, const sim::Simulation& sim) {
     o.path_median_m = *quantile(paths, 0.5);
     o.path_max_m = *std::max_element(paths.begin(), paths.end());
   }
+  if (scn.robots.size() == 1 && scn.robots[0].shortest_path_m && *scn.robots[0].shortest_path_m > 0.0) {
+    o.path_ratio = m.robots[0].path_length_m / *scn.robots[0].shortest_path_m;
+  }
   o.obstacle_collisions = m.obstacle_collisions;
   o.robot_collisions = m.robot_collisions;
   o.min_clearance_m = m.min_obstacle_clearance_m;
@@ -46,12 +48,13 @@ Outcome measure(const scenario::Scenario& scn, const sim::Simulation& sim) {
   return o;
 }
 
-Row make_row(const SweepSpec& spec, const RunPlan& run, Outcome outcome) {
+Row make_row(const SweepSpec& spec, const RunPlan& run, const LoadedRun& loaded, Outcome outcome) {
   Row r;
   r.index = run.index;
   r.key = run.key;
   r.group = run.group;
   r.world = spec.worlds[run.world].label;
+  r.world_params = loaded.world_values;
   r.seed = run.seed;
   r.controller = spec.controllers[run.controller].name;
   r.grid = run.grid;
@@ -99,6 +102,11 @@ std::string to_json_line(const Row& row) {
             {"key", row.key},
             {"group", row.group},
             {"world", row.world},
+            {"world_params", [&] {
+               json params = json::object();
+               for (const auto& [k, v] : row.world_params) params[k] = v;
+               return params;
+             }()},
             {"seed", row.seed},
             {"controller", row.controller},
             {"grid", pairs_json(row.grid)},
@@ -117,6 +125,7 @@ std::string to_json_line(const Row& row) {
             {"time_to_arrive", optional_json(o.time_to_arrive_s)},
             {"path_median", o.path_median_m},
             {"path_max", o.path_max_m},
+            {"path_ratio", optional_json(o.path_ratio)},
             {"obstacle_collisions", o.obstacle_collisions},
             {"robot_collisions", o.robot_collisions},
             {"min_clearance", optional_json(o.min_clearance_m)},
@@ -132,6 +141,7 @@ std::optional<Row> parse_json_line(std::string_view line) {
     r.key = j.at("key").get<std::string>();
     r.group = j.at("group").get<std::string>();
     r.world = j.at("world").get<std::string>();
+    for (const auto& [k, v] : j.at("world_params").items()) r.world_params.emplace_back(k, v.get<double>());
     r.seed = j.at("seed").get<std::uint64_t>();
     r.controller = j.at("controller").get<std::string>();
     r.grid = pairs_from(j.at("grid"));
@@ -151,6 +161,7 @@ std::optional<Row> parse_json_line(std::string_view line) {
     o.time_to_arrive_s = optional_from<double>(j.at("time_to_arrive"));
     o.path_median_m = j.at("path_median").get<double>();
     o.path_max_m = j.at("path_max").get<double>();
+    o.path_ratio = optional_from<double>(j.at("path_ratio"));
     o.obstacle_collisions = j.at("obstacle_collisions").get<std::int64_t>();
     o.robot_collisions = j.at("robot_collisions").get<std::int64_t>();
     o.min_clearance_m = optional_from<double>(j.at("min_clearance"));
@@ -193,12 +204,12 @@ std::string value_of(const std::vector<std::pair<std::string, std::string>>& p, 
 
 constexpr const char* kOutcomeColumns =
     "stop_reason,robots,with_goal,arrived,all_arrived,leader_arrived,sim_time,steps,wall_time,time_to_arrive,"
-    "path_median,path_max,obstacle_collisions,robot_collisions,min_clearance,min_separation";
+    "path_median,path_max,path_ratio,obstacle_collisions,robot_collisions,min_clearance,min_separation";
 
 }  // namespace
 
 std::string csv_header(const std::vector<std::string>& grid_keys, const std::vector<std::string>& draw_keys) {
-  std::string h = "index,key,group,world,seed,controller";
+  std::string h = "index,key,group,world,world_params,seed,controller";
   for (const auto& k : grid_keys) h += "," + csv_field("grid." + k);
   h += ",draw";
   for (const auto& k : draw_keys) h += "," + csv_field("draw." + k);
@@ -207,8 +218,10 @@ std::string csv_header(const std::vector<std::string>& grid_keys, const std::vec
 
 std::string csv_line(const Row& row, const std::vector<std::string>& grid_keys,
                      const std::vector<std::string>& draw_keys) {
-  std::string l = fmt::format("{},{},{},{},{},{}", row.index, row.key, row.group, csv_field(row.world), row.seed,
-                              csv_field(row.controller));
+  std::string params;
+  for (const auto& [k, v] : row.world_params) params += fmt::format("{}{}={}", params.empty() ? "" : ";", k, v);
+  std::string l = fmt::format("{},{},{},{},{},{},{}", row.index, row.key, row.group, csv_field(row.world),
+                              csv_field(params), row.seed, csv_field(row.controller));
   for (const auto& k : grid_keys) l += "," + csv_field(value_of(row.grid, k));
   l += "," + opt_text(row.draw);
   for (const auto& k : draw_keys) l += "," + csv_field(value_of(row.drawn, k));
@@ -216,9 +229,10 @@ std::string csv_line(const Row& row, const std::vector<std::string>& grid_keys,
   for (const auto& [k, v] : row.overrides) overrides += (overrides.empty() ? "" : ";") + k + "=" + v;
   l += "," + csv_field(overrides);
   const Outcome& o = row.outcome;
-  l += fmt::format(",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", o.stop_reason, o.robots, o.with_goal,
+  l += fmt::format(",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", o.stop_reason, o.robots, o.with_goal,
                    o.arrived, o.all_arrived ? "true" : "false", opt_text(o.leader_arrived), o.sim_time_s, o.steps,
-                   o.wall_time_s, opt_text(o.time_to_arrive_s), o.path_median_m, o.path_max_m, o.obstacle_collisions,
+                   o.wall_time_s, opt_text(o.time_to_arrive_s), o.path_median_m, o.path_max_m, opt_text(o.path_ratio),
+                   o.obstacle_collisions,
                    o.robot_collisions, opt_text(o.min_clearance_m), opt_text(o.min_separation_m));
   return l;
 }

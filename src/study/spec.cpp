@@ -10,6 +10,11 @@
 #include <random>
 #include <set>
 #include <sstream>
+#include <thread>
+
+#include <unistd.h>
+
+#include "formation/scenario/writer.hpp"
 
 namespace formation::study {
 
@@ -153,6 +158,92 @@ class Reader {
   std::vector<Diagnostic> diags_;
 };
 
+std::string range_text(const scenario::ParamRange& r) {
+  return r.min == r.max ? fmt::format("{}", r.min) : fmt::format("{}..{}", r.min, r.max);
+}
+
+// A world family entry: its name, parameter ranges, travellers and robots.
+bool read_family(Reader& r, const YAML::Node& w, const std::string& path, WorldEntry& e) {
+  const auto name = r.text(w["family"], path + ".family");
+  if (!name) return false;
+  const scenario::WorldFamily* family = scenario::find_world_family(*name);
+  if (!family) {
+    std::string list;
+    for (const auto& f : scenario::world_families()) list += (list.empty() ? "" : ", ") + std::string(f.name);
+    r.error(w["family"], path + ".family", fmt::format("no world family '{}' (expected one of: {})", *name, list));
+    return false;
+  }
+  scenario::FamilyOptions o;
+  o.family = *name;
+  bool ok = true;
+  if (const YAML::Node params = w["params"]) {
+    std::vector<std::string> names;
+    for (const auto& p : family->params) names.emplace_back(p.name);
+    if (!r.expect_map(params, path + ".params", names)) return false;
+    for (auto it = params.begin(); it != params.end(); ++it) {
+      const std::string key = it->first.Scalar();
+      const std::string at = path + ".params." + key;
+      if (std::find(names.begin(), names.end(), key) == names.end()) {
+        ok = false;
+        continue;
+      }
+      // A number fixes the parameter; [MIN, MAX] narrows its range.
+      const YAML::Node v = it->second;
+      std::optional<double> lo;
+      std::optional<double> hi;
+      if (v.IsSequence() && v.size() == 2) {
+        lo = r.number(v[0], at + "[0]");
+        hi = r.number(v[1], at + "[1]");
+      } else if (v.IsScalar()) {
+        lo = hi = r.number(v, at);
+      } else {
+        r.error(v, at, "expected a number or [MIN, MAX]");
+      }
+      if (!lo || !hi) {
+        ok = false;
+        continue;
+      }
+      o.params[key] = {*lo, *hi};
+    }
+  }
+  if (w["travellers"]) {
+    const auto t = r.text(w["travellers"], path + ".travellers");
+    const auto kind = t ? scenario::travellers_from(*t) : std::nullopt;
+    if (!kind) {
+      if (t) r.error(w["travellers"], path + ".travellers", "expected single, swarm, v or platoon");
+      return false;
+    }
+    o.travellers = *kind;
+  }
+  o.robots = o.travellers == scenario::Travellers::single ? 1 : o.travellers == scenario::Travellers::swarm ? 5 : 3;
+  if (w["robots"]) {
+    const auto n = r.whole(w["robots"], path + ".robots", scenario::kMaxFamilyRobots);
+    if (!n) return false;
+    o.robots = static_cast<std::size_t>(*n);
+  }
+  if (!ok) return false;
+  // Ranges and robot counts the generator refuses are refused here, at the
+  // entry, before anything runs (a draw that cannot be certified shows
+  // only when its seed is run).
+  try {
+    scenario::FamilyOptions probe = o;
+    for (auto& [k, range] : probe.params) range.max = range.min;
+    (void)scenario::generate_world(probe);
+  } catch (const std::invalid_argument& ex) {
+    r.error(w, path, ex.what());
+    return false;
+  } catch (const std::exception&) {
+    // Not certified at one seed: another may be; the runs will say.
+  }
+  e.name = *name;
+  std::string ranges;
+  for (const auto& [k, range] : o.params) ranges += fmt::format("{}{}={}", ranges.empty() ? "" : ", ", k, range_text(range));
+  e.label = fmt::format("{}{} {}{}", *name, ranges.empty() ? "" : " [" + ranges + "]", to_string(o.travellers),
+                        o.travellers == scenario::Travellers::single ? "" : fmt::format(" x{}", o.robots));
+  e.family = std::move(o);
+  return true;
+}
+
 void read_worlds(Reader& r, const YAML::Node& n, const fs::path& spec_file, SweepSpec& spec) {
   if (!n.IsSequence() || n.size() == 0) {
     r.error(n, "worlds", "expected a list of worlds, e.g. [{scenario: thesis/ch8-concave}]");
@@ -202,11 +293,7 @@ void read_worlds(Reader& r, const YAML::Node& n, const fs::path& spec_file, Swee
       e.file = fs::absolute(*file);
       e.text = bytes.str();
     } else if (w["family"]) {
-      // The generators are not in this build: refuse rather than pretend.
-      r.error(w["family"], path + ".family",
-              "world families need the world generator (scenario::generate_world), which this build does not "
-              "have yet; use scenario files");
-      continue;
+      if (!read_family(r, w, path, e)) continue;
     } else {
       r.error(w, path, "expected scenario: FILE or family: NAME");
       continue;
@@ -554,6 +641,19 @@ std::vector<RunPlan> expand(const SweepSpec& spec) {
 std::string spec_hash(const SweepSpec& spec, const std::vector<RunPlan>& runs) {
   std::string all = "formation sweep 1\n";
   for (const WorldEntry& w : spec.worlds) all += fmt::format("world {} {}\n{}\n", w.label, w.text.size(), w.text);
+  // A family's instances are the generator's: its version is in their hash
+  // through the first seed's world.
+  for (const WorldEntry& w : spec.worlds) {
+    if (w.family && !runs.empty()) {
+      scenario::FamilyOptions o = *w.family;
+      o.seed = runs.front().seed;
+      try {
+        all += scenario::to_yaml(scenario::generate_world(o), {o.family + ".png", {}});
+      } catch (const std::exception& e) {
+        all += e.what();
+      }
+    }
+  }
   for (const RunPlan& r : runs) all += r.key + "\n";
   return hash_text(all);
 }
@@ -566,18 +666,79 @@ std::string label_of(const Setting& s, std::size_t k) { return fmt::format("\x1f
 
 }  // namespace
 
-scenario::Scenario load_run(const SweepSpec& spec, const RunPlan& run) {
+namespace {
+
+// The scenario text of a family's instance for the seed, and the
+// parameters it drew. A cave's bitmap goes to a file of its own, which the
+// text names, and is removed once loaded (by the caller).
+struct FamilyText {
+  std::string text;
+  std::vector<std::pair<std::string, double>> values;
+  std::optional<fs::path> map_png;
+};
+
+FamilyText family_text(const WorldEntry& world, std::uint64_t seed, const std::string& key) {
+  scenario::FamilyOptions o = *world.family;
+  o.seed = seed;
+  scenario::GenerationReport report;
+  scenario::Scenario g;
+  try {
+    g = scenario::generate_world(o, &report);
+  } catch (const std::exception& e) {
+    throw ScenarioError({{world.label, 0, 0, fmt::format("seed {}: {}", seed, e.what())}});
+  }
+  FamilyText out;
+  out.values = std::move(report.values);
+  scenario::YamlOptions y;
+  if (g.map) {
+    std::error_code ec;
+    const fs::path png = fs::temp_directory_path(ec) /
+                         fmt::format("formation-sweep-{}-{}-{}.png", ::getpid(), key, std::hash<std::thread::id>{}(std::this_thread::get_id()));
+    std::string why;
+    if (!g.map->save_png(png.string(), &why)) throw ScenarioError({{png.string(), 0, 0, why}});
+    out.map_png = png;
+    y.map_image = png.string();
+  }
+  out.text = scenario::to_yaml(g, y);
+  return out;
+}
+
+}  // namespace
+
+LoadedRun load_run(const SweepSpec& spec, const RunPlan& run) {
   const WorldEntry& world = spec.worlds[run.world];
   std::vector<scenario::Override> overrides;
   overrides.reserve(run.settings.size());
   for (std::size_t k = 0; k < run.settings.size(); ++k) {
     overrides.push_back({run.settings[k].key, run.settings[k].value, label_of(run.settings[k], k)});
   }
+  LoadedRun loaded;
   try {
-    return scenario::load_text(world.text, *world.file, overrides);
+    if (world.family) {
+      FamilyText f = family_text(world, run.seed, run.key);
+      loaded.world_values = std::move(f.values);
+      struct Remove {
+        std::optional<fs::path> png;
+        ~Remove() {
+          std::error_code ec;
+          if (png) fs::remove(*png, ec);
+        }
+      } remove{f.map_png};
+      // Named beside the spec, as the family's instance would be written there.
+      loaded.scenario = scenario::load_text(std::move(f.text), spec.file.parent_path() / (world.name + ".yaml"), overrides);
+    } else {
+      loaded.scenario = scenario::load_text(world.text, *world.file, overrides);
+    }
+    return loaded;
   } catch (const ScenarioError& e) {
     std::vector<Diagnostic> placed;
     for (Diagnostic d : e.diagnostics()) {
+      if (d.file == world.label && world.family) {
+        d.file = spec.file.string();
+        d.line = world.place.line;
+        d.column = world.place.column;
+        d.message = fmt::format("world '{}': {}", world.label, d.message);
+      }
       for (std::size_t k = 0; k < run.settings.size(); ++k) {
         if (d.file != overrides[k].label) continue;
         const Setting& s = run.settings[k];

@@ -23,6 +23,7 @@ std::vector<GroupSummary> summarize(const std::vector<Row>& rows) {
   std::map<std::string, std::size_t> at;
   struct Samples {
     std::vector<double> times;
+    std::vector<double> ratios;
     std::vector<double> clearances;
     std::size_t with_goal = 0;
     std::size_t arrived = 0;
@@ -49,6 +50,7 @@ std::vector<GroupSummary> summarize(const std::vector<Row>& rows) {
     if (o.all_arrived) {
       ++g.successes;
       if (o.time_to_arrive_s) s.times.push_back(*o.time_to_arrive_s);
+      if (o.path_ratio) s.ratios.push_back(*o.path_ratio);
     }
     s.with_goal += o.with_goal;
     s.arrived += o.arrived;
@@ -63,6 +65,7 @@ std::vector<GroupSummary> summarize(const std::vector<Row>& rows) {
     g.success_interval = *wilson_interval(g.successes, g.runs);
     g.arrival_fraction = s.with_goal > 0 ? static_cast<double>(s.arrived) / static_cast<double>(s.with_goal) : 0.0;
     g.time_to_arrive = quartiles(s.times);
+    g.path_ratio = quartiles(s.ratios);
     if (!s.clearances.empty()) {
       g.min_clearance_m = *std::min_element(s.clearances.begin(), s.clearances.end());
       g.median_clearance_m = quantile(s.clearances, 0.5);
@@ -124,17 +127,20 @@ std::string summary_csv(const std::vector<GroupSummary>& groups, const std::vect
   for (const auto& k : draw_keys) out += "," + csv_field("draw." + k);
   out +=
       ",runs,successes,success_rate,success_low,success_high,arrival_fraction,contacts,time_q1,time_median,time_q3,"
-      "min_clearance,median_clearance,wall_time\n";
+      "ratio_q1,ratio_median,ratio_q3,min_clearance,median_clearance,wall_time\n";
   for (const GroupSummary& g : groups) {
     out += fmt::format("{},{},{}", g.group, csv_field(g.world), csv_field(g.controller));
     for (const auto& k : grid_keys) out += "," + csv_field(value_of(g.grid, k));
     out += "," + opt(g.draw);
     for (const auto& k : draw_keys) out += "," + csv_field(value_of(g.drawn, k));
     const auto& t = g.time_to_arrive;
-    out += fmt::format(",{},{},{},{},{},{},{},{},{},{},{},{},{}\n", g.runs, g.successes, g.success_rate,
+    const auto& q = g.path_ratio;
+    out += fmt::format(",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", g.runs, g.successes, g.success_rate,
                        g.success_interval.low, g.success_interval.high, g.arrival_fraction, g.contacts,
                        t ? fmt::format("{}", t->q1) : "", t ? fmt::format("{}", t->median) : "",
-                       t ? fmt::format("{}", t->q3) : "", opt(g.min_clearance_m), opt(g.median_clearance_m),
+                       t ? fmt::format("{}", t->q3) : "", q ? fmt::format("{}", q->q1) : "",
+                       q ? fmt::format("{}", q->median) : "", q ? fmt::format("{}", q->q3) : "",
+                       opt(g.min_clearance_m), opt(g.median_clearance_m),
                        g.wall_time_s);
   }
   return out;
@@ -158,6 +164,7 @@ std::string summary_json(const std::vector<GroupSummary>& groups, const std::str
                  {"arrival_fraction", g.arrival_fraction},
                  {"contacts", g.contacts},
                  {"time_to_arrive", quartiles_json(g.time_to_arrive)},
+                 {"path_ratio", quartiles_json(g.path_ratio)},
                  {"min_clearance", opt_json(g.min_clearance_m)},
                  {"median_clearance", opt_json(g.median_clearance_m)},
                  {"wall_time", g.wall_time_s}});
@@ -195,7 +202,7 @@ std::string summary_md(const std::vector<GroupSummary>& groups, const std::strin
   std::size_t runs = 0;
   for (const GroupSummary& g : groups) runs += g.runs;
   std::string out = fmt::format("# Sweep {}\n\n{} of {} runs finished. Success: every robot with a goal arrived; "
-                                "the interval is Wilson's 95 % score interval. Times are of successful runs: "
+                                "the interval is Wilson's 95 % score interval. Times and path ratios (a single robot's path over its certified shortest one) are of successful runs: "
                                 "median [first quartile, third quartile] (linear interpolation between order "
                                 "statistics).\n",
                                 md_cell(name), runs, runs_total);
@@ -206,15 +213,17 @@ std::string summary_md(const std::vector<GroupSummary>& groups, const std::strin
   for (const std::string& w : worlds) {
     out += fmt::format("\n## {}\n\n", md_cell(w));
     out += "| controller | settings | runs | success | 95 % interval | arrived | contacts | time to arrive [s] | "
-           "min clearance [m] |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+           "path ratio | min clearance [m] |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
     for (const GroupSummary& g : groups) {
       if (g.world != w) continue;
       const auto& t = g.time_to_arrive;
-      out += fmt::format("| {} | {} | {} | {}/{} ({:.0f} %) | {:.0f}-{:.0f} % | {:.0f} % | {} | {} | {} |\n",
+      const auto& q = g.path_ratio;
+      out += fmt::format("| {} | {} | {} | {}/{} ({:.0f} %) | {:.0f}-{:.0f} % | {:.0f} % | {} | {} | {} | {} |\n",
                          md_cell(g.controller), md_cell(settings_label(g)), g.runs, g.successes, g.runs,
                          100.0 * g.success_rate, 100.0 * g.success_interval.low, 100.0 * g.success_interval.high,
                          100.0 * g.arrival_fraction, g.contacts,
                          t ? fmt::format("{} [{}, {}]", g3(t->median), g3(t->q1), g3(t->q3)) : "-",
+                         q ? fmt::format("{} [{}, {}]", g3(q->median), g3(q->q1), g3(q->q3)) : "-",
                          g.min_clearance_m ? g3(*g.min_clearance_m) : "-");
     }
   }
@@ -358,6 +367,7 @@ std::string write_plots(const std::vector<Row>& rows, const std::vector<GroupSum
       const double x = static_cast<double>(box.x_categories.size());
       box.x_categories.push_back(group_label(g));
       std::vector<double> times;
+    std::vector<double> ratios;
       for (const Row& r : rows) {
         if (r.group == g.group && r.outcome.all_arrived && r.outcome.time_to_arrive_s) {
           times.push_back(*r.outcome.time_to_arrive_s);

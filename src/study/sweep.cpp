@@ -219,7 +219,8 @@ class Appender {
 // One run, from its scenario to its row; nullopt when abandoned for `stop`.
 std::optional<Row> run_one(const SweepSpec& spec, const RunPlan& plan, const std::atomic<bool>& stop) {
   const auto start = Clock::now();
-  scenario::Scenario scn = load_run(spec, plan);
+  LoadedRun loaded = load_run(spec, plan);
+  scenario::Scenario& scn = loaded.scenario;
   scn.sim.threads = 1;  // the sweep's parallelism is across runs
   const auto sim = scenario::make_simulation(scn);
   while (!sim->done()) {
@@ -228,7 +229,7 @@ std::optional<Row> run_one(const SweepSpec& spec, const RunPlan& plan, const std
   }
   Outcome o = measure(scn, *sim);
   o.wall_time_s = seconds_since(start);
-  return make_row(spec, plan, std::move(o));
+  return make_row(spec, plan, loaded, std::move(o));
 }
 
 Meta meta_of(const SweepSpec& spec, const std::string& hash, std::size_t total, const std::optional<Shard>& shard) {

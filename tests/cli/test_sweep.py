@@ -273,6 +273,24 @@ class Sweep(unittest.TestCase):
         self.bad("worlds: [{scenario: thesis/ch8-concave}]\nseeds: [1]\ngrid: {seed: [1, 2]}\n",
                  "list it under seeds", 3)
 
+    def test_family_worlds_are_the_same_for_every_controller(self):
+        spec = self.write("worlds:\n  - family: trap\n    params: {depth: [1.5, 3.0], mouth: 2.0}\n"
+                          "seeds: [1, 2, 3]\ncontrollers:\n  - {name: vp}\n  - {name: apf, set: {controller.type: apf}}\n"
+                          "set: {sim.max_time: 3}\n")
+        p = self.sweep(spec, "out", "--jobs", "2")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        rs = rows(os.path.join(self.d, "out"))
+        self.assertEqual(len(rs), 6)
+        self.assertEqual(rs[0]["world"], "trap [depth=1.5..3, mouth=2] single")
+        params = [r["world_params"] for r in rs]
+        self.assertEqual(params[:3], params[3:], "the same worlds for both controllers")
+        self.assertNotEqual(params[0], params[1], "another seed, another world")
+        self.assertTrue(all(1.5 <= p["depth"] <= 3.0 and p["mouth"] == 2.0 for p in params), params)
+        self.assertTrue(all(r["path_ratio"] is not None and r["path_ratio"] >= 0 for r in rs))
+        with open(os.path.join(self.d, "out", "runs.csv")) as f:
+            self.assertIn("depth=", next(csv.DictReader(f))["world_params"])
+        self.bad("worlds: [{family: trap, params: {depth: [0.1, 3]}}]\n", "depth", 1)
+
     def test_draws_are_seeded_and_within_their_ranges(self):
         spec = self.write("worlds: [{scenario: thesis/ch8-no-obstacles}]\nset: {sim.max_time: 1}\n"
                           "draws:\n  count: 5\n  seed: 3\n  keys:\n"

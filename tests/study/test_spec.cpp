@@ -86,7 +86,7 @@ controllers: [{name: apf, set: {controller.type: apf}}]
 set: {sim.max_time: 3}
 )");
   const auto runs = expand(spec);
-  const scenario::Scenario scn = load_run(spec, runs[0]);
+  const scenario::Scenario scn = load_run(spec, runs[0]).scenario;
   EXPECT_EQ(scn.controller.type, "apf");
   EXPECT_DOUBLE_EQ(scn.sim.max_time_s, 3.0);
   EXPECT_EQ(scn.seed, 7u);
@@ -122,13 +122,46 @@ TEST(Spec, UnknownKeysAndBadValuesAreRefusedWhereTheyAre) {
   d = errors_of("dup_seed", "worlds: [{scenario: open.yaml}]\nseeds: [1, 2, 1]\n");
   ASSERT_EQ(d.size(), 1u);
   EXPECT_EQ(d[0].column, 15);
-  d = errors_of("family", "worlds: [{family: trap}]\n");
+  d = errors_of("family", "worlds: [{family: tarp}]\n");
   ASSERT_EQ(d.size(), 1u);
-  EXPECT_NE(d[0].message.find("world families need"), std::string::npos) << d[0].message;
+  EXPECT_NE(d[0].message.find("no world family 'tarp' (expected one of: trap, gap"), std::string::npos) << d[0].message;
+  d = errors_of("family_param", "worlds:\n  - family: gap\n    params: {widht: 1}\n");
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(d[0].line, 3);
+  EXPECT_NE(d[0].message.find("unknown key 'widht'"), std::string::npos) << d[0].message;
+  d = errors_of("family_travellers", "worlds: [{family: gap, travellers: crowd}]\n");
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_NE(d[0].message.find("single, swarm, v or platoon"), std::string::npos);
   d = errors_of("log", "worlds: [{scenario: open.yaml}]\ndraws: {count: 1, keys: {sim.dt: {log_uniform: [0, 1]}}}\n");
   ASSERT_EQ(d.size(), 1u);
   EXPECT_NE(d[0].message.find("starts above 0"), std::string::npos);
   EXPECT_TRUE(errors_of("ok", "worlds: [{scenario: open.yaml}]\n").empty());
+}
+
+TEST(Spec, AFamilyWorldIsTheSameForEveryControllerAndChangesWithTheSeed) {
+  const SweepSpec spec = parse("family", R"(worlds: [{family: gap}]
+seeds: [1, 2]
+controllers:
+  - {name: vp}
+  - {name: slow, set: {controller.params.v_max: 0.2}}
+set: {sim.max_time: 2}
+)");
+  const auto runs = expand(spec);
+  ASSERT_EQ(runs.size(), 4u);
+  const LoadedRun a1 = load_run(spec, runs[0]);
+  const LoadedRun a2 = load_run(spec, runs[1]);
+  const LoadedRun b1 = load_run(spec, runs[2]);
+  EXPECT_EQ(runs[2].seed, 1u);
+  // Controllers are compared on the same worlds.
+  ASSERT_EQ(a1.scenario.polygons.size(), b1.scenario.polygons.size());
+  EXPECT_EQ(a1.scenario.polygons[0].vertices().front().x, b1.scenario.polygons[0].vertices().front().x);
+  EXPECT_EQ(a1.world_values, b1.world_values);
+  EXPECT_NE(a1.world_values, a2.world_values);
+  EXPECT_DOUBLE_EQ(b1.scenario.controller.velocity_potential.v_max, 0.2);
+  ASSERT_EQ(a1.scenario.robots.size(), 1u);
+  ASSERT_TRUE(a1.scenario.robots[0].shortest_path_m.has_value());
+  EXPECT_GT(*a1.scenario.robots[0].shortest_path_m, 0.0);
+  EXPECT_EQ(a1.scenario.seed, 1u);
 }
 
 TEST(Spec, DrawsAreSeededAndWithinTheirRanges) {
@@ -200,7 +233,7 @@ TEST(Summary, GroupsByEveryInputButTheSeed) {
   EXPECT_DOUBLE_EQ(*a.median_clearance_m, 0.3);
   EXPECT_EQ(groups[1].runs, 1u);
   const std::string md = summary_md(groups, "t", 4);
-  EXPECT_NE(md.find("| c |  | 3 | 2/3 (67 %) | 21-94 % | 83 % | 1 | 30 [25, 35] | 0.2 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| c |  | 3 | 2/3 (67 %) | 21-94 % | 83 % | 1 | 30 [25, 35] | - | 0.2 |"), std::string::npos) << md;
 }
 
 TEST(Rows, AJsonLineReadsBackAndATornOneDoesNot) {

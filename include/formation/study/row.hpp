@@ -31,6 +31,9 @@ struct Outcome {
   std::optional<double> time_to_arrive_s;
   double path_median_m = 0.0;  ///< of the robots' path lengths [m]
   double path_max_m = 0.0;
+  /// A single robot's path over its certified shortest path
+  /// (`robots[].shortest_path`, which family worlds carry), when there is one.
+  std::optional<double> path_ratio;
   std::int64_t obstacle_collisions = 0;
   std::int64_t robot_collisions = 0;
   std::optional<double> min_clearance_m;
@@ -43,6 +46,8 @@ struct Row {
   std::string key;
   std::string group;
   std::string world;     ///< the world's label
+  /// The parameters a family's instance drew, by name; empty for a scenario file.
+  std::vector<std::pair<std::string, double>> world_params;
   std::uint64_t seed = 1;
   std::string controller;
   std::vector<std::pair<std::string, std::string>> grid;
@@ -57,7 +62,7 @@ struct Row {
 Outcome measure(const scenario::Scenario& scn, const sim::Simulation& sim);
 
 /// The row of a run with its outcome.
-Row make_row(const SweepSpec& spec, const RunPlan& run, Outcome outcome);
+Row make_row(const SweepSpec& spec, const RunPlan& run, const LoadedRun& loaded, Outcome outcome);
 
 /// The row as one line of JSON, without the newline.
 std::string to_json_line(const Row& row);
@@ -66,7 +71,8 @@ std::string to_json_line(const Row& row);
 std::optional<Row> parse_json_line(std::string_view line);
 
 /// runs.csv's header for the spec's grid and draw keys, and a row of it
-/// (both with the newline). Columns: index, key, group, world, seed,
+/// (both with the newline). Columns: index, key, group, world, world_params
+/// (NAME=VALUE joined by ';'), seed,
 /// controller, a grid.KEY per grid key, draw, a draw.KEY per drawn key,
 /// overrides (KEY=VALUE joined by ';'), then the outcome's fields.
 std::string csv_header(const std::vector<std::string>& grid_keys, const std::vector<std::string>& draw_keys);

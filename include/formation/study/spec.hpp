@@ -40,7 +40,8 @@ struct WorldEntry {
   /// Set for a scenario file: where it is, and its text (read once).
   std::optional<std::filesystem::path> file;
   std::string text;
-  /// Set for a family: what to generate (its seed is each run's).
+  /// Set for a family: what to generate (its seed is each run's; the
+  /// ranges are those given, the family's defaults for the others).
   std::optional<scenario::FamilyOptions> family;
   /// What rows and summaries call it: the name, with a family's ranges,
   /// travellers and robots when it is one.
@@ -129,11 +130,19 @@ std::vector<RunPlan> expand(const SweepSpec& spec);
 /// hash hold runs of the same sweep (16 hex digits).
 std::string spec_hash(const SweepSpec& spec, const std::vector<RunPlan>& runs);
 
+/// A run's scenario, and for a family's instance the parameters it drew.
+struct LoadedRun {
+  scenario::Scenario scenario;
+  std::vector<std::pair<std::string, double>> world_values;  ///< by name, in the family's order
+};
+
 /// The scenario of one run: a scenario file's text, or the family instance
-/// of the run's seed, with the run's settings applied as `--set` would.
-/// Throws scenario::ScenarioError with the errors of a setting placed at
-/// the setting in the spec, those of a scenario file in that file.
-scenario::Scenario load_run(const SweepSpec& spec, const RunPlan& run);
+/// of the run's seed (written as a scenario file would be), with the run's
+/// settings applied as `--set` would. The same seed gives the same world
+/// whatever the controller. Throws scenario::ScenarioError with the errors
+/// of a setting placed at the setting in the spec, those of a family's
+/// instance at its entry, those of a scenario file in that file.
+LoadedRun load_run(const SweepSpec& spec, const RunPlan& run);
 
 /// Loads every distinct combination of world, controller, grid point and
 /// draw once (with the first seed), so a bad override is refused before

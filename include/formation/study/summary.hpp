@@ -32,6 +32,7 @@ struct GroupSummary {
   double arrival_fraction = 0.0;         ///< robots arrived / robots with a goal, over the runs
   std::size_t contacts = 0;              ///< runs with any obstacle or robot collision
   std::optional<Quartiles> time_to_arrive;  ///< of successful runs [s]
+  std::optional<Quartiles> path_ratio;      ///< of successful runs with a shortest path
   std::optional<double> min_clearance_m;    ///< the least over the runs [m]
   std::optional<double> median_clearance_m;  ///< the median of the runs' least [m]
   double wall_time_s = 0.0;                 ///< of all its runs [s]
