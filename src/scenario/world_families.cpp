@@ -752,7 +752,9 @@ std::string team_text(const Team& t) {
 }
 
 void check_options(const FamilyOptions& o, const WorldFamily& f) {
-  for (const auto& [name, r] : o.params) {
+  for (const auto& [param_name, r] : o.params) {
+    // A copy: clang before 16 cannot capture a structured binding in a lambda.
+    const std::string& name = param_name;
     const auto p = std::find_if(f.params.begin(), f.params.end(), [&](const FamilyParam& q) { return q.name == name; });
     if (p == f.params.end()) {
       std::string known;
