@@ -1026,7 +1026,7 @@ int main(int argc, char** argv) {
   auto* new_cmd = app.add_subcommand(
       "new", "write a scenario: N robots in a standard world or a scenario's world, or a certified world of a family");
   new_cmd->add_option("--robots", new_opt.robots,
-                      "robots to place (required but for a family: single 1, swarm 5, v and platoon 3)")
+                      "robots to place (default for a family: single 1, swarm 5, v and platoon 3; required otherwise)")
       ->check(CLI::Range(1, 10000000))
       ->default_str("");  // the default depends on the world; the text says what it is
   new_cmd->add_option("--world", new_opt.world,

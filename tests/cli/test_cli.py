@@ -249,7 +249,7 @@ class Cli(unittest.TestCase):
 
     def test_every_option_of_every_subcommand_shows_its_default(self):
         subcommands = ("run", "render", "validate", "list-scenarios", "params", "bench", "new", "x80-emulator",
-                       "teleop")
+                       "teleop", "sweep")
         for sub in subcommands:
             p = formation(sub, "--help")
             self.assertEqual(p.returncode, 0, p.stderr)
