@@ -1052,7 +1052,9 @@ int main(int argc, char** argv) {
   new_cmd->add_option("--seed", new_opt.seed, "seed for the world and the placement")->check(whole_number);
   new_cmd->add_option("--area-per-robot", new_opt.area_per_robot,
                       "free area per robot in a standard world [m^2] (default 2.5)");
-  new_cmd->add_option("--out", new_opt.out, "the scenario file to write (a cave's bitmap goes beside it); required");
+  new_cmd->add_option("--out", new_opt.out,
+                      "the scenario file to write (a cave's bitmap goes beside it); no default: required but with "
+                      "--list-worlds");
   new_cmd->add_flag("--quiet", new_opt.quiet, "print nothing on success, and no progress");
 
   formation::app::EmulatorOptions emulator_opt;

@@ -45,7 +45,8 @@ SweepCommands add_sweep_command(CLI::App& app, SweepCliOptions& o) {
   c.sweep->add_option("--jobs", o.jobs, "runs at once, each on a thread of its own (default: the number of cores)")
       ->check(CLI::Range(1, 1024))
       ->default_str("");
-  c.sweep->add_option("--shard", o.shard, "K/N: run only the K-th of N slices (runs K-1, K-1+N, ...)");
+  c.sweep->add_option("--shard", o.shard,
+                      "K/N: run only the K-th of N slices, runs K-1, K-1+N, ... (default: every run)");
   c.sweep->add_flag("--quiet", o.quiet, "print nothing on success, and no progress");
   c.merge = c.sweep->add_subcommand("merge", "join shard directories of one sweep and write its summary");
   c.merge->add_option("dirs", o.merge_dirs, "the shards' directories")->required();
@@ -101,8 +102,8 @@ int sweep_command(const SweepCliOptions& o, const SweepCommands& which) {
   }
   progress.clear();
   if (r.interrupted) {
-    fmt::print(stderr, "formation: interrupted: {} of {} runs finished; the summary is of those\n",
-               r.resumed + r.ran, r.total);
+    fmt::print(stderr, "formation: interrupted: {} of {} runs finished; the summary is of those\n", r.resumed + r.ran,
+               r.total);
     return kExitInterrupted;
   }
   if (!o.quiet) {

@@ -11,7 +11,7 @@ namespace formation::app {
 
 struct SweepCliOptions {
   std::string spec;
-  std::string out;  // empty: out/sweep-<spec name>
+  std::string out;       // empty: out/sweep-<spec name>
   std::size_t jobs = 0;  // 0: the number of cores
   std::string shard;     // "K/N"; empty: the whole sweep
   bool quiet = false;

@@ -102,7 +102,8 @@ std::string to_json_line(const Row& row) {
             {"key", row.key},
             {"group", row.group},
             {"world", row.world},
-            {"world_params", [&] {
+            {"world_params",
+             [&] {
                json params = json::object();
                for (const auto& [k, v] : row.world_params) params[k] = v;
                return params;
@@ -229,11 +230,11 @@ std::string csv_line(const Row& row, const std::vector<std::string>& grid_keys,
   for (const auto& [k, v] : row.overrides) overrides += (overrides.empty() ? "" : ";") + k + "=" + v;
   l += "," + csv_field(overrides);
   const Outcome& o = row.outcome;
-  l += fmt::format(",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", o.stop_reason, o.robots, o.with_goal,
-                   o.arrived, o.all_arrived ? "true" : "false", opt_text(o.leader_arrived), o.sim_time_s, o.steps,
-                   o.wall_time_s, opt_text(o.time_to_arrive_s), o.path_median_m, o.path_max_m, opt_text(o.path_ratio),
-                   o.obstacle_collisions,
-                   o.robot_collisions, opt_text(o.min_clearance_m), opt_text(o.min_separation_m));
+  l +=
+      fmt::format(",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", o.stop_reason, o.robots, o.with_goal,
+                  o.arrived, o.all_arrived ? "true" : "false", opt_text(o.leader_arrived), o.sim_time_s, o.steps,
+                  o.wall_time_s, opt_text(o.time_to_arrive_s), o.path_median_m, o.path_max_m, opt_text(o.path_ratio),
+                  o.obstacle_collisions, o.robot_collisions, opt_text(o.min_clearance_m), opt_text(o.min_separation_m));
   return l;
 }
 

@@ -1,6 +1,7 @@
 #include "formation/study/spec.hpp"
 
 #include <fmt/format.h>
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -11,8 +12,6 @@
 #include <set>
 #include <sstream>
 #include <thread>
-
-#include <unistd.h>
 
 #include "formation/scenario/writer.hpp"
 
@@ -71,8 +70,9 @@ class Reader {
 
   bool expect_map(const YAML::Node& n, const std::string& path, const std::vector<std::string>& allowed) {
     if (!n.IsMap()) {
-      error(n, path, path.empty() ? "a sweep is a mapping of keys (worlds, seeds, controllers, set, grid, draws)"
-                                  : "expected a mapping");
+      error(n, path,
+            path.empty() ? "a sweep is a mapping of keys (worlds, seeds, controllers, set, grid, draws)"
+                         : "expected a mapping");
       return false;
     }
     std::set<std::string> seen;
@@ -112,8 +112,7 @@ class Reader {
 
   std::optional<std::uint64_t> whole(const YAML::Node& n, const std::string& path, std::uint64_t max) {
     const std::string s = n.IsScalar() && n.Tag() != "!" ? n.Scalar() : std::string();
-    if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos || s.size() > 19 ||
-        std::stoull(s) > max) {
+    if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos || s.size() > 19 || std::stoull(s) > max) {
       error(n, path, fmt::format("expected a whole number from 0 to {}", max));
       return std::nullopt;
     }
@@ -237,7 +236,8 @@ bool read_family(Reader& r, const YAML::Node& w, const std::string& path, WorldE
   }
   e.name = *name;
   std::string ranges;
-  for (const auto& [k, range] : o.params) ranges += fmt::format("{}{}={}", ranges.empty() ? "" : ", ", k, range_text(range));
+  for (const auto& [k, range] : o.params)
+    ranges += fmt::format("{}{}={}", ranges.empty() ? "" : ", ", k, range_text(range));
   e.label = fmt::format("{}{} {}{}", *name, ranges.empty() ? "" : " [" + ranges + "]", to_string(o.travellers),
                         o.travellers == scenario::Travellers::single ? "" : fmt::format(" x{}", o.robots));
   e.family = std::move(o);
@@ -402,8 +402,9 @@ void read_draws(Reader& r, const YAML::Node& n, SweepSpec& spec) {
   }
   const YAML::Node keys = n["keys"];
   if (!keys.IsMap() || keys.size() == 0) {
-    r.error(keys, "draws.keys", "expected a mapping of scenario keys to {uniform: [LOW, HIGH]}, "
-                                "{log_uniform: [LOW, HIGH]} or {choice: [A, B, ...]}");
+    r.error(keys, "draws.keys",
+            "expected a mapping of scenario keys to {uniform: [LOW, HIGH]}, "
+            "{log_uniform: [LOW, HIGH]} or {choice: [A, B, ...]}");
     return;
   }
   for (auto it = keys.begin(); it != keys.end(); ++it) {
@@ -460,8 +461,8 @@ void read_draws(Reader& r, const YAML::Node& n, SweepSpec& spec) {
 
 SweepSpec parse_spec(std::string text, const fs::path& file) {
   if (text.size() > kMaxSpecBytes) {
-    throw ScenarioError({{file.string(), 0, 0, fmt::format("the spec is {} bytes; at most {} are read", text.size(),
-                                                           kMaxSpecBytes)}});
+    throw ScenarioError(
+        {{file.string(), 0, 0, fmt::format("the spec is {} bytes; at most {} are read", text.size(), kMaxSpecBytes)}});
   }
   YAML::Node root;
   try {
@@ -503,7 +504,8 @@ SweepSpec parse_spec(std::string text, const fs::path& file) {
   if (r.diagnostics().empty()) {
     // Counted in doubles: the product of large lists would wrap a size_t.
     double runs = static_cast<double>(spec.worlds.size()) * static_cast<double>(spec.seeds.size()) *
-                  static_cast<double>(spec.controllers.size()) * static_cast<double>(std::max<std::size_t>(1, spec.draws.count));
+                  static_cast<double>(spec.controllers.size()) *
+                  static_cast<double>(std::max<std::size_t>(1, spec.draws.count));
     for (const GridAxis& a : spec.grid) runs *= static_cast<double>(a.values.size());
     if (runs > static_cast<double>(kMaxRuns)) {
       r.diagnostics().push_back(
@@ -517,8 +519,8 @@ SweepSpec parse_spec(std::string text, const fs::path& file) {
 SweepSpec load_spec(const fs::path& file) {
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) {
-    throw ScenarioError({{file.string(), 0, 0, fs::exists(file, ec) ? "the spec is not a regular file"
-                                                                    : "no such sweep spec file"}});
+    throw ScenarioError(
+        {{file.string(), 0, 0, fs::exists(file, ec) ? "the spec is not a regular file" : "no such sweep spec file"}});
   }
   if (fs::file_size(file, ec) > kMaxSpecBytes) {
     throw ScenarioError({{file.string(), 0, 0, fmt::format("the spec is larger than {} bytes", kMaxSpecBytes)}});
@@ -556,7 +558,8 @@ std::vector<std::vector<Setting>> make_draws(const Draws& d) {
               {k.key, number_text(std::exp(std::log(k.low) + u * (std::log(k.high) - std::log(k.low)))), k.place});
           break;
         case DrawKey::Kind::choice: {
-          const auto at = std::min(k.choices.size() - 1, static_cast<std::size_t>(u * static_cast<double>(k.choices.size())));
+          const auto at =
+              std::min(k.choices.size() - 1, static_cast<std::size_t>(u * static_cast<double>(k.choices.size())));
           draw.push_back(k.choices[at]);
           break;
         }
@@ -613,15 +616,14 @@ std::vector<RunPlan> expand(const SweepSpec& spec) {
               base.settings.push_back(s);
             }
           }
-          const std::string group_text =
-              fmt::format("world={}|{}|controller={}|{}|grid={}|draw={}|drawn={}", spec.worlds[w].label,
-                          spec.worlds[w].name, spec.controllers[c].name, settings_text([&] {
-                            std::vector<std::pair<std::string, std::string>> all;
-                            for (const Setting& s : base.settings) all.emplace_back(s.key, s.value);
-                            return all;
-                          }()),
-                          settings_text(base.grid), base.draw ? std::to_string(*base.draw) : "-",
-                          settings_text(base.drawn));
+          const std::string group_text = fmt::format(
+              "world={}|{}|controller={}|{}|grid={}|draw={}|drawn={}", spec.worlds[w].label, spec.worlds[w].name,
+              spec.controllers[c].name, settings_text([&] {
+                std::vector<std::pair<std::string, std::string>> all;
+                for (const Setting& s : base.settings) all.emplace_back(s.key, s.value);
+                return all;
+              }()),
+              settings_text(base.grid), base.draw ? std::to_string(*base.draw) : "-", settings_text(base.drawn));
           base.group = hash_text(group_text);
           for (const std::uint64_t seed : spec.seeds) {
             RunPlan r = base;
@@ -692,8 +694,9 @@ FamilyText family_text(const WorldEntry& world, std::uint64_t seed, const std::s
   scenario::YamlOptions y;
   if (g.map) {
     std::error_code ec;
-    const fs::path png = fs::temp_directory_path(ec) /
-                         fmt::format("formation-sweep-{}-{}-{}.png", ::getpid(), key, std::hash<std::thread::id>{}(std::this_thread::get_id()));
+    const fs::path png =
+        fs::temp_directory_path(ec) / fmt::format("formation-sweep-{}-{}-{}.png", ::getpid(), key,
+                                                  std::hash<std::thread::id>{}(std::this_thread::get_id()));
     std::string why;
     if (!g.map->save_png(png.string(), &why)) throw ScenarioError({{png.string(), 0, 0, why}});
     out.map_png = png;
@@ -725,7 +728,8 @@ LoadedRun load_run(const SweepSpec& spec, const RunPlan& run) {
         }
       } remove{f.map_png};
       // Named beside the spec, as the family's instance would be written there.
-      loaded.scenario = scenario::load_text(std::move(f.text), spec.file.parent_path() / (world.name + ".yaml"), overrides);
+      loaded.scenario =
+          scenario::load_text(std::move(f.text), spec.file.parent_path() / (world.name + ".yaml"), overrides);
     } else {
       loaded.scenario = scenario::load_text(world.text, *world.file, overrides);
     }

@@ -139,9 +139,8 @@ std::string summary_csv(const std::vector<GroupSummary>& groups, const std::vect
                        g.success_interval.low, g.success_interval.high, g.arrival_fraction, g.contacts,
                        t ? fmt::format("{}", t->q1) : "", t ? fmt::format("{}", t->median) : "",
                        t ? fmt::format("{}", t->q3) : "", q ? fmt::format("{}", q->q1) : "",
-                       q ? fmt::format("{}", q->median) : "", q ? fmt::format("{}", q->q3) : "",
-                       opt(g.min_clearance_m), opt(g.median_clearance_m),
-                       g.wall_time_s);
+                       q ? fmt::format("{}", q->median) : "", q ? fmt::format("{}", q->q3) : "", opt(g.min_clearance_m),
+                       opt(g.median_clearance_m), g.wall_time_s);
   }
   return out;
 }
@@ -201,19 +200,22 @@ std::string settings_label(const GroupSummary& g) {
 std::string summary_md(const std::vector<GroupSummary>& groups, const std::string& name, std::size_t runs_total) {
   std::size_t runs = 0;
   for (const GroupSummary& g : groups) runs += g.runs;
-  std::string out = fmt::format("# Sweep {}\n\n{} of {} runs finished. Success: every robot with a goal arrived; "
-                                "the interval is Wilson's 95 % score interval. Times and path ratios (a single robot's path over its certified shortest one) are of successful runs: "
-                                "median [first quartile, third quartile] (linear interpolation between order "
-                                "statistics).\n",
-                                md_cell(name), runs, runs_total);
+  std::string out = fmt::format(
+      "# Sweep {}\n\n{} of {} runs finished. Success: every robot with a goal arrived; "
+      "the interval is Wilson's 95 % score interval. Times and path ratios (a single robot's path over its certified "
+      "shortest one) are of successful runs: "
+      "median [first quartile, third quartile] (linear interpolation between order "
+      "statistics).\n",
+      md_cell(name), runs, runs_total);
   std::vector<std::string> worlds;
   for (const GroupSummary& g : groups) {
     if (std::find(worlds.begin(), worlds.end(), g.world) == worlds.end()) worlds.push_back(g.world);
   }
   for (const std::string& w : worlds) {
     out += fmt::format("\n## {}\n\n", md_cell(w));
-    out += "| controller | settings | runs | success | 95 % interval | arrived | contacts | time to arrive [s] | "
-           "path ratio | min clearance [m] |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+    out +=
+        "| controller | settings | runs | success | 95 % interval | arrived | contacts | time to arrive [s] | "
+        "path ratio | min clearance [m] |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
     for (const GroupSummary& g : groups) {
       if (g.world != w) continue;
       const auto& t = g.time_to_arrive;
@@ -292,9 +294,8 @@ render::Plot success_plot(const std::vector<Row>& rows, const std::string& world
   bool numeric = key != nullptr;
   for (const std::string& v : values) numeric = numeric && as_number(v).has_value();
   if (numeric) {
-    std::stable_sort(values.begin(), values.end(), [](const std::string& a, const std::string& b) {
-      return *as_number(a) < *as_number(b);
-    });
+    std::stable_sort(values.begin(), values.end(),
+                     [](const std::string& a, const std::string& b) { return *as_number(a) < *as_number(b); });
   }
   plot.x_categories = values;
   auto add_series = [&](const std::string& name, auto&& belongs) {
@@ -353,7 +354,8 @@ std::string write_plots(const std::vector<Row>& rows, const std::vector<GroupSum
         return err;
     }
     for (const std::string& k : grid_keys) {
-      if (auto err = write_both(success_plot(rows, w, &k), dir / fmt::format("success-{}-{}", slug(w), slug(k)), written);
+      if (auto err =
+              write_both(success_plot(rows, w, &k), dir / fmt::format("success-{}-{}", slug(w), slug(k)), written);
           !err.empty())
         return err;
     }
@@ -367,7 +369,7 @@ std::string write_plots(const std::vector<Row>& rows, const std::vector<GroupSum
       const double x = static_cast<double>(box.x_categories.size());
       box.x_categories.push_back(group_label(g));
       std::vector<double> times;
-    std::vector<double> ratios;
+      std::vector<double> ratios;
       for (const Row& r : rows) {
         if (r.group == g.group && r.outcome.all_arrived && r.outcome.time_to_arrive_s) {
           times.push_back(*r.outcome.time_to_arrive_s);

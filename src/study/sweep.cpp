@@ -63,14 +63,11 @@ struct Meta {
 };
 
 std::string meta_json(const Meta& m) {
-  json j = {{"format", kFormat},
-            {"name", m.name},
-            {"spec", m.spec_file},
-            {"spec_hash", m.spec_hash},
-            {"runs_total", m.runs_total},
-            {"shard", m.shard ? json{{"k", m.shard->k}, {"n", m.shard->n}} : json(nullptr)},
-            {"grid_keys", m.grid_keys},
-            {"draw_keys", m.draw_keys}};
+  json j = {
+      {"format", kFormat},          {"name", m.name},
+      {"spec", m.spec_file},        {"spec_hash", m.spec_hash},
+      {"runs_total", m.runs_total}, {"shard", m.shard ? json{{"k", m.shard->k}, {"n", m.shard->n}} : json(nullptr)},
+      {"grid_keys", m.grid_keys},   {"draw_keys", m.draw_keys}};
   return j.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
@@ -95,7 +92,8 @@ std::optional<Meta> read_meta(const fs::path& dir) {
     m.spec_file = j.at("spec").get<std::string>();
     m.spec_hash = j.at("spec_hash").get<std::string>();
     m.runs_total = j.at("runs_total").get<std::size_t>();
-    if (!j.at("shard").is_null()) m.shard = Shard{j["shard"].at("k").get<std::size_t>(), j["shard"].at("n").get<std::size_t>()};
+    if (!j.at("shard").is_null())
+      m.shard = Shard{j["shard"].at("k").get<std::size_t>(), j["shard"].at("n").get<std::size_t>()};
     m.grid_keys = j.at("grid_keys").get<std::vector<std::string>>();
     m.draw_keys = j.at("draw_keys").get<std::vector<std::string>>();
     return m;
@@ -255,8 +253,8 @@ void prepare_dir(const fs::path& dir) {
   if (fs::exists(dir / kMeta, ec)) return;
   for (const auto& entry : fs::directory_iterator(dir, ec)) {
     if (entry.path().filename() != ".sweep.lock") {
-      throw SweepError(fmt::format("'{}' holds files but no {}: not a sweep's directory (use an empty one)",
-                                   dir.string(), kMeta));
+      throw SweepError(
+          fmt::format("'{}' holds files but no {}: not a sweep's directory (use an empty one)", dir.string(), kMeta));
     }
   }
 }
@@ -273,9 +271,10 @@ SweepResult run_sweep(const SweepSpec& spec, const SweepOptions& opt) {
   const DirLock lock(opt.out);
   if (const auto old = read_meta(opt.out)) {
     if (old->spec_hash != hash) {
-      throw SweepError(fmt::format("'{}' holds a sweep of another spec ({}, hash {}; this one's is {}): resume only "
-                                   "with the same spec, or use another --out",
-                                   opt.out.string(), old->spec_file, old->spec_hash, hash));
+      throw SweepError(
+          fmt::format("'{}' holds a sweep of another spec ({}, hash {}; this one's is {}): resume only "
+                      "with the same spec, or use another --out",
+                      opt.out.string(), old->spec_file, old->spec_hash, hash));
     }
     if (shard_text(old->shard) != shard_text(meta.shard)) {
       throw SweepError(fmt::format("'{}' holds {} of this sweep, not {}", opt.out.string(), shard_text(old->shard),
@@ -295,7 +294,8 @@ SweepResult run_sweep(const SweepSpec& spec, const SweepOptions& opt) {
   std::set<std::size_t> done;
   for (Row& r : read_rows(opt.out)) {
     // A row of this spec (the hash says so) at its place, once.
-    if (r.index < runs.size() && runs[r.index].key == r.key && done.insert(r.index).second) rows.push_back(std::move(r));
+    if (r.index < runs.size() && runs[r.index].key == r.key && done.insert(r.index).second)
+      rows.push_back(std::move(r));
   }
   SweepResult result;
   result.total = mine.size();
@@ -428,13 +428,13 @@ SweepResult merge_sweeps(const std::vector<fs::path>& dirs, const fs::path& out)
     std::size_t torn = 0;
     for (Row& r : read_rows(dir, &torn)) {
       if (r.index >= meta->runs_total) {
-        throw SweepError(fmt::format("merge: '{}' has run {}, beyond the sweep's {} runs", dir.string(), r.index,
-                                     meta->runs_total));
+        throw SweepError(
+            fmt::format("merge: '{}' has run {}, beyond the sweep's {} runs", dir.string(), r.index, meta->runs_total));
       }
       const auto [it, fresh] = owner.try_emplace(r.key, dir);
       if (!fresh) {
-        throw SweepError(fmt::format("merge: run {} (key {}) is in both '{}' and '{}': overlapping shards",
-                                     r.index, r.key, it->second.string(), dir.string()));
+        throw SweepError(fmt::format("merge: run {} (key {}) is in both '{}' and '{}': overlapping shards", r.index,
+                                     r.key, it->second.string(), dir.string()));
       }
       rows.push_back(std::move(r));
     }
@@ -449,9 +449,10 @@ SweepResult merge_sweeps(const std::vector<fs::path>& dirs, const fs::path& out)
     std::string list;
     for (std::size_t k = 0; k < missing.size() && k < 10; ++k) list += (k ? ", " : "") + std::to_string(missing[k]);
     if (missing.size() > 10) list += ", ...";
-    throw SweepError(fmt::format("merge: {} of the sweep's {} runs are in none of the directories (runs {}): a "
-                                 "shard is missing or unfinished",
-                                 missing.size(), meta->runs_total, list));
+    throw SweepError(
+        fmt::format("merge: {} of the sweep's {} runs are in none of the directories (runs {}): a "
+                    "shard is missing or unfinished",
+                    missing.size(), meta->runs_total, list));
   }
   prepare_dir(out);
   const DirLock lock(out);

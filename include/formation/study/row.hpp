@@ -20,9 +20,9 @@ namespace formation::study {
 struct Outcome {
   std::string stop_reason;  ///< "all_arrived", "first_arrived", "leader_arrived", "max_time"
   std::size_t robots = 0;
-  std::size_t with_goal = 0;  ///< robots with a goal
-  std::size_t arrived = 0;    ///< of those, at their goal
-  bool all_arrived = false;   ///< every robot with a goal arrived (and there is one)
+  std::size_t with_goal = 0;           ///< robots with a goal
+  std::size_t arrived = 0;             ///< of those, at their goal
+  bool all_arrived = false;            ///< every robot with a goal arrived (and there is one)
   std::optional<bool> leader_arrived;  ///< a formation's leader, when it has a goal
   double sim_time_s = 0.0;
   std::int64_t steps = 0;
@@ -45,7 +45,7 @@ struct Row {
   std::size_t index = 0;
   std::string key;
   std::string group;
-  std::string world;     ///< the world's label
+  std::string world;  ///< the world's label
   /// The parameters a family's instance drew, by name; empty for a scenario file.
   std::vector<std::pair<std::string, double>> world_params;
   std::uint64_t seed = 1;

@@ -113,7 +113,7 @@ struct RunPlan {
   std::string group;      ///< the same from every input but the seed
   std::size_t world = 0;  ///< into SweepSpec::worlds
   std::uint64_t seed = 1;
-  std::size_t controller = 0;  ///< into SweepSpec::controllers
+  std::size_t controller = 0;                              ///< into SweepSpec::controllers
   std::vector<std::pair<std::string, std::string>> grid;   ///< key and value, by axis
   std::optional<std::size_t> draw;                         ///< which draw, when there are draws
   std::vector<std::pair<std::string, std::string>> drawn;  ///< key and value drawn

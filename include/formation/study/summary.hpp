@@ -26,16 +26,16 @@ struct GroupSummary {
   std::vector<std::pair<std::string, std::string>> drawn;
   std::size_t first_index = 0;  ///< groups are listed in the order of their first run
   std::size_t runs = 0;
-  std::size_t successes = 0;             ///< runs where every robot with a goal arrived
-  double success_rate = 0.0;             ///< successes / runs
-  Interval success_interval;             ///< Wilson 95 %
-  double arrival_fraction = 0.0;         ///< robots arrived / robots with a goal, over the runs
-  std::size_t contacts = 0;              ///< runs with any obstacle or robot collision
-  std::optional<Quartiles> time_to_arrive;  ///< of successful runs [s]
-  std::optional<Quartiles> path_ratio;      ///< of successful runs with a shortest path
-  std::optional<double> min_clearance_m;    ///< the least over the runs [m]
+  std::size_t successes = 0;                 ///< runs where every robot with a goal arrived
+  double success_rate = 0.0;                 ///< successes / runs
+  Interval success_interval;                 ///< Wilson 95 %
+  double arrival_fraction = 0.0;             ///< robots arrived / robots with a goal, over the runs
+  std::size_t contacts = 0;                  ///< runs with any obstacle or robot collision
+  std::optional<Quartiles> time_to_arrive;   ///< of successful runs [s]
+  std::optional<Quartiles> path_ratio;       ///< of successful runs with a shortest path
+  std::optional<double> min_clearance_m;     ///< the least over the runs [m]
   std::optional<double> median_clearance_m;  ///< the median of the runs' least [m]
-  double wall_time_s = 0.0;                 ///< of all its runs [s]
+  double wall_time_s = 0.0;                  ///< of all its runs [s]
 };
 
 /// The groups of the rows, in the order of their first run.
