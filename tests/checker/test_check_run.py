@@ -52,7 +52,9 @@ robots:
   - {name: under, pose: [0.0, -1.4, 0]}
 controller:
   type: velocity_potential
-  params: {v_max: 0.4, omega_max: 0.5}
+  # The thesis' navigator drives straight along the band of rock (the
+  # memory variant keeps off it), so the grey-127 row decides the clearance.
+  params: {v_max: 0.4, omega_max: 0.5, variant: thesis}
 """
 R = 0.19  # an X80's radius [m]
 

@@ -378,6 +378,8 @@ TEST(Params, EachVelocityPotentialKeySetsOnlyItsMember) {
     if (auto* d = std::get_if<double VP::*>(&f.member)) {
       value = std::to_string(defaults.*(*d) + 0.5);
       ASSERT_LE(defaults.*(*d) + 0.5, f.max);
+    } else if (auto* c = std::get_if<control::ChoiceMember<VP>>(&f.member)) {
+      value = std::string(c->names[static_cast<std::size_t>(c->get(defaults) + 1) % c->names.size()]);
     } else {
       value = defaults.*std::get<bool VP::*>(f.member) ? "false" : "true";
     }
@@ -386,6 +388,8 @@ TEST(Params, EachVelocityPotentialKeySetsOnlyItsMember) {
       const bool same = g.key == f.key;
       if (auto* d = std::get_if<double VP::*>(&g.member)) {
         EXPECT_NEAR(s.controller.velocity_potential.*(*d), defaults.*(*d) + (same ? 0.5 : 0.0), 1e-6) << g.key;
+      } else if (auto* c = std::get_if<control::ChoiceMember<VP>>(&g.member)) {
+        EXPECT_EQ(c->get(s.controller.velocity_potential) != c->get(defaults), same) << g.key;
       } else {
         auto* b = std::get_if<bool VP::*>(&g.member);
         EXPECT_EQ(s.controller.velocity_potential.*(*b), same ? !(defaults.*(*b)) : defaults.*(*b)) << g.key;
