@@ -28,6 +28,11 @@ mkdir -p out/swarm
 "$cli" new --robots 2000 --world cave --seed 1 --out out/swarm/cave-2000.yaml
 "$cli" run out/swarm/cave-2000.yaml --out out/swarm/cave-2000 --threads 2 --set sim.max_time=60 --replay
 "$cli" bench --world cave --robots 1000 --steps 50 --threads 2
+# A small study: the memory navigator and the thesis' on the same certified
+# traps and gaps (studies/navigation-single.yaml is the full one).
+rm -rf out/sweep-smoke
+"$cli" sweep studies/smoke.yaml --out out/sweep-smoke --quiet
+cat out/sweep-smoke/summary.md
 # Real robots, emulated: any free ports, read back from the emulator.
 mkdir -p out/hardware
 "$cli" x80-emulator --listen 127.0.0.1:0 --scenario hardware/x80-platoon --quiet >out/hardware/emulator.txt &
@@ -44,4 +49,5 @@ kill -INT "$emulator"
 wait "$emulator" || true
 trap - EXIT
 echo
-echo "Open out/thesis/*/replay.html in a browser; pictures are out/thesis/*/final.png"
+echo "Open out/thesis/*/replay.html in a browser; pictures are out/thesis/*/final.png;"
+echo "the study's rows, tables and plots are in out/sweep-smoke"
