@@ -5,7 +5,6 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
-#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -27,6 +26,7 @@
 #include "formation/io/atomic_file.hpp"
 #include "formation/io/metrics_json.hpp"
 #include "formation/io/run_id.hpp"
+#include "formation/io/text.hpp"
 #include "formation/io/trajectory_reader.hpp"
 #include "formation/io/trajectory_writer.hpp"
 #include "formation/outputs.hpp"
@@ -744,10 +744,9 @@ std::map<std::string, formation::scenario::ParamRange, std::less<>> parse_family
     const auto eq = text.find('=');
     if (eq == std::string::npos || eq == 0) throw bad;
     auto number = [&](std::string_view part) {
-      double v = 0.0;
-      const auto [end, ec] = std::from_chars(part.data(), part.data() + part.size(), v);
-      if (part.empty() || ec != std::errc() || end != part.data() + part.size() || !std::isfinite(v)) throw bad;
-      return v;
+      const auto v = formation::io::parse_number(part);
+      if (!v) throw bad;
+      return *v;
     };
     const std::string_view value = std::string_view(text).substr(eq + 1);
     const auto colon = value.find(':');
@@ -769,10 +768,9 @@ std::map<std::string, formation::scenario::ParamRange, std::less<>> parse_family
 formation::geometry::Vec2 parse_point(const std::string& text, const char* option) {
   const UsageError bad{fmt::format("{} '{}': expected x,y in metres, e.g. {} 12.5,-3", option, text, option)};
   auto number = [&](std::string_view part) {
-    double v = 0.0;
-    const auto [end, ec] = std::from_chars(part.data(), part.data() + part.size(), v);
-    if (part.empty() || ec != std::errc() || end != part.data() + part.size() || !std::isfinite(v)) throw bad;
-    return v;
+    const auto v = formation::io::parse_number(part);
+    if (!v) throw bad;
+    return *v;
   };
   const auto comma = text.find(',');
   if (comma == std::string::npos) throw bad;

@@ -5,11 +5,11 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <string_view>
 
+#include "formation/io/text.hpp"
 #include "formation/usage_error.hpp"
 
 namespace formation::app {
@@ -55,13 +55,12 @@ ProgressSettings progress_settings(bool quiet) {
   s.terminal = ::isatty(STDERR_FILENO) == 1;
   if (const char* env = std::getenv(kProgressIntervalEnv); env && *env) {
     const std::string_view text(env);
-    double v = 0.0;
-    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-    if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(v) || !(v > 0.0)) {
+    const auto v = io::parse_number(text);
+    if (!v || !(*v > 0.0)) {
       throw UsageError{fmt::format("{}='{}': expected the seconds between progress lines, a number > 0",
                                    kProgressIntervalEnv, text)};
     }
-    s.interval_s = v;
+    s.interval_s = *v;
   }
   return s;
 }

@@ -6,9 +6,13 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "formation/io/text.hpp"
+
 #include "formation/study/stats.hpp"
 
 namespace formation::study {
+
+using io::csv_field;
 
 using json = nlohmann::ordered_json;
 
@@ -175,17 +179,6 @@ std::optional<Row> parse_json_line(std::string_view line) {
 
 namespace {
 
-// A CSV field, quoted when it holds a separator, a quote or a line break (RFC 4180).
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string out = "\"";
-  for (const char c : s) {
-    if (c == '"') out += '"';
-    out += c;
-  }
-  return out + "\"";
-}
-
 template <class T>
 std::string opt_text(const std::optional<T>& v) {
   if (!v) return "";
@@ -196,18 +189,18 @@ std::string opt_text(const std::optional<T>& v) {
   }
 }
 
-std::string value_of(const std::vector<std::pair<std::string, std::string>>& p, const std::string& key) {
-  for (const auto& [k, v] : p) {
-    if (k == key) return v;
-  }
-  return "";
-}
-
 constexpr const char* kOutcomeColumns =
     "stop_reason,robots,with_goal,arrived,all_arrived,leader_arrived,sim_time,steps,wall_time,time_to_arrive,"
     "path_median,path_max,path_ratio,obstacle_collisions,robot_collisions,min_clearance,min_separation";
 
 }  // namespace
+
+std::string value_of(const std::vector<std::pair<std::string, std::string>>& settings, const std::string& key) {
+  for (const auto& [k, v] : settings) {
+    if (k == key) return v;
+  }
+  return "";
+}
 
 std::string csv_header(const std::vector<std::string>& grid_keys, const std::vector<std::string>& draw_keys) {
   std::string h = "index,key,group,world,world_params,seed,controller";

@@ -3,14 +3,17 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "formation/io/text.hpp"
+
 #include "formation/render/plots.hpp"
 
 namespace formation::study {
+
+using io::csv_field;
 
 namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
@@ -75,23 +78,6 @@ std::vector<GroupSummary> summarize(const std::vector<Row>& rows) {
 }
 
 namespace {
-
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string out = "\"";
-  for (const char c : s) {
-    if (c == '"') out += '"';
-    out += c;
-  }
-  return out + "\"";
-}
-
-std::string value_of(const std::vector<std::pair<std::string, std::string>>& p, const std::string& key) {
-  for (const auto& [k, v] : p) {
-    if (k == key) return v;
-  }
-  return "";
-}
 
 template <class T>
 std::string opt(const std::optional<T>& v) {
@@ -250,12 +236,6 @@ std::string slug(const std::string& text) {
   return out.empty() ? "x" : out;
 }
 
-std::optional<double> as_number(const std::string& text) {
-  double v = 0.0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(v)) return std::nullopt;
-  return v;
-}
 
 // A world's boxes beyond this are left out of its box plot (said in its
 // title): the labels would not be legible.
@@ -292,10 +272,10 @@ render::Plot success_plot(const std::vector<Row>& rows, const std::string& world
   // Numbers in their order; on a categorical axis either way, evenly
   // spaced (a grid is often geometric) and with room at the ends for the bars.
   bool numeric = key != nullptr;
-  for (const std::string& v : values) numeric = numeric && as_number(v).has_value();
+  for (const std::string& v : values) numeric = numeric && io::parse_number(v).has_value();
   if (numeric) {
     std::stable_sort(values.begin(), values.end(),
-                     [](const std::string& a, const std::string& b) { return *as_number(a) < *as_number(b); });
+                     [](const std::string& a, const std::string& b) { return *io::parse_number(a) < *io::parse_number(b); });
   }
   plot.x_categories = values;
   auto add_series = [&](const std::string& name, auto&& belongs) {

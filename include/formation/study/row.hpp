@@ -70,6 +70,10 @@ std::string to_json_line(const Row& row);
 /// line torn by a kill, or not JSON of a row).
 std::optional<Row> parse_json_line(std::string_view line);
 
+/// The value of `key` among a row's grid or drawn settings; empty when it
+/// has none (a column of another group's key).
+std::string value_of(const std::vector<std::pair<std::string, std::string>>& settings, const std::string& key);
+
 /// runs.csv's header for the spec's grid and draw keys, and a row of it
 /// (both with the newline). Columns: index, key, group, world, world_params
 /// (NAME=VALUE joined by ';'), seed,
