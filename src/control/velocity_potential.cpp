@@ -25,6 +25,18 @@ constexpr double kReleaseTurnRad = kPi / 4.0;
 }  // namespace
 
 namespace {
+// The range of the nearest hit among both sets of readings from a sensor
+// within kAheadHalfAngleRad of the nose (infinity: none), for braking.
+double nearest_ahead(std::span<const RangeObservation> a, std::span<const RangeObservation> b) {
+  double ahead = std::numeric_limits<double>::infinity();
+  for (const auto set : {a, b}) {
+    for (const RangeObservation& r : set) {
+      if (r.hit && std::abs(geometry::wrap_angle(r.bearing_rad)) <= kAheadHalfAngleRad) ahead = std::min(ahead, r.range_m);
+    }
+  }
+  return ahead;
+}
+
 // The index of the nearest reading among `ranges` that counts as an
 // obstacle and is nearer than best_range (which it lowers), or -1.
 int nearest_in(std::span<const RangeObservation> ranges, double view_half_angle_rad, double& best_range) {
@@ -117,13 +129,7 @@ Command VelocityPotential::decide_thesis(const Observation& obs, std::span<const
   Command c = steer(obs, resultant, turn_gain);
   // Never drive faster than lets it stop short of what is ahead.
   if (p_.brake_distance > 0.0) {
-    double ahead = std::numeric_limits<double>::infinity();
-    auto note_ahead = [&ahead](const RangeObservation& r) {
-      if (r.hit && std::abs(geometry::wrap_angle(r.bearing_rad)) <= kAheadHalfAngleRad)
-        ahead = std::min(ahead, r.range_m);
-    };
-    for (const RangeObservation& r : obs.ranges) note_ahead(r);
-    for (const RangeObservation& r : extra) note_ahead(r);
+    const double ahead = nearest_ahead(obs.ranges, extra);
     c.v = std::min(c.v, std::max(0.0, ahead - p_.brake_distance) / p_.turn_time);
   }
   return c;
@@ -225,15 +231,18 @@ Vec2 VelocityPotential::carrot(const Observation& obs) {
     memory_->planned_at_s = obs.time_s;
   }
   // The farthest point within the lookahead that the robot can head for
-  // straight; at least the next one.
-  Vec2 target = memory_->path[std::min(memory_->path_index + 1, memory_->path.size() - 1)];
-  double along = 0.0;
-  for (std::size_t k = memory_->path_index + 1; k < memory_->path.size(); ++k) {
-    along += distance(memory_->path[k - 1], memory_->path[k]);
+  // straight, looked for from the far end back; at least the next one.
+  const std::vector<Vec2>& path = memory_->path;
+  const std::size_t next = std::min(memory_->path_index + 1, path.size() - 1);
+  std::size_t last = memory_->path_index;  // the farthest within the lookahead, along the path
+  for (double along = 0.0; last + 1 < path.size(); ++last) {
+    along += distance(path[last], path[last + 1]);
     if (along > p_.lookahead) break;
-    if (in_sight(memory_->path[k])) target = memory_->path[k];
   }
-  return target;
+  for (std::size_t k = last; k > next; --k) {
+    if (in_sight(path[k])) return path[k];
+  }
+  return path[next];
 }
 
 namespace {
@@ -365,12 +374,7 @@ Command VelocityPotential::decide_with_memory(const Observation& obs, std::span<
   // barely wider than the robot), brake only for what is in that way:
   // live readings, and what the map holds there (obstacles in the beams'
   // blind sectors, seen before).
-  double in_cone = std::numeric_limits<double>::infinity();
-  auto note_cone = [&in_cone](const RangeObservation& r) {
-    if (r.hit && std::abs(geometry::wrap_angle(r.bearing_rad)) <= kAheadHalfAngleRad) in_cone = std::min(in_cone, r.range_m);
-  };
-  for (const RangeObservation& r : obs.ranges) note_cone(r);
-  for (const RangeObservation& r : extra) note_cone(r);
+  const double in_cone = nearest_ahead(obs.ranges, extra);
   double ahead = std::numeric_limits<double>::infinity();
   // How far a disc of radius `half_width` about the robot's centre goes
   // straight ahead before it touches a point (robot frame).

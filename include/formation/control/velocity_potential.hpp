@@ -97,13 +97,6 @@ class VelocityPotential final : public Controller {
   /// As decide(obs), with `extra` readings taken as if sensed (the
   /// neighbours a self-organizing robot is told of, say).
   Command decide(const Observation& obs, std::span<const RangeObservation> extra);
-  /// The memory variant's map (nullptr before the first obstacle is sensed,
-  /// and always with the thesis variant).
-  const LocalMap* map() const { return memory_ ? &memory_->map : nullptr; }
-  /// The path being followed (empty: heading straight for the goal).
-  std::span<const geometry::Vec2> path() const {
-    return memory_ ? std::span<const geometry::Vec2>(memory_->path) : std::span<const geometry::Vec2>();
-  }
   std::string_view type() const override { return "velocity_potential"; }
   std::optional<CommandLimits> limits() const override { return CommandLimits{p_.v_max, p_.omega_max}; }
   const VelocityPotentialParams& params() const { return p_; }
