@@ -21,6 +21,7 @@
 #include "formation/geometry/angle.hpp"
 #include "formation/robot/robot_model.hpp"
 #include "formation/scenario/keys.hpp"
+#include "formation/scenario/yaml_keys.hpp"
 #include "formation/sensing/noise.hpp"
 #include "formation/sim/config_table.hpp"
 #include "scenario/disc_grid.hpp"
@@ -170,27 +171,11 @@ class Reader {
 
   // A map whose keys must all be in `allowed`.
   bool expect_map(const YAML::Node& n, const std::string& path, const std::vector<std::string>& allowed) {
-    if (!n.IsMap()) {
-      error(n, path,
-            path.empty() ? "a scenario is a mapping of keys (sim, world, goal, robots, ...)" : "expected a mapping");
-      return false;
-    }
-    std::set<std::string> seen;
-    for (auto it = n.begin(); it != n.end(); ++it) {
-      const std::string key = it->first.IsScalar() ? it->first.Scalar() : std::string();
-      if (!seen.insert(key).second) {
-        // yaml-cpp keeps both; a lookup would silently use one of them.
-        error(it->first, join(path, key), fmt::format("duplicate key '{}'", key));
-      } else if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
-        error(it->first, join(path, key), fmt::format("unknown key '{}' (expected one of: {})", key, join_list(allowed)));
-      }
-    }
-    return true;
+    return check_mapping_keys(n, path, allowed, "a scenario is a mapping of keys (sim, world, goal, robots, ...)",
+                              [this](const YAML::Node& at, const std::string& p, const std::string& m) { error(at, p, m); });
   }
 
-  static std::string join(const std::string& path, const std::string& key) {
-    return path.empty() ? key : path + "." + key;
-  }
+  static std::string join(const std::string& path, const std::string& key) { return join_key(path, key); }
 
   // A scalar in quotes ("3", '0.1') is text in YAML: a number or a flag
   // written so is refused, not read as one.
@@ -678,7 +663,7 @@ class Loader {
     if (n["type"]) {
       if (auto t = r_.choice(n["type"], "controller.type",
                              {"velocity_potential", "apf", "leader_follower", "self_organizing"})) {
-        s.controller.type = *t;
+        s.controller = controller_defaults(*t);
       }
     }
     const std::string& type = s.controller.type;
@@ -697,12 +682,6 @@ class Loader {
         const std::string key(f.key);
         if (n[key]) ignore(n[key], "controller." + key);
       }
-    }
-    // A swarm's members navigate with the thesis' navigator unless the file
-    // asks for memory: every member would keep a map and plan over it, which
-    // in swarms of thousands costs hundreds of times the step.
-    if (type == "self_organizing" && !(n["params"] && n["params"].IsMap() && n["params"]["variant"])) {
-      s.controller.velocity_potential.variant = control::NavigatorVariant::thesis;
     }
     if (const YAML::Node p = n["params"]) {
       if (type == "apf") {
@@ -1224,6 +1203,16 @@ Scenario load_text(std::string text, const fs::path& file, const std::vector<Ove
   s.warnings = std::move(loader.reader().warnings());
   s.effective_yaml = effective_yaml(root, file, s.name);
   return s;
+}
+
+ControllerSpec controller_defaults(const std::string& type) {
+  ControllerSpec c;
+  c.type = type;
+  // A swarm's members navigate with the thesis' navigator unless the file
+  // asks for memory: every member would keep a map and plan over it, which
+  // in swarms of thousands costs over a hundred times the step.
+  if (type == "self_organizing") c.velocity_potential.variant = control::NavigatorVariant::thesis;
+  return c;
 }
 
 std::unique_ptr<sim::Simulation> make_simulation(const Scenario& s) { return make_simulation(s, nullptr); }

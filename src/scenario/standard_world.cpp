@@ -17,12 +17,15 @@
 #include "formation/world/occupancy_map.hpp"
 #include "formation/world/world.hpp"
 #include "scenario/disc_grid.hpp"
+#include "scenario/generated.hpp"
 
 namespace formation::scenario {
 
 namespace {
 
 using detail::DiscGrid;
+using detail::kPerMetre;
+using detail::to_mm;
 using geometry::Polygon;
 using geometry::Rect;
 using geometry::Vec2;
@@ -30,10 +33,8 @@ using geometry::Vec2;
 // Footprints keep this much room from each other and from obstacles [m],
 // so that no start and no goal is a contact already.
 constexpr double kGap = 0.02;
-// Positions are whole millimetres and yaws whole tenths of a degree:
-// k / 1000.0 is the double nearest the decimal k/1000, so the shortest
-// decimal that to_yaml writes reads back as the very same double.
-constexpr double kPerMetre = 1000.0;
+// Positions are whole millimetres (generated.hpp) and yaws whole tenths of
+// a degree, for the same reason.
 constexpr double kPerDegree = 10.0;
 constexpr double kGoalTolerance = 0.1;  // the file format's default [m]
 // Goals are nudged over a lattice of this step around their target [m].
@@ -53,8 +54,6 @@ constexpr double kCaveCell = 0.2;        // bitmap cell [m]
 constexpr double kCavePerMetre = 5.0;    // 1 / kCaveCell, exactly
 constexpr int kCoarse = 6;               // bitmap cells per automaton cell: 1.2 m
 constexpr double kRockFill = 0.45;       // chance an automaton cell starts as rock
-constexpr int kCaveRounds = 4;           // smoothing rounds
-constexpr int kRockFrom = 5;             // a cell becomes rock with this many rock cells in its 3 x 3
 constexpr int kBlurRadius = 2;           // of the box blur that rounds the walls [cells]
 constexpr int kNoiseCells = 4;           // bitmap cells per cell of the walls' value noise: 0.8 m
 constexpr double kWallNoise = 0.45;      // its amplitude, against the automaton's 0 (free) to 1 (rock)
@@ -81,8 +80,6 @@ constexpr std::size_t kClutterMaxMisses = 2000;
 constexpr int kClutterSizings = 12;                 // arena sizes tried for a small clutter world
 constexpr double kClutterDensityTolerance = 0.005;  // free area this much over the target will do
 
-double to_mm(double v) { return std::round(v * kPerMetre) / kPerMetre; }
-Vec2 to_mm(Vec2 p) { return {to_mm(p.x), to_mm(p.y)}; }
 
 // Random streams, one per use and attempt: sensing's placement purpose,
 // the use and the attempt in the robot-id slot, so a regrown world starts
@@ -218,10 +215,7 @@ void set_standard_run(Scenario& s, std::uint64_t seed) {
   s.sim.max_time_s = 300.0;
   s.sim.stop = sim::StopCondition::all_arrived;
   s.sim.seed = seed;
-  s.controller = ControllerSpec{};
-  s.controller.type = "self_organizing";
-  // As a file without `variant` gives a swarm (docs/controllers.md).
-  s.controller.velocity_potential.variant = control::NavigatorVariant::thesis;
+  s.controller = controller_defaults("self_organizing");
   s.formation.reset();
 }
 
@@ -509,31 +503,6 @@ std::vector<std::uint8_t> centre_cells(int n, const std::vector<std::uint8_t>& r
   return out;
 }
 
-// The automaton on an m x m grid: random fill, then rounds in which a cell
-// is rock when at least kRockFrom of its 3 x 3 block are (outside counts as
-// rock, so the cave closes off at the edges).
-std::vector<std::uint8_t> coarse_cave(int m, sensing::NoiseStream& rng) {
-  std::vector<std::uint8_t> g(static_cast<std::size_t>(m) * m);
-  for (auto& c : g) c = rng.uniform() < kRockFill ? 1 : 0;
-  std::vector<std::uint8_t> next(g.size());
-  for (int round = 0; round < kCaveRounds; ++round) {
-    for (int y = 0; y < m; ++y) {
-      for (int x = 0; x < m; ++x) {
-        int rock = 0;
-        for (int dy = -1; dy <= 1; ++dy) {
-          for (int dx = -1; dx <= 1; ++dx) {
-            const int xx = x + dx, yy = y + dy;
-            rock += (xx < 0 || yy < 0 || xx >= m || yy >= m) ? 1 : g[idx(m, xx, yy)];
-          }
-        }
-        next[idx(m, x, y)] = rock >= kRockFrom ? 1 : 0;
-      }
-    }
-    g.swap(next);
-  }
-  return g;
-}
-
 // Two passes of a box blur of kBlurRadius cells, across then along (about
 // a Gaussian of 0.4 m), outside counting as rock. Running sums: O(cells).
 void blur(std::vector<float>& field, int n) {
@@ -565,7 +534,7 @@ void blur(std::vector<float>& field, int n) {
 // of 1.2 m steps or bilinear's octagons.
 std::vector<float> cave_field(int n, sensing::NoiseStream& rng) {
   const int m = (n + kCoarse - 1) / kCoarse;
-  const std::vector<std::uint8_t> g = coarse_cave(m, rng);
+  const std::vector<std::uint8_t> g = detail::cave_automaton(m, kRockFill, rng);
   auto coarse = [&](int x, int y) -> double {
     return (x < 0 || y < 0 || x >= m || y >= m) ? 1.0 : static_cast<double>(g[idx(m, x, y)]);
   };

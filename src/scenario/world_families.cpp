@@ -18,11 +18,13 @@
 #include "formation/world/occupancy_map.hpp"
 #include "formation/world/path_search.hpp"
 #include "formation/world/world.hpp"
+#include "scenario/generated.hpp"
 
 namespace formation::scenario {
 
 namespace {
 
+using detail::to_mm;
 using geometry::Circle;
 using geometry::Polygon;
 using geometry::Rect;
@@ -91,12 +93,8 @@ constexpr WorldFamily kFamilies[] = {
 
 // ---- numbers
 
-// Coordinates are whole millimetres, as the standard worlds' are: k / 1000.0
-// is the double nearest k/1000, which the writer writes and the loader
-// reads back as the very same double.
-constexpr double kPerMetre = 1000.0;
-double to_mm(double v) { return std::round(v * kPerMetre) / kPerMetre; }
-Vec2 to_mm(Vec2 p) { return {to_mm(p.x), to_mm(p.y)}; }
+// Coordinates are whole millimetres, as the standard worlds' are
+// (detail::to_mm).
 
 // Starts, goals and every robot of a team keep this much more than the
 // certificate's margin from everything, and twice it from each other [m].
@@ -557,31 +555,15 @@ std::optional<Layout> build_clutter(const Drawn& d, sensing::NoiseStream& rng, c
 // ---- cave
 
 constexpr double kCaveCell = 0.1;    // bitmap cell [m]
-constexpr int kCaveRounds = 4;       // smoothing rounds of the automaton
-constexpr int kCaveRockFrom = 5;     // a cell becomes rock with this many rock cells in its 3 x 3
 
 std::optional<Layout> build_cave(const Drawn& d, sensing::NoiseStream& rng, const Team&) {
   const double side = d["size"], feature = d["feature"];
   const int n = std::max(8, static_cast<int>(std::lround(side / kCaveCell)));
   const int m = static_cast<int>(std::ceil(side / feature)) + 1;  // automaton cells on a side
-  std::vector<std::uint8_t> rock(static_cast<std::size_t>(m * m));
-  for (auto& r : rock) r = rng.uniform() < d["fill"] ? 1 : 0;
-  auto rock_at = [&](const std::vector<std::uint8_t>& g, int i, int j) {
-    return i < 0 || j < 0 || i >= m || j >= m ? 1 : g[static_cast<std::size_t>(j * m + i)];
+  const std::vector<std::uint8_t> rock = detail::cave_automaton(m, d["fill"], rng);
+  auto rock_at = [&](int i, int j) {
+    return i < 0 || j < 0 || i >= m || j >= m ? 1 : rock[static_cast<std::size_t>(j * m + i)];
   };
-  for (int round = 0; round < kCaveRounds; ++round) {
-    std::vector<std::uint8_t> next(rock.size());
-    for (int j = 0; j < m; ++j) {
-      for (int i = 0; i < m; ++i) {
-        int count = 0;
-        for (int dj = -1; dj <= 1; ++dj) {
-          for (int di = -1; di <= 1; ++di) count += rock_at(rock, i + di, j + dj);
-        }
-        next[static_cast<std::size_t>(j * m + i)] = count >= kCaveRockFrom ? 1 : 0;
-      }
-    }
-    rock = std::move(next);
-  }
   // The automaton interpolated bilinearly to the bitmap and cut at one
   // half: walls that run smoothly instead of along the automaton's cells.
   std::vector<std::uint8_t> cells(static_cast<std::size_t>(n * n));
@@ -591,8 +573,8 @@ std::optional<Layout> build_cave(const Drawn& d, sensing::NoiseStream& rng, cons
       const double u = (col + 0.5) * per, v = (row + 0.5) * per;
       const int i = std::min(m - 2, static_cast<int>(u)), j = std::min(m - 2, static_cast<int>(v));
       const double fu = u - i, fv = v - j;
-      const double value = (1 - fu) * (1 - fv) * rock_at(rock, i, j) + fu * (1 - fv) * rock_at(rock, i + 1, j) +
-                           (1 - fu) * fv * rock_at(rock, i, j + 1) + fu * fv * rock_at(rock, i + 1, j + 1);
+      const double value = (1 - fu) * (1 - fv) * rock_at(i, j) + fu * (1 - fv) * rock_at(i + 1, j) +
+                           (1 - fu) * fv * rock_at(i, j + 1) + fu * fv * rock_at(i + 1, j + 1);
       const bool edge = row == 0 || col == 0 || row == n - 1 || col == n - 1;  // the cave's own wall
       cells[static_cast<std::size_t>(row * n + col)] = edge || value >= 0.5 ? 1 : 0;
     }
@@ -862,12 +844,10 @@ Scenario generate_world(const FamilyOptions& o, GenerationReport* report) {
     s.sim.max_time_s = kMaxTime;
     s.sim.seed = o.seed;
     s.sim.stop = sim::StopCondition::all_arrived;
-    s.controller = ControllerSpec{};
-    if (team.kind == Travellers::single) s.controller.type = "velocity_potential";
-    if (team.kind == Travellers::swarm) s.controller.type = "self_organizing";
+    s.controller = controller_defaults(team.kind == Travellers::swarm ? "self_organizing" : "velocity_potential");
     if (team.kind == Travellers::v || team.kind == Travellers::platoon) {
       // As the bundled formations: the run ends when the leader arrives.
-      s.controller.type = "leader_follower";
+      s.controller = controller_defaults("leader_follower");
       s.sim.stop = sim::StopCondition::leader_arrived;
       s.sim.leader = 0;
       FormationSpec f;

@@ -49,10 +49,7 @@ std::string quoted(const std::string& s) {
 
 // The parameters that differ from a default-constructed P, as "key: value" items.
 template <class P>
-std::string changed_params(const P& p, std::span<const control::ParamField<P>> fields) {
-  // Static: on a local, GCC 12 reports a false maybe-uninitialized read
-  // through the bool member pointers of ApfParams, which has no bools.
-  static const P defaults{};
+std::string changed_params(const P& p, const P& defaults, std::span<const control::ParamField<P>> fields) {
   std::string out;
   for (const auto& f : fields) {
     if (!f.is_scalar_key()) continue;
@@ -152,12 +149,19 @@ std::string to_yaml(const Scenario& s, const YamlOptions& options) {
       if (f.is_scalar_key()) out += fmt::format("  {}: {}\n", f.key, f.value_text(s.controller.self_organizing));
     }
   }
-  const std::string params = s.controller.type == "apf" ? changed_params(s.controller.apf, control::apf_fields())
-                                                        : changed_params(s.controller.velocity_potential,
-                                                                         control::velocity_potential_fields());
+  // Static: on a local, GCC 12 reports a false maybe-uninitialized read
+  // through the bool member pointers of ApfParams, which has no bools.
+  static const ControllerSpec any_type{};
+  const ControllerSpec type_defaults = controller_defaults(s.controller.type);
+  const std::string params =
+      s.controller.type == "apf"
+          ? changed_params(s.controller.apf, any_type.apf, control::apf_fields())
+          : changed_params(s.controller.velocity_potential, type_defaults.velocity_potential,
+                           control::velocity_potential_fields());
   if (!params.empty()) out += "  params: {" + params + "}\n";
   if (formation) {
-    const std::string follower = changed_params(s.controller.follower, control::leader_follower_fields());
+    const std::string follower =
+        changed_params(s.controller.follower, any_type.follower, control::leader_follower_fields());
     if (!follower.empty()) out += "  follower: {" + follower + "}\n";
     out += formation_yaml(s);
   }

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "formation/scenario/writer.hpp"
+#include "formation/scenario/yaml_keys.hpp"
 
 namespace formation::study {
 
@@ -69,29 +70,12 @@ class Reader {
   std::vector<Diagnostic>& diagnostics() { return diags_; }
 
   bool expect_map(const YAML::Node& n, const std::string& path, const std::vector<std::string>& allowed) {
-    if (!n.IsMap()) {
-      error(n, path,
-            path.empty() ? "a sweep is a mapping of keys (worlds, seeds, controllers, set, grid, draws)"
-                         : "expected a mapping");
-      return false;
-    }
-    std::set<std::string> seen;
-    for (auto it = n.begin(); it != n.end(); ++it) {
-      const std::string key = it->first.IsScalar() ? it->first.Scalar() : std::string();
-      if (!seen.insert(key).second) {
-        error(it->first, join(path, key), fmt::format("duplicate key '{}'", key));
-      } else if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
-        std::string list;
-        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        error(it->first, join(path, key), fmt::format("unknown key '{}' (expected one of: {})", key, list));
-      }
-    }
-    return true;
+    return scenario::check_mapping_keys(
+        n, path, allowed, "a sweep is a mapping of keys (worlds, seeds, controllers, set, grid, draws)",
+        [this](const YAML::Node& at, const std::string& p, const std::string& m) { error(at, p, m); });
   }
 
-  static std::string join(const std::string& path, const std::string& key) {
-    return path.empty() ? key : path + "." + key;
-  }
+  static std::string join(const std::string& path, const std::string& key) { return scenario::join_key(path, key); }
 
   std::optional<std::string> text(const YAML::Node& n, const std::string& path) {
     if (!n.IsScalar() || n.Scalar().empty()) {

@@ -92,6 +92,12 @@ struct ControllerSpec {
   control::SelfOrganizingParams self_organizing;
 };
 
+/// A controller of `type` with its defaults, where they depend on the type:
+/// a self_organizing swarm's members navigate with the thesis variant
+/// (docs/controllers.md). The loader starts a file's controller from it, and
+/// the writer leaves out what equals it.
+ControllerSpec controller_defaults(const std::string& type);
+
 /// The formation section (leader-follower), validated.
 struct FormationSpec {
   std::string leader;  ///< robot name, or an id as text; empty: the first robot
