@@ -177,9 +177,16 @@ constexpr double kCloseM = 0.2;
 // A reading that ends this near a teammate's footprint is of that teammate [m].
 constexpr double kTeammateSlackM = 0.1;
 // Held below this speed [m/s] by the cone brake for this long [s], the
-// robot brakes only for what is in its own way.
+// robot brakes only for what is in its own way, and creeps through it at
+// no more than kCreepMps [m/s]: a passage barely wider than the robot has
+// what the beams do not see at its sides. Stopped by either brake for
+// kHeldS while it means to move, it turns in place toward the target.
 constexpr double kMovingMps = 0.01;
 constexpr double kHeldS = 2.0;
+constexpr double kCreepMps = 0.05;
+// An obstacle farther than this from the straight way to the goal (beyond
+// the footprint) is not in that way [m].
+constexpr double kWayClearM = 0.1;
 }  // namespace
 
 Vec2 VelocityPotential::carrot(const Observation& obs) {
@@ -314,6 +321,7 @@ Command VelocityPotential::decide_with_memory(const Observation& obs, std::span<
   const Vec2 p = obs.pose.position;
   const double theta = obs.pose.theta;
   const Vec2 to_target = target - p;
+  const bool to_goal = target == *obs.goal;
   const double rho_g = distance(*obs.goal, p);                  // eq. 4.53, to the goal itself
   const double theta_a = std::atan2(to_target.y, to_target.x);  // eq. 4.54, toward the target
   const double f_g = std::exp(-rho_g / p_.goal_radius);         // eq. 4.56
@@ -351,9 +359,16 @@ Command VelocityPotential::decide_with_memory(const Observation& obs, std::span<
     // obstacle counts in full: the path's margin was lost.
     // What may be a robot (with neighbours sensed, not told of) counts in
     // full too: it may be coming.
-    const double weight = what != Sensed::obstacle
-                              ? 1.0
-                              : std::max({0.0, std::cos(theta_o - theta_a), 1.0 - rho_o / kCloseM});
+    // Heading for the goal itself, what lies beyond it or off the
+    // straight way to it is not run into either: a goal beside a wall is
+    // reached, not circled at the wall's arm's length.
+    double into = std::max(0.0, std::cos(theta_o - theta_a));
+    if (what == Sensed::obstacle && to_goal) {
+      const Vec2 q = p + rotate(r.mount + r.range_m * unit(r.bearing_rad), theta);
+      const Vec2 u = unit(theta_a);
+      if (dot(q - p, u) > rho_g || std::abs(cross(u, q - p)) >= obs.radius_m + kWayClearM) into = 0.0;
+    }
+    const double weight = what != Sensed::obstacle ? 1.0 : std::max({0.0, into, 1.0 - rho_o / kCloseM});
     const Vec2 u_n = mag * unit(theta_n);                     // eq. 4.65
     const Vec2 u_t = mag * unit(theta_n + side * kPi / 2.0);  // eq. 4.64, 4.66
     resultant += weight * f_o * (p_.k_n * u_n + p_.k_t * u_t);  // eq. 4.69
@@ -407,7 +422,13 @@ Command VelocityPotential::decide_with_memory(const Observation& obs, std::span<
   } else {
     held_s_ += obs.dt_s;
   }
-  c.v = std::min(c.v, held_s_ > kHeldS ? by_way : by_cone);
+  const double meant = c.v;
+  c.v = std::min(c.v, held_s_ > kHeldS ? std::min(by_way, kCreepMps) : by_cone);
+  // Stopped where the readings' vortices balance to a heading into what is
+  // ahead, the robot would stand dithering for ever; the target is on a
+  // path planned round what was sensed, so facing it faces the way out.
+  stopped_s_ = meant >= kMovingMps && c.v < kMovingMps ? stopped_s_ + obs.dt_s : 0.0;
+  if (stopped_s_ > kHeldS) c.omega = std::clamp(2.0 * angle_diff(theta_a, theta) / p_.turn_time, -p_.omega_max, p_.omega_max);
   return c;
 }
 

@@ -74,6 +74,20 @@ TEST(Navigation, AGapBarelyWiderThanTheRobotOffTheStraightLineIsFoundAndPassed) 
   EXPECT_EQ(o.contacts, 0);
 }
 
+TEST(Navigation, AGoalBesideAWallOrInACornerIsReachedNotCircled) {
+  // Goals 0.3 m from a wall's face and from both walls of a corner (the
+  // footprint's radius is 0.19 m): the way to them runs into the wall
+  // beyond, which must not hold the robot off at arm's length.
+  const std::vector<Polygon> corner{box({6, -3}, {6.2, 1.5}), box({3, 1.5}, {6.2, 1.7})};
+  const Rect bounds{{-2, -4}, {8, 4}};
+  for (const Vec2 goal : {Vec2{5.7, 0.0}, Vec2{5.72, 1.22}}) {
+    SCOPED_TRACE(testing::Message() << "goal " << goal.x << "," << goal.y);
+    const Outcome o = drive(corner, bounds, goal, control::NavigatorVariant::memory, 120.0);
+    EXPECT_TRUE(o.arrived);
+    EXPECT_EQ(o.contacts, 0);
+  }
+}
+
 TEST(Navigation, InTheOpenTheMemoryVariantDrivesAsTheThesisDoes) {
   // Nothing sensed, nothing remembered: the same flow, step for step.
   const Rect bounds{{-20, -20}, {20, 20}};

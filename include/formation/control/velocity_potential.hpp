@@ -116,6 +116,7 @@ class VelocityPotential final : public Controller {
   int committed_turn_ = 0;  // +1/-1 while turning on the spot toward a heading far off; else 0
   int side_ = 0;            // +1: tangent at theta_n + pi/2; -1: at theta_n - pi/2; 0: not chosen
   double held_s_ = 0.0;     // how long the memory variant's cone brake has held it still, its way clear
+  double stopped_s_ = 0.0;  // how long the memory variant's brakes have stopped it while it meant to move
 
   // The thesis' navigator.
   Command decide_thesis(const Observation& obs, std::span<const RangeObservation> extra);
