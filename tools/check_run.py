@@ -1527,8 +1527,13 @@ def _check_stop(scn, met, robots, fails):
     if reason not in (scn.stop, "max_time", "interrupted", "link_lost"):
         fails.add(METRIC, t_end, f"stop_reason is {reason!r} but the scenario stops on {scn.stop!r}")
         return
+    team_in = isinstance(form, dict) and form.get("team_arrived") is True
+    team_time = form.get("team_arrival_time") if isinstance(form, dict) else None
+    if team_in and not robots[leader]["arrived"]:
+        fails.add(METRIC, t_end, "formation.team_arrived is true but its leader did not arrive")
     met_now = {"all_arrived": met["all_arrived"], "first_arrived": met["arrived_count"] > 0,
-               "leader_arrived": robots[leader]["arrived"], "max_time": False}.get(scn.stop, False)
+               "leader_arrived": robots[leader]["arrived"], "team_arrived": team_in,
+               "max_time": False}.get(scn.stop, False)
     if reason == "max_time":
         if met["steps"] != max_ticks:
             fails.add(METRIC, t_end, f"stop_reason is max_time after {met['steps']} steps, but max_time / dt is "
@@ -1544,6 +1549,9 @@ def _check_stop(scn, met, robots, fails):
         elif reason == "leader_arrived":
             if not at_end(robots[leader]["arrival_time"]):
                 fails.add(METRIC, t_end, f"the run stopped at t={t_end:g} s, not when its leader arrived")
+        elif reason == "team_arrived":
+            if not at_end(team_time if isinstance(team_time, (int, float)) else None):
+                fails.add(METRIC, t_end, f"the run stopped at t={t_end:g} s, not when its team was in")
         elif reason == "first_arrived":
             if not at_end(min(times, default=None)):
                 fails.add(METRIC, t_end, f"the run stopped at t={t_end:g} s, not at its first arrival")

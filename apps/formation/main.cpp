@@ -225,6 +225,12 @@ std::string arrivals_summary(const formation::sim::Simulation& sim) {
                           formation::geometry::distance(sim.poses()[leader].position, sim.goal(leader)->position));
     }
     const std::size_t followers = sim.robot_count() - 1;
+    if (sim.config().stop == formation::sim::StopCondition::team_arrived) {
+      const auto& f = *m.formation;
+      if (f.team_arrival_time_s) return text + fmt::format("; the team was in its slots at {:.1f} s", *f.team_arrival_time_s);
+      return text + fmt::format("; {} follower{}, the farthest {:.2f} m from its slot", followers,
+                                followers == 1 ? "" : "s", f.final_error_m);
+    }
     const std::size_t followers_with_goal = with_goal - (sim.goal(leader) ? 1 : 0);
     const std::size_t followers_arrived = m.arrived_count - (m.robots[leader].arrived ? 1 : 0);
     text += fmt::format("; {} follower{}", followers, followers == 1 ? "" : "s");

@@ -110,6 +110,34 @@ bool on_teammate(const Observation& obs, const RangeObservation& r) {
   });
 }
 
+// The follower's map: cells this near what was sensed would put the
+// footprint in contact; readings farther than kMapHitRange mark nothing
+// (a sonar's echo that far may come from well off its axis) [m].
+constexpr double kMapHitRange = 1.6;
+// A line of sight over the map ignores its first kSightSkipM: the robot
+// may be nearer a wall than a cell's half-diagonal [m].
+constexpr double kSightSkipM = 0.15;
+// The leader's trail is searched within kTrailSearchM of the follower for
+// the nearest point in sight, trying at most kTrailChecks points; the target
+// is the farthest point in sight within kTrailLookaheadM along it [m].
+constexpr double kTrailSearchM = 3.0;
+constexpr std::size_t kTrailChecks = 40;
+constexpr double kTrailLookaheadM = 1.0;
+// With the leader arrived, a follower this near its slot stands [m].
+constexpr double kInSlotM = 0.05;
+// ... and turns on the spot toward it while it is more than this off its
+// nose [rad].
+constexpr double kPointTurnRad = geometry::kPi / 4.0;
+
+// Toward a fixed point: turn to face it, then drive at it, slowing as k
+// times the distance (the rate eq. 4.105 lets rho's error decay at).
+Command point_command(const geometry::Pose2& pose, geometry::Vec2 point, const LeaderFollowerParams& p) {
+  const geometry::Vec2 d = point - pose.position;
+  const double error = geometry::angle_diff(std::atan2(d.y, d.x), pose.theta);
+  const double v = std::abs(error) > kPointTurnRad ? 0.0 : std::min(p.v_max, p.k * norm(d)) * std::cos(error);
+  return {v, std::clamp(2.0 * error, -p.omega_max, p.omega_max)};
+}
+
 VelocityPotentialParams avoidance_params(VelocityPotentialParams vp, const LeaderFollowerParams& p) {
   // The follower's own limits and reach: the navigator it blends in sees
   // only what is nearer than avoid_radius, and brakes as the follower does.
@@ -127,6 +155,45 @@ VelocityPotentialParams avoidance_params(VelocityPotentialParams vp, const Leade
 FormationFollower::FormationFollower(const LeaderFollowerParams& p, const VelocityPotentialParams& avoidance)
     : p_(p), avoid_(avoidance_params(avoidance, p)) {}
 
+std::optional<geometry::Vec2> FormationFollower::trail_target(const Observation& obs, geometry::Vec2 slot) {
+  const std::span<const geometry::Vec2> trail = obs.formation->trail;
+  if (!map_ || map_->empty() || trail.empty()) return std::nullopt;
+  const geometry::Vec2 p = obs.pose.position;
+  auto in_sight = [&](geometry::Vec2 to) { return clear_beyond(*map_, p, to, kSightSkipM, CellCost::lethal); };
+  if (in_sight(slot)) return std::nullopt;
+  // The trail's last rho_d is where the leader and the robots ahead are
+  // now: not a place to head for.
+  std::size_t end = trail.size();
+  for (double back = 0.0; end > 1 && back < obs.formation->rho_d; --end) back += distance(trail[end - 1], trail[end - 2]);
+  // Only forward from where it has come along the trail: a trail that
+  // loops (the leader explored) would otherwise be gone round for ever.
+  const std::size_t dropped = obs.formation->trail_dropped;
+  const std::size_t from = trail_reached_ > dropped ? std::min(trail_reached_ - dropped, end) : 0;
+  nearest_.clear();
+  for (std::size_t k = from; k < end; ++k) {
+    const double d2 = norm2(trail[k] - p);
+    if (d2 <= kTrailSearchM * kTrailSearchM) nearest_.emplace_back(d2, k);
+  }
+  const std::size_t checks = std::min(nearest_.size(), kTrailChecks);
+  std::partial_sort(nearest_.begin(), nearest_.begin() + static_cast<std::ptrdiff_t>(checks), nearest_.end());
+  for (std::size_t c = 0; c < checks; ++c) {
+    const std::size_t i = nearest_[c].second;
+    if (!in_sight(trail[i])) continue;
+    trail_reached_ = dropped + i;
+    // From there along the way the leader took, as far ahead as is in sight.
+    std::size_t last = i;
+    for (double along = 0.0; last + 1 < end; ++last) {
+      along += distance(trail[last], trail[last + 1]);
+      if (along > kTrailLookaheadM) break;
+    }
+    for (std::size_t k = last; k > i; --k) {
+      if (in_sight(trail[k])) return trail[k];
+    }
+    return trail[i];
+  }
+  return std::nullopt;
+}
+
 Command FormationFollower::decide(const Observation& obs) {
   if (!obs.formation) return {};
   const FormationTarget& f = *obs.formation;
@@ -137,17 +204,44 @@ Command FormationFollower::decide(const Observation& obs) {
   // slot in the leader's frame, not rotated with the follower's heading.
   const double alpha_d =
       p_.leader_frame ? wrap_angle(f.alpha_d + f.reference_pose.theta - obs.pose.theta) : f.alpha_d;
-  const Command track = p_.pd ? pd_follower_command(s, f.rho_d, alpha_d, f.reference_v, p_)
-                              : follower_command(s, f.rho_d, alpha_d, f.reference_v, f.reference_omega, p_);
-  // The avoidance navigator heads for the slot too, around what is near;
-  // it runs every period so its turn commitment follows the robot.
+  const geometry::Vec2 slot = desired_position(f.reference_pose, f.rho_d, f.alpha_d);
+  // With the leader at its goal the law of eq. 4.112 can stall: with rho
+  // right and alpha off, the leader-frame law only turns on the spot (its
+  // alpha error does not depend on the follower's heading), far from the
+  // slot at a long rho. The slot stands still then, and is driven to as a
+  // point, and held.
+  if (f.leader_arrived && distance(obs.pose.position, slot) <= kInSlotM) return {};
+  const Command track = f.leader_arrived ? point_command(obs.pose, slot, p_)
+                        : p_.pd          ? pd_follower_command(s, f.rho_d, alpha_d, f.reference_v, p_)
+                                         : follower_command(s, f.rho_d, alpha_d, f.reference_v, f.reference_omega, p_);
+  if (p_.follow_trail) {
+    if (!map_) {
+      const bool near = std::any_of(obs.ranges.begin(), obs.ranges.end(),
+                                    [](const RangeObservation& r) { return r.hit && r.range_m <= kMapHitRange; });
+      if (near) {
+        LocalMapParams mp;
+        mp.lethal_radius_m = obs.radius_m;
+        mp.max_hit_range_m = kMapHitRange;
+        map_ = std::make_unique<LocalMap>(mp);
+      }
+    }
+    if (map_) map_->integrate(obs.pose, obs.ranges, obs.teammates);
+  }
+  // Out of sight of its slot, the follower heads along the leader's trail
+  // with the avoidance navigator alone: the tracking law would drive it
+  // at the wall between them.
+  std::optional<geometry::Vec2> via;
+  if (p_.follow_trail) via = trail_target(obs, slot);
+  const geometry::Vec2 heading_for = via ? *via : slot;
+  // The avoidance navigator heads there too, around what is near; it runs
+  // every period so its turn commitment follows the robot.
   to_slot_ = obs;
   to_slot_.formation.reset();
-  to_slot_.goal = desired_position(f.reference_pose, f.rho_d, f.alpha_d);
+  to_slot_.goal = heading_for;
   const Command avoid = avoid_.decide(to_slot_);
   const int k = nearest_obstacle(obs, p_.avoid_radius, geometry::deg_to_rad(avoid_.params().view_half_angle_deg));
-  double beta = 0.0;
-  if (k >= 0) {
+  double beta = via ? 1.0 : 0.0;
+  if (k >= 0 && !via) {
     const double d = obs.ranges[static_cast<std::size_t>(k)].range_m;
     beta = std::clamp((p_.avoid_radius - d) / std::max(p_.avoid_radius - p_.avoid_full, 1e-9), 0.0, 1.0);
   }

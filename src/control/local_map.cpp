@@ -231,6 +231,12 @@ std::optional<Vec2> LocalMap::nearest_occupied(Vec2 p, double radius_m) const {
   return best;
 }
 
+bool clear_beyond(const LocalMap& map, Vec2 from, Vec2 to, double skip_m, CellCost worst) {
+  const double d = distance(from, to);
+  const Vec2 start = d > skip_m ? from + (to - from) * (skip_m / d) : to;
+  return map.segment_below(start, to, worst);
+}
+
 std::optional<std::vector<Vec2>> plan_path(const LocalMap& map, Vec2 from, Vec2 to, double margin_m,
                                            std::size_t max_cells) {
   using Cell = LocalMap::Cell;

@@ -68,7 +68,7 @@ const std::array<ParamField<AP>, 7> kApf{{
     {"k_omega", "1/s", "turn rate per radian of heading error", &AP::k_omega, 0, kInf, true},
 }};
 
-const std::array<ParamField<LF>, 14> kFollower{{
+const std::array<ParamField<LF>, 15> kFollower{{
     {"k", "1/s", "k: rho and alpha errors decay as exp(-k t) (eq. 4.105-4.106)", &LF::k, 0, kInf, true},
     {"v_max", "m/s", "follower speed limit (above the leader's, so it can catch up)", &LF::v_max, 0, kInf, true},
     {"omega_max", "rad/s", "follower turn-rate limit", &LF::omega_max, 0, kInf, true},
@@ -92,6 +92,10 @@ const std::array<ParamField<LF>, 14> kFollower{{
      &LF::brake_time, 0, kInf, true},
     {"hit_memory", "s", "hits are remembered (world frame) and braked for this long; 0: live hits only",
      &LF::hit_memory, 0, 60, false},
+    {"follow_trail", "bool",
+     "a follower whose slot is out of sight behind what it sensed heads along the leader's trail, through the "
+     "opening the leader took (false: toward the slot whatever lies between, the thesis)",
+     &LF::follow_trail},
 }};
 
 const std::array<ParamField<SO>, 2> kSelfOrganizing{{

@@ -193,9 +193,8 @@ Vec2 VelocityPotential::carrot(const Observation& obs) {
   const Vec2 p = obs.pose.position;
   const Vec2 goal = *obs.goal;
   auto in_sight = [&](Vec2 to) {
-    const double d = distance(p, to);
-    const Vec2 from = d > kSightSkipM ? p + (to - p) * (kSightSkipM / d) : to;
-    return memory_->map.segment_below(from, to, CellCost::inflated) && memory_->map.segment_below(p, to, CellCost::lethal);
+    return clear_beyond(memory_->map, p, to, kSightSkipM, CellCost::inflated) &&
+           memory_->map.segment_below(p, to, CellCost::lethal);
   };
   if (!memory_) return goal;
   if (memory_->map.empty() || in_sight(goal)) {

@@ -90,6 +90,7 @@ Team::Team(const FormationParams& p, std::size_t leader, std::vector<std::size_t
   }
   shape_ = nominal();
   trails_[leader_].push_back(poses[leader_].position);
+  leader_path_.push_back(poses[leader_].position);
   for (std::size_t id : followers_) trails_[id].push_back(poses[id].position);
 }
 
@@ -103,6 +104,31 @@ void Team::record(std::span<const Pose2> poses) {
     if (t.empty() || distance(t.back(), poses[id].position) < kTrailStep) continue;
     t.push_back(poses[id].position);
     if (t.size() > keep) t.erase(t.begin(), t.begin() + static_cast<std::ptrdiff_t>(t.size() - keep));
+  }
+  if (distance(leader_path_.back(), poses[leader_].position) >= kPathStep) {
+    leader_path_.push_back(poses[leader_].position);
+    // Dropped a tenth at a time, so the copy is rare.
+    if (leader_path_.size() > kPathKept + kPathKept / 10) {
+      leader_path_dropped_ += leader_path_.size() - kPathKept;
+      leader_path_.erase(leader_path_.begin(), leader_path_.end() - static_cast<std::ptrdiff_t>(kPathKept));
+    }
+  }
+}
+
+void Team::rerank_from_front(std::span<const Pose2> poses) {
+  assert(poses.size() == rank_.size());
+  if (shape_.kind == ShapeKind::custom) return;
+  const Vec2 at = poses[leader_].position;
+  // In a V, ranks r and r + 1 share a row when r is odd: no trade there.
+  const bool v = shape_.kind == ShapeKind::v;
+  for (std::size_t r = v ? 2 : 1; r + 1 <= followers_.size(); r += v ? 2 : 1) {
+    const std::size_t ahead = robot_of_rank_[r];
+    const std::size_t behind = robot_of_rank_[r + 1];
+    if (distance(poses[behind].position, at) + kRerankMarginM < distance(poses[ahead].position, at)) {
+      std::swap(robot_of_rank_[r], robot_of_rank_[r + 1]);
+      rank_[ahead] = r + 1;
+      rank_[behind] = r;
+    }
   }
 }
 

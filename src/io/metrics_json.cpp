@@ -30,6 +30,8 @@ nlohmann::json formation_json(const formation::Team& team, const sim::FormationM
   f["rms_error"] = m.rms_error_m();
   f["max_error"] = m.max_error_m;
   f["final_error"] = m.final_error_m;
+  f["team_arrived"] = m.team_arrival_time_s.has_value();
+  f["team_arrival_time"] = optional_number(m.team_arrival_time_s);
   f["error_samples"] = m.samples;
   nlohmann::json events = nlohmann::json::array();
   for (const formation::Reconfiguration& e : team.reconfigurations()) {

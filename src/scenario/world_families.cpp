@@ -846,9 +846,11 @@ Scenario generate_world(const FamilyOptions& o, GenerationReport* report) {
     s.sim.stop = sim::StopCondition::all_arrived;
     s.controller = controller_defaults(team.kind == Travellers::swarm ? "self_organizing" : "velocity_potential");
     if (team.kind == Travellers::v || team.kind == Travellers::platoon) {
-      // As the bundled formations: the run ends when the leader arrives.
+      // The run ends when the whole team is in: the leader at the goal and
+      // every follower in its slot (the bundled formations end when the
+      // leader arrives, as the thesis' runs did).
       s.controller = controller_defaults("leader_follower");
-      s.sim.stop = sim::StopCondition::leader_arrived;
+      s.sim.stop = sim::StopCondition::team_arrived;
       s.sim.leader = 0;
       FormationSpec f;
       f.leader = "leader";

@@ -35,6 +35,8 @@ std::string_view to_string(StopCondition s) {
       return "leader_arrived";
     case StopCondition::max_time:
       return "max_time";
+    case StopCondition::team_arrived:
+      return "team_arrived";
   }
   return "max_time";
 }
@@ -210,7 +212,9 @@ void Simulation::reshape() {
   for (std::size_t id : team_->followers()) {
     const formation::FollowerTarget t = team_->target(id);
     targets_[id] = control::FormationTarget{poses_[t.reference], executed_[t.reference].v,
-                                            executed_[t.reference].omega, t.rho_d_m, t.alpha_d_rad};
+                                            executed_[t.reference].omega, t.rho_d_m, t.alpha_d_rad,
+                                            team_->leader_path(), team_->leader_path_dropped(),
+                                            metrics_.robots[leader].arrived};
   }
 }
 
@@ -414,6 +418,17 @@ void Simulation::measure() {
       ++metrics_.arrived_count;
     }
   }
+  if (team_) {
+    // The team is in: its leader at the goal, every follower in its slot
+    // (as near as the leader must come to the goal).
+    FormationMetrics& f = *metrics_.formation;
+    const std::size_t leader = team_->leader();
+    const std::optional<Goal>& g = static_[leader].goal;
+    if (metrics_.robots[leader].arrived) team_->rerank_from_front(poses_);
+    if (!f.team_arrival_time_s && g && metrics_.robots[leader].arrived && f.final_error_m <= g->tolerance_m) {
+      f.team_arrival_time_s = t;
+    }
+  }
   // The least clearance and separation: each robot searches no farther than
   // the least found so far, so the cost is that of its neighbourhood. Mins
   // are exact whatever the order, so the threads cannot change them.
@@ -504,6 +519,9 @@ void Simulation::update_stop() {
       break;
     case StopCondition::leader_arrived:
       if (config_.leader < n && metrics_.robots[config_.leader].arrived) stop_reason_ = "leader_arrived";
+      break;
+    case StopCondition::team_arrived:
+      if (metrics_.formation && metrics_.formation->team_arrival_time_s) stop_reason_ = "team_arrived";
       break;
     case StopCondition::max_time:
       break;

@@ -26,10 +26,13 @@ Outcome measure(const scenario::Scenario& scn, const sim::Simulation& sim) {
   o.all_arrived = o.with_goal > 0 && o.arrived == o.with_goal;
   if (const formation::Team* team = sim.team(); team && sim.goal(team->leader())) {
     o.leader_arrived = m.robots[team->leader()].arrived;
+    o.team_arrived = m.formation && m.formation->team_arrival_time_s.has_value();
   }
   o.sim_time_s = sim.time();
   o.steps = sim.tick();
-  if (o.all_arrived) {
+  if (o.team_arrived) {
+    if (*o.team_arrived) o.time_to_arrive_s = *m.formation->team_arrival_time_s;
+  } else if (o.all_arrived) {
     double last = 0.0;
     for (const sim::RobotMetrics& r : m.robots) {
       if (r.arrival_time_s) last = std::max(last, *r.arrival_time_s);
@@ -124,6 +127,7 @@ std::string to_json_line(const Row& row) {
             {"arrived", o.arrived},
             {"all_arrived", o.all_arrived},
             {"leader_arrived", optional_json(o.leader_arrived)},
+            {"team_arrived", optional_json(o.team_arrived)},
             {"sim_time", o.sim_time_s},
             {"steps", o.steps},
             {"wall_time", o.wall_time_s},
@@ -160,6 +164,8 @@ std::optional<Row> parse_json_line(std::string_view line) {
     o.arrived = j.at("arrived").get<std::size_t>();
     o.all_arrived = j.at("all_arrived").get<bool>();
     o.leader_arrived = optional_from<bool>(j.at("leader_arrived"));
+    // Rows from before team_arrived was measured have none.
+    if (j.contains("team_arrived")) o.team_arrived = optional_from<bool>(j.at("team_arrived"));
     o.sim_time_s = j.at("sim_time").get<double>();
     o.steps = j.at("steps").get<std::int64_t>();
     o.wall_time_s = j.at("wall_time").get<double>();
@@ -190,7 +196,7 @@ std::string opt_text(const std::optional<T>& v) {
 }
 
 constexpr const char* kOutcomeColumns =
-    "stop_reason,robots,with_goal,arrived,all_arrived,leader_arrived,sim_time,steps,wall_time,time_to_arrive,"
+    "stop_reason,robots,with_goal,arrived,all_arrived,leader_arrived,team_arrived,sim_time,steps,wall_time,time_to_arrive,"
     "path_median,path_max,path_ratio,obstacle_collisions,robot_collisions,min_clearance,min_separation";
 
 }  // namespace
@@ -224,8 +230,9 @@ std::string csv_line(const Row& row, const std::vector<std::string>& grid_keys,
   l += "," + csv_field(overrides);
   const Outcome& o = row.outcome;
   l +=
-      fmt::format(",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", o.stop_reason, o.robots, o.with_goal,
-                  o.arrived, o.all_arrived ? "true" : "false", opt_text(o.leader_arrived), o.sim_time_s, o.steps,
+      fmt::format(",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", o.stop_reason, o.robots, o.with_goal,
+                  o.arrived, o.all_arrived ? "true" : "false", opt_text(o.leader_arrived), opt_text(o.team_arrived),
+                  o.sim_time_s, o.steps,
                   o.wall_time_s, opt_text(o.time_to_arrive_s), o.path_median_m, o.path_max_m, opt_text(o.path_ratio),
                   o.obstacle_collisions, o.robot_collisions, opt_text(o.min_clearance_m), opt_text(o.min_separation_m));
   return l;

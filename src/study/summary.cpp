@@ -50,7 +50,7 @@ std::vector<GroupSummary> summarize(const std::vector<Row>& rows) {
     Samples& s = samples[it->second];
     const Outcome& o = r->outcome;
     ++g.runs;
-    if (o.all_arrived) {
+    if (o.success()) {
       ++g.successes;
       if (o.time_to_arrive_s) s.times.push_back(*o.time_to_arrive_s);
       if (o.path_ratio) s.ratios.push_back(*o.path_ratio);
@@ -187,7 +187,8 @@ std::string summary_md(const std::vector<GroupSummary>& groups, const std::strin
   std::size_t runs = 0;
   for (const GroupSummary& g : groups) runs += g.runs;
   std::string out = fmt::format(
-      "# Sweep {}\n\n{} of {} runs finished. Success: every robot with a goal arrived; "
+      "# Sweep {}\n\n{} of {} runs finished. Success: every robot with a goal arrived (a formation: its leader "
+      "arrived and every follower was in its slot, team_arrived); "
       "the interval is Wilson's 95 % score interval. Times and path ratios (a single robot's path over its certified "
       "shortest one) are of successful runs: "
       "median [first quartile, third quartile] (linear interpolation between order "
@@ -287,7 +288,7 @@ render::Plot success_plot(const std::vector<Row>& rows, const std::string& world
       for (const Row& r : rows) {
         if (r.world != world || !belongs(r) || (key ? value_of(r.grid, *key) : r.controller) != values[i]) continue;
         ++n;
-        if (r.outcome.all_arrived) ++ok;
+        if (r.outcome.success()) ++ok;
       }
       if (n == 0) continue;
       const Interval ci = *wilson_interval(ok, n);
@@ -351,7 +352,7 @@ std::string write_plots(const std::vector<Row>& rows, const std::vector<GroupSum
       std::vector<double> times;
       std::vector<double> ratios;
       for (const Row& r : rows) {
-        if (r.group == g.group && r.outcome.all_arrived && r.outcome.time_to_arrive_s) {
+        if (r.group == g.group && r.outcome.success() && r.outcome.time_to_arrive_s) {
           times.push_back(*r.outcome.time_to_arrive_s);
         }
       }

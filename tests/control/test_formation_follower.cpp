@@ -46,6 +46,36 @@ Observation wants_reverse() {
 
 // ------------------------------------------------------ FormationFollower
 
+TEST(FormationFollower, WithTheLeaderArrivedItDrivesToItsSlotAndStandsThere) {
+  // The leader stopped at (0, 0) heading +x, the slot 3 m behind it; the
+  // follower at the right distance but 0.45 m to one side, facing away.
+  // The leader-frame law only turns there (its alpha error does not depend
+  // on the follower's heading); the arrived leader's follower closes in.
+  const Pose2 leader{{0, 0}, 0.0};
+  const Vec2 slot = desired_position(leader, 3.0, 0.0);
+  Pose2 me{{-std::sqrt(9.0 - 0.45 * 0.45), 0.45}, 2.5};
+  FormationFollower f({}, {});
+  Observation o = follower_at(me, leader, 0.0, 0.0, 3.0, 0.0);
+  o.formation->leader_arrived = true;
+  for (int i = 0; i < 600 && distance(me.position, slot) > 0.05; ++i) {
+    o.pose = me;
+    o.time_s = 0.05 * i;
+    const Command c = f.decide(o);
+    me = robot::integrate_arc(me, {c.v, c.omega}, o.dt_s);
+  }
+  EXPECT_LE(distance(me.position, slot), 0.05 + 1e-9);
+  o.pose = me;
+  const Command held = f.decide(o);
+  EXPECT_EQ(held.v, 0.0);
+  EXPECT_EQ(held.omega, 0.0);
+  // Without the flag, the law as it is: the follower turns on the spot.
+  FormationFollower law({}, {});
+  Observation moving = follower_at({{-std::sqrt(9.0 - 0.45 * 0.45), 0.45}, 2.5}, leader, 0.0, 0.0, 3.0, 0.0);
+  const Command turn = law.decide(moving);
+  EXPECT_NEAR(turn.v, 0.0, 0.05);
+  EXPECT_GT(std::abs(turn.omega), 0.05);
+}
+
 TEST(FormationFollower, AtItsSlotItMovesAsTheReferenceDoes) {
   FormationFollower f({}, {});
   EXPECT_EQ(f.type(), "leader_follower");

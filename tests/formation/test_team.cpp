@@ -214,6 +214,57 @@ TEST(Team, SlotsGoToTheFollowersStandingOnThemNotByFileOrder) {
   }
 }
 
+TEST(Team, WithTheLeaderInFollowersNearerItTakeTheRanksAhead) {
+  // A platoon of three behind a leader at the origin heading +x, ranked by
+  // slot (the 1st nearest). They come out of a passage in reverse order.
+  FormationParams p;
+  p.shape = ShapeKind::platoon;
+  p.spacing_m = 0.75;
+  std::vector<Pose2> poses{{{0, 0}, 0.0}, {{-0.75, 0}, 0.0}, {{-1.5, 0}, 0.0}, {{-2.25, 0}, 0.0}};
+  Team t(p, 0, {1, 2, 3}, poses);
+  ASSERT_NEAR(t.target(1).rho_d_m, 0.75, 1e-12);
+  poses[1].position = {-2.5, 0.0};
+  poses[2].position = {-2.0, 0.3};
+  poses[3].position = {-1.0, 0.0};
+  // One pass from the front: 1 trades with 2, then (now 2nd) with 3.
+  t.rerank_from_front(poses);
+  EXPECT_NEAR(t.target(2).rho_d_m, 0.75, 1e-12);
+  EXPECT_NEAR(t.target(3).rho_d_m, 1.5, 1e-12);
+  EXPECT_NEAR(t.target(1).rho_d_m, 2.25, 1e-12);
+  // The next: 3 is nearer than 2 and goes ahead; then the order holds.
+  t.rerank_from_front(poses);
+  EXPECT_NEAR(t.target(3).rho_d_m, 0.75, 1e-12);
+  EXPECT_NEAR(t.target(2).rho_d_m, 1.5, 1e-12);
+  EXPECT_NEAR(t.target(1).rho_d_m, 2.25, 1e-12);
+  // Nearer by less than the margin, nothing trades: two robots about as
+  // near as each other do not swap back and forth.
+  poses[1].position = {-1.45, 0.0};
+  poses[2].position = {-1.55, 0.0};
+  t.rerank_from_front(poses);
+  EXPECT_NEAR(t.target(2).rho_d_m, 1.5, 1e-12);
+  EXPECT_NEAR(t.target(1).rho_d_m, 2.25, 1e-12);
+}
+
+TEST(Team, AVTradesRanksBetweenRowsOnlyNotAcrossItsArms) {
+  VTeam v;
+  Team t = v.team();
+  // The two robots of the first row swap places: each is now on the other
+  // arm, at the same distance from the leader; no trade.
+  std::vector<Pose2> poses = v.poses;
+  const std::size_t a = v.followers[2];  // on slot 0
+  const std::size_t b = v.followers[3];  // on slot 1
+  std::swap(poses[a], poses[b]);
+  const FollowerTarget ta = t.target(a);
+  t.rerank_from_front(poses);
+  EXPECT_NEAR(t.target(a).alpha_d_rad, ta.alpha_d_rad, 1e-12);
+  // A robot of the second row standing next to the leader takes the first
+  // row's rank it is nearer than.
+  const std::size_t c = v.followers[0];  // on slot 2, second row
+  poses[c].position = poses[2].position + Vec2{-0.3, 0.0};  // robot 2 is the leader
+  t.rerank_from_front(poses);
+  EXPECT_NEAR(t.target(c).rho_d_m, v.p.spacing_m, 1e-12);
+}
+
 TEST(Team, APassageNarrowsTheVAtOnce) {
   Team t = VTeam().team();
   t.update(4.0, 1.0, passage(2.5));

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "formation/geometry/shapes.hpp"
+#include "formation/scenario/scenario.hpp"
 #include "formation/scenario/standard_world.hpp"
 #include "formation/scenario/writer.hpp"
 #include "formation/world/path_search.hpp"
@@ -317,7 +318,7 @@ TEST(WorldFamilies, TeamsAreCertifiedEveryRobot) {
         EXPECT_EQ(team.controller.type, "leader_follower");
         ASSERT_TRUE(team.formation);
         EXPECT_TRUE(team.formation->params.reconfigure);
-        EXPECT_EQ(team.sim.stop, sim::StopCondition::leader_arrived);
+        EXPECT_EQ(team.sim.stop, sim::StopCondition::team_arrived);
         EXPECT_EQ(team.robots[0].name, "leader");
         expect_certified(team, report, false);
         expect_same(team, round_trip(team, std::string(family) + "-team"));
@@ -357,6 +358,36 @@ TEST(WorldFamilies, ACaveIsItsBitmapAndItsEndsAreApart) {
   // The start in the left quarter, the goal in the right.
   EXPECT_LT(s.robots[0].pose.position.x, s.bounds->min.x + 2.5 + 1e-9);
   EXPECT_GT(s.robots[0].goal->position.x, s.bounds->max.x - 2.5 - 1e-9);
+}
+
+TEST(WorldFamilies, AFormationGetsThroughAWallGapOnTheLeadersTrail) {
+  // A V of five through a wall with one gap (of 1-3 m, anywhere along it):
+  // with the leader's trail every follower comes through to its slot;
+  // without it some are stranded at the wall beside the gap.
+  std::size_t with_trail = 0;
+  std::size_t without = 0;
+  constexpr std::uint64_t kWorlds = 8;
+  for (std::uint64_t seed = 1; seed <= kWorlds; ++seed) {
+    for (const bool trail : {true, false}) {
+      Scenario s = make("gap", seed, Travellers::v, 5, {{"width", {1.0, 3.0}}});
+      ASSERT_EQ(s.sim.stop, sim::StopCondition::team_arrived);
+      s.sim.max_time_s = 200.0;
+      s.controller.follower.follow_trail = trail;
+      const auto run = make_simulation(s);
+      while (!run->done()) run->step();
+      const sim::RunMetrics& m = run->metrics();
+      ASSERT_TRUE(m.formation);
+      const bool in = m.formation->team_arrival_time_s.has_value();
+      if (trail) {
+        EXPECT_TRUE(in) << "seed " << seed << ": a follower " << m.formation->final_error_m << " m from its slot";
+        EXPECT_EQ(m.obstacle_collisions + m.robot_collisions, 0) << "seed " << seed;
+        EXPECT_EQ(run->stop_reason().value_or(""), in ? "team_arrived" : "max_time");
+      }
+      (trail ? with_trail : without) += in;
+    }
+  }
+  EXPECT_EQ(with_trail, kWorlds);
+  EXPECT_LT(without, kWorlds);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <memory>
 #include <optional>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -30,6 +31,15 @@ struct FormationTarget {
   double reference_omega = 0.0;    ///< its last turn rate [rad/s] (omega_L)
   double rho_d = 1.0;              ///< desired distance to it [m]; > 0
   double alpha_d = 0.0;            ///< desired bearing of it in the follower's frame [rad]
+  /// The way the formation's leader came, oldest first (world frame [m]):
+  /// a path that was free, for a follower whose slot lies out of its sight.
+  std::span<const geometry::Vec2> trail;
+  /// How many points the trail has dropped from its front so far: trail[k]
+  /// is the (trail_dropped + k)-th point the leader left.
+  std::size_t trail_dropped = 0;
+  /// The leader is at its goal: the slots stand still, and a follower goes
+  /// to its own as to a point.
+  bool leader_arrived = false;
 };
 
 /// Everything a controller may know, as plain data: the simulator fills it

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "formation/control/controller.hpp"
+#include "formation/control/local_map.hpp"
 #include "formation/control/velocity_potential.hpp"
 #include "formation/geometry/pose2.hpp"
 
@@ -62,6 +63,11 @@ struct LeaderFollowerParams {
   /// ones, so an obstacle that passes into a blind sector between the
   /// sensors stays in the lane; 0: live hits only.
   double hit_memory = 10.0;
+  /// A follower whose slot is out of its sight behind what it sensed (a
+  /// wall between them) heads along the leader's trail instead, through the
+  /// opening the leader took, until the slot is in sight; false: toward the
+  /// slot whatever lies between, as in the thesis.
+  bool follow_trail = true;
 };
 
 /// The follower command of eq. 4.112 for desired (rho_d, alpha_d) and the
@@ -106,6 +112,12 @@ class FormationFollower final : public Controller {
     double time_s;
   };
   std::vector<Remembered> memory_;
+  /// The point of the leader's trail to head for, when the slot is out of
+  /// sight over the map; nullopt: the slot is in sight (or no map, no trail).
+  std::optional<geometry::Vec2> trail_target(const Observation& obs, geometry::Vec2 slot);
+  std::unique_ptr<LocalMap> map_;  // what it sensed, made at its first hit
+  std::vector<std::pair<double, std::size_t>> nearest_;  // trail points by squared distance, reused
+  std::size_t trail_reached_ = 0;  // the farthest trail point (counted from the leader's start) headed along from
   int blocked_turn_ = 0;       // +1/-1 while blocked and turning on the spot; else 0
   bool turning_away_ = false;  // that turn is away from what blocks (true) or to face the slot
 };

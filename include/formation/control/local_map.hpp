@@ -117,6 +117,11 @@ class LocalMap {
   std::int32_t min_tx_ = 0, min_ty_ = 0, max_tx_ = -1, max_ty_ = -1;
 };
 
+/// Whether the segment from `from` to `to` is below `worst` over the map
+/// once past its first `skip_m` (a robot may stand nearer a wall than a
+/// cell's half-diagonal, and its own cell must not block its sight).
+bool clear_beyond(const LocalMap& map, geometry::Vec2 from, geometry::Vec2 to, double skip_m, CellCost worst);
+
 /// A path over a LocalMap from `from` to `to` (world points, the first and
 /// last of the result), the cheapest by length weighted by cell cost
 /// (A* over 8-connected cells, unknown cells free, lethal cells impassable

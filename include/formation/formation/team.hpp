@@ -105,6 +105,14 @@ class Team {
   /// grow from them. Call once per step, before target().
   void record(std::span<const geometry::Pose2> poses);
 
+  /// With the leader at its goal: where a follower is nearer the leader by
+  /// more than kRerankMarginM than the one ranked just ahead of it (in the
+  /// row ahead, in a V), the two trade ranks, so followers that came through
+  /// a passage in another order fill the slots from the front instead of
+  /// standing in each other's way. Call once per step.
+  void rerank_from_front(std::span<const geometry::Pose2> poses);
+  static constexpr double kRerankMarginM = 0.3;
+
   /// Reconsiders the shape at time t from the leader's hit points (its own
   /// frame) and its odometer (distance travelled so far, for reopening).
   void update(double time_s, double leader_travel_m, std::span<const geometry::Vec2> leader_hits);
@@ -125,6 +133,13 @@ class Team {
   /// The corridor measured at the last update.
   const Corridor& corridor() const { return corridor_; }
   const std::vector<Reconfiguration>& reconfigurations() const { return events_; }
+  /// The leader's way so far, oldest first: a point each kPathStep, the last
+  /// kPathKept of them.
+  std::span<const geometry::Vec2> leader_path() const { return leader_path_; }
+  /// How many points leader_path() has dropped from its front.
+  std::size_t leader_path_dropped() const { return leader_path_dropped_; }
+  static constexpr double kPathStep = 0.05;            ///< [m]
+  static constexpr std::size_t kPathKept = 4000;        ///< points (200 m)
 
  private:
   ShapeState nominal() const;
@@ -147,6 +162,8 @@ class Team {
   std::vector<Reconfiguration> events_;
   std::vector<geometry::Pose2> poses_;            // as last recorded, by robot id
   std::vector<std::vector<geometry::Vec2>> trails_;  // by robot id, oldest first; members only
+  std::vector<geometry::Vec2> leader_path_;          // oldest first
+  std::size_t leader_path_dropped_ = 0;
 };
 
 }  // namespace formation::formation

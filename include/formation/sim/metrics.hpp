@@ -23,6 +23,9 @@ struct FormationMetrics {
   std::int64_t samples = 0;
   double max_error_m = 0.0;    ///< over followers and steps since the settle time
   double final_error_m = 0.0;  ///< the largest follower error at the last step
+  /// The first time the leader had arrived and every follower was within
+  /// the leader's goal tolerance of its slot [s]; nullopt: not yet.
+  std::optional<double> team_arrival_time_s;
   /// Root mean square over followers and steps since the settle time; 0 before any.
   double rms_error_m() const;
 };

@@ -29,7 +29,9 @@ struct Goal {
 };
 
 /// When a run ends (besides max_time, which always ends it).
-enum class StopCondition { all_arrived, first_arrived, leader_arrived, max_time };
+/// team_arrived: a formation's leader arrived and every follower is within
+/// the leader's goal tolerance of its slot.
+enum class StopCondition { all_arrived, first_arrived, leader_arrived, max_time, team_arrived };
 
 /// The scenario name of a stop condition.
 std::string_view to_string(StopCondition s);

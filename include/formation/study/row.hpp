@@ -18,16 +18,22 @@ namespace formation::study {
 
 /// What a run measured.
 struct Outcome {
-  std::string stop_reason;  ///< "all_arrived", "first_arrived", "leader_arrived", "max_time"
+  std::string stop_reason;  ///< "all_arrived", "first_arrived", "leader_arrived", "team_arrived", "max_time"
   std::size_t robots = 0;
   std::size_t with_goal = 0;           ///< robots with a goal
   std::size_t arrived = 0;             ///< of those, at their goal
   bool all_arrived = false;            ///< every robot with a goal arrived (and there is one)
   std::optional<bool> leader_arrived;  ///< a formation's leader, when it has a goal
+  /// A formation with a leader's goal: the leader arrived and every follower
+  /// was in its slot (metrics.json formation.team_arrived).
+  std::optional<bool> team_arrived;
+  /// What a sweep counts as success: team_arrived for a formation with a
+  /// leader's goal, else all_arrived.
+  bool success() const { return team_arrived.value_or(all_arrived); }
   double sim_time_s = 0.0;
   std::int64_t steps = 0;
   double wall_time_s = 0.0;  ///< loading the scenario, building and running it [s]
-  /// The last arrival when all arrived: the time the team took [s].
+  /// On success, the last arrival (a formation: the team's arrival) [s].
   std::optional<double> time_to_arrive_s;
   double path_median_m = 0.0;  ///< of the robots' path lengths [m]
   double path_max_m = 0.0;
