@@ -424,6 +424,7 @@ void Simulation::measure() {
     FormationMetrics& f = *metrics_.formation;
     const std::size_t leader = team_->leader();
     const std::optional<Goal>& g = static_[leader].goal;
+    // With the leader in, followers out of rank order trade ranks (docs/controllers.md).
     if (metrics_.robots[leader].arrived) team_->rerank_from_front(poses_);
     if (!f.team_arrival_time_s && g && metrics_.robots[leader].arrived && f.final_error_m <= g->tolerance_m) {
       f.team_arrival_time_s = t;

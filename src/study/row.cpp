@@ -7,7 +7,6 @@
 #include <nlohmann/json.hpp>
 
 #include "formation/io/text.hpp"
-
 #include "formation/study/stats.hpp"
 
 namespace formation::study {
@@ -196,7 +195,8 @@ std::string opt_text(const std::optional<T>& v) {
 }
 
 constexpr const char* kOutcomeColumns =
-    "stop_reason,robots,with_goal,arrived,all_arrived,leader_arrived,team_arrived,sim_time,steps,wall_time,time_to_arrive,"
+    "stop_reason,robots,with_goal,arrived,all_arrived,leader_arrived,team_arrived,sim_time,steps,wall_time,time_to_"
+    "arrive,"
     "path_median,path_max,path_ratio,obstacle_collisions,robot_collisions,min_clearance,min_separation";
 
 }  // namespace
@@ -229,12 +229,11 @@ std::string csv_line(const Row& row, const std::vector<std::string>& grid_keys,
   for (const auto& [k, v] : row.overrides) overrides += (overrides.empty() ? "" : ";") + k + "=" + v;
   l += "," + csv_field(overrides);
   const Outcome& o = row.outcome;
-  l +=
-      fmt::format(",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", o.stop_reason, o.robots, o.with_goal,
-                  o.arrived, o.all_arrived ? "true" : "false", opt_text(o.leader_arrived), opt_text(o.team_arrived),
-                  o.sim_time_s, o.steps,
-                  o.wall_time_s, opt_text(o.time_to_arrive_s), o.path_median_m, o.path_max_m, opt_text(o.path_ratio),
-                  o.obstacle_collisions, o.robot_collisions, opt_text(o.min_clearance_m), opt_text(o.min_separation_m));
+  l += fmt::format(",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", o.stop_reason, o.robots, o.with_goal,
+                   o.arrived, o.all_arrived ? "true" : "false", opt_text(o.leader_arrived), opt_text(o.team_arrived),
+                   o.sim_time_s, o.steps, o.wall_time_s, opt_text(o.time_to_arrive_s), o.path_median_m, o.path_max_m,
+                   opt_text(o.path_ratio), o.obstacle_collisions, o.robot_collisions, opt_text(o.min_clearance_m),
+                   opt_text(o.min_separation_m));
   return l;
 }
 

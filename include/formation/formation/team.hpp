@@ -138,8 +138,8 @@ class Team {
   std::span<const geometry::Vec2> leader_path() const { return leader_path_; }
   /// How many points leader_path() has dropped from its front.
   std::size_t leader_path_dropped() const { return leader_path_dropped_; }
-  static constexpr double kPathStep = 0.05;            ///< [m]
-  static constexpr std::size_t kPathKept = 4000;        ///< points (200 m)
+  static constexpr double kPathStep = 0.05;      ///< [m]
+  static constexpr std::size_t kPathKept = 4000;  ///< points (200 m)
 
  private:
   ShapeState nominal() const;
