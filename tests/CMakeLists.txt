@@ -124,6 +124,9 @@ endif()
 set(lsan_env "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 add_test(NAME golden.bundled_scenarios
   COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/golden/test_bundled.py $<TARGET_FILE:formation> ${CMAKE_SOURCE_DIR})
+# Hard instances of the world families, generated afresh and run as recorded.
+add_test(NAME golden.family_instances
+  COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/golden/test_families.py $<TARGET_FILE:formation> ${CMAKE_SOURCE_DIR})
 add_test(NAME cli.commands
   COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.py $<TARGET_FILE:formation> ${CMAKE_SOURCE_DIR})
 add_test(NAME cli.bad_input
@@ -146,7 +149,7 @@ add_test(NAME cli.outputs_safety
 # tools/check_run.py catches faults planted into copies of real runs.
 add_test(NAME checker.planted_faults
   COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/checker/test_check_run.py $<TARGET_FILE:formation> ${CMAKE_SOURCE_DIR})
-set_tests_properties(golden.bundled_scenarios cli.commands cli.bad_input cli.pictures cli.x80_emulator cli.x80_backend
+set_tests_properties(golden.bundled_scenarios golden.family_instances cli.commands cli.bad_input cli.pictures cli.x80_emulator cli.x80_backend
   cli.x80_teleop cli.outputs_safety checker.planted_faults PROPERTIES ENVIRONMENT "${lsan_env}" TIMEOUT 1200)
 add_test(NAME layers.includes COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py ${CMAKE_SOURCE_DIR})
 
