@@ -19,6 +19,8 @@ import sys
 import tempfile
 import unittest
 
+from golden_main import main, write_expected
+
 import yaml
 
 CLI = SRC = CHECK = None
@@ -176,18 +178,13 @@ def update():
         with tempfile.TemporaryDirectory() as d:
             m = run(scn, d)
         out[os.path.relpath(scn, SRC)] = {"steps": m["steps"], "state_hash": m["state_hash"]}
-    with open(EXPECTED, "w") as f:
-        json.dump(out, f, indent=2, sort_keys=True)
-        f.write("\n")
-    print(f"wrote {EXPECTED}")
+    write_expected(EXPECTED, out)
+
+
+def set_paths(cli, src, check):
+    global CLI, SRC, CHECK
+    CLI, SRC, CHECK = cli, src, check
 
 
 if __name__ == "__main__":
-    CLI, SRC = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
-    if "--update" in sys.argv[3:]:
-        update()
-        sys.exit(0)
-    CHECK = os.path.join(SRC, "tools", "check_run.py")
-    if not os.path.exists(CHECK):
-        sys.exit(f"test_bundled: {CHECK} not found")
-    unittest.main(argv=[sys.argv[0], "-v"])
+    main(sys.argv, set_paths, update)

@@ -19,6 +19,8 @@ import sys
 import tempfile
 import unittest
 
+from golden_main import main, write_expected
+
 CLI = SRC = CHECK = None
 EXPECTED = os.path.join(os.path.dirname(os.path.abspath(__file__)), "expected_families.json")
 
@@ -79,18 +81,13 @@ def update():
         with tempfile.TemporaryDirectory() as d:
             _, _, m = generate_and_run(name, d)
         out[name] = {"steps": m["steps"], "state_hash": m["state_hash"]}
-    with open(EXPECTED, "w") as f:
-        json.dump(out, f, indent=2, sort_keys=True)
-        f.write("\n")
-    print(f"wrote {EXPECTED}")
+    write_expected(EXPECTED, out)
+
+
+def set_paths(cli, src, check):
+    global CLI, SRC, CHECK
+    CLI, SRC, CHECK = cli, src, check
 
 
 if __name__ == "__main__":
-    CLI, SRC = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
-    if "--update" in sys.argv[3:]:
-        update()
-        sys.exit(0)
-    CHECK = os.path.join(SRC, "tools", "check_run.py")
-    if not os.path.exists(CHECK):
-        sys.exit(f"test_families: {CHECK} not found")
-    unittest.main(argv=[sys.argv[0], "-v"])
+    main(sys.argv, set_paths, update)
