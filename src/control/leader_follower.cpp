@@ -215,15 +215,11 @@ Command FormationFollower::decide(const Observation& obs) {
                         : p_.pd          ? pd_follower_command(s, f.rho_d, alpha_d, f.reference_v, p_)
                                          : follower_command(s, f.rho_d, alpha_d, f.reference_v, f.reference_omega, p_);
   if (p_.follow_trail) {
-    if (!map_) {
-      const bool near = std::any_of(obs.ranges.begin(), obs.ranges.end(),
-                                    [](const RangeObservation& r) { return r.hit && r.range_m <= kMapHitRange; });
-      if (near) {
-        LocalMapParams mp;
-        mp.lethal_radius_m = obs.radius_m;
-        mp.max_hit_range_m = kMapHitRange;
-        map_ = std::make_unique<LocalMap>(mp);
-      }
+    if (!map_ && hit_within(obs.ranges, kMapHitRange)) {
+      LocalMapParams mp;
+      mp.lethal_radius_m = obs.radius_m;
+      mp.max_hit_range_m = kMapHitRange;
+      map_ = std::make_unique<LocalMap>(mp);
     }
     if (map_) map_->integrate(obs.pose, obs.ranges, obs.teammates);
   }

@@ -231,6 +231,11 @@ std::optional<Vec2> LocalMap::nearest_occupied(Vec2 p, double radius_m) const {
   return best;
 }
 
+bool hit_within(std::span<const RangeObservation> ranges, double range_m) {
+  return std::any_of(ranges.begin(), ranges.end(),
+                     [&](const RangeObservation& r) { return r.hit && r.range_m <= range_m; });
+}
+
 bool clear_beyond(const LocalMap& map, Vec2 from, Vec2 to, double skip_m, CellCost worst) {
   const double d = distance(from, to);
   const Vec2 start = d > skip_m ? from + (to - from) * (skip_m / d) : to;

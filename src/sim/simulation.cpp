@@ -192,6 +192,8 @@ void Simulation::reshape() {
   // The leader's hit points in its own frame: it measures the corridor
   // across its heading (section 9.2, without the thesis' world-y fault).
   const std::size_t leader = team_->leader();
+  // With the leader in, followers out of rank order trade ranks (docs/controllers.md).
+  if (metrics_.robots[leader].arrived) team_->rerank_from_front(poses_);
   // Hits on its own followers, whose poses it is told, are not terrain.
   const Pose2& lp = poses_[leader];
   const robot::RobotModel& lm = model(leader);
@@ -424,8 +426,6 @@ void Simulation::measure() {
     FormationMetrics& f = *metrics_.formation;
     const std::size_t leader = team_->leader();
     const std::optional<Goal>& g = static_[leader].goal;
-    // With the leader in, followers out of rank order trade ranks (docs/controllers.md).
-    if (metrics_.robots[leader].arrived) team_->rerank_from_front(poses_);
     if (!f.team_arrival_time_s && g && metrics_.robots[leader].arrived && f.final_error_m <= g->tolerance_m) {
       f.team_arrival_time_s = t;
     }

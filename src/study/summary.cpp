@@ -189,7 +189,9 @@ std::string summary_md(const std::vector<GroupSummary>& groups, const std::strin
   std::string out = fmt::format(
       "# Sweep {}\n\n{} of {} runs finished. Success: every robot with a goal arrived (a formation: its leader "
       "arrived and every follower was in its slot, team_arrived); "
-      "the interval is Wilson's 95 % score interval. Times and path ratios (a single robot's path over its certified "
+      "the interval is Wilson's 95 % score interval. Arrived: the share of robots with a goal that reached it (a "
+      "formation's followers share the leader's goal but stop in their slots, so for a formation it is mostly its "
+      "leaders'). Times and path ratios (a single robot's path over its certified "
       "shortest one) are of successful runs: "
       "median [first quartile, third quartile] (linear interpolation between order "
       "statistics).\n",

@@ -19,11 +19,10 @@ import sys
 import tempfile
 import unittest
 
-from golden_main import main, write_expected
+from golden_main import PATHS, main, write_expected
 
 import yaml
 
-CLI = SRC = CHECK = None
 EXPECTED = os.path.join(os.path.dirname(os.path.abspath(__file__)), "expected.json")
 # Runs of the thesis' navigator (controller.params.variant: thesis) as they
 # were before the memory variant became the default; kept by hand.
@@ -31,7 +30,7 @@ EXPECTED_THESIS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "expe
 
 
 def run(scenario, out, *extra):
-    proc = subprocess.run([CLI, "run", scenario, "--out", out, "--quiet", *extra],
+    proc = subprocess.run([PATHS.cli, "run", scenario, "--out", out, "--quiet", *extra],
                           capture_output=True, text=True, timeout=600)
     if proc.returncode != 0:
         raise AssertionError(f"formation run {scenario} exited {proc.returncode}: {proc.stderr}")
@@ -51,8 +50,8 @@ def stop_of(scenario):
 
 
 def check(scenario, out):
-    proc = subprocess.run([sys.executable, CHECK, scenario, out], capture_output=True, text=True,
-                          cwd=SRC, timeout=600)
+    proc = subprocess.run([sys.executable, PATHS.check, scenario, out], capture_output=True, text=True,
+                          cwd=PATHS.src, timeout=600)
     last = proc.stdout.strip().splitlines()[-1] if proc.stdout.strip() else proc.stderr
     if proc.returncode != 0:
         raise AssertionError(f"check_run {os.path.basename(scenario)}: {last}")
@@ -61,13 +60,13 @@ def check(scenario, out):
 
 class Bundled(unittest.TestCase):
     def scenarios(self):
-        files = sorted(glob.glob(os.path.join(SRC, "scenarios", "**", "*.yaml"), recursive=True))
+        files = sorted(glob.glob(os.path.join(PATHS.src, "scenarios", "**", "*.yaml"), recursive=True))
         self.assertGreaterEqual(len(files), 4)
         return files
 
     def test_every_bundled_scenario_arrives_cleanly_and_passes_check_run(self):
         for scn in self.scenarios():
-            with self.subTest(scenario=os.path.relpath(scn, SRC)), tempfile.TemporaryDirectory() as out:
+            with self.subTest(scenario=os.path.relpath(scn, PATHS.src)), tempfile.TemporaryDirectory() as out:
                 m = run(scn, out)
                 if "formation" in m:
                     # A formation's run ends when its leader arrives.
@@ -88,7 +87,7 @@ class Bundled(unittest.TestCase):
     def test_runs_match_the_recorded_golden_results(self):
         with open(EXPECTED) as f:
             expected = json.load(f)
-        names = [os.path.relpath(s, SRC) for s in self.scenarios()]
+        names = [os.path.relpath(s, PATHS.src) for s in self.scenarios()]
         self.assertEqual(sorted(expected), sorted(names), "expected.json lists other scenarios (run --update)")
         for scn, name in zip(self.scenarios(), names):
             with self.subTest(scenario=name), tempfile.TemporaryDirectory() as out:
@@ -100,7 +99,7 @@ class Bundled(unittest.TestCase):
             expected = json.load(f)
         for name, want in sorted(expected.items()):
             with self.subTest(scenario=name), tempfile.TemporaryDirectory() as out:
-                m = run(os.path.join(SRC, name), out, "--set", "controller.params.variant=thesis")
+                m = run(os.path.join(PATHS.src, name), out, "--set", "controller.params.variant=thesis")
                 self.assertEqual({"steps": m["steps"], "state_hash": m["state_hash"]}, want)
 
     def test_formations_in_open_terrain_settle_in_their_slots(self):
@@ -108,7 +107,7 @@ class Bundled(unittest.TestCase):
                         and "obstacles" not in open(s).read()]
         self.assertGreaterEqual(len(open_terrain), 6)
         for scn in open_terrain:
-            with self.subTest(scenario=os.path.relpath(scn, SRC)), tempfile.TemporaryDirectory() as out:
+            with self.subTest(scenario=os.path.relpath(scn, PATHS.src)), tempfile.TemporaryDirectory() as out:
                 f = run(scn, out)["formation"]
                 self.assertGreater(f["error_samples"], 0)
                 self.assertLess(f["rms_error"], 0.15)
@@ -117,7 +116,7 @@ class Bundled(unittest.TestCase):
     def test_passages_reshape_the_v_as_the_thesis_describes(self):
         def events(name):
             with tempfile.TemporaryDirectory() as out:
-                return run(os.path.join(SRC, "scenarios", "thesis", name + ".yaml"), out)["formation"]["reconfigurations"]
+                return run(os.path.join(PATHS.src, "scenarios", "thesis", name + ".yaml"), out)["formation"]["reconfigurations"]
         self.assertEqual(events("ch9-v-wide-passage"), [])
         for name in ("ch9-v-narrow-passage", "ch9-x80-v-narrow-passage"):
             with self.subTest(scenario=name):
@@ -135,7 +134,7 @@ class Bundled(unittest.TestCase):
 
     def test_runs_are_bit_identical(self):
         for scn in self.scenarios():
-            with self.subTest(scenario=os.path.relpath(scn, SRC)), tempfile.TemporaryDirectory() as a, \
+            with self.subTest(scenario=os.path.relpath(scn, PATHS.src)), tempfile.TemporaryDirectory() as a, \
                     tempfile.TemporaryDirectory() as b:
                 ma, mb = run(scn, a), run(scn, b)
                 self.assertEqual(ma["state_hash"], mb["state_hash"])
@@ -147,7 +146,7 @@ class Bundled(unittest.TestCase):
                 self.assertEqual(ma["trajectory_crc32"], mb["trajectory_crc32"])
 
     def test_apf_stays_trapped_in_the_concave_obstacle(self):
-        scn = os.path.join(SRC, "scenarios", "thesis", "ch8-concave.yaml")
+        scn = os.path.join(PATHS.src, "scenarios", "thesis", "ch8-concave.yaml")
         with tempfile.TemporaryDirectory() as out:
             m = run(scn, out, "--set", "controller.type=apf")
             self.assertEqual(m["controller"], "apf")
@@ -162,7 +161,7 @@ class Bundled(unittest.TestCase):
     def test_a_thinned_trajectory_keeps_exactly_every_kth_step(self):
         # check_run tests each step's motion only where rows are one step
         # apart, so a thinned file is also compared with the full one.
-        scn = os.path.join(SRC, "scenarios", "thesis", "ch8-one-obstacle.yaml")
+        scn = os.path.join(PATHS.src, "scenarios", "thesis", "ch8-one-obstacle.yaml")
         with tempfile.TemporaryDirectory() as full, tempfile.TemporaryDirectory() as thin:
             m = run(scn, full)
             run(scn, thin, "--record-every", "7")
@@ -174,17 +173,12 @@ class Bundled(unittest.TestCase):
 
 def update():
     out = {}
-    for scn in sorted(glob.glob(os.path.join(SRC, "scenarios", "**", "*.yaml"), recursive=True)):
+    for scn in sorted(glob.glob(os.path.join(PATHS.src, "scenarios", "**", "*.yaml"), recursive=True)):
         with tempfile.TemporaryDirectory() as d:
             m = run(scn, d)
-        out[os.path.relpath(scn, SRC)] = {"steps": m["steps"], "state_hash": m["state_hash"]}
+        out[os.path.relpath(scn, PATHS.src)] = {"steps": m["steps"], "state_hash": m["state_hash"]}
     write_expected(EXPECTED, out)
 
 
-def set_paths(cli, src, check):
-    global CLI, SRC, CHECK
-    CLI, SRC, CHECK = cli, src, check
-
-
 if __name__ == "__main__":
-    main(sys.argv, set_paths, update)
+    main(update)

@@ -19,9 +19,8 @@ import sys
 import tempfile
 import unittest
 
-from golden_main import main, write_expected
+from golden_main import PATHS, main, write_expected
 
-CLI = SRC = CHECK = None
 EXPECTED = os.path.join(os.path.dirname(os.path.abspath(__file__)), "expected_families.json")
 
 # name: the arguments of `formation new` after --world.
@@ -40,7 +39,7 @@ INSTANCES = {
 
 
 def cli(*args):
-    proc = subprocess.run([CLI, *args], capture_output=True, text=True, timeout=900)
+    proc = subprocess.run([PATHS.cli, *args], capture_output=True, text=True, timeout=900)
     if proc.returncode != 0:
         raise AssertionError(f"formation {' '.join(args)} exited {proc.returncode}: {proc.stderr}")
 
@@ -69,8 +68,8 @@ class FamilyInstances(unittest.TestCase):
                     self.assertEqual(m["stop_reason"], "all_arrived", f"at t={m['sim_time']}")
                 self.assertEqual(m["obstacle_collisions"], 0)
                 self.assertEqual(m["robot_collisions"], 0)
-                proc = subprocess.run([sys.executable, CHECK, scn, out], capture_output=True, text=True,
-                                      cwd=SRC, timeout=900)
+                proc = subprocess.run([sys.executable, PATHS.check, scn, out], capture_output=True, text=True,
+                                      cwd=PATHS.src, timeout=900)
                 self.assertEqual(proc.returncode, 0, proc.stdout + proc.stderr)
                 self.assertEqual({"steps": m["steps"], "state_hash": m["state_hash"]}, expected[name])
 
@@ -84,10 +83,5 @@ def update():
     write_expected(EXPECTED, out)
 
 
-def set_paths(cli, src, check):
-    global CLI, SRC, CHECK
-    CLI, SRC, CHECK = cli, src, check
-
-
 if __name__ == "__main__":
-    main(sys.argv, set_paths, update)
+    main(update)

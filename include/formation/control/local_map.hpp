@@ -117,6 +117,10 @@ class LocalMap {
   std::int32_t min_tx_ = 0, min_ty_ = 0, max_tx_ = -1, max_ty_ = -1;
 };
 
+/// Whether a reading hit within `range_m`: when a navigator makes its map,
+/// so a robot that never comes near anything keeps none.
+bool hit_within(std::span<const RangeObservation> ranges, double range_m);
+
 /// Whether the segment from `from` to `to` is below `worst` over the map
 /// once past its first `skip_m` (a robot may stand nearer a wall than a
 /// cell's half-diagonal, and its own cell must not block its sight).
