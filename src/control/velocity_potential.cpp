@@ -302,17 +302,13 @@ std::span<const RangeObservation> VelocityPotential::remembered_readings(const O
 Command VelocityPotential::decide_with_memory(const Observation& obs, std::span<const RangeObservation> extra) {
   // What is sensed now goes into the map before deciding. The map is made
   // at the first obstacle within reach, so a robot in the open keeps none.
-  if (!memory_) {
-    const bool near = std::any_of(obs.ranges.begin(), obs.ranges.end(),
-                                  [&](const RangeObservation& r) { return r.hit && r.range_m <= p_.map_hit_range; });
-    if (near) {
-      LocalMapParams mp;
-      mp.cell_m = p_.map_cell;
-      mp.lethal_radius_m = obs.radius_m;
-      mp.inflation_m = p_.map_margin;
-      mp.max_hit_range_m = p_.map_hit_range;
-      memory_ = std::make_unique<Memory>(Memory{LocalMap(mp), {}, 0, -1e300, {}});
-    }
+  if (!memory_ && hit_within(obs.ranges, p_.map_hit_range)) {
+    LocalMapParams mp;
+    mp.cell_m = p_.map_cell;
+    mp.lethal_radius_m = obs.radius_m;
+    mp.inflation_m = p_.map_margin;
+    mp.max_hit_range_m = p_.map_hit_range;
+    memory_ = std::make_unique<Memory>(Memory{LocalMap(mp), {}, 0, -1e300, {}});
   }
   if (memory_) memory_->map.integrate(obs.pose, obs.ranges, obs.teammates);
   const Vec2 target = carrot(obs);
@@ -362,12 +358,14 @@ Command VelocityPotential::decide_with_memory(const Observation& obs, std::span<
     // straight way to it is not run into either: a goal beside a wall is
     // reached, not circled at the wall's arm's length.
     double into = std::max(0.0, std::cos(theta_o - theta_a));
-    if (what == Sensed::obstacle && to_goal) {
+    if (what != Sensed::neighbour && to_goal) {
       const Vec2 q = p + rotate(r.mount + r.range_m * unit(r.bearing_rad), theta);
       const Vec2 u = unit(theta_a);
       if (dot(q - p, u) > rho_g || std::abs(cross(u, q - p)) >= obs.radius_m + kWayClearM) into = 0.0;
     }
-    const double weight = what != Sensed::obstacle ? 1.0 : std::max({0.0, into, 1.0 - rho_o / kCloseM});
+    const double weight = what == Sensed::neighbour ? 1.0
+                          : what == Sensed::unknown && !to_goal ? 1.0
+                                                                : std::max({0.0, into, 1.0 - rho_o / kCloseM});
     const Vec2 u_n = mag * unit(theta_n);                     // eq. 4.65
     const Vec2 u_t = mag * unit(theta_n + side * kPi / 2.0);  // eq. 4.64, 4.66
     resultant += weight * f_o * (p_.k_n * u_n + p_.k_t * u_t);  // eq. 4.69

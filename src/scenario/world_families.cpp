@@ -101,9 +101,15 @@ constexpr WorldFamily kFamilies[] = {
 constexpr double kPlaceClear = 0.05;
 constexpr double kGoalTolerance = 0.2;  // the thesis' formation and swarm runs
 constexpr double kMaxTime = 600.0;
-// Swarm members stand on a triangular lattice of this spacing round the
-// start and round the goal [m]: a footprint and 0.22 m.
+// Swarm members start on a triangular lattice of this spacing round the
+// start [m]: a footprint and 0.22 m.
 constexpr double kSwarmSpacing = 0.6;
+// Their goals are on one of this spacing round the goal [m]. An arrived
+// member stops where it arrived (thesis ch. 10), anywhere within the
+// tolerance of its goal; between two so stopped a footprint and 0.24 m
+// still pass, so no goal is walled in by its neighbours' (the joint
+// certificate, goals_open, checks it against the world too).
+constexpr double kSwarmGoalSpacing = 1.4;
 
 // One random stream per draw: sensing's placement purpose, with the draw
 // in the robot-id slot under a tag of its own, so no family's numbers are
@@ -607,15 +613,16 @@ struct Certified {
   std::optional<sim::Goal> goal;  // the common goal, when there is one
 };
 
-// Points of a triangular lattice round `centre`, nearest first, that a
-// footprint fits at (kPlaceClear to spare) and that `centre` sees.
-std::vector<Vec2> lattice_near(Vec2 centre, std::size_t n, const world::FreeSpaceGrid& grid, const world::World& w,
-                               double radius) {
+// Points of a triangular lattice of `spacing` round `centre`, nearest
+// first, that a footprint fits at (kPlaceClear to spare) and that `centre`
+// sees.
+std::vector<Vec2> lattice_near(Vec2 centre, double spacing, std::size_t n, const world::FreeSpaceGrid& grid,
+                               const world::World& w, double radius) {
   std::vector<std::pair<double, Vec2>> candidates;
   const int k = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n)))) + 3;
   for (int j = -k; j <= k; ++j) {
     for (int i = -k; i <= k; ++i) {
-      const Vec2 p = to_mm(centre + Vec2{(i + 0.5 * (j & 1)) * kSwarmSpacing, j * kSwarmSpacing * std::sqrt(0.75)});
+      const Vec2 p = to_mm(centre + Vec2{(i + 0.5 * (j & 1)) * spacing, j * spacing * std::sqrt(0.75)});
       candidates.emplace_back(norm2(p - centre), p);
     }
   }
@@ -664,8 +671,8 @@ std::optional<Certified> place_team(const Layout& l, const Team& team, const wor
   const geometry::Pose2 leader = leader_pose(l);
   if (team.kind == Travellers::swarm) {
     if (!formation_starts(l, Team{}, w, radius)) return std::nullopt;
-    starts = lattice_near(l.start, team.robots, grid, w, radius);
-    goals = lattice_near(l.goal, team.robots, grid, w, radius);
+    starts = lattice_near(l.start, kSwarmSpacing, team.robots, grid, w, radius);
+    goals = lattice_near(l.goal, kSwarmGoalSpacing, team.robots, grid, w, radius);
     if (starts.size() < team.robots || goals.size() < team.robots) return std::nullopt;
   } else {
     auto in_slots = formation_starts(l, team, w, radius);
@@ -691,6 +698,39 @@ std::optional<Certified> place_team(const Layout& l, const Team& team, const wor
     c.paths.push_back(*path);
   }
   return c;
+}
+
+// Whether every member of a swarm can reach its goal past the others
+// stopped at theirs. An arrived member stops where it arrived, anywhere
+// within its goal's tolerance: round each goal, a disc of the footprint
+// and the tolerance. A goal is open when a straight way out of its own
+// disc, clear of the world and of the others' discs, ends where the
+// member's start reaches round all of them.
+bool goals_open(const Scenario& s, const Certified& c, const world::FreeSpaceGrid& grid, double radius) {
+  std::vector<Circle> circles = s.circles;
+  for (const RobotSpec& r : c.robots) circles.push_back({r.goal->position, radius + r.goal->tolerance_m});
+  const world::World stopped(s.polygons, std::move(circles), s.bounds, s.map);
+  const world::FreeSpaceGrid round(stopped, grid.inflation_m(), grid.cell_m(), grid.region());
+  constexpr int kWays = 72;
+  for (std::size_t i = 0; i < c.robots.size(); ++i) {
+    const RobotSpec& r = c.robots[i];
+    const Vec2 g = r.goal->position;
+    // The footprint's centre clears a stopped disc from this far off.
+    const double clear = radius + r.goal->tolerance_m + grid.inflation_m();
+    const int home = round.component(r.pose.position);
+    if (home < 0) return false;
+    bool open = false;
+    for (int k = 0; k < kWays && !open; ++k) {
+      const Vec2 q = g + (clear + 2.0 * grid.cell_m()) * geometry::unit(2.0 * geometry::kPi * k / kWays);
+      if (round.component(q) != home || !grid.segment_free(g, q)) continue;
+      open = std::none_of(c.robots.begin(), c.robots.end(), [&](const RobotSpec& o) {
+        const Vec2 h = o.goal->position;
+        return &o != &r && distance(geometry::closest_point(geometry::Segment{g, q}, h), h) < clear;
+      });
+    }
+    if (!open) return false;
+  }
+  return true;
 }
 
 // The cave's ends: the start in the left quarter of its largest free
@@ -836,6 +876,7 @@ Scenario generate_world(const FamilyOptions& o, GenerationReport* report) {
     if (l->ends_in_largest_region && !choose_cave_ends(*l, grid, rng)) continue;
     std::optional<Certified> c = place_team(*l, team, w, grid, radius);
     if (!c) continue;
+    if (team.kind == Travellers::swarm && !goals_open(s, *c, grid, radius)) continue;
     s.robots = std::move(c->robots);
     s.goal = c->goal;
     s.seed = o.seed;
@@ -845,6 +886,10 @@ Scenario generate_world(const FamilyOptions& o, GenerationReport* report) {
     s.sim.seed = o.seed;
     s.sim.stop = sim::StopCondition::all_arrived;
     s.controller = controller_defaults(team.kind == Travellers::swarm ? "self_organizing" : "velocity_potential");
+    // A family's swarm is small (kMaxFamilyRobots): its members navigate
+    // with memory, which self_organizing leaves off by default for the
+    // cost of swarms of thousands.
+    if (team.kind == Travellers::swarm) s.controller.velocity_potential.variant = control::NavigatorVariant::memory;
     if (team.kind == Travellers::v || team.kind == Travellers::platoon) {
       // The run ends when the whole team is in: the leader at the goal and
       // every follower in its slot (the bundled formations end when the
@@ -878,8 +923,8 @@ Scenario generate_world(const FamilyOptions& o, GenerationReport* report) {
   }
   throw PlacementError(fmt::format(
       "no {} world with these options was certified in {} draws (every draw had a robot that could not reach its "
-      "goal, a team that did not fit at its start, or geometry that did not come out): widen the ranges, or take "
-      "fewer robots",
+      "goal, a swarm's goal walled in by the others stopped at theirs, a team that did not fit at its start, or "
+      "geometry that did not come out): widen the ranges, or take fewer robots",
       family->name, kMaxFamilyDraws));
 }
 

@@ -140,6 +140,22 @@ void expect_certified(const Scenario& s, const GenerationReport& report, bool bf
   }
 }
 
+// An arrived swarm member stops where it arrived, anywhere within its
+// goal's tolerance: each member must still reach its goal, by brute force,
+// with a disc of footprint and tolerance round every other goal.
+void expect_goals_open(const Scenario& s) {
+  ASSERT_TRUE(s.bounds);
+  for (const RobotSpec& r : s.robots) {
+    std::vector<geometry::Circle> circles = s.circles;
+    for (const RobotSpec& o : s.robots) {
+      if (&o != &r) circles.push_back({o.goal->position, kRadius + o.goal->tolerance_m});
+    }
+    const world::World stopped(s.polygons, std::move(circles), s.bounds, s.map);
+    EXPECT_TRUE(bfs_reaches(stopped, *s.bounds, r.pose.position, r.goal->position))
+        << r.name << "'s goal is walled in by the others stopped at theirs";
+  }
+}
+
 // Writes the scenario (and a map's PNG) and loads it back.
 Scenario round_trip(const Scenario& s, const std::string& stem) {
   const fs::path dir = fs::path(::testing::TempDir()) / "formation_test_families";
@@ -298,6 +314,21 @@ TEST(WorldFamilies, FixedParametersAreHonoured) {
   EXPECT_NEAR(area / field, 0.15, 0.01 / field + 1e-6);
 }
 
+TEST(WorldFamilies, BigSwarmsReachGoalsPastTheArrived) {
+  for (const char* family : {"trap", "gap"}) {
+    for (const std::size_t n : {10u, 20u}) {
+      for (std::uint64_t seed = 1; seed <= 2; ++seed) {
+        SCOPED_TRACE(std::string(family) + " x" + std::to_string(n) + " seed " + std::to_string(seed));
+        GenerationReport report;
+        const Scenario swarm = make(family, seed, Travellers::swarm, n, {}, &report);
+        ASSERT_EQ(swarm.robots.size(), n);
+        expect_certified(swarm, report, false);
+        expect_goals_open(swarm);
+      }
+    }
+  }
+}
+
 TEST(WorldFamilies, TeamsAreCertifiedEveryRobot) {
   for (const char* family : {"trap", "gap", "rooms", "clutter", "maze", "cave"}) {
     for (std::uint64_t seed = 1; seed <= 3; ++seed) {
@@ -311,6 +342,7 @@ TEST(WorldFamilies, TeamsAreCertifiedEveryRobot) {
       std::set<std::pair<double, double>> goals;
       for (const RobotSpec& r : swarm.robots) goals.insert({r.goal->position.x, r.goal->position.y});
       EXPECT_EQ(goals.size(), 5u);
+      expect_goals_open(swarm);
       for (const Travellers t : {Travellers::v, Travellers::platoon}) {
         // A grid maze has no room for a team: corridors only.
         const Scenario team = make(family, seed, t, 3, {}, &report);
