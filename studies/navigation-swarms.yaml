@@ -1,8 +1,8 @@
 # Swarms of 5, 10 and 20 X80s (self_organizing, neighbours sensed) at a
-# wall with one gap and at a C/U trap: members with the thesis' navigator
-# (their default) and with the memory navigator, on the same worlds. A run
-# succeeds when every member arrives at its own goal. docs/robustness.md
-# gives the table: where swarms stand before their part of the work.
+# wall with one gap and at a C/U trap: members with the memory navigator
+# (a family swarm's default) and with the thesis' navigator, on the same
+# worlds. A run succeeds when every member arrives at its own goal.
+# docs/robustness.md gives the table.
 name: navigation-swarms
 description: swarms of 5, 10 and 20 at a wall gap and at a trap, thesis vs memory members
 worlds:
@@ -14,5 +14,5 @@ worlds:
   - {family: trap, travellers: swarm, robots: 20}
 seeds: {from: 1, count: 100}
 controllers:
-  - {name: thesis}
-  - {name: memory, set: {controller.params.variant: memory}}
+  - {name: thesis, set: {controller.params.variant: thesis}}
+  - {name: memory}

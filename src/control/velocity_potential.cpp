@@ -353,19 +353,20 @@ Command VelocityPotential::decide_with_memory(const Observation& obs, std::span<
     // not keep the robot off a goal beside it. Nearer than kCloseM every
     // obstacle counts in full: the path's margin was lost.
     // What may be a robot (with neighbours sensed, not told of) counts in
-    // full too: it may be coming.
-    // Heading for the goal itself, what lies beyond it or off the
-    // straight way to it is not run into either: a goal beside a wall is
-    // reached, not circled at the wall's arm's length.
-    double into = std::max(0.0, std::cos(theta_o - theta_a));
-    if (what != Sensed::neighbour && to_goal) {
-      const Vec2 q = p + rotate(r.mount + r.range_m * unit(r.bearing_rad), theta);
-      const Vec2 u = unit(theta_a);
-      if (dot(q - p, u) > rho_g || std::abs(cross(u, q - p)) >= obs.radius_m + kWayClearM) into = 0.0;
+    // full too: it may be coming. Heading for the goal itself, though,
+    // what lies beyond it or off the straight way to it is not run into,
+    // whatever it is: a goal beside a wall is reached, not circled at the
+    // wall's arm's length.
+    double weight = 1.0;
+    if (what == Sensed::obstacle || (what == Sensed::unknown && to_goal)) {
+      double into = std::max(0.0, std::cos(theta_o - theta_a));
+      if (to_goal) {
+        const Vec2 q = p + rotate(r.mount + r.range_m * unit(r.bearing_rad), theta);
+        const Vec2 u = unit(theta_a);
+        if (dot(q - p, u) > rho_g || std::abs(cross(u, q - p)) >= obs.radius_m + kWayClearM) into = 0.0;
+      }
+      weight = std::max({0.0, into, 1.0 - rho_o / kCloseM});
     }
-    const double weight = what == Sensed::neighbour ? 1.0
-                          : what == Sensed::unknown && !to_goal ? 1.0
-                                                                : std::max({0.0, into, 1.0 - rho_o / kCloseM});
     const Vec2 u_n = mag * unit(theta_n);                     // eq. 4.65
     const Vec2 u_t = mag * unit(theta_n + side * kPi / 2.0);  // eq. 4.64, 4.66
     resultant += weight * f_o * (p_.k_n * u_n + p_.k_t * u_t);  // eq. 4.69

@@ -715,17 +715,19 @@ bool goals_open(const Scenario& s, const Certified& c, const world::FreeSpaceGri
   for (std::size_t i = 0; i < c.robots.size(); ++i) {
     const RobotSpec& r = c.robots[i];
     const Vec2 g = r.goal->position;
-    // The footprint's centre clears a stopped disc from this far off.
-    const double clear = radius + r.goal->tolerance_m + grid.inflation_m();
+    // The footprint's centre clears a member stopped within `tolerance` of
+    // its goal from this far off that goal.
+    auto clear = [&](double tolerance) { return radius + tolerance + grid.inflation_m(); };
     const int home = round.component(r.pose.position);
     if (home < 0) return false;
     bool open = false;
     for (int k = 0; k < kWays && !open; ++k) {
-      const Vec2 q = g + (clear + 2.0 * grid.cell_m()) * geometry::unit(2.0 * geometry::kPi * k / kWays);
+      const Vec2 q = g + (clear(r.goal->tolerance_m) + 2.0 * grid.cell_m()) *
+                             geometry::unit(2.0 * geometry::kPi * k / kWays);
       if (round.component(q) != home || !grid.segment_free(g, q)) continue;
       open = std::none_of(c.robots.begin(), c.robots.end(), [&](const RobotSpec& o) {
         const Vec2 h = o.goal->position;
-        return &o != &r && distance(geometry::closest_point(geometry::Segment{g, q}, h), h) < clear;
+        return &o != &r && distance(geometry::closest_point(geometry::Segment{g, q}, h), h) < clear(o.goal->tolerance_m);
       });
     }
     if (!open) return false;
