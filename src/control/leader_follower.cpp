@@ -181,15 +181,7 @@ std::optional<geometry::Vec2> FormationFollower::trail_target(const Observation&
     if (!in_sight(trail[i])) continue;
     trail_reached_ = dropped + i;
     // From there along the way the leader took, as far ahead as is in sight.
-    std::size_t last = i;
-    for (double along = 0.0; last + 1 < end; ++last) {
-      along += distance(trail[last], trail[last + 1]);
-      if (along > kTrailLookaheadM) break;
-    }
-    for (std::size_t k = last; k > i; --k) {
-      if (in_sight(trail[k])) return trail[k];
-    }
-    return trail[i];
+    return farthest_in_sight(trail, i, end, kTrailLookaheadM, i, in_sight);
   }
   return std::nullopt;
 }

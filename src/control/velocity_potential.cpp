@@ -240,15 +240,7 @@ Vec2 VelocityPotential::carrot(const Observation& obs) {
   // straight, looked for from the far end back; at least the next one.
   const std::vector<Vec2>& path = memory_->path;
   const std::size_t next = std::min(memory_->path_index + 1, path.size() - 1);
-  std::size_t last = memory_->path_index;  // the farthest within the lookahead, along the path
-  for (double along = 0.0; last + 1 < path.size(); ++last) {
-    along += distance(path[last], path[last + 1]);
-    if (along > p_.lookahead) break;
-  }
-  for (std::size_t k = last; k > next; --k) {
-    if (in_sight(path[k])) return path[k];
-  }
-  return path[next];
+  return farthest_in_sight(path, memory_->path_index, path.size(), p_.lookahead, next, in_sight);
 }
 
 namespace {

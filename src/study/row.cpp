@@ -195,9 +195,8 @@ std::string opt_text(const std::optional<T>& v) {
 }
 
 constexpr const char* kOutcomeColumns =
-    "stop_reason,robots,with_goal,arrived,all_arrived,leader_arrived,team_arrived,sim_time,steps,wall_time,time_to_"
-    "arrive,"
-    "path_median,path_max,path_ratio,obstacle_collisions,robot_collisions,min_clearance,min_separation";
+    "stop_reason,robots,with_goal,arrived,all_arrived,leader_arrived,team_arrived,sim_time,steps,wall_time,"
+    "time_to_arrive,path_median,path_max,path_ratio,obstacle_collisions,robot_collisions,min_clearance,min_separation";
 
 }  // namespace
 

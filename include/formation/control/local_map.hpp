@@ -126,6 +126,24 @@ bool hit_within(std::span<const RangeObservation> ranges, double range_m);
 /// cell's half-diagonal, and its own cell must not block its sight).
 bool clear_beyond(const LocalMap& map, geometry::Vec2 from, geometry::Vec2 to, double skip_m, CellCost worst);
 
+/// The farthest point of path[from, end) within `lookahead_m` along the
+/// path from path[from] that `in_sight` accepts, looked for from the far
+/// end back down to (not including) path[floor]; path[floor] when none is.
+/// A carrot to head for straight, on a planned path or a recorded trail.
+template <class InSight>
+geometry::Vec2 farthest_in_sight(std::span<const geometry::Vec2> path, std::size_t from, std::size_t end,
+                                 double lookahead_m, std::size_t floor, InSight&& in_sight) {
+  std::size_t last = from;
+  for (double along = 0.0; last + 1 < end; ++last) {
+    along += distance(path[last], path[last + 1]);
+    if (along > lookahead_m) break;
+  }
+  for (std::size_t k = last; k > floor; --k) {
+    if (in_sight(path[k])) return path[k];
+  }
+  return path[floor];
+}
+
 /// A path over a LocalMap from `from` to `to` (world points, the first and
 /// last of the result), the cheapest by length weighted by cell cost
 /// (A* over 8-connected cells, unknown cells free, lethal cells impassable
