@@ -300,7 +300,7 @@ SweepResult run_sweep(const SweepSpec& spec, const SweepOptions& opt) {
   SweepResult result;
   result.total = mine.size();
   result.resumed = rows.size();
-  for (const Row& r : rows) result.successes += r.outcome.all_arrived ? 1 : 0;
+  for (const Row& r : rows) result.successes += r.outcome.success() ? 1 : 0;
   std::vector<const RunPlan*> todo;
   for (const RunPlan* r : mine) {
     if (!done.count(r->index)) todo.push_back(r);
@@ -382,7 +382,7 @@ SweepResult run_sweep(const SweepSpec& spec, const SweepOptions& opt) {
           ++progress.done;
           ++result.ran;
           result.run_time_s += r.outcome.wall_time_s;
-          if (r.outcome.all_arrived) {
+          if (r.outcome.success()) {
             ++progress.successes;
             ++result.successes;
           }
@@ -466,7 +466,7 @@ SweepResult merge_sweeps(const std::vector<fs::path>& dirs, const fs::path& out)
   SweepResult result;
   result.total = merged.runs_total;
   result.resumed = rows.size();
-  for (const Row& r : rows) result.successes += r.outcome.all_arrived ? 1 : 0;
+  for (const Row& r : rows) result.successes += r.outcome.success() ? 1 : 0;
   write_results(out, merged, rows, merged.runs_total, result.written);
   result.wall_time_s = seconds_since(start);
   return result;
