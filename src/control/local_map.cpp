@@ -23,6 +23,8 @@ constexpr int kMiss = -1;
 constexpr int kOccupied = 2;
 constexpr int kMaxEvidence = 8;
 constexpr int kMinEvidence = -2;
+// The evidence of a cell marked blocked, which readings do not change.
+constexpr int kBlocked = 127;
 
 // Visits the cells the segment a-b passes through, in order from a's
 // (Amanatides and Woo's grid walk); stops early when visit returns false.
@@ -154,6 +156,7 @@ void LocalMap::add_evidence(Cell c, int delta) {
   Tile* t = delta > 0 ? &tile_for(c) : const_cast<Tile*>(tile(c));
   if (!t) return;  // a beam through unknown space: it stays unknown, i.e. free
   std::int8_t& e = t->evidence[index_in_tile(c, kTileBits)];
+  if (e == kBlocked) return;
   const bool was = e >= kOccupied;
   e = static_cast<std::int8_t>(std::clamp(e + delta, kMinEvidence, kMaxEvidence));
   const bool now = e >= kOccupied;
@@ -164,6 +167,17 @@ void LocalMap::add_evidence(Cell c, int delta) {
   } else {
     --occupied_count_;
   }
+}
+
+void LocalMap::mark_blocked(Vec2 p) {
+  const Cell c = cell_of(p);
+  std::int8_t& e = tile_for(c).evidence[index_in_tile(c, kTileBits)];
+  if (e == kBlocked) return;
+  if (e < kOccupied) {
+    spread(c, 1);
+    ++occupied_count_;
+  }
+  e = kBlocked;
 }
 
 void LocalMap::integrate(const geometry::Pose2& pose, std::span<const RangeObservation> ranges,

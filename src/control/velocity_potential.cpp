@@ -187,6 +187,11 @@ constexpr double kCreepMps = 0.05;
 // An obstacle farther than this from the straight way to the goal (beyond
 // the footprint) is not in that way [m].
 constexpr double kWayClearM = 0.1;
+// Meaning to move for this long [s] without getting farther than
+// kHeadwayM [m] from where it was, the robot marks the way toward its
+// target blocked and plans anew.
+constexpr double kStuckS = 10.0;
+constexpr double kHeadwayM = 0.15;
 }  // namespace
 
 Vec2 VelocityPotential::carrot(const Observation& obs) {
@@ -389,7 +394,11 @@ Command VelocityPotential::decide_with_memory(const Observation& obs, std::span<
     ahead = std::min(ahead, std::max(0.0, local.x - std::sqrt(half_width * half_width - y * y)));
   };
   auto note_reading = [&](const RangeObservation& r) {
-    if (r.hit) note_hit(r.mount + r.range_m * unit(r.bearing_rad), obs.radius_m);
+    if (!r.hit) return;
+    // A reading at the sensor's floor says only that something is at most
+    // that far: it may touch the mounting.
+    const double range = r.range_m <= r.min_range_m ? 0.0 : r.range_m;
+    note_hit(r.mount + range * unit(r.bearing_rad), obs.radius_m);
   };
   for (const RangeObservation& r : obs.ranges) note_reading(r);
   for (const RangeObservation& r : extra) note_reading(r);
@@ -419,6 +428,21 @@ Command VelocityPotential::decide_with_memory(const Observation& obs, std::span<
   // path planned round what was sensed, so facing it faces the way out.
   stopped_s_ = meant >= kMovingMps && c.v < kMovingMps ? stopped_s_ + obs.dt_s : 0.0;
   if (stopped_s_ > kHeldS) c.omega = std::clamp(2.0 * angle_diff(theta_a, theta) / p_.turn_time, -p_.omega_max, p_.omega_max);
+  // Meaning to move and held in one place (a passage the beams saw open
+  // that the footprint cannot pass, a wedge it stalls in), the robot has
+  // learned what its beams could not tell it: the way toward the target is
+  // shut. It remembers that for good and plans round it.
+  if (distance(p, anchor_) > kHeadwayM) {
+    anchor_ = p;
+    stuck_s_ = 0.0;
+  } else if (memory_ && meant >= kMovingMps) {
+    stuck_s_ += obs.dt_s;
+    if (stuck_s_ > kStuckS) {
+      memory_->map.mark_blocked(p + (obs.radius_m + p_.brake_distance) * unit(theta_a));
+      memory_->path.clear();
+      stuck_s_ = 0.0;
+    }
+  }
   return c;
 }
 

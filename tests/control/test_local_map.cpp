@@ -81,6 +81,27 @@ TEST(LocalMap, CostsGrowFromAMarkedCellAsItsParametersSay) {
   }
 }
 
+TEST(LocalMap, ABlockedCellStaysThroughBeamsAndHitsUntilCleared) {
+  LocalMap map;
+  const Vec2 at{1.03, 0.02};
+  map.mark_blocked(at);
+  map.mark_blocked(at);  // once is enough; twice counts once
+  EXPECT_EQ(map.occupied_count(), 1u);
+  EXPECT_EQ(map.cost(map.cell_of(at + Vec2{0.1, 0.0})), CellCost::lethal);
+  // Beams through it, many times, as would clear a sensed cell.
+  const RangeObservation through = reading(90.0, 2.0, false);
+  for (int k = 0; k < 20; ++k) map.integrate({{1.03, -1.0}, 0.0}, std::span(&through, 1), {});
+  EXPECT_TRUE(map.occupied(map.cell_of(at)));
+  // A hit there and beams through again: still one occupied cell.
+  mark(map, at);
+  for (int k = 0; k < 20; ++k) map.integrate({{1.03, -1.0}, 0.0}, std::span(&through, 1), {});
+  EXPECT_EQ(map.occupied_count(), 1u);
+  EXPECT_EQ(map.cost(map.cell_of(at + Vec2{0.1, 0.0})), CellCost::lethal);
+  map.clear();
+  EXPECT_TRUE(map.empty());
+  EXPECT_EQ(map.cost(map.cell_of(at)), CellCost::free);
+}
+
 TEST(LocalMap, SegmentBelowAgreesWithDenseSamplingOfTheSegment) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);

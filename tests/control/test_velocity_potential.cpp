@@ -192,3 +192,56 @@ TEST(VelocityPotentialOptions, IgnoringTheGoalNearAnObstacleFollowsTheVortexAlon
 
 }  // namespace
 }  // namespace formation::control
+
+namespace formation::control {
+namespace {
+
+// The memory variant, stepped by hand from one pose (a robot that does not
+// move however it is commanded: stalled against what its beams miss).
+Observation at_time(Observation obs, int step) {
+  obs.time_s = step * obs.dt_s;
+  return obs;
+}
+
+TEST(VelocityPotentialMemory, AReadingAtItsSensorsFloorKeepsTheRobotFromCreepingOn) {
+  // A shoulder sonar (the X80's, at the rim) reads something near: the cone
+  // brake stops the robot. Its way looks clear, so after a while it creeps
+  // on (a passage barely wider than itself) - unless the reading is at the
+  // sensor's floor, where what it saw may be nearer, up to the mounting.
+  Observation obs = open_field({{0, 0}, 0.0}, {10, 0});
+  RangeObservation& shoulder = obs.ranges[0];  // 45 deg
+  shoulder.mount = {0.14, 0.14};
+  shoulder.range_m = 0.08;
+  shoulder.hit = true;
+  auto last_speed = [&](double min_range_m) {
+    shoulder.min_range_m = min_range_m;
+    VelocityPotential vp;
+    double v = 0.0;
+    for (int step = 0; step < 40; ++step) v = vp.decide(at_time(obs, step)).v;
+    return v;
+  };
+  EXPECT_EQ(last_speed(0.08), 0.0);
+  EXPECT_GT(last_speed(0.0), 0.0);
+}
+
+TEST(VelocityPotentialMemory, HeldInOnePlaceItMarksTheWayShutAndTurnsToAnother) {
+  // Walls seen on both sides, nothing ahead, the goal straight on: it means
+  // to drive straight. It does not get anywhere (the test's pose never
+  // changes), so after a while it must give that way up.
+  Observation obs = open_field({{0, 0}, 0.0}, {6, 0});
+  obs.ranges[10] = {{0, 0}, deg_to_rad(-90), 0.23, 0.8, true};
+  obs.ranges[12] = {{0, 0}, deg_to_rad(90), 0.23, 0.8, true};
+  VelocityPotential vp;
+  int step = 0;
+  for (; step * obs.dt_s < 9.0; ++step) {
+    const Command c = vp.decide(at_time(obs, step));
+    ASSERT_GT(c.v, 0.1) << "at step " << step;
+    ASSERT_LT(std::abs(c.omega), 0.05) << "at step " << step;
+  }
+  double most_turn = 0.0;
+  for (; step * obs.dt_s < 13.0; ++step) most_turn = std::max(most_turn, std::abs(vp.decide(at_time(obs, step)).omega));
+  EXPECT_GT(most_turn, 0.1);
+}
+
+}  // namespace
+}  // namespace formation::control

@@ -2,7 +2,9 @@
 """Golden runs of hard world-family instances: worlds of `formation new
 --world FAMILY` where the thesis' navigator (or, for a formation, followers
 without the leader's trail) does not get through in 600 s, and the default
-navigator does (docs/robustness.md's studies). Each is generated afresh,
+navigator does (docs/robustness.md's studies); clutter-44 is one where the
+default navigator itself stalled, wedged between two obstacles, until it
+learned to mark a way it cannot pass as shut. Each is generated afresh,
 must arrive (a formation: its whole team in) with no contact and pass the
 independent re-check (tools/check_run.py), and must run as recorded in
 tests/golden/expected_families.json (steps and final state hash), so a
@@ -30,6 +32,7 @@ INSTANCES = {
     "rooms-45": ["rooms", "--seed", "45"],
     "maze-45": ["maze", "--seed", "45"],
     "clutter-79": ["clutter", "--family", "--seed", "79"],
+    "clutter-44": ["clutter", "--family", "--seed", "44"],
     "cave-39": ["cave", "--family", "--seed", "39"],
     "gap-v3-185": ["gap", "--seed", "185", "--team", "v", "--robots", "3", "--param", "width=1.0:3.0"],
     "gap-v5-105": ["gap", "--seed", "105", "--team", "v", "--robots", "5", "--param", "width=1.0:3.0"],

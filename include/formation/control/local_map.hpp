@@ -67,6 +67,11 @@ class LocalMap {
   /// The box of cells [min, max] that holds every tile, if any.
   std::optional<std::pair<Cell, Cell>> extent() const;
 
+  /// Marks the cell holding p occupied for good: beams through it do not
+  /// clear it (what a robot found it cannot pass, though its beams saw
+  /// nothing there). Only clear() forgets it.
+  void mark_blocked(geometry::Vec2 p);
+
   /// Forgets everything.
   void clear();
 

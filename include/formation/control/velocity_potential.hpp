@@ -117,6 +117,8 @@ class VelocityPotential final : public Controller {
   int side_ = 0;            // +1: tangent at theta_n + pi/2; -1: at theta_n - pi/2; 0: not chosen
   double held_s_ = 0.0;     // how long the memory variant's cone brake has held it still, its way clear
   double stopped_s_ = 0.0;  // how long the memory variant's brakes have stopped it while it meant to move
+  geometry::Vec2 anchor_{};  // where the memory variant last made headway from
+  double stuck_s_ = 0.0;     // how long it has meant to move without leaving anchor_'s neighbourhood
 
   // The thesis' navigator.
   Command decide_thesis(const Observation& obs, std::span<const RangeObservation> extra);
