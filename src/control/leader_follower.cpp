@@ -216,24 +216,33 @@ Command FormationFollower::decide(const Observation& obs) {
     if (map_) map_->integrate(obs.pose, obs.ranges, obs.teammates);
   }
   // Out of sight of its slot, the follower heads along the leader's trail
-  // with the avoidance navigator alone: the tracking law would drive it
-  // at the wall between them.
+  // (below): the tracking law would drive it at the wall between them.
   std::optional<geometry::Vec2> via;
   if (p_.follow_trail) via = trail_target(obs, slot);
   const geometry::Vec2 heading_for = via ? *via : slot;
   // The avoidance navigator heads there too, around what is near; it runs
-  // every period so its turn commitment follows the robot.
+  // every period, on the trail too, so its turn commitment follows the robot.
   to_slot_ = obs;
   to_slot_.formation.reset();
   to_slot_.goal = heading_for;
   const Command avoid = avoid_.decide(to_slot_);
-  const int k = nearest_obstacle(obs, p_.avoid_radius, geometry::deg_to_rad(avoid_.params().view_half_angle_deg));
-  double beta = via ? 1.0 : 0.0;
-  if (k >= 0 && !via) {
-    const double d = obs.ranges[static_cast<std::size_t>(k)].range_m;
-    beta = std::clamp((p_.avoid_radius - d) / std::max(p_.avoid_radius - p_.avoid_full, 1e-9), 0.0, 1.0);
+  Command c;
+  if (via) {
+    // On the trail the point ahead is in sight over the map, on a way the
+    // leader took: drive at it as at a point, the brake below keeping the
+    // room. The reflex navigator's vortex there turns the robot toward a
+    // wall it is beside, the brake turns it back, and at a jamb's end it
+    // dithers between the two for ever.
+    c = point_command(obs.pose, *via, p_);
+  } else {
+    const int k = nearest_obstacle(obs, p_.avoid_radius, geometry::deg_to_rad(avoid_.params().view_half_angle_deg));
+    double beta = 0.0;
+    if (k >= 0) {
+      const double d = obs.ranges[static_cast<std::size_t>(k)].range_m;
+      beta = std::clamp((p_.avoid_radius - d) / std::max(p_.avoid_radius - p_.avoid_full, 1e-9), 0.0, 1.0);
+    }
+    c = {(1.0 - beta) * track.v + beta * avoid.v, (1.0 - beta) * track.omega + beta * avoid.omega};
   }
-  Command c{(1.0 - beta) * track.v + beta * avoid.v, (1.0 - beta) * track.omega + beta * avoid.omega};
   // Brake for what is in the way: a hit inside the lane the footprint
   // sweeps ahead (or behind), plus stop_distance, leaves that much room.
   const double lane = obs.radius_m + p_.stop_distance;

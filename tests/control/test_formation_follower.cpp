@@ -76,6 +76,33 @@ TEST(FormationFollower, WithTheLeaderArrivedItDrivesToItsSlotAndStandsThere) {
   EXPECT_GT(std::abs(turn.omega), 0.05);
 }
 
+TEST(FormationFollower, OnTheLeadersTrailBesideAWallItDrivesAlongTheTrail) {
+  // The leader went east along a wall 0.28 m to the follower's left and
+  // then north round its end; the slot (3.5 m behind the leader, which
+  // faces south) lies beyond the wall, out of sight. The follower heads
+  // along the trail, straight on, at speed: the wall beside it is not in
+  // its way, and a vortex about it would turn it.
+  std::vector<Vec2> trail;
+  for (double x = -2.0; x <= 4.0 + 1e-9; x += 0.05) trail.push_back({x, 0.0});
+  const Pose2 leader{{4.0, 0.0}, -geometry::kPi / 2};
+  Observation o = follower_at({{0, 0}, 0.0}, leader, 0.0, 0.0, 3.5, 0.0);
+  o.formation->trail = trail;
+  constexpr double kWallY = 0.28;
+  for (const double deg : {30.0, 45.0, 60.0, 90.0, 120.0, 150.0}) {
+    const double b = geometry::deg_to_rad(deg);
+    o.ranges.push_back({{0.0, 0.0}, b, kWallY / std::sin(b), 2.0, true, geometry::deg_to_rad(5.0), 0.0});
+  }
+  o.ranges.push_back({{0.0, 0.0}, 0.0, 2.0, 2.0, false, geometry::deg_to_rad(5.0), 0.0});
+  FormationFollower f({}, {});
+  Command c;
+  for (int i = 0; i < 5; ++i) {
+    o.time_s = 0.05 * i;
+    c = f.decide(o);
+  }
+  EXPECT_GT(c.v, 0.1);
+  EXPECT_NEAR(c.omega, 0.0, 1e-6);
+}
+
 TEST(FormationFollower, AtItsSlotItMovesAsTheReferenceDoes) {
   FormationFollower f({}, {});
   EXPECT_EQ(f.type(), "leader_follower");

@@ -4,7 +4,8 @@
 without the leader's trail) does not get through in 600 s, and the default
 navigator does (docs/robustness.md's studies); clutter-44 is one where the
 default navigator itself stalled, wedged between two obstacles, until it
-learned to mark a way it cannot pass as shut. Each is generated afresh,
+learned to mark a way it cannot pass as shut, and gap-platoon3-67 one where
+the last follower stalled at a jamb's end on the leader's trail. Each is generated afresh,
 must arrive (a formation: its whole team in) with no contact and pass the
 independent re-check (tools/check_run.py), and must run as recorded in
 tests/golden/expected_families.json (steps and final state hash), so a
@@ -36,6 +37,7 @@ INSTANCES = {
     "cave-39": ["cave", "--family", "--seed", "39"],
     "gap-v3-185": ["gap", "--seed", "185", "--team", "v", "--robots", "3", "--param", "width=1.0:3.0"],
     "gap-v5-105": ["gap", "--seed", "105", "--team", "v", "--robots", "5", "--param", "width=1.0:3.0"],
+    "gap-platoon3-67": ["gap", "--seed", "67", "--team", "platoon", "--robots", "3", "--param", "width=1.0:3.0"],
     "gap-platoon3-142": ["gap", "--seed", "142", "--team", "platoon", "--robots", "3", "--param", "width=1.0:3.0"],
     "gap-platoon5-188": ["gap", "--seed", "188", "--team", "platoon", "--robots", "5", "--param", "width=1.0:3.0"],
 }
