@@ -211,6 +211,11 @@ Command FormationFollower::decide(const Observation& obs) {
       LocalMapParams mp;
       mp.lethal_radius_m = obs.radius_m;
       mp.max_hit_range_m = kMapHitRange;
+      // Axis ends only: a follower's map serves its line of sight along
+      // the trail, and beam edges marked at a narrow gap's jambs close
+      // the gap to it (a V of five, a 0.96 m gap: the last follower stood
+      // at the jamb's end).
+      mp.edge_hit_range_m = 0.0;
       map_ = std::make_unique<LocalMap>(mp);
     }
     if (map_) map_->integrate(obs.pose, obs.ranges, obs.teammates);

@@ -70,7 +70,7 @@ double weight_of(CellCost c) {
 }  // namespace
 
 LocalMap::LocalMap(const LocalMapParams& p) : p_(p) {
-  assert(p.cell_m > 0.0 && p.lethal_radius_m >= 0.0 && p.inflation_m >= 0.0 && p.soft_m >= 0.0);
+  assert(p.cell_m > 0.0 && p.lethal_radius_m >= 0.0 && p.inflation_m >= 0.0 && p.soft_m >= 0.0 && p.edge_hit_range_m >= 0.0);
   const double r_lethal = p.lethal_radius_m;
   const double r_inflated = r_lethal + p.inflation_m;
   const double r_soft = r_inflated + p.soft_m;
@@ -191,7 +191,8 @@ void LocalMap::integrate(const geometry::Pose2& pose, std::span<const RangeObser
     const Cell end_cell = cell_of(end);
     // Nothing is nearer than the reading anywhere in the beam: clear its
     // axis and both edges up to the cell before where it ends. (Where in
-    // the beam the echo came from is unknown; its end is marked on the axis.)
+    // the beam the echo came from is unknown; its end is marked on the
+    // axis and, within edge_hit_range_m, on both edges.)
     const double clear = std::max(0.0, reach - p_.cell_m);
     const double half_fov = 0.5 * std::max(0.0, r.fov_rad);
     for (const double off : {0.0, -half_fov, half_fov}) {
@@ -206,7 +207,14 @@ void LocalMap::integrate(const geometry::Pose2& pose, std::span<const RangeObser
     const bool on_teammate = std::any_of(teammates.begin(), teammates.end(), [&](const geometry::Circle& t) {
       return distance(end, t.center) <= t.radius + 2.0 * p_.cell_m;
     });
-    if (!on_teammate) add_evidence(end_cell, kHit);
+    if (on_teammate) continue;
+    add_evidence(end_cell, kHit);
+    if (half_fov > 0.0 && r.range_m <= p_.edge_hit_range_m) {
+      for (const double off : {-half_fov, half_fov}) {
+        const Cell c = cell_of(origin + r.range_m * geometry::unit(pose.theta + r.bearing_rad + off));
+        if (!(c == end_cell)) add_evidence(c, kHit);
+      }
+    }
   }
 }
 

@@ -305,6 +305,9 @@ Command VelocityPotential::decide_with_memory(const Observation& obs, std::span<
     mp.lethal_radius_m = obs.radius_m;
     mp.inflation_m = p_.map_margin;
     mp.max_hit_range_m = p_.map_hit_range;
+    // Among neighbours it cannot tell from the terrain, each echo's edges
+    // would mark phantom robots that linger where they passed.
+    if (sensed_neighbours_) mp.edge_hit_range_m = 0.0;
     memory_ = std::make_unique<Memory>(Memory{LocalMap(mp), {}, 0, -1e300, {}});
   }
   if (memory_) memory_->map.integrate(obs.pose, obs.ranges, obs.teammates);

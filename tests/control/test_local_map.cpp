@@ -81,6 +81,31 @@ TEST(LocalMap, CostsGrowFromAMarkedCellAsItsParametersSay) {
   }
 }
 
+TEST(LocalMap, ANearEchoOfAWideBeamMarksWhereBothItsEdgesEndToo) {
+  // A 20 degree beam reads 0.8 m: what echoed may be anywhere across it,
+  // 0.14 m either side of the axis.
+  const RangeObservation wide = reading(0.0, 0.8, true, 20.0);
+  const Vec2 axis_end{0.8, 0.0};
+  const Vec2 left_end = 0.8 * geometry::unit(geometry::deg_to_rad(10.0));
+  const Vec2 right_end = 0.8 * geometry::unit(geometry::deg_to_rad(-10.0));
+  LocalMapParams p;
+  p.edge_hit_range_m = 1.0;
+  LocalMap map(p);
+  map.integrate({{0, 0}, 0.0}, std::span(&wide, 1), {});
+  EXPECT_EQ(map.occupied_count(), 3u);
+  for (const Vec2 q : {axis_end, left_end, right_end}) EXPECT_TRUE(map.occupied(map.cell_of(q)));
+  // Farther than edge_hit_range_m, or with it 0: the axis alone.
+  p.edge_hit_range_m = 0.7;
+  LocalMap beyond(p);
+  beyond.integrate({{0, 0}, 0.0}, std::span(&wide, 1), {});
+  EXPECT_EQ(beyond.occupied_count(), 1u);
+  EXPECT_TRUE(beyond.occupied(beyond.cell_of(axis_end)));
+  p.edge_hit_range_m = 0.0;
+  LocalMap axis_only(p);
+  axis_only.integrate({{0, 0}, 0.0}, std::span(&wide, 1), {});
+  EXPECT_EQ(axis_only.occupied_count(), 1u);
+}
+
 TEST(LocalMap, ABlockedCellStaysThroughBeamsAndHitsUntilCleared) {
   LocalMap map;
   const Vec2 at{1.03, 0.02};

@@ -45,7 +45,8 @@ TEST(NeighbourReading, IsTheFootprintGapAlongTheBearingFromTheRim) {
 TEST(SelfOrganizing, SensedIsTheVelocityPotentialOnTheReadings) {
   VelocityPotentialParams vp;
   SelfOrganizing swarm(vp, {NeighbourSource::sensed, 2.0});
-  VelocityPotential nav(vp);
+  // A navigator told that any reading may be of a neighbour.
+  VelocityPotential nav(vp, true);
   Observation obs = robot_at({{0, 0}, 0.2}, {5, 1});
   obs.ranges[0].hit = true;
   obs.ranges[0].range_m = 0.5;

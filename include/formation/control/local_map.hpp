@@ -19,6 +19,10 @@ struct LocalMapParams {
   double inflation_m = 0.05;    ///< cells within lethal + this of an occupied one are costly [m]
   double soft_m = 0.3;          ///< cells within lethal + inflation + this cost a little more [m]
   double max_hit_range_m = 1.6; ///< readings farther than this clear cells but mark none (beam spread) [m]
+  /// A hit within this also marks where its beam's two edges end: the echo
+  /// may have come from anywhere across the beam, and the edge nearer the
+  /// robot's way is the one that matters [m]; 0: the axis only.
+  double edge_hit_range_m = 1.0;
 };
 
 /// The occupancy of a cell in the robot's memory.
