@@ -171,6 +171,15 @@ std::string md_cell(std::string text) {
   return text;
 }
 
+// A share as a percentage, whole unless that would round a share short
+// of all (or above none) to 100 % (or 0 %): 199 of 200 reads 99.5 %.
+std::string percent(double fraction) {
+  const double p = 100.0 * fraction;
+  if (p > 99.5 - 1e-9 && p < 100.0) return fmt::format("{:.1f}", std::floor(10.0 * p) / 10.0);
+  if (p > 0.0 && p < 0.5) return fmt::format("{:.1f}", std::ceil(10.0 * p) / 10.0);
+  return fmt::format("{:.0f}", p);
+}
+
 std::string settings_label(const GroupSummary& g) {
   std::string s;
   for (const auto& [k, v] : g.grid) s += (s.empty() ? "" : ", ") + k + "=" + v;
@@ -209,10 +218,10 @@ std::string summary_md(const std::vector<GroupSummary>& groups, const std::strin
       if (g.world != w) continue;
       const auto& t = g.time_to_arrive;
       const auto& q = g.path_ratio;
-      out += fmt::format("| {} | {} | {} | {}/{} ({:.0f} %) | {:.0f}-{:.0f} % | {:.0f} % | {} | {} | {} | {} |\n",
+      out += fmt::format("| {} | {} | {} | {}/{} ({} %) | {:.0f}-{:.0f} % | {} % | {} | {} | {} | {} |\n",
                          md_cell(g.controller), md_cell(settings_label(g)), g.runs, g.successes, g.runs,
-                         100.0 * g.success_rate, 100.0 * g.success_interval.low, 100.0 * g.success_interval.high,
-                         100.0 * g.arrival_fraction, g.contacts,
+                         percent(g.success_rate), 100.0 * g.success_interval.low, 100.0 * g.success_interval.high,
+                         percent(g.arrival_fraction), g.contacts,
                          t ? fmt::format("{} [{}, {}]", g3(t->median), g3(t->q1), g3(t->q3)) : "-",
                          q ? fmt::format("{} [{}, {}]", g3(q->median), g3(q->q1), g3(q->q3)) : "-",
                          g.min_clearance_m ? g3(*g.min_clearance_m) : "-");

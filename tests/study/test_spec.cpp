@@ -236,6 +236,20 @@ TEST(Summary, GroupsByEveryInputButTheSeed) {
   EXPECT_NE(md.find("| c |  | 3 | 2/3 (67 %) | 21-94 % | 83 % | 1 | 30 [25, 35] | - | 0.2 |"), std::string::npos) << md;
 }
 
+TEST(Summary, AShareShortOfAllIsNotRoundedToAll) {
+  // 199 of 200 runs (399 of 400 robots) and 1 of 400: not "100 %", "0 %".
+  std::vector<Row> rows;
+  for (std::size_t k = 0; k < 200; ++k) rows.push_back(row("a", k, k != 7, 10.0, 0, 0.5));
+  const std::string md = summary_md(summarize(rows), "t", 200);
+  EXPECT_NE(md.find("| 199/200 (99.5 %) |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 99.7 % |"), std::string::npos) << md;  // 399 of 400 robots: 99.75 floored
+  std::vector<Row> few;
+  for (std::size_t k = 0; k < 400; ++k) few.push_back(row("b", k, k == 3, 10.0, 0, 0.5));
+  const std::string low = summary_md(summarize(few), "t", 400);
+  EXPECT_NE(low.find("| 1/400 (0.3 %) |"), std::string::npos) << low;
+  EXPECT_NE(summary_md(summarize({row("c", 0, true, 1.0, 0, 0.5)}), "t", 1).find("| 1/1 (100 %) |"), std::string::npos);
+}
+
 TEST(Rows, AJsonLineReadsBackAndATornOneDoesNot) {
   Row r = row("g", 5, true, 12.5, 2, 0.125);
   r.key = "0123456789abcdef";
