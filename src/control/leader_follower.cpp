@@ -295,7 +295,7 @@ Command FormationFollower::decide(const Observation& obs) {
     // A reading at the sensor's minimum may be of something nearer still
     // (the X80's infrared reads 0.1 m for anything closer): brake as if
     // it were at the sensor.
-    const bool at_minimum = r.range_m <= r.min_range_m + 1e-9;
+    const bool at_minimum = at_floor(r);
     const geometry::Vec2 h = r.mount + r.range_m * geometry::unit(r.bearing_rad);
     brake_for(at_minimum ? r.mount : h);
     // Teammates move, so a reading they explain is not remembered; nor is

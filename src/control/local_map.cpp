@@ -171,13 +171,9 @@ void LocalMap::add_evidence(Cell c, int delta) {
 
 void LocalMap::mark_blocked(Vec2 p) {
   const Cell c = cell_of(p);
-  std::int8_t& e = tile_for(c).evidence[index_in_tile(c, kTileBits)];
-  if (e == kBlocked) return;
-  if (e < kOccupied) {
-    spread(c, 1);
-    ++occupied_count_;
-  }
-  e = kBlocked;
+  // Occupied as by any hit (its costs spread, counted once), then pinned.
+  add_evidence(c, kMaxEvidence - kMinEvidence);
+  tile_for(c).evidence[index_in_tile(c, kTileBits)] = kBlocked;
 }
 
 void LocalMap::integrate(const geometry::Pose2& pose, std::span<const RangeObservation> ranges,
@@ -195,10 +191,12 @@ void LocalMap::integrate(const geometry::Pose2& pose, std::span<const RangeObser
     // axis and, within edge_hit_range_m, on both edges.)
     const double clear = std::max(0.0, reach - p_.cell_m);
     const double half_fov = 0.5 * std::max(0.0, r.fov_rad);
-    for (const double off : {0.0, -half_fov, half_fov}) {
-      if (off != 0.0 && half_fov == 0.0) break;
-      const Vec2 clear_to = origin + clear * geometry::unit(pose.theta + r.bearing_rad + off);
-      walk_cells(origin, clear_to, p_.cell_m, [&](Cell c) {
+    // The axis, then the two edges (a beam with an opening).
+    const Vec2 rays[3] = {axis, geometry::unit(pose.theta + r.bearing_rad - half_fov),
+                          geometry::unit(pose.theta + r.bearing_rad + half_fov)};
+    const int ray_count = half_fov > 0.0 ? 3 : 1;
+    for (int k = 0; k < ray_count; ++k) {
+      walk_cells(origin, origin + clear * rays[k], p_.cell_m, [&](Cell c) {
         if (!(r.hit && c == end_cell)) add_evidence(c, kMiss);
         return true;
       });
@@ -209,11 +207,10 @@ void LocalMap::integrate(const geometry::Pose2& pose, std::span<const RangeObser
     });
     if (on_teammate) continue;
     add_evidence(end_cell, kHit);
-    if (half_fov > 0.0 && r.range_m <= p_.edge_hit_range_m) {
-      for (const double off : {-half_fov, half_fov}) {
-        const Cell c = cell_of(origin + r.range_m * geometry::unit(pose.theta + r.bearing_rad + off));
-        if (!(c == end_cell)) add_evidence(c, kHit);
-      }
+    if (r.range_m > p_.edge_hit_range_m) continue;
+    for (int k = 1; k < ray_count; ++k) {
+      const Cell c = cell_of(origin + r.range_m * rays[k]);
+      if (!(c == end_cell)) add_evidence(c, kHit);
     }
   }
 }

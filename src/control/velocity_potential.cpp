@@ -396,12 +396,9 @@ Command VelocityPotential::decide_with_memory(const Observation& obs, std::span<
     if (local.x <= 0.0 || y >= half_width) return;
     ahead = std::min(ahead, std::max(0.0, local.x - std::sqrt(half_width * half_width - y * y)));
   };
+  // A reading at its sensor's floor may be of something up to the mounting.
   auto note_reading = [&](const RangeObservation& r) {
-    if (!r.hit) return;
-    // A reading at the sensor's floor says only that something is at most
-    // that far: it may touch the mounting.
-    const double range = r.range_m <= r.min_range_m ? 0.0 : r.range_m;
-    note_hit(r.mount + range * unit(r.bearing_rad), obs.radius_m);
+    if (r.hit) note_hit(at_floor(r) ? r.mount : r.mount + r.range_m * unit(r.bearing_rad), obs.radius_m);
   };
   for (const RangeObservation& r : obs.ranges) note_reading(r);
   for (const RangeObservation& r : extra) note_reading(r);

@@ -22,6 +22,10 @@ struct RangeObservation {
   double min_range_m = 0.0;  ///< readings of anything nearer read as this [m]
 };
 
+/// Whether reading r is at its sensor's floor: anything nearer reads as
+/// min_range_m, so what it saw may be as near as the mounting.
+inline bool at_floor(const RangeObservation& r) { return r.hit && r.range_m <= r.min_range_m + 1e-9; }
+
 /// What a formation follower is told each period: the robot it keeps its
 /// place from (the leader, or its predecessor in the chain), as that robot
 /// communicates it, and the place to keep (thesis section 4.2).
