@@ -96,13 +96,23 @@ LocalMap::Cell LocalMap::cell_of(Vec2 p) const {
 Vec2 LocalMap::centre_of(Cell c) const { return {(c.x + 0.5) * p_.cell_m, (c.y + 0.5) * p_.cell_m}; }
 
 const LocalMap::Tile* LocalMap::tile(Cell c) const {
-  const auto it = tiles_.find(key(c.x >> kTileBits, c.y >> kTileBits));
-  return it == tiles_.end() ? nullptr : it->second.get();
+  const std::uint64_t k = key(c.x >> kTileBits, c.y >> kTileBits);
+  if (!cached_ || k != last_key_) {
+    const auto it = tiles_.find(k);
+    cached_ = true;
+    last_key_ = k;
+    last_tile_ = it == tiles_.end() ? nullptr : it->second.get();
+  }
+  return last_tile_;
 }
 
 LocalMap::Tile& LocalMap::tile_for(Cell c) {
   const std::int32_t tx = c.x >> kTileBits, ty = c.y >> kTileBits;
+  if (cached_ && key(tx, ty) == last_key_ && last_tile_) return *last_tile_;
   auto& slot = tiles_[key(tx, ty)];
+  cached_ = true;
+  last_key_ = key(tx, ty);
+  last_tile_ = slot.get();
   if (!slot) {
     slot = std::make_unique<Tile>();
     if (max_tx_ < min_tx_) {
@@ -114,6 +124,7 @@ LocalMap::Tile& LocalMap::tile_for(Cell c) {
       min_ty_ = std::min(min_ty_, ty);
       max_ty_ = std::max(max_ty_, ty);
     }
+    last_tile_ = slot.get();
   }
   return *slot;
 }
@@ -232,6 +243,7 @@ std::optional<std::pair<LocalMap::Cell, LocalMap::Cell>> LocalMap::extent() cons
 
 void LocalMap::clear() {
   tiles_.clear();
+  cached_ = false;
   occupied_count_ = 0;
   min_tx_ = min_ty_ = 0;
   max_tx_ = max_ty_ = -1;
@@ -262,7 +274,7 @@ bool clear_beyond(const LocalMap& map, Vec2 from, Vec2 to, double skip_m, CellCo
 }
 
 std::optional<std::vector<Vec2>> plan_path(const LocalMap& map, Vec2 from, Vec2 to, double margin_m,
-                                           std::size_t max_cells) {
+                                           std::size_t max_cells, double window_m) {
   using Cell = LocalMap::Cell;
   const Cell a = map.cell_of(from), b = map.cell_of(to);
   const auto grow = static_cast<std::int32_t>(std::ceil(margin_m / map.cell_m()));
@@ -272,6 +284,16 @@ std::optional<std::vector<Vec2>> plan_path(const LocalMap& map, Vec2 from, Vec2 
     lo = {std::min(lo.x, e->first.x), std::min(lo.y, e->first.y)};
     hi = {std::max(hi.x, e->second.x), std::max(hi.y, e->second.y)};
   }
+  if (std::isfinite(window_m)) {
+    const auto reach = static_cast<std::int32_t>(std::ceil(std::max(window_m, map.cell_m()) / map.cell_m()));
+    lo = {std::max(lo.x, a.x - reach), std::max(lo.y, a.y - reach)};
+    hi = {std::min(hi.x, a.x + reach), std::min(hi.y, a.y + reach)};
+  }
+  // A goal outside the box is headed for straight from the first cell of
+  // the box's rim the search reaches: with the space beyond counted free,
+  // the octile distance from there is the rest of the way's cost, so that
+  // cell is on the cheapest way.
+  const bool goal_inside = b.x >= lo.x && b.x <= hi.x && b.y >= lo.y && b.y <= hi.y;
   const std::int64_t w = std::int64_t{hi.x} - lo.x + 1, h = std::int64_t{hi.y} - lo.y + 1;
   if (w <= 0 || h <= 0 || static_cast<double>(w) * static_cast<double>(h) > static_cast<double>(max_cells)) {
     return std::nullopt;
@@ -297,24 +319,27 @@ std::optional<std::vector<Vec2>> plan_path(const LocalMap& map, Vec2 from, Vec2 
   };
   using Entry = std::pair<float, std::int32_t>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
-  const std::size_t ia = index(a), ib = index(b);
+  const std::size_t ia = index(a), ib = goal_inside ? index(b) : n;
   g[ia] = 0.0f;
   open.push({heuristic(a), static_cast<std::int32_t>(ia)});
   constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
   constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
   bool found = false;
+  std::size_t exit = ib;  // the cell the path ends in: the goal's, or where it leaves the box
   while (!open.empty()) {
     const auto [f, i] = open.top();
     open.pop();
     const auto ui = static_cast<std::size_t>(i);
     if (closed[ui]) continue;
     closed[ui] = 1;
-    if (ui == ib) {
+    const Cell c{static_cast<std::int32_t>(lo.x + static_cast<std::int64_t>(ui) % w),
+                 static_cast<std::int32_t>(lo.y + static_cast<std::int64_t>(ui) / w)};
+    const bool on_rim = c.x == lo.x || c.x == hi.x || c.y == lo.y || c.y == hi.y;
+    if (ui == ib || (!goal_inside && on_rim && ui != ia)) {
+      exit = ui;
       found = true;
       break;
     }
-    const Cell c{static_cast<std::int32_t>(lo.x + static_cast<std::int64_t>(ui) % w),
-                 static_cast<std::int32_t>(lo.y + static_cast<std::int64_t>(ui) / w)};
     const bool leaving = cost[ui] == CellCost::lethal;
     for (int k = 0; k < 8; ++k) {
       const Cell m{c.x + kDx[k], c.y + kDy[k]};
@@ -339,14 +364,18 @@ std::optional<std::vector<Vec2>> plan_path(const LocalMap& map, Vec2 from, Vec2 
   }
   if (!found) return std::nullopt;
   std::vector<Vec2> path;
-  for (std::int32_t i = static_cast<std::int32_t>(ib); i >= 0; i = parent[static_cast<std::size_t>(i)]) {
+  for (std::int32_t i = static_cast<std::int32_t>(exit); i >= 0; i = parent[static_cast<std::size_t>(i)]) {
     const auto ui = static_cast<std::size_t>(i);
     path.push_back(map.centre_of({static_cast<std::int32_t>(lo.x + static_cast<std::int64_t>(ui) % w),
                                   static_cast<std::int32_t>(lo.y + static_cast<std::int64_t>(ui) / w)}));
   }
   std::reverse(path.begin(), path.end());
   path.front() = from;
-  path.back() = to;
+  if (goal_inside) {
+    path.back() = to;
+  } else {
+    path.push_back(to);
+  }
   return path;
 }
 

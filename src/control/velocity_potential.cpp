@@ -159,8 +159,13 @@ namespace {
 // The path is searched within the map's extent and the robot and goal
 // grown by this [m] (room to go round what was sensed near either).
 constexpr double kPlanMargin = 3.0;
-// The most cells a search covers (a box 50 m square at 0.05 m cells).
+// The most cells a search covers (a box 50 m square at 0.05 m cells), and
+// how far from the robot it looks [m]: a goal farther than that is headed
+// for from where the cheapest way leaves the box, so a robot in a large
+// world still plans (round what it sensed near it) instead of finding its
+// box over budget and forgetting its map.
 constexpr std::size_t kMaxPlanCells = 1'000'000;
+constexpr double kPlanWindowM = 24.0;
 // The path ahead checked every step for what was sensed on it since it was
 // planned [m], and the points searched for the robot's place on it.
 constexpr double kCheckAheadM = 3.0;
@@ -229,7 +234,7 @@ Vec2 VelocityPotential::carrot(const Observation& obs) {
     }
   }
   if (replan) {
-    auto planned = plan_path(memory_->map, p, goal, kPlanMargin, kMaxPlanCells);
+    auto planned = plan_path(memory_->map, p, goal, kPlanMargin, kMaxPlanCells, kPlanWindowM);
     if (!planned) {
       // Nothing passable in what is remembered (a gap the beams' spread
       // closed, a robot that stood in it): forget, and sense afresh.

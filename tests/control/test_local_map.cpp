@@ -1,8 +1,12 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
+#include <queue>
 #include <random>
+#include <vector>
 
 #include "formation/control/local_map.hpp"
 #include "formation/geometry/angle.hpp"
@@ -190,6 +194,96 @@ TEST(PlanPath, RefusesABoxLargerThanItsBudget) {
   LocalMap map;
   mark(map, {0.5, 0.0});
   EXPECT_FALSE(plan_path(map, {0, 0}, {100, 100}, 3.0, 10'000));
+}
+
+TEST(PlanPath, TowardAGoalBeyondItsWindowLeavesTheWindowRoundWhatWasSensed) {
+  LocalMap map;
+  for (double y = -2.0; y <= 2.0; y += 0.025) mark(map, {1.0, y});  // a wall x = 1, |y| <= 2
+  // The box to (100, 30) would be 1.5 million cells, over the budget; the
+  // window keeps it to 20 m square about the robot.
+  ASSERT_FALSE(plan_path(map, {0, 0}, {100, 30}, 3.0, 1'000'000));
+  const auto path = plan_path(map, {0, 0}, {100, 30}, 3.0, 1'000'000, 10.0);
+  ASSERT_TRUE(path);
+  EXPECT_EQ(path->back(), (Vec2{100, 30}));
+  const Vec2 exit = (*path)[path->size() - 2];
+  EXPECT_NEAR(exit.x, 10.0, map.cell_m());  // it leaves by the side facing the goal
+  for (std::size_t k = 0; k + 1 < path->size(); ++k) {
+    EXPECT_LT(map.cost(map.cell_of((*path)[k])), CellCost::lethal) << k;
+    EXPECT_LE(std::abs((*path)[k].x), 10.0 + map.cell_m()) << k;
+    EXPECT_LE(std::abs((*path)[k].y), 10.0 + map.cell_m()) << k;
+  }
+  // Round the wall's end, not through it: somewhere beyond |y| = 2.
+  EXPECT_TRUE(std::any_of(path->begin(), path->end(), [](Vec2 q) { return std::abs(q.y) > 2.0; }));
+}
+
+// The cost of a path as plan_path weighs it: each step's length in cells
+// times the weight of the cell stepped into.
+double path_cost(const LocalMap& map, const std::vector<Vec2>& path) {
+  auto weight = [](CellCost c) { return c == CellCost::free ? 1.0 : c == CellCost::soft ? 1.6 : c == CellCost::inflated ? 6.0 : 50.0; };
+  double cost = 0.0;
+  for (std::size_t k = 1; k < path.size(); ++k) {
+    const LocalMap::Cell p = map.cell_of(path[k - 1]), q = map.cell_of(path[k]);
+    const bool diagonal = p.x != q.x && p.y != q.y;
+    cost += (diagonal ? std::sqrt(2.0) : 1.0) * weight(map.cost(q));
+  }
+  return cost;
+}
+
+TEST(PlanPath, FindsAsCheapAWayAsDijkstraOverTheWholeBox) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  for (int trial = 0; trial < 40; ++trial) {
+    LocalMap map;
+    for (int k = 0; k < 12; ++k) mark(map, {u(rng), u(rng)});
+    const Vec2 from{-2.0, u(rng)}, to{2.0, u(rng)};
+    const auto path = plan_path(map, from, to, 1.0, 1'000'000);
+    // Dijkstra over every cell of the same box, by brute force.
+    using Cell = LocalMap::Cell;
+    const Cell a = map.cell_of(from), b = map.cell_of(to);
+    const auto e = map.extent();
+    ASSERT_TRUE(e);
+    const Cell lo{std::min({a.x - 20, b.x - 20, e->first.x}), std::min({a.y - 20, b.y - 20, e->first.y})};
+    const Cell hi{std::max({a.x + 20, b.x + 20, e->second.x}), std::max({a.y + 20, b.y + 20, e->second.y})};
+    const int w = hi.x - lo.x + 1, h = hi.y - lo.y + 1;
+    std::vector<double> best(static_cast<std::size_t>(w * h), std::numeric_limits<double>::infinity());
+    auto at = [&](Cell c) -> double& { return best[static_cast<std::size_t>((c.y - lo.y) * w + (c.x - lo.x))]; };
+    using Item = std::pair<double, std::pair<int, int>>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+    at(a) = 0.0;
+    open.push({0.0, {a.x, a.y}});
+    while (!open.empty()) {
+      const auto [d, xy] = open.top();
+      open.pop();
+      const Cell c{xy.first, xy.second};
+      if (d > at(c)) continue;
+      const bool leaving = map.cost(c) == CellCost::lethal;
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const Cell m{c.x + dx, c.y + dy};
+          if ((dx == 0 && dy == 0) || m.x < lo.x || m.x > hi.x || m.y < lo.y || m.y > hi.y) continue;
+          const CellCost cost = map.cost(m);
+          if (cost == CellCost::lethal && !leaving) continue;
+          if (dx != 0 && dy != 0 && !leaving && map.cost({c.x + dx, c.y}) == CellCost::lethal &&
+              map.cost({c.x, c.y + dy}) == CellCost::lethal) {
+            continue;
+          }
+          const double weight = cost == CellCost::free ? 1.0 : cost == CellCost::soft ? 1.6 : cost == CellCost::inflated ? 6.0 : 50.0;
+          const double step = (dx != 0 && dy != 0 ? std::sqrt(2.0) : 1.0) * weight;
+          if (d + step < at(m)) {
+            at(m) = d + step;
+            open.push({d + step, {m.x, m.y}});
+          }
+        }
+      }
+    }
+    if (!std::isfinite(at(b))) {
+      EXPECT_FALSE(path) << trial;
+      continue;
+    }
+    ASSERT_TRUE(path) << trial;
+    // The search sums in float: equal up to its rounding.
+    EXPECT_NEAR(path_cost(map, *path), at(b), 1e-4 * at(b)) << trial;
+  }
 }
 
 }  // namespace

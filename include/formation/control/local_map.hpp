@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <span>
@@ -122,6 +123,13 @@ class LocalMap {
   LocalMapParams p_;
   std::vector<Offset> disc_;  // the cells an occupied one makes costly, by level
   std::unordered_map<std::uint64_t, std::unique_ptr<Tile>> tiles_;
+  // The tile looked up last (nullptr: none there), as walks along a beam
+  // or a row stay in one tile for many cells in turn. A map is one robot's
+  // and read by one thread at a time, so the cache may change in a const
+  // look-up.
+  mutable bool cached_ = false;
+  mutable std::uint64_t last_key_ = 0;
+  mutable Tile* last_tile_ = nullptr;
   std::size_t occupied_count_ = 0;
   std::int32_t min_tx_ = 0, min_ty_ = 0, max_tx_ = -1, max_ty_ = -1;
 };
@@ -157,9 +165,13 @@ geometry::Vec2 farthest_in_sight(std::span<const geometry::Vec2> path, std::size
 /// last of the result), the cheapest by length weighted by cell cost
 /// (A* over 8-connected cells, unknown cells free, lethal cells impassable
 /// except to leave them when `from` is in one), searching within the map's
-/// extent and the two points grown by `margin_m`; nullopt when none exists
-/// there or the search would exceed `max_cells` cells.
+/// extent and the two points grown by `margin_m`, and no farther than
+/// `window_m` from `from` along either axis; nullopt when none exists there
+/// or the search would exceed `max_cells` cells. With `to` beyond the
+/// window, the path ends where the cheapest way leaves the window, then at
+/// `to` (what lies beyond is counted free).
 std::optional<std::vector<geometry::Vec2>> plan_path(const LocalMap& map, geometry::Vec2 from, geometry::Vec2 to,
-                                                     double margin_m, std::size_t max_cells);
+                                                     double margin_m, std::size_t max_cells,
+                                                     double window_m = std::numeric_limits<double>::infinity());
 
 }  // namespace formation::control
