@@ -108,11 +108,9 @@ const LocalMap::Tile* LocalMap::tile(Cell c) const {
 
 LocalMap::Tile& LocalMap::tile_for(Cell c) {
   const std::int32_t tx = c.x >> kTileBits, ty = c.y >> kTileBits;
-  if (cached_ && key(tx, ty) == last_key_ && last_tile_) return *last_tile_;
-  auto& slot = tiles_[key(tx, ty)];
-  cached_ = true;
-  last_key_ = key(tx, ty);
-  last_tile_ = slot.get();
+  const std::uint64_t k = key(tx, ty);
+  if (cached_ && k == last_key_ && last_tile_) return *last_tile_;
+  auto& slot = tiles_[k];
   if (!slot) {
     slot = std::make_unique<Tile>();
     if (max_tx_ < min_tx_) {
@@ -124,8 +122,10 @@ LocalMap::Tile& LocalMap::tile_for(Cell c) {
       min_ty_ = std::min(min_ty_, ty);
       max_ty_ = std::max(max_ty_, ty);
     }
-    last_tile_ = slot.get();
   }
+  cached_ = true;
+  last_key_ = k;
+  last_tile_ = slot.get();
   return *slot;
 }
 

@@ -216,10 +216,20 @@ TEST(PlanPath, TowardAGoalBeyondItsWindowLeavesTheWindowRoundWhatWasSensed) {
   EXPECT_TRUE(std::any_of(path->begin(), path->end(), [](Vec2 q) { return std::abs(q.y) > 2.0; }));
 }
 
+// What plan_path weighs a step into a cell of each cost by.
+double weight(CellCost c) {
+  switch (c) {
+    case CellCost::free: return 1.0;
+    case CellCost::soft: return 1.6;
+    case CellCost::inflated: return 6.0;
+    case CellCost::lethal: return 50.0;
+  }
+  return 1.0;
+}
+
 // The cost of a path as plan_path weighs it: each step's length in cells
 // times the weight of the cell stepped into.
 double path_cost(const LocalMap& map, const std::vector<Vec2>& path) {
-  auto weight = [](CellCost c) { return c == CellCost::free ? 1.0 : c == CellCost::soft ? 1.6 : c == CellCost::inflated ? 6.0 : 50.0; };
   double cost = 0.0;
   for (std::size_t k = 1; k < path.size(); ++k) {
     const LocalMap::Cell p = map.cell_of(path[k - 1]), q = map.cell_of(path[k]);
@@ -267,8 +277,7 @@ TEST(PlanPath, FindsAsCheapAWayAsDijkstraOverTheWholeBox) {
               map.cost({c.x, c.y + dy}) == CellCost::lethal) {
             continue;
           }
-          const double weight = cost == CellCost::free ? 1.0 : cost == CellCost::soft ? 1.6 : cost == CellCost::inflated ? 6.0 : 50.0;
-          const double step = (dx != 0 && dy != 0 ? std::sqrt(2.0) : 1.0) * weight;
+          const double step = (dx != 0 && dy != 0 ? std::sqrt(2.0) : 1.0) * weight(cost);
           if (d + step < at(m)) {
             at(m) = d + step;
             open.push({d + step, {m.x, m.y}});

@@ -5,11 +5,12 @@ without the leader's trail) does not get through in 600 s, and the default
 navigator does (docs/robustness.md's studies); clutter-44 is one where the
 default navigator itself stalled, wedged between two obstacles, until it
 learned to mark a way it cannot pass as shut, and gap-platoon3-67 one where
-the last follower stalled at a jamb's end on the leader's trail. Each is generated afresh,
-must arrive (a formation: its whole team in) with no contact and pass the
-independent re-check (tools/check_run.py), and must run as recorded in
-tests/golden/expected_families.json (steps and final state hash), so a
-change of the generators or the navigators that still arrives is seen;
+the last follower stalled at a jamb's end on the leader's trail. Each is
+generated afresh, must arrive (a formation: its whole team in) with no
+contact and pass the independent re-check (tools/check_run.py), and must
+run as recorded in tests/golden/expected_families.json (steps and final
+state hash), so a change of the generators or the navigators that still
+arrives is seen;
 after a deliberate change, regenerate it with
     test_families.py FORMATION_CLI SOURCE_DIR --update
 
