@@ -16,7 +16,7 @@ using SO = SelfOrganizingParams;
 constexpr std::string_view kNeighbourSources[] = {"sensed", "communicated"};
 constexpr std::string_view kNavigatorVariants[] = {"memory", "thesis"};
 
-const std::array<ParamField<VP>, 23> kVelocityPotential{{
+const std::array<ParamField<VP>, 24> kVelocityPotential{{
     {"variant", "", "memory: the field steered by a local map of what was sensed and a path over it; thesis: the "
      "thesis' navigator, each step from that step's readings alone (the default for self_organizing)",
      choice_of<VP, NavigatorVariant, &VP::variant>(kNavigatorVariants)},
@@ -56,6 +56,8 @@ const std::array<ParamField<VP>, 23> kVelocityPotential{{
      kInf, true},
     {"replan_period", "s", "memory: the path is planned again at least this often", &VP::replan_period, 0, kInf,
      true},
+    {"plan_after_s", "s", "memory: a path is followed only after this long without nearing the goal, until the goal "
+     "is in sight (0: whenever it is out of sight)", &VP::plan_after_s, 0, kInf, false},
 }};
 
 const std::array<ParamField<AP>, 7> kApf{{

@@ -207,10 +207,15 @@ Vec2 VelocityPotential::carrot(const Observation& obs) {
            memory_->map.segment_below(p, to, CellCost::lethal);
   };
   if (!memory_) return goal;
+  // With plan_after_s, the field alone heads for the goal while the robot
+  // makes headway, and a path is planned from a stall on.
+  if (!planning_ && no_progress_s_ < p_.plan_after_s) return goal;
   if (memory_->map.empty() || in_sight(goal)) {
     memory_->path.clear();
+    planning_ = false;
     return goal;
   }
+  planning_ = true;
   bool replan = memory_->path.empty() || obs.time_s - memory_->planned_at_s >= p_.replan_period - 1e-9;
   if (!replan) {
     // Where the robot is along the path, then whether what was sensed since
@@ -302,6 +307,20 @@ std::span<const RangeObservation> VelocityPotential::remembered_readings(const O
 }
 
 Command VelocityPotential::decide_with_memory(const Observation& obs, std::span<const RangeObservation> extra) {
+  // Headway toward the goal, for plan_after_s: the nearest the robot has
+  // come to it, and how long since it last came kHeadwayM nearer. A goal
+  // that has moved is a new one.
+  const double to_goal_m = distance(*obs.goal, obs.pose.position);
+  if (distance(*obs.goal, progress_goal_) > kHeadwayM) {
+    progress_goal_ = *obs.goal;
+    progress_m_ = std::numeric_limits<double>::infinity();
+  }
+  if (to_goal_m < progress_m_ - kHeadwayM) {
+    progress_m_ = to_goal_m;
+    no_progress_s_ = 0.0;
+  } else {
+    no_progress_s_ += obs.dt_s;
+  }
   // What is sensed now goes into the map before deciding. The map is made
   // at the first obstacle within reach, so a robot in the open keeps none.
   if (!memory_ && hit_within(obs.ranges, p_.map_hit_range)) {

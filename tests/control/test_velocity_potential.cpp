@@ -243,5 +243,34 @@ TEST(VelocityPotentialMemory, HeldInOnePlaceItMarksTheWayShutAndTurnsToAnother) 
   EXPECT_GT(most_turn, 0.1);
 }
 
+TEST(VelocityPotentialMemory, WithPlanAfterItHeadsStraightForTheGoalWhileItGetsNearerAndPlansFromAStall) {
+  // Something on the straight way 1 m ahead (beyond the field's reach):
+  // the map has the goal out of sight, so by default the robot turns onto
+  // a path round it at once.
+  Observation obs = open_field({{0, 0}, 0.0}, {10, 0});
+  obs.ranges[1] = {{0.15, 0}, 0.0, 1.0, 2.55, true};
+  auto turn = [](VelocityPotential& vp, const Observation& o) { return std::abs(vp.decide(o).omega); };
+  VelocityPotential by_default;
+  EXPECT_GT(turn(by_default, at_time(obs, 0)), 0.05);
+
+  VelocityPotentialParams p;
+  p.plan_after_s = 5.0;
+  // Getting nearer the goal all the while (what it saw ahead moves on with
+  // it, as a neighbour going the same way would): straight at the goal.
+  VelocityPotential making_headway(p);
+  for (int step = 0; step < 150; ++step) {
+    Observation moved = at_time(obs, step);
+    moved.pose.position.x = 0.04 * step;
+    ASSERT_LT(turn(making_headway, moved), 1e-9) << "at step " << step;
+  }
+  // Held where it is: straight at the goal until 5 s without headway, then
+  // onto the path.
+  VelocityPotential held(p);
+  int step = 0;
+  for (; step * obs.dt_s < 4.5; ++step) ASSERT_LT(turn(held, at_time(obs, step)), 1e-9) << "at step " << step;
+  for (; step * obs.dt_s < 5.5; ++step) turn(held, at_time(obs, step));
+  EXPECT_GT(turn(held, at_time(obs, step)), 0.05);
+}
+
 }  // namespace
 }  // namespace formation::control

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <memory>
 #include <span>
 #include <vector>
@@ -79,6 +80,13 @@ struct VelocityPotentialParams {
   double path_obstacle_radius = 0.5;
   /// The path is planned again at least this often while followed [s].
   double replan_period = 1.0;
+  /// With the goal out of sight over the map, the path is followed only
+  /// once the robot has gone this long without coming 0.15 m nearer its
+  /// goal than it has been, and then until the goal is in sight again;
+  /// until then the field alone steers toward the goal [s]. 0: a path whenever the goal is out of sight. In a crowd of
+  /// sensed neighbours that a member keeps making headway through, it
+  /// spares planning round every neighbour it saw.
+  double plan_after_s = 0.0;
 };
 
 /// Velocity-potential navigation (thesis eq. 4.53-4.71): a uniform flow to
@@ -119,6 +127,10 @@ class VelocityPotential final : public Controller {
   double stopped_s_ = 0.0;  // how long the memory variant's brakes have stopped it while it meant to move
   geometry::Vec2 anchor_{};  // where the memory variant last made headway from
   double stuck_s_ = 0.0;     // how long it has meant to move without leaving anchor_'s neighbourhood
+  geometry::Vec2 progress_goal_{};  // the goal progress_m_ is measured to
+  double progress_m_ = std::numeric_limits<double>::infinity();  // the nearest it has come to that goal
+  double no_progress_s_ = 0.0;  // how long since it came 0.15 m nearer than before
+  bool planning_ = false;       // with plan_after_s: on a path, from a stall until the goal is in sight
 
   // The thesis' navigator.
   Command decide_thesis(const Observation& obs, std::span<const RangeObservation> extra);
