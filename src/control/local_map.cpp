@@ -58,7 +58,9 @@ void walk_cells(Vec2 a, Vec2 b, double cell, Visit&& visit) {
   }
 }
 
-double weight_of(CellCost c) {
+}  // namespace
+
+double step_weight(CellCost c) {
   switch (c) {
     case CellCost::free: return 1.0;
     case CellCost::soft: return 1.6;
@@ -67,7 +69,6 @@ double weight_of(CellCost c) {
   }
   return 1.0;
 }
-}  // namespace
 
 LocalMap::LocalMap(const LocalMapParams& p) : p_(p) {
   assert(p.cell_m > 0.0 && p.lethal_radius_m >= 0.0 && p.inflation_m >= 0.0 && p.soft_m >= 0.0 && p.edge_hit_range_m >= 0.0);
@@ -353,7 +354,7 @@ std::optional<std::vector<Vec2>> plan_path(const LocalMap& map, Vec2 from, Vec2 
           cost[index({c.x, c.y + kDy[k]})] == CellCost::lethal) {
         continue;
       }
-      const float step = static_cast<float>((k < 4 ? 1.0 : std::sqrt(2.0)) * weight_of(cost[j]));
+      const float step = static_cast<float>((k < 4 ? 1.0 : std::sqrt(2.0)) * step_weight(cost[j]));
       const float gj = g[ui] + step;
       if (gj < g[j]) {
         g[j] = gj;

@@ -208,7 +208,8 @@ Vec2 VelocityPotential::carrot(const Observation& obs) {
   };
   if (!memory_) return goal;
   // With plan_after_s, the field alone heads for the goal while the robot
-  // makes headway, and a path is planned from a stall on.
+  // makes headway; a path is planned from a stall on, and kept until the
+  // goal is in sight.
   if (!planning_ && no_progress_s_ < p_.plan_after_s) return goal;
   if (memory_->map.empty() || in_sight(goal)) {
     memory_->path.clear();
@@ -310,16 +311,18 @@ Command VelocityPotential::decide_with_memory(const Observation& obs, std::span<
   // Headway toward the goal, for plan_after_s: the nearest the robot has
   // come to it, and how long since it last came kHeadwayM nearer. A goal
   // that has moved is a new one.
-  const double to_goal_m = distance(*obs.goal, obs.pose.position);
-  if (distance(*obs.goal, progress_goal_) > kHeadwayM) {
-    progress_goal_ = *obs.goal;
-    progress_m_ = std::numeric_limits<double>::infinity();
-  }
-  if (to_goal_m < progress_m_ - kHeadwayM) {
-    progress_m_ = to_goal_m;
-    no_progress_s_ = 0.0;
-  } else {
-    no_progress_s_ += obs.dt_s;
+  if (p_.plan_after_s > 0.0) {
+    const double to_goal_m = distance(*obs.goal, obs.pose.position);
+    if (distance(*obs.goal, progress_goal_) > kHeadwayM) {
+      progress_goal_ = *obs.goal;
+      progress_m_ = std::numeric_limits<double>::infinity();
+    }
+    if (to_goal_m < progress_m_ - kHeadwayM) {
+      progress_m_ = to_goal_m;
+      no_progress_s_ = 0.0;
+    } else {
+      no_progress_s_ += obs.dt_s;
+    }
   }
   // What is sensed now goes into the map before deciding. The map is made
   // at the first obstacle within reach, so a robot in the open keeps none.

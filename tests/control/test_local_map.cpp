@@ -216,17 +216,6 @@ TEST(PlanPath, TowardAGoalBeyondItsWindowLeavesTheWindowRoundWhatWasSensed) {
   EXPECT_TRUE(std::any_of(path->begin(), path->end(), [](Vec2 q) { return std::abs(q.y) > 2.0; }));
 }
 
-// What plan_path weighs a step into a cell of each cost by.
-double weight(CellCost c) {
-  switch (c) {
-    case CellCost::free: return 1.0;
-    case CellCost::soft: return 1.6;
-    case CellCost::inflated: return 6.0;
-    case CellCost::lethal: return 50.0;
-  }
-  return 1.0;
-}
-
 // The cost of a path as plan_path weighs it: each step's length in cells
 // times the weight of the cell stepped into.
 double path_cost(const LocalMap& map, const std::vector<Vec2>& path) {
@@ -234,7 +223,7 @@ double path_cost(const LocalMap& map, const std::vector<Vec2>& path) {
   for (std::size_t k = 1; k < path.size(); ++k) {
     const LocalMap::Cell p = map.cell_of(path[k - 1]), q = map.cell_of(path[k]);
     const bool diagonal = p.x != q.x && p.y != q.y;
-    cost += (diagonal ? std::sqrt(2.0) : 1.0) * weight(map.cost(q));
+    cost += (diagonal ? std::sqrt(2.0) : 1.0) * step_weight(map.cost(q));
   }
   return cost;
 }
@@ -277,7 +266,7 @@ TEST(PlanPath, FindsAsCheapAWayAsDijkstraOverTheWholeBox) {
               map.cost({c.x, c.y + dy}) == CellCost::lethal) {
             continue;
           }
-          const double step = (dx != 0 && dy != 0 ? std::sqrt(2.0) : 1.0) * weight(cost);
+          const double step = (dx != 0 && dy != 0 ? std::sqrt(2.0) : 1.0) * step_weight(cost);
           if (d + step < at(m)) {
             at(m) = d + step;
             open.push({d + step, {m.x, m.y}});

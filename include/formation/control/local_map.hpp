@@ -134,6 +134,10 @@ class LocalMap {
   std::int32_t min_tx_ = 0, min_ty_ = 0, max_tx_ = -1, max_ty_ = -1;
 };
 
+/// What plan_path weighs a step into a cell of cost `c` by (times the
+/// step's length in cells): free 1, soft 1.6, inflated 6, lethal 50.
+double step_weight(CellCost c);
+
 /// Whether a reading hit within `range_m`: when a navigator makes its map,
 /// so a robot that never comes near anything keeps none.
 bool hit_within(std::span<const RangeObservation> ranges, double range_m);

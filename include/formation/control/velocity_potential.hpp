@@ -83,9 +83,10 @@ struct VelocityPotentialParams {
   /// With the goal out of sight over the map, the path is followed only
   /// once the robot has gone this long without coming 0.15 m nearer its
   /// goal than it has been, and then until the goal is in sight again;
-  /// until then the field alone steers toward the goal [s]. 0: a path whenever the goal is out of sight. In a crowd of
-  /// sensed neighbours that a member keeps making headway through, it
-  /// spares planning round every neighbour it saw.
+  /// until then the field alone steers toward the goal [s]. 0: a path
+  /// whenever the goal is out of sight. In a crowd of sensed neighbours
+  /// that a member keeps making headway through, it spares planning round
+  /// every neighbour it saw.
   double plan_after_s = 0.0;
 };
 
@@ -127,10 +128,13 @@ class VelocityPotential final : public Controller {
   double stopped_s_ = 0.0;  // how long the memory variant's brakes have stopped it while it meant to move
   geometry::Vec2 anchor_{};  // where the memory variant last made headway from
   double stuck_s_ = 0.0;     // how long it has meant to move without leaving anchor_'s neighbourhood
-  geometry::Vec2 progress_goal_{};  // the goal progress_m_ is measured to
+  geometry::Vec2 progress_goal_{};  // with plan_after_s: the goal progress_m_ is measured to
   double progress_m_ = std::numeric_limits<double>::infinity();  // the nearest it has come to that goal
   double no_progress_s_ = 0.0;  // how long since it came 0.15 m nearer than before
-  bool planning_ = false;       // with plan_after_s: on a path, from a stall until the goal is in sight
+  // With plan_after_s: on a path, from a stall until the goal is in sight
+  // (kept when the path itself is dropped: a plan that failed, a way
+  // found shut).
+  bool planning_ = false;
 
   // The thesis' navigator.
   Command decide_thesis(const Observation& obs, std::span<const RangeObservation> extra);
