@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <deque>
 #include <limits>
 #include <queue>
 
@@ -70,17 +71,67 @@ double step_weight(CellCost c) {
   return 1.0;
 }
 
+namespace {
+constexpr std::uint8_t kSoftCounted = 1;
+constexpr std::uint8_t kSoftPending = 2;
+
+int index_in_tile(LocalMap::Cell c, int bits) {
+  const int mask = (1 << bits) - 1;
+  return ((c.y & mask) << bits) | (c.x & mask);
+}
+}  // namespace
+
+template <class T>
+T* LocalMap::Tiles<T>::find(std::uint64_t k) {
+  if (!cached || k != last_key) {
+    const auto it = map.find(k);
+    cached = true;
+    last_key = k;
+    last = it == map.end() ? nullptr : it->second.get();
+  }
+  return last;
+}
+
+template <class T>
+T& LocalMap::Tiles<T>::get(std::uint64_t k, bool& made) {
+  made = false;
+  if (cached && k == last_key && last) return *last;
+  auto& slot = map[k];
+  if (!slot) {
+    slot = std::make_unique<T>();
+    made = true;
+  }
+  cached = true;
+  last_key = k;
+  last = slot.get();
+  return *slot;
+}
+
+template <class T>
+void LocalMap::Tiles<T>::clear() {
+  map.clear();
+  cached = false;
+  last = nullptr;
+}
+
 LocalMap::LocalMap(const LocalMapParams& p) : p_(p) {
   assert(p.cell_m > 0.0 && p.lethal_radius_m >= 0.0 && p.inflation_m >= 0.0 && p.soft_m >= 0.0 && p.edge_hit_range_m >= 0.0);
   const double r_lethal = p.lethal_radius_m;
   const double r_inflated = r_lethal + p.inflation_m;
   const double r_soft = r_inflated + p.soft_m;
   const auto reach = static_cast<std::int32_t>(std::ceil(r_soft / p.cell_m));
+  row_reach_.assign(static_cast<std::size_t>(2 * reach + 1), -1);
   for (std::int32_t dy = -reach; dy <= reach; ++dy) {
     for (std::int32_t dx = -reach; dx <= reach; ++dx) {
       const double d = std::hypot(dx, dy) * p.cell_m;
       if (d > r_soft) continue;
-      disc_.push_back({dx, dy, static_cast<std::uint8_t>(d <= r_lethal ? 0 : d <= r_inflated ? 1 : 2)});
+      auto& row = row_reach_[static_cast<std::size_t>(dy + reach)];
+      row = std::max(row, std::abs(dx));
+      if (d <= r_inflated) {
+        near_disc_.push_back({dx, dy, static_cast<std::uint8_t>(d <= r_lethal ? 0 : 1)});
+      } else {
+        soft_disc_.emplace_back(dx, dy);
+      }
     }
   }
 }
@@ -96,24 +147,13 @@ LocalMap::Cell LocalMap::cell_of(Vec2 p) const {
 
 Vec2 LocalMap::centre_of(Cell c) const { return {(c.x + 0.5) * p_.cell_m, (c.y + 0.5) * p_.cell_m}; }
 
-const LocalMap::Tile* LocalMap::tile(Cell c) const {
-  const std::uint64_t k = key(c.x >> kTileBits, c.y >> kTileBits);
-  if (!cached_ || k != last_key_) {
-    const auto it = tiles_.find(k);
-    cached_ = true;
-    last_key_ = k;
-    last_tile_ = it == tiles_.end() ? nullptr : it->second.get();
-  }
-  return last_tile_;
-}
+const LocalMap::Tile* LocalMap::tile(Cell c) const { return tiles_.find(key(c.x >> kTileBits, c.y >> kTileBits)); }
 
 LocalMap::Tile& LocalMap::tile_for(Cell c) {
   const std::int32_t tx = c.x >> kTileBits, ty = c.y >> kTileBits;
-  const std::uint64_t k = key(tx, ty);
-  if (cached_ && k == last_key_ && last_tile_) return *last_tile_;
-  auto& slot = tiles_[k];
-  if (!slot) {
-    slot = std::make_unique<Tile>();
+  bool made = false;
+  Tile& t = tiles_.get(key(tx, ty), made);
+  if (made) {
     if (max_tx_ < min_tx_) {
       min_tx_ = max_tx_ = tx;
       min_ty_ = max_ty_ = ty;
@@ -124,58 +164,103 @@ LocalMap::Tile& LocalMap::tile_for(Cell c) {
       max_ty_ = std::max(max_ty_, ty);
     }
   }
-  cached_ = true;
-  last_key_ = k;
-  last_tile_ = slot.get();
-  return *slot;
+  return t;
 }
-
-namespace {
-int index_in_tile(LocalMap::Cell c, int bits) {
-  const int mask = (1 << bits) - 1;
-  return ((c.y & mask) << bits) | (c.x & mask);
-}
-}  // namespace
 
 bool LocalMap::occupied(Cell c) const {
   const Tile* t = tile(c);
   return t && t->evidence[index_in_tile(c, kTileBits)] >= kOccupied;
 }
 
-CellCost LocalMap::cost(Cell c) const {
+bool LocalMap::costs_at_least(Cell c, CellCost level) const {
+  if (level == CellCost::free) return true;
+  if (level == CellCost::soft) return cost(c) >= CellCost::soft;
   const Tile* t = tile(c);
-  if (!t) return CellCost::free;
+  if (!t) return false;
   const int i = index_in_tile(c, kTileBits);
-  if (t->lethal[i]) return CellCost::lethal;
-  if (t->inflated[i]) return CellCost::inflated;
-  if (t->soft[i]) return CellCost::soft;
-  return CellCost::free;
+  return t->lethal[i] || (level == CellCost::inflated && t->inflated[i]);
 }
 
-void LocalMap::spread(Cell c, int sign) {
-  for (const Offset& o : disc_) {
+CellCost LocalMap::cost(Cell c) const {
+  if (const Tile* t = tile(c)) {
+    const int i = index_in_tile(c, kTileBits);
+    if (t->lethal[i]) return CellCost::lethal;
+    if (t->inflated[i]) return CellCost::inflated;
+  }
+  bring_soft_up_to_date();
+  const SoftTile* s = soft_tiles_.find(key(c.x >> kTileBits, c.y >> kTileBits));
+  return s && s->soft[index_in_tile(c, kTileBits)] ? CellCost::soft : CellCost::free;
+}
+
+void LocalMap::spread_near(Cell c, int sign) {
+  for (const Offset& o : near_disc_) {
     const Cell n{c.x + o.dx, c.y + o.dy};
     Tile& t = tile_for(n);
     const int i = index_in_tile(n, kTileBits);
-    std::uint16_t* layer = o.level == 0 ? t.lethal : o.level == 1 ? t.inflated : t.soft;
+    std::uint16_t* layer = o.level == 0 ? t.lethal : t.inflated;
     // A count of the occupied cells within reach; it cannot pass the disc's size.
     assert(sign > 0 || layer[i] > 0);
     layer[i] = static_cast<std::uint16_t>(layer[i] + sign);
   }
 }
 
+void LocalMap::spread_soft(Cell c, int sign) const {
+  for (const auto& [dx, dy] : soft_disc_) {
+    const Cell n{c.x + dx, c.y + dy};
+    bool made = false;
+    SoftTile& t = soft_tiles_.get(key(n.x >> kTileBits, n.y >> kTileBits), made);
+    std::uint16_t& count = t.soft[index_in_tile(n, kTileBits)];
+    assert(sign > 0 || count > 0);
+    count = static_cast<std::uint16_t>(count + sign);
+  }
+}
+
+void LocalMap::make_tiles_within_reach(Cell c) {
+  const auto reach = static_cast<std::int32_t>(row_reach_.size() / 2);
+  for (std::size_t k = 0; k < row_reach_.size(); ++k) {
+    const std::int32_t half = row_reach_[k];
+    if (half < 0) continue;
+    const std::int32_t y = c.y + static_cast<std::int32_t>(k) - reach;
+    for (std::int32_t tx = (c.x - half) >> kTileBits; tx <= (c.x + half) >> kTileBits; ++tx) {
+      tile_for({tx << kTileBits, y});
+    }
+  }
+}
+
+void LocalMap::bring_soft_up_to_date() const {
+  for (const Cell c : pending_) {
+    // A pending cell had its evidence changed, so its tile exists.
+    Tile* t = tiles_.find(key(c.x >> kTileBits, c.y >> kTileBits));
+    assert(t);
+    const int i = index_in_tile(c, kTileBits);
+    std::uint8_t& state = t->soft_state[i];
+    const bool now = t->evidence[i] >= kOccupied;
+    if (now != ((state & kSoftCounted) != 0)) spread_soft(c, now ? 1 : -1);
+    state = now ? kSoftCounted : 0;
+  }
+  pending_.clear();
+}
+
 void LocalMap::add_evidence(Cell c, int delta) {
   Tile* t = delta > 0 ? &tile_for(c) : const_cast<Tile*>(tile(c));
   if (!t) return;  // a beam through unknown space: it stays unknown, i.e. free
-  std::int8_t& e = t->evidence[index_in_tile(c, kTileBits)];
+  const int i = index_in_tile(c, kTileBits);
+  std::int8_t& e = t->evidence[i];
   if (e == kBlocked) return;
   const bool was = e >= kOccupied;
   e = static_cast<std::int8_t>(std::clamp(e + delta, kMinEvidence, kMaxEvidence));
   const bool now = e >= kOccupied;
   if (was == now) return;
-  spread(c, now ? 1 : -1);
+  spread_near(c, now ? 1 : -1);
+  // The soft ring follows when a query needs it; the box it will reach
+  // counts now.
+  if (!(t->soft_state[i] & kSoftPending)) {
+    t->soft_state[i] |= kSoftPending;
+    pending_.push_back(c);
+  }
   if (now) {
     ++occupied_count_;
+    make_tiles_within_reach(c);
   } else {
     --occupied_count_;
   }
@@ -230,21 +315,22 @@ void LocalMap::integrate(const geometry::Pose2& pose, std::span<const RangeObser
 bool LocalMap::segment_below(Vec2 a, Vec2 b, CellCost worst) const {
   bool below = true;
   walk_cells(a, b, p_.cell_m, [&](Cell c) {
-    below = cost(c) < worst;
+    below = !costs_at_least(c, worst);
     return below;
   });
   return below;
 }
 
 std::optional<std::pair<LocalMap::Cell, LocalMap::Cell>> LocalMap::extent() const {
-  if (tiles_.empty()) return std::nullopt;
+  if (max_tx_ < min_tx_) return std::nullopt;
   return std::pair<Cell, Cell>{{min_tx_ * kTileSide, min_ty_ * kTileSide},
                                {(max_tx_ + 1) * kTileSide - 1, (max_ty_ + 1) * kTileSide - 1}};
 }
 
 void LocalMap::clear() {
   tiles_.clear();
-  cached_ = false;
+  soft_tiles_.clear();
+  pending_.clear();
   occupied_count_ = 0;
   min_tx_ = min_ty_ = 0;
   max_tx_ = max_ty_ = -1;
@@ -274,6 +360,63 @@ bool clear_beyond(const LocalMap& map, Vec2 from, Vec2 to, double skip_m, CellCo
   return map.segment_below(start, to, worst);
 }
 
+namespace {
+// The search's record of the cells of its box, kept in blocks of one map
+// tile each, made when the search first reaches them: a box may be a
+// million cells, most of which a search toward a goal never touches, and
+// filling it all would cost more than searching it.
+class SearchCells {
+ public:
+  struct Node {
+    float g = std::numeric_limits<float>::infinity();  // the cheapest way here found so far
+    std::int32_t parent = -1;                          // the box index it came from
+    std::uint8_t closed = 0;
+    CellCost cost = CellCost::free;
+  };
+
+  SearchCells(const LocalMap& map, LocalMap::Cell lo, LocalMap::Cell hi)
+      : map_(map), bx0_(lo.x >> kBits), by0_(lo.y >> kBits), columns_((hi.x >> kBits) - bx0_ + 1) {
+    blocks_of_.assign(static_cast<std::size_t>(columns_) * static_cast<std::size_t>((hi.y >> kBits) - by0_ + 1), -1);
+    if (const auto e = map.extent()) extent_ = *e;
+  }
+
+  // The cell's node, its cost read from the map with its block.
+  Node& at(LocalMap::Cell c) {
+    const std::int32_t bx = (c.x >> kBits) - bx0_, by = (c.y >> kBits) - by0_;
+    std::int32_t& b = blocks_of_[static_cast<std::size_t>(by) * static_cast<std::size_t>(columns_) + static_cast<std::size_t>(bx)];
+    if (b < 0) {
+      b = static_cast<std::int32_t>(blocks_.size());
+      Block& block = blocks_.emplace_back();
+      fill_costs(block, (bx + bx0_) << kBits, (by + by0_) << kBits);
+    }
+    const int mask = (1 << kBits) - 1;
+    return blocks_[static_cast<std::size_t>(b)].nodes[((c.y & mask) << kBits) | (c.x & mask)];
+  }
+
+ private:
+  static constexpr int kBits = 4;
+  struct Block {
+    Node nodes[1 << (2 * kBits)];
+  };
+
+  void fill_costs(Block& block, std::int32_t x0, std::int32_t y0) {
+    if (!extent_) return;
+    const int side = 1 << kBits;
+    for (std::int32_t y = std::max(y0, extent_->first.y); y <= std::min(y0 + side - 1, extent_->second.y); ++y) {
+      for (std::int32_t x = std::max(x0, extent_->first.x); x <= std::min(x0 + side - 1, extent_->second.x); ++x) {
+        block.nodes[((y - y0) << kBits) | (x - x0)].cost = map_.cost({x, y});
+      }
+    }
+  }
+
+  const LocalMap& map_;
+  std::optional<std::pair<LocalMap::Cell, LocalMap::Cell>> extent_;
+  std::int32_t bx0_, by0_, columns_;
+  std::vector<std::int32_t> blocks_of_;  // each block's place in blocks_ (-1: not made)
+  std::deque<Block> blocks_;             // a deque, so nodes stay put as blocks are added
+};
+}  // namespace
+
 std::optional<std::vector<Vec2>> plan_path(const LocalMap& map, Vec2 from, Vec2 to, double margin_m,
                                            std::size_t max_cells, double window_m) {
   using Cell = LocalMap::Cell;
@@ -301,19 +444,11 @@ std::optional<std::vector<Vec2>> plan_path(const LocalMap& map, Vec2 from, Vec2 
   }
   const auto n = static_cast<std::size_t>(w * h);
   auto index = [&](Cell c) { return static_cast<std::size_t>((std::int64_t{c.y} - lo.y) * w + (c.x - lo.x)); };
-  // The costs of the box, read once: the search looks each cell up ~8 times.
-  std::vector<CellCost> cost(n, CellCost::free);
-  if (const auto e = map.extent()) {
-    for (std::int32_t y = std::max(lo.y, e->first.y); y <= std::min(hi.y, e->second.y); ++y) {
-      for (std::int32_t x = std::max(lo.x, e->first.x); x <= std::min(hi.x, e->second.x); ++x) {
-        cost[index({x, y})] = map.cost({x, y});
-      }
-    }
-  }
-  constexpr float kUnseen = std::numeric_limits<float>::infinity();
-  std::vector<float> g(n, kUnseen);
-  std::vector<std::int32_t> parent(n, -1);
-  std::vector<std::uint8_t> closed(n, 0);
+  auto cell_at = [&](std::size_t i) {
+    return Cell{static_cast<std::int32_t>(lo.x + static_cast<std::int64_t>(i) % w),
+                static_cast<std::int32_t>(lo.y + static_cast<std::int64_t>(i) / w)};
+  };
+  SearchCells cells(map, lo, hi);
   auto heuristic = [&](Cell c) {
     const double dx = std::abs(c.x - b.x), dy = std::abs(c.y - b.y);
     return static_cast<float>(std::max(dx, dy) + (std::sqrt(2.0) - 1.0) * std::min(dx, dy));
@@ -321,7 +456,7 @@ std::optional<std::vector<Vec2>> plan_path(const LocalMap& map, Vec2 from, Vec2 
   using Entry = std::pair<float, std::int32_t>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
   const std::size_t ia = index(a), ib = goal_inside ? index(b) : n;
-  g[ia] = 0.0f;
+  cells.at(a).g = 0.0f;
   open.push({heuristic(a), static_cast<std::int32_t>(ia)});
   constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
   constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
@@ -331,44 +466,45 @@ std::optional<std::vector<Vec2>> plan_path(const LocalMap& map, Vec2 from, Vec2 
     const auto [f, i] = open.top();
     open.pop();
     const auto ui = static_cast<std::size_t>(i);
-    if (closed[ui]) continue;
-    closed[ui] = 1;
-    const Cell c{static_cast<std::int32_t>(lo.x + static_cast<std::int64_t>(ui) % w),
-                 static_cast<std::int32_t>(lo.y + static_cast<std::int64_t>(ui) / w)};
+    const Cell c = cell_at(ui);
+    // Nodes stay where they are as blocks are added.
+    SearchCells::Node& here = cells.at(c);
+    if (here.closed) continue;
+    here.closed = 1;
     const bool on_rim = c.x == lo.x || c.x == hi.x || c.y == lo.y || c.y == hi.y;
     if (ui == ib || (!goal_inside && on_rim && ui != ia)) {
       exit = ui;
       found = true;
       break;
     }
-    const bool leaving = cost[ui] == CellCost::lethal;
+    const bool leaving = here.cost == CellCost::lethal;
     for (int k = 0; k < 8; ++k) {
       const Cell m{c.x + kDx[k], c.y + kDy[k]};
       if (m.x < lo.x || m.x > hi.x || m.y < lo.y || m.y > hi.y) continue;
-      const std::size_t j = index(m);
-      if (closed[j]) continue;
+      SearchCells::Node& next = cells.at(m);
+      if (next.closed) continue;
       // Into contact only on the way out of it, and never across a corner
       // both of whose sides are in contact.
-      if (cost[j] == CellCost::lethal && !leaving) continue;
-      if (k >= 4 && !leaving && cost[index({c.x + kDx[k], c.y})] == CellCost::lethal &&
-          cost[index({c.x, c.y + kDy[k]})] == CellCost::lethal) {
+      if (next.cost == CellCost::lethal && !leaving) continue;
+      if (k >= 4 && !leaving && cells.at({c.x + kDx[k], c.y}).cost == CellCost::lethal &&
+          cells.at({c.x, c.y + kDy[k]}).cost == CellCost::lethal) {
         continue;
       }
-      const float step = static_cast<float>((k < 4 ? 1.0 : std::sqrt(2.0)) * step_weight(cost[j]));
-      const float gj = g[ui] + step;
-      if (gj < g[j]) {
-        g[j] = gj;
-        parent[j] = i;
-        open.push({gj + heuristic(m), static_cast<std::int32_t>(j)});
+      const float step = static_cast<float>((k < 4 ? 1.0 : std::sqrt(2.0)) * step_weight(next.cost));
+      const float gj = here.g + step;
+      if (gj < next.g) {
+        next.g = gj;
+        next.parent = i;
+        open.push({gj + heuristic(m), static_cast<std::int32_t>(index(m))});
       }
     }
   }
   if (!found) return std::nullopt;
   std::vector<Vec2> path;
-  for (std::int32_t i = static_cast<std::int32_t>(exit); i >= 0; i = parent[static_cast<std::size_t>(i)]) {
-    const auto ui = static_cast<std::size_t>(i);
-    path.push_back(map.centre_of({static_cast<std::int32_t>(lo.x + static_cast<std::int64_t>(ui) % w),
-                                  static_cast<std::int32_t>(lo.y + static_cast<std::int64_t>(ui) / w)}));
+  for (std::int32_t i = static_cast<std::int32_t>(exit); i >= 0;) {
+    const Cell c = cell_at(static_cast<std::size_t>(i));
+    path.push_back(map.centre_of(c));
+    i = cells.at(c).parent;
   }
   std::reverse(path.begin(), path.end());
   path.front() = from;

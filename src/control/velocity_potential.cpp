@@ -233,7 +233,7 @@ Vec2 VelocityPotential::carrot(const Observation& obs) {
     double along = 0.0;
     for (std::size_t k = memory_->path_index + 1; k < memory_->path.size() && along < kCheckAheadM; ++k) {
       along += distance(memory_->path[k - 1], memory_->path[k]);
-      if (memory_->map.cost(memory_->map.cell_of(memory_->path[k])) == CellCost::lethal) {
+      if (memory_->map.costs_at_least(memory_->map.cell_of(memory_->path[k]), CellCost::lethal)) {
         replan = true;
         break;
       }

@@ -85,6 +85,76 @@ TEST(LocalMap, CostsGrowFromAMarkedCellAsItsParametersSay) {
   }
 }
 
+// Every cell's cost from its centre's distance to the nearest occupied
+// cell's, by brute force over the cells within reach.
+CellCost brute_cost(const LocalMap& map, const LocalMapParams& p, LocalMap::Cell c) {
+  const double r_soft = p.lethal_radius_m + p.inflation_m + p.soft_m;
+  const int reach = static_cast<int>(std::ceil(r_soft / p.cell_m));
+  double nearest = std::numeric_limits<double>::infinity();
+  for (int dy = -reach; dy <= reach; ++dy) {
+    for (int dx = -reach; dx <= reach; ++dx) {
+      const LocalMap::Cell n{c.x + dx, c.y + dy};
+      if (map.occupied(n)) nearest = std::min(nearest, distance(map.centre_of(n), map.centre_of(c)));
+    }
+  }
+  return nearest <= p.lethal_radius_m                  ? CellCost::lethal
+         : nearest <= p.lethal_radius_m + p.inflation_m ? CellCost::inflated
+         : nearest <= r_soft                            ? CellCost::soft
+                                                        : CellCost::free;
+}
+
+TEST(LocalMap, CostsAgreeWithTheOccupiedCellsHoweverMarksAndClearsInterleaveWithQueries) {
+  // A robot among moving neighbours: readings that mark and clear cells,
+  // with costs asked for now and then (the soft ring is filled only when a
+  // query needs it, and must then be what every change spread at once
+  // would have made it).
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::uniform_real_distribution<double> range(0.05, 1.5);
+  std::bernoulli_distribution hit(0.6), ask(0.15);
+  const LocalMapParams p;
+  LocalMap map(p);
+  std::optional<LocalMap::Cell> lo, hi;  // the box of every cell ever occupied
+  int asked = 0, soft_seen = 0;
+  for (int step = 0; step < 300; ++step) {
+    const Pose2 pose{{u(rng), u(rng)}, geometry::kPi * u(rng)};
+    std::vector<RangeObservation> rs;
+    for (int k = 0; k < 6; ++k) rs.push_back(reading(180.0 * u(rng), range(rng), hit(rng), k % 2 ? 15.0 : 0.0));
+    map.integrate(pose, rs, {});
+    for (int y = -60; y <= 60; ++y) {
+      for (int x = -60; x <= 60; ++x) {
+        if (!map.occupied({x, y})) continue;
+        lo = LocalMap::Cell{std::min(lo ? lo->x : x, x), std::min(lo ? lo->y : y, y)};
+        hi = LocalMap::Cell{std::max(hi ? hi->x : x, x), std::max(hi ? hi->y : y, y)};
+      }
+    }
+    if (!ask(rng)) continue;
+    ++asked;
+    // Near the robot now, where the changes were.
+    const LocalMap::Cell at = map.cell_of(pose.position);
+    for (int dy = -25; dy <= 25; dy += 2) {
+      for (int dx = -25; dx <= 25; dx += 2) {
+        const LocalMap::Cell c{at.x + dx, at.y + dy};
+        const CellCost want = brute_cost(map, p, c);
+        soft_seen += want == CellCost::soft;
+        ASSERT_EQ(map.cost(c), want) << step << ": " << c.x << "," << c.y;
+        ASSERT_EQ(map.costs_at_least(c, CellCost::inflated), want >= CellCost::inflated);
+        ASSERT_EQ(map.costs_at_least(c, CellCost::lethal), want == CellCost::lethal);
+      }
+    }
+  }
+  EXPECT_GT(asked, 20);
+  EXPECT_GT(soft_seen, 100);
+  // The box plan_path searches holds every tile a cost ever reached.
+  ASSERT_TRUE(lo && map.extent());
+  // (The soft disc's farthest cell along an axis.)
+  const auto reach = static_cast<int>(std::floor((p.lethal_radius_m + p.inflation_m + p.soft_m) / p.cell_m + 1e-9));
+  EXPECT_EQ(map.extent()->first.x, ((lo->x - reach) >> 4) * 16);
+  EXPECT_EQ(map.extent()->first.y, ((lo->y - reach) >> 4) * 16);
+  EXPECT_EQ(map.extent()->second.x, ((hi->x + reach) >> 4) * 16 + 15);
+  EXPECT_EQ(map.extent()->second.y, ((hi->y + reach) >> 4) * 16 + 15);
+}
+
 TEST(LocalMap, ANearEchoOfAWideBeamMarksWhereBothItsEdgesEndToo) {
   // A 20 degree beam reads 0.8 m: what echoed may be anywhere across it,
   // 0.14 m either side of the axis.

@@ -39,6 +39,14 @@ enum class CellCost : std::uint8_t {
 /// beam passes through it, so moving things (other robots) fade and walls
 /// stay. Stored in tiles that exist only where something was sensed, so a
 /// robot in the open keeps nothing. Unknown space is free.
+///
+/// The lethal and inflated costs follow every change of a cell at once;
+/// the soft ring, which only a planned path weighs and which is most of
+/// the cells an occupied one makes costly, is brought up to date when a
+/// query first needs it. A robot among moving neighbours marks and clears
+/// cells every step, and between two plans most of those changes undo
+/// each other; they then cost nothing. What every query returns is as if
+/// each change had spread at once.
 class LocalMap {
  public:
   explicit LocalMap(const LocalMapParams& p = {});
@@ -62,6 +70,9 @@ class LocalMap {
 
   bool occupied(Cell c) const;
   CellCost cost(Cell c) const;
+  /// Whether cost(c) >= level; for level inflated or lethal, without
+  /// bringing the soft ring up to date.
+  bool costs_at_least(Cell c, CellCost level) const;
   /// Whether no cell on the segment a-b is at least `worst` (the segment
   /// is walked cell by cell).
   bool segment_below(geometry::Vec2 a, geometry::Vec2 b, CellCost worst) const;
@@ -104,33 +115,61 @@ class LocalMap {
  private:
   static constexpr int kTileBits = 4;  // 16 x 16 cells a tile
   static constexpr int kTileSide = 1 << kTileBits;
+  static constexpr int kTileCells = kTileSide * kTileSide;
   struct Tile {
-    std::int8_t evidence[kTileSide * kTileSide] = {};
-    std::uint16_t lethal[kTileSide * kTileSide] = {};    // occupied cells within the lethal radius
-    std::uint16_t inflated[kTileSide * kTileSide] = {};  // ... within lethal + inflation
-    std::uint16_t soft[kTileSide * kTileSide] = {};      // ... within lethal + inflation + soft
+    std::int8_t evidence[kTileCells] = {};
+    // Whether the cell's soft ring is counted in the soft layer, and
+    // whether the cell is in pending_ (kSoftCounted, kSoftPending).
+    std::uint8_t soft_state[kTileCells] = {};
+    std::uint16_t lethal[kTileCells] = {};    // occupied cells within the lethal radius
+    std::uint16_t inflated[kTileCells] = {};  // ... within lethal + inflation
+  };
+  struct SoftTile {
+    std::uint16_t soft[kTileCells] = {};  // occupied cells within lethal + inflation + soft
   };
   struct Offset {
     std::int32_t dx, dy;
-    std::uint8_t level;  // 0 lethal, 1 inflated, 2 soft
+    std::uint8_t level;  // 0 lethal, 1 inflated
+  };
+  // The tiles of one layer, with the one looked up last (nullptr: none
+  // there), as walks along a beam or a row stay in one tile for many cells
+  // in turn. A map is one robot's and read by one thread at a time, so the
+  // cache may change in a const look-up.
+  template <class T>
+  struct Tiles {
+    std::unordered_map<std::uint64_t, std::unique_ptr<T>> map;
+    bool cached = false;
+    std::uint64_t last_key = 0;
+    T* last = nullptr;
+    T* find(std::uint64_t k);
+    T& get(std::uint64_t k, bool& made);
+    void clear();
   };
   static std::uint64_t key(std::int32_t tx, std::int32_t ty);
   const Tile* tile(Cell c) const;
   Tile& tile_for(Cell c);
   void add_evidence(Cell c, int delta);
-  void spread(Cell c, int sign);
+  void spread_near(Cell c, int sign);
+  void spread_soft(Cell c, int sign) const;
+  void bring_soft_up_to_date() const;
+  void make_tiles_within_reach(Cell c);
 
   LocalMapParams p_;
-  std::vector<Offset> disc_;  // the cells an occupied one makes costly, by level
-  std::unordered_map<std::uint64_t, std::unique_ptr<Tile>> tiles_;
-  // The tile looked up last (nullptr: none there), as walks along a beam
-  // or a row stay in one tile for many cells in turn. A map is one robot's
-  // and read by one thread at a time, so the cache may change in a const
-  // look-up.
-  mutable bool cached_ = false;
-  mutable std::uint64_t last_key_ = 0;
-  mutable Tile* last_tile_ = nullptr;
+  std::vector<Offset> near_disc_;                 // the cells an occupied one makes lethal or inflated
+  std::vector<std::pair<std::int32_t, std::int32_t>> soft_disc_;  // ... soft
+  // How far the discs go either side along each row, from dy = -reach on
+  // [cells]: the tiles an occupied cell's costs reach are made with it, so
+  // beams clear evidence in the same cells whether or not the soft layer
+  // has been filled there yet.
+  std::vector<std::int32_t> row_reach_;
+  mutable Tiles<Tile> tiles_;
+  // The soft layer and the cells whose occupancy changed since it was
+  // last brought up to date: a cache of the evidence, so const queries
+  // may fill it.
+  mutable Tiles<SoftTile> soft_tiles_;
+  mutable std::vector<Cell> pending_;
   std::size_t occupied_count_ = 0;
+  // The box of every tile made: tiles are never dropped.
   std::int32_t min_tx_ = 0, min_ty_ = 0, max_tx_ = -1, max_ty_ = -1;
 };
 
