@@ -265,6 +265,11 @@ Vec2 VelocityPotential::carrot(const Observation& obs) {
 }
 
 namespace {
+// Where what reading r saw may be nearest the robot (robot frame): where
+// it ends, or, at its sensor's floor, the sensor's mounting, since what it
+// saw may be nearer than it says.
+Vec2 nearest_point(const RangeObservation& r) { return at_floor(r) ? r.mount : r.mount + r.range_m * unit(r.bearing_rad); }
+
 // Whether reading r ends on the footprint of a teammate it is told of.
 bool on_teammate(const Observation& obs, const RangeObservation& r) {
   if (!r.hit || obs.teammates.empty()) return false;
@@ -439,9 +444,8 @@ Command VelocityPotential::decide_with_memory(const Observation& obs, std::span<
     if (local.x <= 0.0 || y >= half_width) return;
     ahead = std::min(ahead, std::max(0.0, local.x - std::sqrt(half_width * half_width - y * y)));
   };
-  // A reading at its sensor's floor may be of something up to the mounting.
   auto note_reading = [&](const RangeObservation& r) {
-    if (r.hit) note_hit(at_floor(r) ? r.mount : r.mount + r.range_m * unit(r.bearing_rad), obs.radius_m);
+    if (r.hit) note_hit(nearest_point(r), obs.radius_m);
   };
   for (const RangeObservation& r : obs.ranges) note_reading(r);
   for (const RangeObservation& r : extra) note_reading(r);
@@ -482,7 +486,7 @@ Command VelocityPotential::decide_with_memory(const Observation& obs, std::span<
   if (obs.dt_s > 0.0 && (sensed_neighbours_ || !extra.empty())) {
     auto guard = [&](const RangeObservation& r, double share) {
       if (!r.hit) return;
-      const Vec2 q = at_floor(r) ? r.mount : r.mount + r.range_m * unit(r.bearing_rad);
+      const Vec2 q = nearest_point(r);
       const double d = norm(q);
       if (d <= 0.0 || q.x <= 0.0) return;
       const double room = share * std::max(0.0, d - obs.radius_m - kContactGapM);
@@ -495,7 +499,7 @@ Command VelocityPotential::decide_with_memory(const Observation& obs, std::span<
     for (std::size_t i = 0; i < obs.ranges.size(); ++i) {
       const RangeObservation& r = obs.ranges[i];
       if (!r.hit || closing_m_[i] <= 0.0) continue;
-      const Vec2 q = at_floor(r) ? r.mount : r.mount + r.range_m * unit(r.bearing_rad);
+      const Vec2 q = nearest_point(r);
       if (norm(q) - obs.radius_m - kClosingHorizonS / obs.dt_s * closing_m_[i] < kContactGapM) c.v = 0.0;
     }
   }
