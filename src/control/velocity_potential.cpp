@@ -179,11 +179,6 @@ constexpr double kBeamSlackRad = 2.0 * kPi / 180.0;
 // Readings nearer than this push the robot off whatever the target's
 // direction [m].
 constexpr double kCloseM = 0.2;
-// The gap a step may leave to what was sensed, at the least [m], and how
-// far ahead [s] a gap closing as fast as over the last step must stay
-// above it.
-constexpr double kContactGapM = 0.01;
-constexpr double kClosingHorizonS = 0.2;
 // A reading that ends this near a teammate's footprint is of that teammate [m].
 constexpr double kTeammateSlackM = 0.1;
 // Held below this speed [m/s] by the cone brake for this long [s], the
@@ -265,11 +260,6 @@ Vec2 VelocityPotential::carrot(const Observation& obs) {
 }
 
 namespace {
-// Where what reading r saw may be nearest the robot (robot frame): where
-// it ends, or, at its sensor's floor, the sensor's mounting, since what it
-// saw may be nearer than it says.
-Vec2 nearest_point(const RangeObservation& r) { return at_floor(r) ? r.mount : r.mount + r.range_m * unit(r.bearing_rad); }
-
 // Whether reading r ends on the footprint of a teammate it is told of.
 bool on_teammate(const Observation& obs, const RangeObservation& r) {
   if (!r.hit || obs.teammates.empty()) return false;
@@ -333,16 +323,6 @@ Command VelocityPotential::decide_with_memory(const Observation& obs, std::span<
     } else {
       no_progress_s_ += obs.dt_s;
     }
-  }
-  // How much nearer each sensor reads than at the last step [m] (0: not
-  // nearer, or no hit either time), for the closing guard.
-  last_ranges_.resize(obs.ranges.size(), std::numeric_limits<double>::infinity());
-  closing_m_.resize(obs.ranges.size(), 0.0);
-  for (std::size_t i = 0; i < obs.ranges.size(); ++i) {
-    const RangeObservation& r = obs.ranges[i];
-    const double now = r.hit ? r.range_m : std::numeric_limits<double>::infinity();
-    closing_m_[i] = std::isfinite(now) && std::isfinite(last_ranges_[i]) ? std::max(0.0, last_ranges_[i] - now) : 0.0;
-    last_ranges_[i] = now;
   }
   // What is sensed now goes into the map before deciding. The map is made
   // at the first obstacle within reach, so a robot in the open keeps none.
@@ -423,8 +403,7 @@ Command VelocityPotential::decide_with_memory(const Observation& obs, std::span<
     add_vortex(r, on_teammate(obs, r) ? Sensed::neighbour : sensed_neighbours_ ? Sensed::unknown : Sensed::obstacle);
   }
   for (const RangeObservation& r : extra) add_vortex(r, Sensed::neighbour);
-  const std::span<const RangeObservation> remembered = remembered_readings(obs, reach);
-  for (const RangeObservation& r : remembered) add_vortex(r, sensed_neighbours_ ? Sensed::unknown : Sensed::obstacle);
+  for (const RangeObservation& r : remembered_readings(obs, reach)) add_vortex(r, sensed_neighbours_ ? Sensed::unknown : Sensed::obstacle);
   if (nearest < reach) turn_gain = std::max(turn_gain, p_.k_o * std::exp(-nearest / reach));  // eq. 4.71
   Command c = steer(obs, resultant, turn_gain);
   if (c.v <= 0.0 || p_.brake_distance <= 0.0) return c;
@@ -444,8 +423,9 @@ Command VelocityPotential::decide_with_memory(const Observation& obs, std::span<
     if (local.x <= 0.0 || y >= half_width) return;
     ahead = std::min(ahead, std::max(0.0, local.x - std::sqrt(half_width * half_width - y * y)));
   };
+  // A reading at its sensor's floor may be of something up to the mounting.
   auto note_reading = [&](const RangeObservation& r) {
-    if (r.hit) note_hit(nearest_point(r), obs.radius_m);
+    if (r.hit) note_hit(at_floor(r) ? r.mount : r.mount + r.range_m * unit(r.bearing_rad), obs.radius_m);
   };
   for (const RangeObservation& r : obs.ranges) note_reading(r);
   for (const RangeObservation& r : extra) note_reading(r);
@@ -470,39 +450,6 @@ Command VelocityPotential::decide_with_memory(const Observation& obs, std::span<
   }
   const double meant = c.v;
   c.v = std::min(c.v, held_s_ > kHeldS ? std::min(by_way, kCreepMps) : by_cone);
-  // Among neighbours (a swarm member's, sensed or told of), whatever the
-  // field steers toward, no step closes the gap to a point sensed near the
-  // footprint by more than its share of what is left: all of it for an
-  // obstacle, half for what may be a robot (it may be closing too). And a
-  // sensor whose range shrank so fast over the last step that, going on
-  // so, the gap would be gone within kClosingHorizonS stops the robot: a
-  // neighbour converging from abeam is read by a beam square to the
-  // heading, where moving on seems to close nothing. The cone brake sees
-  // only what is ahead; in a crowd crossing itself, two members converging
-  // side by side, or one turning onto another, would otherwise touch.
-  // Alone among static obstacles the brakes and the map suffice, and the
-  // guard's stops cost more than they save (a clutter world went from
-  // arriving cleanly to creeping into a corner its beams did not see).
-  if (obs.dt_s > 0.0 && (sensed_neighbours_ || !extra.empty())) {
-    auto guard = [&](const RangeObservation& r, double share) {
-      if (!r.hit) return;
-      const Vec2 q = nearest_point(r);
-      const double d = norm(q);
-      if (d <= 0.0 || q.x <= 0.0) return;
-      const double room = share * std::max(0.0, d - obs.radius_m - kContactGapM);
-      c.v = std::min(c.v, room / (q.x / d * obs.dt_s));
-    };
-    const double unknown_share = sensed_neighbours_ ? 0.5 : 1.0;
-    for (const RangeObservation& r : obs.ranges) guard(r, on_teammate(obs, r) ? 0.5 : unknown_share);
-    for (const RangeObservation& r : extra) guard(r, 0.5);
-    for (const RangeObservation& r : remembered) guard(r, unknown_share);
-    for (std::size_t i = 0; i < obs.ranges.size(); ++i) {
-      const RangeObservation& r = obs.ranges[i];
-      if (!r.hit || closing_m_[i] <= 0.0) continue;
-      const Vec2 q = nearest_point(r);
-      if (norm(q) - obs.radius_m - kClosingHorizonS / obs.dt_s * closing_m_[i] < kContactGapM) c.v = 0.0;
-    }
-  }
   // Stopped where the readings' vortices balance to a heading into what is
   // ahead, the robot would stand dithering for ever; the target is on a
   // path planned round what was sensed, so facing it faces the way out.

@@ -1,7 +1,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <vector>
 
 #include "formation/control/velocity_potential.hpp"
 #include "formation/geometry/angle.hpp"
@@ -271,36 +270,6 @@ TEST(VelocityPotentialMemory, WithPlanAfterItHeadsStraightForTheGoalWhileItGetsN
   for (; step * obs.dt_s < 4.5; ++step) ASSERT_LT(turn(held, at_time(obs, step)), 1e-9) << "at step " << step;
   for (; step * obs.dt_s < 5.5; ++step) turn(held, at_time(obs, step));
   EXPECT_GT(turn(held, at_time(obs, step)), 0.05);
-}
-
-TEST(VelocityPotentialMemory, AMemberAmongSensedNeighboursStopsForOneClosingInFromAbeam) {
-  // The goal far ahead, the way clear; the right-hand infrared (square to
-  // the heading) reads something nearer every step: a neighbour converging
-  // from abeam, which moving on seems not to bring nearer. A swarm member
-  // (its neighbours sensed) stops before the gap is gone; one standing off
-  // at the same range does not stop it, and a robot alone among static
-  // obstacles leaves that to its brakes.
-  Observation obs = open_field({{0, 0}, 0.0}, {20, 0});
-  auto speeds = [&](bool sensed_neighbours, double closing_m_per_step) {
-    VelocityPotential vp({}, sensed_neighbours);
-    std::vector<double> v;
-    for (int step = 0; step < 5; ++step) {
-      Observation o = at_time(obs, step);
-      // From the mounting at the rim's inside (0, -0.12): a gap of
-      // 0.12 + range - 0.19 to the footprint.
-      o.ranges[10] = {{0.0, -0.12}, deg_to_rad(-90), 0.25 - closing_m_per_step * step, 0.8, true};
-      v.push_back(vp.decide(o).v);
-    }
-    return v;
-  };
-  // Gaps 0.18, 0.15, 0.12, 0.09, 0.06 m, closing 0.3 m/s: within 0.2 s
-  // the gap would be under 0.01 m from the gap of 0.06 m on.
-  const std::vector<double> member = speeds(true, 0.03);
-  EXPECT_GT(member[0], 0.1);
-  EXPECT_GT(member[1], 0.1);
-  EXPECT_EQ(member[4], 0.0);
-  for (double v : speeds(true, 0.0)) EXPECT_GT(v, 0.1);
-  for (double v : speeds(false, 0.03)) EXPECT_GT(v, 0.1);
 }
 
 }  // namespace

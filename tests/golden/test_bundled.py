@@ -132,19 +132,6 @@ class Bundled(unittest.TestCase):
                 self.assertIn("platoon", [e["to"] for e in ev])
                 self.assertEqual((ev[-1]["to"], round(ev[-1]["to_angle_deg"])), ("v", 30))
 
-    def test_swarms_crossing_themselves_with_memory_keep_apart(self):
-        # Twenty members swap places through the circle's centre, their
-        # neighbours sensed or told of: the memory variant's members converge
-        # side by side there, where the beams see a neighbour only abeam.
-        scn = os.path.join(PATHS.src, "scenarios", "thesis", "ch10-circle-swap-20.yaml")
-        for neighbours in ("sensed", "communicated"):
-            with self.subTest(neighbours=neighbours), tempfile.TemporaryDirectory() as out:
-                m = run(scn, out, "--set", "controller.params.variant=memory",
-                        "--set", f"controller.neighbours={neighbours}")
-                self.assertTrue(m["all_arrived"], f"stop_reason {m['stop_reason']} at t={m['sim_time']}")
-                self.assertEqual(m["robot_collisions"], 0)
-                self.assertEqual(m["obstacle_collisions"], 0)
-
     def test_runs_are_bit_identical(self):
         for scn in self.scenarios():
             with self.subTest(scenario=os.path.relpath(scn, PATHS.src)), tempfile.TemporaryDirectory() as a, \

@@ -135,8 +135,6 @@ class VelocityPotential final : public Controller {
   // (kept when the path itself is dropped: a plan that failed, a way
   // found shut).
   bool planning_ = false;
-  std::vector<double> last_ranges_;  // each sensor's range at the memory variant's last step (infinity: no hit)
-  std::vector<double> closing_m_;    // how much nearer each reads than then [m]
 
   // The thesis' navigator.
   Command decide_thesis(const Observation& obs, std::span<const RangeObservation> extra);
