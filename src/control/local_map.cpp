@@ -217,12 +217,16 @@ void LocalMap::spread_soft(Cell c, int sign) const {
 
 void LocalMap::make_tiles_within_reach(Cell c) {
   const auto reach = static_cast<std::int32_t>(row_reach_.size() / 2);
-  for (std::size_t k = 0; k < row_reach_.size(); ++k) {
-    const std::int32_t half = row_reach_[k];
+  auto tile_row = [&](std::size_t k) { return (c.y + static_cast<std::int32_t>(k) - reach) >> kTileBits; };
+  // The rows that fall in one row of tiles reach, together, the widest of
+  // them: each tile is visited once, not once a row.
+  for (std::size_t k = 0; k < row_reach_.size();) {
+    const std::int32_t ty = tile_row(k);
+    std::int32_t half = -1;
+    for (; k < row_reach_.size() && tile_row(k) == ty; ++k) half = std::max(half, row_reach_[k]);
     if (half < 0) continue;
-    const std::int32_t y = c.y + static_cast<std::int32_t>(k) - reach;
     for (std::int32_t tx = (c.x - half) >> kTileBits; tx <= (c.x + half) >> kTileBits; ++tx) {
-      tile_for({tx << kTileBits, y});
+      tile_for({tx << kTileBits, ty << kTileBits});
     }
   }
 }
