@@ -49,6 +49,16 @@ Corridor measure_corridor(std::span<const Vec2> hits, double ahead_m, double beh
 namespace {
 // A trail gains a point each time its robot has moved this far [m].
 constexpr double kTrailStep = 0.02;
+// The leader's hits are remembered one a cell this wide [m], at most
+// kSeenKept of them.
+constexpr double kSeenCell = 0.05;
+constexpr std::size_t kSeenKept = 200'000;
+
+std::uint64_t seen_key(Vec2 q) {
+  const auto cx = static_cast<std::int64_t>(std::floor(q.x / kSeenCell));
+  const auto cy = static_cast<std::int64_t>(std::floor(q.y / kSeenCell));
+  return (static_cast<std::uint64_t>(cx) << 32) ^ static_cast<std::uint32_t>(cy);
+}
 
 // A follower's slot in the leader's frame when every robot heads the same
 // way: rho back along alpha (the inverse of the polar state).
@@ -150,6 +160,23 @@ ShapeState Team::fit(std::optional<double> width) const {
   return nominal();
 }
 
+void Team::remember(std::span<const geometry::Circle> leader_hits) {
+  for (const geometry::Circle& h : leader_hits) {
+    const auto [it, added] = seen_at_.try_emplace(seen_key(h.center), seen_.size());
+    if (added) {
+      seen_.push_back(h);
+    } else if (h.radius < seen_[it->second].radius) {
+      seen_[it->second] = h;  // the nearer reading places it better
+    }
+  }
+  // A long run forgets its oldest half.
+  if (seen_.size() > kSeenKept) {
+    seen_.erase(seen_.begin(), seen_.begin() + static_cast<std::ptrdiff_t>(seen_.size() / 2));
+    seen_at_.clear();
+    for (std::size_t k = 0; k < seen_.size(); ++k) seen_at_.emplace(seen_key(seen_[k].center), k);
+  }
+}
+
 bool Team::narrower(const ShapeState& a, const ShapeState& b) {
   auto extent = [](const ShapeState& s) {
     if (s.kind == ShapeKind::platoon) return 0.0;
@@ -201,7 +228,14 @@ void Team::update(double time_s, double leader_travel_m, std::span<const Vec2> l
 
 FollowerTarget Team::target(std::size_t robot) const {
   assert(robot < rank_.size() && rank_[robot] > 0);
-  const std::size_t r = rank_[robot];
+  FollowerTarget t = target_of_rank(rank_[robot]);
+  // At rest the slots turn with the shape's heading, not the leader's.
+  if (rest_heading_) t.alpha_d_rad = geometry::wrap_angle(t.alpha_d_rad + *rest_heading_ - poses_[leader_].theta);
+  return t;
+}
+
+FollowerTarget Team::target_of_rank(std::size_t r) const {
+  assert(r >= 1 && r < robot_of_rank_.size());
   const bool chained = p_.reference == Reference::predecessor;
   auto robot_of = [&](std::size_t rank) { return robot_of_rank_[rank]; };
   switch (shape_.kind) {
@@ -219,6 +253,66 @@ FollowerTarget Team::target(std::size_t robot) const {
     }
   }
   return {leader_, p_.spacing_m, 0.0};
+}
+
+bool Team::slots_blocked(double heading, double clearance_m, std::span<const geometry::Circle> seen,
+                         bool surely) const {
+  const Pose2 at{poses_[leader_].position, heading};
+  std::vector<Vec2> slot(robot_of_rank_.size(), at.position);  // by rank; 0: the leader
+  for (std::size_t r = 1; r < slot.size(); ++r) {
+    const FollowerTarget t = target_of_rank(r);
+    slot[r] = slot_position(at, {t.rho_d_m, t.alpha_d_rad});
+    // The way in: from the slot ahead in a platoon's file or a V's arm, or
+    // from the leader for custom slots.
+    const std::size_t ahead = shape_.kind == ShapeKind::platoon ? r - 1
+                              : shape_.kind == ShapeKind::v     ? (r > 2 ? r - 2 : 0)
+                                                                : 0;
+    const geometry::Segment way{slot[ahead], slot[r]};
+    for (const geometry::Circle& q : seen) {
+      const double d = distance(geometry::closest_point(way, q.center), q.center);
+      if ((surely ? d + q.radius : d - q.radius) < clearance_m) return true;
+    }
+  }
+  return false;
+}
+
+void Team::settle(bool leader_arrived, double footprint_m, double margin_m) {
+  if (!leader_arrived) {
+    rest_heading_.reset();
+    return;
+  }
+  if (rest_heading_ || p_.reference == Reference::predecessor) return;
+  // Only what is within the shape's reach of the leader matters; and where
+  // the leader's footprint has been there was nothing: a hit there is an
+  // echo placed off what made it, or was a robot.
+  const Vec2 at = poses_[leader_].position;
+  double reach = 0.0;
+  for (std::size_t r = 1; r < robot_of_rank_.size(); ++r) reach = std::max(reach, target_of_rank(r).rho_d_m);
+  reach += footprint_m + margin_m;
+  std::vector<Vec2> way;
+  for (const Vec2& w : leader_path_) {
+    if (distance(w, at) <= reach + footprint_m + kPathStep) way.push_back(w);
+  }
+  const double f2 = footprint_m * footprint_m;
+  std::vector<geometry::Circle> seen;
+  for (const geometry::Circle& q : seen_) {
+    if (distance(q.center, at) > reach + q.radius) continue;
+    const bool on_way = std::any_of(way.begin(), way.end(), [&](Vec2 w) { return norm2(w - q.center) < f2; });
+    if (!on_way) seen.push_back(q);
+  }
+  const double own = poses_[leader_].theta;
+  rest_heading_ = own;
+  if (!slots_blocked(own, footprint_m, seen, true)) return;
+  const int steps = static_cast<int>(std::lround(geometry::kPi / kRestStep));
+  for (int k = 1; k <= steps; ++k) {
+    for (const int sign : {1, -1}) {
+      const double h = geometry::wrap_angle(own + sign * k * kRestStep);
+      if (!slots_blocked(h, footprint_m + margin_m, seen, false)) {
+        rest_heading_ = h;
+        return;
+      }
+    }
+  }
 }
 
 FollowerTarget Team::on_trail(std::size_t ahead) const {

@@ -17,6 +17,15 @@ using geometry::Vec2;
 namespace {
 // A leader's reading this near a follower's footprint is taken as a hit on it [m].
 constexpr double kMemberHitMargin = 0.05;
+// A formation at rest turns its slots until each keeps this much more than
+// a footprint from what the leader sensed [m], so a follower stopped a
+// little off its slot is still clear of the wall.
+constexpr double kRestMargin = 0.05;
+// What the leader sensed, for that, is its hits placed within this [m]
+// (a beam's half-width at the range: an X80 sonar's up to 1.1 m away, any
+// of its infrared ones); a farther echo of a corner may lie well inside a
+// gap.
+constexpr double kRestSpreadMax = 0.1;
 // Robots a worker takes at a time: enough to outweigh the hand-over.
 constexpr std::size_t kGrain = 256;
 // The robot index's cells [m]: about a robot's sensing reach in three.
@@ -94,6 +103,7 @@ Simulation::Simulation(world::World world, std::vector<RobotSetup> robots, const
     team_.emplace(*config_.formation, config_.leader, std::move(followers), poses_);
     targets_.assign(n, {});
     leader_hits_.reserve(model(config_.leader).sensors.size());
+    leader_seen_.reserve(model(config_.leader).sensors.size());
     metrics_.formation.emplace();
   }
   measure();
@@ -199,6 +209,7 @@ void Simulation::reshape() {
   const robot::RobotModel& lm = model(leader);
   const auto lr = readings(leader);
   leader_hits_.clear();
+  leader_seen_.clear();
   for (std::size_t k = 0; k < lr.size(); ++k) {
     if (!lr[k].hit) continue;
     const Pose2& mount = lm.sensors[k].mount;
@@ -208,9 +219,17 @@ void Simulation::reshape() {
       const double reach = model(id).radius_m + kMemberHitMargin;
       return norm2(world - poses_[id].position) <= reach * reach;
     });
-    if (!on_member) leader_hits_.push_back(local);
+    if (!on_member) {
+      leader_hits_.push_back(local);
+      // What made the echo lies within the beam's half-width at its range;
+      // a far one places it too loosely to tell where a slot may stand.
+      const double spread = lr[k].range_m * std::tan(0.5 * lm.sensors[k].fov_rad);
+      if (spread <= kRestSpreadMax) leader_seen_.push_back({world, spread});
+    }
   }
+  team_->remember(leader_seen_);
   team_->update(time(), metrics_.robots[leader].path_length_m, leader_hits_);
+  team_->settle(metrics_.robots[leader].arrived, max_radius_, kRestMargin);
   for (std::size_t id : team_->followers()) {
     const formation::FollowerTarget t = team_->target(id);
     targets_[id] = control::FormationTarget{poses_[t.reference], executed_[t.reference].v,

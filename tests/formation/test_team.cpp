@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <optional>
 #include <random>
 #include <string>
@@ -12,6 +13,7 @@
 #include "formation/formation/shapes.hpp"
 #include "formation/formation/team.hpp"
 #include "formation/geometry/angle.hpp"
+#include "formation/geometry/shapes.hpp"
 
 namespace formation::formation {
 namespace {
@@ -615,6 +617,129 @@ TEST(Team, ACustomShapeFallsIntoSingleFileWhereItDoesNotFit) {
   t.update(4.0, 2.0 + 2 * 0.75, {});  // reopen: 2 followers * 0.75 m
   EXPECT_EQ(t.shape().kind, ShapeKind::custom);
   EXPECT_EQ(t.reconfigurations().size(), 2u);
+}
+
+// ------------------------------------------------------------ at rest
+
+// A platoon of three followers 0.75 m apart whose leader (robot 0) came
+// down the y axis from (0, 2) to the origin and turned to face +x, so its
+// file points back at a wall the leader sensed along x = -1 (y in [-3, 3]).
+struct RestingPlatoon {
+  static constexpr double kFootprint = 0.19;
+  static constexpr double kMargin = 0.05;
+  std::vector<Pose2> poses{{{0.0, 2.0}, -0.5 * geometry::kPi},
+                           {{0.0, 2.75}, -0.5 * geometry::kPi},
+                           {{0.0, 3.5}, -0.5 * geometry::kPi},
+                           {{0.0, 4.25}, -0.5 * geometry::kPi}};
+  Team t;
+
+  static FormationParams params(Reference reference) {
+    FormationParams p;
+    p.shape = ShapeKind::platoon;
+    p.spacing_m = 0.75;
+    p.reference = reference;
+    return p;
+  }
+  static std::vector<geometry::Circle> wall() {
+    std::vector<geometry::Circle> hits;
+    for (int k = -60; k <= 60; ++k) hits.push_back({{-1.0, 0.05 * k}, 0.02});
+    return hits;
+  }
+  explicit RestingPlatoon(Reference reference = Reference::leader) : t(params(reference), 0, {1, 2, 3}, poses) {
+    for (int k = 1; k <= 40; ++k) {
+      for (Pose2& p : poses) p.position.y -= 0.05;
+      t.record(poses);
+    }
+    poses[0].theta = 0.0;
+    t.record(poses);
+  }
+  // The least distance from the wall x = -1 of any slot and of the file
+  // between them.
+  double file_clearance() const {
+    double least = std::numeric_limits<double>::infinity();
+    Vec2 ahead = poses[0].position;
+    for (std::size_t r = 1; r <= 3; ++r) {
+      Vec2 at{};
+      for (std::size_t f = 1; f <= 3; ++f) {
+        if (std::abs(t.target(f).rho_d_m - 0.75 * static_cast<double>(r)) < 1e-9) at = t.slot_point(f, poses);
+      }
+      for (const Vec2 q : {ahead, at}) least = std::min(least, std::abs(q.x + 1.0));
+      if ((ahead.x + 1.0) * (at.x + 1.0) < 0.0) least = 0.0;  // the way crosses the wall
+      ahead = at;
+    }
+    return least;
+  }
+};
+
+TEST(Team, AtRestAFilePointedIntoAWallTurnsToTheNearestHeadingClearOfIt) {
+  RestingPlatoon rp;
+  rp.t.remember(RestingPlatoon::wall());
+  ASSERT_LT(rp.file_clearance(), RestingPlatoon::kFootprint);  // the last slot lies beyond the wall
+  rp.t.settle(true, RestingPlatoon::kFootprint, RestingPlatoon::kMargin);
+  ASSERT_TRUE(rp.t.rest_heading());
+  // The last slot, 2.25 m back, keeps 0.24 m from the wall only at
+  // |heading| >= acos(0.76 / 2.25) = 70.3 deg; in 5 degree steps, 75.
+  EXPECT_NEAR(std::abs(*rp.t.rest_heading()), deg_to_rad(75.0), 1e-9);
+  EXPECT_GE(rp.file_clearance(), RestingPlatoon::kFootprint + RestingPlatoon::kMargin);
+  // The targets turn with the slots: each follower's bearing of the leader
+  // is its nominal one plus the turn.
+  for (std::size_t f = 1; f <= 3; ++f) {
+    EXPECT_NEAR(rp.t.target(f).alpha_d_rad, geometry::wrap_angle(*rp.t.rest_heading()), 1e-9) << f;
+  }
+  // Chosen once: what is sensed later does not turn it again.
+  const double rest = *rp.t.rest_heading();
+  std::vector<geometry::Circle> more;
+  for (int k = -20; k <= 20; ++k) more.push_back({{0.05 * k, -1.0}, 0.02});
+  rp.t.remember(more);
+  rp.t.settle(true, RestingPlatoon::kFootprint, RestingPlatoon::kMargin);
+  EXPECT_DOUBLE_EQ(*rp.t.rest_heading(), rest);
+  // With the leader gone from its goal the slots follow its heading again.
+  rp.t.settle(false, RestingPlatoon::kFootprint, RestingPlatoon::kMargin);
+  EXPECT_FALSE(rp.t.rest_heading());
+  EXPECT_NEAR(rp.t.target(1).alpha_d_rad, 0.0, 1e-12);
+}
+
+TEST(Team, AtRestTheLeadersOwnHeadingStandsWhereNothingSurelyBlocksIt) {
+  // Nothing sensed: the slots stay where the leader's heading puts them.
+  RestingPlatoon open;
+  open.t.settle(true, RestingPlatoon::kFootprint, RestingPlatoon::kMargin);
+  ASSERT_TRUE(open.t.rest_heading());
+  EXPECT_DOUBLE_EQ(*open.t.rest_heading(), 0.0);
+  EXPECT_NEAR(open.t.target(3).alpha_d_rad, 0.0, 1e-12);
+  // A far echo whose beam may have placed it on the file (its disc reaches
+  // it) but need not have: the file stands.
+  RestingPlatoon loose;
+  loose.t.remember(std::vector<geometry::Circle>{{{-1.5, 0.15}, 0.1}});
+  loose.t.settle(true, RestingPlatoon::kFootprint, RestingPlatoon::kMargin);
+  EXPECT_DOUBLE_EQ(*loose.t.rest_heading(), 0.0);
+  // The same echo placed surely on it turns the file.
+  RestingPlatoon sure;
+  sure.t.remember(std::vector<geometry::Circle>{{{-1.5, 0.15}, 0.02}});
+  sure.t.settle(true, RestingPlatoon::kFootprint, RestingPlatoon::kMargin);
+  EXPECT_NE(*sure.t.rest_heading(), 0.0);
+}
+
+TEST(Team, AtRestEchoesWhereTheLeaderDroveDoNotCount) {
+  // Besides the wall, echoes strewn along the leader's own way down the y
+  // axis, where its footprint has been, and along the axis below it, where
+  // it never was. Those below shut the turn to +75 deg (the first slot
+  // 0.19 m from them); those on the way, were they counted, would shut
+  // every heading (each file starts at the leader, 0.05 m from them).
+  RestingPlatoon rp;
+  std::vector<geometry::Circle> hits = RestingPlatoon::wall();
+  for (int k = 1; k <= 40; ++k) hits.push_back({{0.0, 0.05 * k}, 0.02});
+  for (int k = 0; k <= 50; ++k) hits.push_back({{0.0, -0.5 - 0.05 * k}, 0.02});
+  rp.t.remember(hits);
+  rp.t.settle(true, RestingPlatoon::kFootprint, RestingPlatoon::kMargin);
+  ASSERT_TRUE(rp.t.rest_heading());
+  EXPECT_NEAR(*rp.t.rest_heading(), deg_to_rad(-75.0), 1e-9);
+}
+
+TEST(Team, AChainedShapeDoesNotTurnAtRest) {
+  RestingPlatoon rp(Reference::predecessor);
+  rp.t.remember(RestingPlatoon::wall());
+  rp.t.settle(true, RestingPlatoon::kFootprint, RestingPlatoon::kMargin);
+  EXPECT_FALSE(rp.t.rest_heading());
 }
 
 }  // namespace

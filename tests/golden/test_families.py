@@ -5,7 +5,10 @@ without the leader's trail) does not get through in 600 s, and the default
 navigator does (docs/robustness.md's studies); clutter-44 is one where the
 default navigator itself stalled, wedged between two obstacles, until it
 learned to mark a way it cannot pass as shut, and gap-platoon3-67 one where
-the last follower stalled at a jamb's end on the leader's trail. Each is
+the last follower stalled at a jamb's end on the leader's trail, and
+gap-platoon5-123 one whose leader ends facing away from the wall 1.5 m
+behind it, its file pointed into the wall until the slots at rest turned
+away from what the leader sensed. Each is
 generated afresh, must arrive (a formation: its whole team in) with no
 contact and pass the independent re-check (tools/check_run.py), and must
 run as recorded in tests/golden/expected_families.json (steps and final
@@ -41,6 +44,7 @@ INSTANCES = {
     "gap-platoon3-67": ["gap", "--seed", "67", "--team", "platoon", "--robots", "3", "--param", "width=1.0:3.0"],
     "gap-platoon3-142": ["gap", "--seed", "142", "--team", "platoon", "--robots", "3", "--param", "width=1.0:3.0"],
     "gap-platoon5-188": ["gap", "--seed", "188", "--team", "platoon", "--robots", "5", "--param", "width=1.0:3.0"],
+    "gap-platoon5-123": ["gap", "--seed", "123", "--team", "platoon", "--robots", "5", "--param", "width=1.0:3.0"],
 }
 
 

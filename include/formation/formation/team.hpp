@@ -1,14 +1,17 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <span>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "formation/formation/shapes.hpp"
 #include "formation/geometry/angle.hpp"
 #include "formation/geometry/pose2.hpp"
+#include "formation/geometry/shapes.hpp"
 
 namespace formation::formation {
 
@@ -114,8 +117,29 @@ class Team {
   static constexpr double kRerankMarginM = 0.3;
 
   /// Reconsiders the shape at time t from the leader's hit points (its own
-  /// frame) and its odometer (distance travelled so far, for reopening).
+  /// frame, sensed from the pose last recorded) and its odometer (distance
+  /// travelled so far, for reopening).
   void update(double time_s, double leader_travel_m, std::span<const geometry::Vec2> leader_hits);
+
+  /// Keeps what the leader sensed, for settle(): each hit in the world frame
+  /// as a disc within which what made it lies (a beam's half-width at its
+  /// range). Call once per step.
+  void remember(std::span<const geometry::Circle> leader_hits);
+
+  /// With the leader at its goal, the heading the shape stands at, chosen
+  /// once as the leader arrives: the leader's own, unless a slot there, or
+  /// the way to it from the slot ahead of it in its file or arm, surely
+  /// overlaps a footprint [m] with what was remembered; then the nearest
+  /// heading (in steps of kRestStep) at which all are surely a footprint
+  /// and a margin [m] clear of it; the leader's own when none is. Hits
+  /// within a footprint of the leader's way, where nothing was, are left
+  /// out. So a leader that turned on its last metres does not point its
+  /// file into the wall beside the goal. Shapes whose followers keep their
+  /// place from their predecessor stand as they are. Call once per step.
+  void settle(bool leader_arrived, double footprint_m, double margin_m);
+  static constexpr double kRestStep = geometry::deg_to_rad(5.0);
+  /// The heading the shape stands at, while the leader is at its goal.
+  std::optional<double> rest_heading() const { return rest_heading_; }
 
   std::size_t leader() const { return leader_; }
   const std::vector<std::size_t>& followers() const { return followers_; }
@@ -149,6 +173,12 @@ class Team {
   static bool narrower(const ShapeState& a, const ShapeState& b);
   /// The place spacing back along robot `ahead`'s trail, as a target.
   FollowerTarget on_trail(std::size_t ahead) const;
+  /// The target of the follower of rank r as the shape is, before settle().
+  FollowerTarget target_of_rank(std::size_t r) const;
+  /// With the shape standing at `heading`: whether some slot's way in
+  /// surely comes nearer than `clearance_m` to a disc of `seen` (`surely`
+  /// true), or may (false).
+  bool slots_blocked(double heading, double clearance_m, std::span<const geometry::Circle> seen, bool surely) const;
 
   FormationParams p_;
   std::size_t leader_;
@@ -164,6 +194,9 @@ class Team {
   std::vector<std::vector<geometry::Vec2>> trails_;  // by robot id, oldest first; members only
   std::vector<geometry::Vec2> leader_path_;          // oldest first
   std::size_t leader_path_dropped_ = 0;
+  std::vector<geometry::Circle> seen_;                      // the leader's hits, one a kSeenCell cell
+  std::unordered_map<std::uint64_t, std::size_t> seen_at_;  // cell -> its hit in seen_
+  std::optional<double> rest_heading_;
 };
 
 }  // namespace formation::formation

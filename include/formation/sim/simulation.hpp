@@ -208,6 +208,7 @@ class Simulation {
   std::optional<formation::Team> team_;
   std::vector<control::FormationTarget> targets_;  // by robot, for followers
   std::vector<geometry::Vec2> leader_hits_;
+  std::vector<geometry::Circle> leader_seen_;  // the same hits, world frame, with their beams' spread
   std::vector<std::uint8_t> obstacle_contact_;
   std::vector<std::uint8_t> robot_contact_;
   RunMetrics metrics_;
