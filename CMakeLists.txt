@@ -61,7 +61,8 @@ formation_layer(scenario DEPS formation::sim yaml-cpp fmt::fmt)
 formation_layer(io DEPS formation::sim nlohmann_json::nlohmann_json fmt::fmt)
 formation_layer(render DEPS formation::sim formation::io PkgConfig::CAIRO GIF::GIF)
 formation_layer(hardware DEPS formation::sim fmt::fmt)
-formation_layer(study DEPS formation::scenario formation::io formation::render yaml-cpp nlohmann_json::nlohmann_json fmt::fmt)
+formation_layer(run DEPS formation::scenario formation::io formation::render formation::hardware fmt::fmt)
+formation_layer(study DEPS formation::run formation::scenario formation::io formation::render yaml-cpp nlohmann_json::nlohmann_json fmt::fmt)
 # The replay player (src/render/replay/) embedded in the render library as
 # string literals, regenerated whenever one of its files changes.
 set(replay_player ${CMAKE_SOURCE_DIR}/src/render/replay)
@@ -83,10 +84,10 @@ add_custom_target(formation_build_info
   BYPRODUCTS ${build_info}
   COMMENT "Reading the commit being built")
 
-add_executable(formation apps/formation/main.cpp apps/formation/outputs.cpp apps/formation/progress.cpp
+add_executable(formation apps/formation/main.cpp apps/formation/progress_settings.cpp
                apps/formation/x80_commands.cpp apps/formation/sweep_command.cpp ${build_info})
 add_dependencies(formation formation_build_info)
-target_link_libraries(formation PRIVATE formation::scenario formation::io formation::render formation::hardware formation::study CLI11::CLI11 fmt::fmt)
+target_link_libraries(formation PRIVATE formation::run formation::scenario formation::io formation::render formation::hardware formation::study CLI11::CLI11 fmt::fmt)
 target_include_directories(formation PRIVATE ${CMAKE_SOURCE_DIR}/apps)
 
 # An installed CLI finds its bundled scenarios in PREFIX/share/formation/scenarios.

@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One test binary per layer, from tests/<layer>/test_*.cpp.
-foreach(layer geometry world robot sensing control formation sim scenario io render hardware study)
+foreach(layer geometry world robot sensing control formation sim scenario io render hardware study run)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/test_*.cpp)
   if(srcs)
     add_executable(test_${layer} ${srcs})

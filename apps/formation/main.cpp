@@ -1,7 +1,6 @@
 // The formation command line: thin wiring of scenario, sim, io and render.
 
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -9,7 +8,6 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
-#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -24,14 +22,14 @@
 #include "formation/formation/param_table.hpp"
 #include "formation/hardware/x80_plant.hpp"
 #include "formation/io/atomic_file.hpp"
-#include "formation/io/metrics_json.hpp"
 #include "formation/io/run_id.hpp"
 #include "formation/io/text.hpp"
 #include "formation/io/trajectory_reader.hpp"
-#include "formation/io/trajectory_writer.hpp"
-#include "formation/outputs.hpp"
-#include "formation/progress.hpp"
+#include "formation/progress_settings.hpp"
 #include "formation/render/final_image.hpp"
+#include "formation/run/outputs.hpp"
+#include "formation/run/progress.hpp"
+#include "formation/run/runner.hpp"
 #include "formation/scenario/keys.hpp"
 #include "formation/scenario/scenario.hpp"
 #include "formation/scenario/standard_world.hpp"
@@ -57,8 +55,6 @@ constexpr int kExitLink = 3;
 // A run ended by a signal (Ctrl-C, SIGTERM, ...), simulated or on real
 // robots: the step under way finished, every output written up to then.
 constexpr int kExitInterrupted = 130;
-// Runs of up to this many robots record every step by default.
-constexpr std::size_t kFullTrajectoryRobots = 1000;
 
 using formation::app::UsageError;
 
@@ -107,38 +103,22 @@ std::int64_t peak_rss_bytes(std::int64_t now) {
   return peak;
 }
 
-// Now in UTC, ISO-8601 to the second: "2024-05-01T12:34:56Z".
-std::string utc_now_iso8601() {
-  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm utc{};
-  gmtime_r(&now, &utc);
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
-  return text;
-}
-
-std::string host_name() {
-  char name[256] = {};
-  if (gethostname(name, sizeof name - 1) != 0) return "unknown";
-  return name;
-}
-
 struct RunOptions {
   std::string scenario;
   std::string out;
   std::optional<std::string> seed;  // checked by the loader, like the file's seed
   std::vector<std::string> sets;
-  int record_every = 0;  // 0: every step up to kFullTrajectoryRobots robots, thinned above
+  int record_every = 0;  // 0: run::default_record_every
   int threads = 1;
   bool no_trajectory = false;
   bool quiet = false;
   std::string layers;  // --layers as typed; empty: the defaults
-  formation::app::OutputOptions outputs;
+  formation::run::OutputOptions outputs;
   formation::app::BackendOptions backend;
 };
 
 // The picture and animation options shared by run and render.
-void add_output_options(CLI::App* cmd, formation::app::OutputOptions& o, std::string& layers) {
+void add_output_options(CLI::App* cmd, formation::run::OutputOptions& o, std::string& layers) {
   cmd->add_option("--layers", layers,
                   "what every picture, snapshot, GIF and MP4 shows, comma-separated: trails, beams, links, goals, "
                   "scale, caption, all (default: everything but beams in final.*; beams too in snapshots and "
@@ -174,7 +154,7 @@ void print_outputs(const fs::path& dir, const std::vector<std::string>& written,
   for (const std::string& n : notes) fmt::print("  note: {}\n", n);
 }
 
-void check_outputs(const formation::app::OutputOptions& o) {
+void check_outputs(const formation::run::OutputOptions& o) {
   auto finite = [](double v) { return std::isfinite(v); };
   if (!finite(o.snapshots_every_s) || (o.video_speed && !finite(*o.video_speed))) {
     throw UsageError{"--snapshots and --video-speed take finite numbers"};
@@ -298,8 +278,7 @@ int run_command(RunOptions opt) {
   formation::app::StopOnSignal interrupt;
   check_outputs(opt.outputs);
   if (!opt.layers.empty()) opt.outputs.layers = parse_layers(opt.layers);
-  const formation::app::ProgressSettings progress_settings = formation::app::progress_settings(opt.quiet);
-  const std::string start_time = utc_now_iso8601();
+  const formation::run::ProgressSettings progress_settings = formation::app::progress_settings(opt.quiet);
   const fs::path file = resolve_or_throw(opt.scenario);
   auto overrides = parse_overrides(opt.sets);
   if (opt.seed) overrides.push_back({"seed", *opt.seed, "--seed " + *opt.seed});
@@ -312,127 +291,45 @@ int run_command(RunOptions opt) {
     throw UsageError{fmt::format("--snapshots {} could write {:.0f} pictures over max_time; at most 10000 are allowed",
                                  opt.outputs.snapshots_every_s, scn.sim.max_time_s / opt.outputs.snapshots_every_s)};
   }
-  const fs::path out = opt.out.empty() ? fs::path("out") / scn.name : fs::path(opt.out);
-  create_dir(out);
-  // No mixing of runs: an earlier run's files go before this one writes any.
-  if (std::string err = formation::app::remove_earlier_run(out); !err.empty()) throw UsageError{err};
-  // In every file of the run, so that `formation render` can tell them apart.
-  const std::string run_id = formation::io::make_run_id();
-  // The run directory is self-contained: `formation render` redraws it.
-  // (Never over the scenario file itself, when --out is its folder.)
-  std::error_code same_ec;
-  if (!fs::equivalent(file, out / "scenario.yaml", same_ec)) {
-    write_file(out / "scenario.yaml", formation::io::run_id_line(run_id) + scn.effective_yaml);
-  }
-
-  const std::vector<std::string> addresses = formation::app::robot_addresses(scn, opt.backend);
-  auto sim = formation::scenario::make_simulation(
-      scn, formation::app::make_plant(scn, opt.backend, &interrupt));
-  std::optional<formation::io::TrajectoryWriter> traj;
-  if (!opt.no_trajectory) {
-    // A big swarm writes a row per robot per recorded step: unless asked,
-    // keep about as many rows per step as kFullTrajectoryRobots robots do.
-    int every = opt.record_every;
-    if (every == 0) {
-      const std::size_t n = scn.robots.size();
-      every = static_cast<int>(std::max<std::size_t>(1, (n + kFullTrajectoryRobots - 1) / kFullTrajectoryRobots));
-      if (every > 1 && !opt.quiet) {
-        fmt::print(stderr, "note: {} robots: trajectory.csv keeps one step in {} (--record-every 1 for all)\n", n,
-                   every);
-      }
+  formation::run::Progress progress("formation run", progress_settings);
+  formation::run::RunSettings settings;
+  settings.out = opt.out.empty() ? fs::path("out") / scn.name : fs::path(opt.out);
+  settings.scenario_file = file;
+  settings.trajectory = !opt.no_trajectory;
+  settings.record_every = opt.record_every;
+  settings.outputs = opt.outputs;
+  settings.version = formation::app::version();
+  settings.commit = formation::app::commit();
+  settings.backend = opt.backend.backend;
+  settings.addresses = formation::app::robot_addresses(scn, opt.backend);
+  settings.stop_requested = [&interrupt] { return interrupt.flag().load(); };
+  settings.progress = &progress;
+  // A big swarm writes a row per robot per recorded step: unless asked,
+  // it keeps about as many rows per step as run::kFullTrajectoryRobots do.
+  if (settings.trajectory && settings.record_every == 0 && !opt.quiet) {
+    if (const int every = formation::run::default_record_every(scn.robots.size()); every > 1) {
+      fmt::print(stderr, "note: {} robots: trajectory.csv keeps one step in {} (--record-every 1 for all)\n",
+                 scn.robots.size(), every);
     }
-    traj.emplace(out / "trajectory.csv", formation::io::TrajectoryOptions{.record_every = every});
-    if (!traj->ok()) throw UsageError{traj->error()};
   }
-  // Frames for the pictures, thinned as the run goes when it grows large;
-  // final.png alone needs far fewer than animations, plots and replays.
-  const auto& o = opt.outputs;
-  const bool animated = o.snapshots_every_s > 0.0 || o.video || o.gif || o.plots || o.replay;
-  formation::sim::Recorder recorder(*sim, animated ? formation::sim::Recorder::kMaxEntries : 400'000);
-
-  const std::size_t with_goal = sim->goal_count();
-  formation::app::Progress progress("formation run", progress_settings);
-  progress.stage("simulating", "steps");
-  const auto start = std::chrono::steady_clock::now();
-  bool interrupted = false;
-  std::optional<std::string> link_lost;
-  while (!sim->done()) {
-    if (interrupt.flag()) {
-      interrupted = true;
-      sim->interrupt();
-      break;
-    }
-    try {
-      sim->step();
-    } catch (const formation::hardware::LinkError& e) {
-      // The robots are stopped; what was measured until then is written.
-      link_lost = e.what();
-      sim->interrupt(true);
-      break;
-    }
-    if (traj) {
-      traj->after_step(*sim);
-      // A full disk ends the run now, not at max_time.
-      if (!traj->ok()) throw UsageError{traj->error()};
-    }
-    recorder.after_step(*sim);
-    progress.update([&] {
-      const double max_time = sim->config().max_time_s;
-      return formation::app::ProgressState{
-          sim->time(), max_time, sim->tick(),
-          fmt::format("t {:.1f}/{:g} s, arrived {}/{}", sim->time(), max_time, sim->metrics().arrived_count, with_goal),
-          true};
-    });
-  }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  recorder.finish(*sim);
-  if (traj) {
-    traj->finish(*sim);
-    if (!traj->ok()) throw UsageError{traj->error()};
-  }
-  formation::io::RunInfo info;
-  info.version = formation::app::version();
-  info.commit = formation::app::commit();
-  info.backend = opt.backend.backend;
-  info.threads = scn.sim.threads;
-  info.host = host_name();
-  info.start_time = start_time;
-  info.run_id = run_id;
-  if (traj) {
-    info.trajectory_bytes = traj->bytes();
-    info.trajectory_crc32 = traj->crc32();
-  }
-  info.wall_time_s = wall;
-  for (std::size_t id = 0; id < sim->robot_count(); ++id) {
-    info.robots.push_back({addresses.empty() ? "" : addresses[id], scn.robots[id].shortest_path_m});
-  }
-  std::vector<std::string> written = {(out / "metrics.json").string()};
-  if (traj) written.push_back((out / "trajectory.csv").string());
-  std::vector<std::string> notes;
-  if (auto err = formation::app::write_outputs(sim->world(), recorder.recording(), scn.name, out, opt.outputs, written,
-                                               notes, &progress);
-      !err.empty()) {
-    throw UsageError{err};
-  }
-  // Last: "complete": true in it says every other file is written.
-  if (auto err = formation::io::write_metrics_json(*sim, scn.name, info, (out / "metrics.json").string());
-      !err.empty()) {
-    throw UsageError{err};
-  }
+  const fs::path out = settings.out;
+  formation::run::Runner runner(scn, std::move(settings));
+  auto sim = formation::scenario::make_simulation(scn, formation::app::make_plant(scn, opt.backend, &interrupt));
+  const formation::run::RunResult result = runner.run(*sim);
   progress.clear();
   if (!opt.quiet) {
-    print_summary(scn, *sim, wall);
-    print_outputs(out, written, notes);
+    print_summary(scn, *sim, result.wall_time_s);
+    print_outputs(out, result.written, result.notes);
   }
-  if (link_lost) {
-    fmt::print(stderr, "formation: robot link: {} (at {:.1f} s)\n", *link_lost, sim->time());
+  if (result.end == formation::run::RunEnd::link_lost) {
+    fmt::print(stderr, "formation: robot link: {} (at {:.1f} s)\n", result.link_error, sim->time());
     return kExitLink;
   }
   if (const auto* plant = sim->plant(); plant && !plant->unconfirmed_stop().empty()) {
     fmt::print(stderr, "formation: robot link: {}: the robots may still be moving\n", plant->unconfirmed_stop());
     return kExitLink;
   }
-  if (interrupted) {
+  if (result.end == formation::run::RunEnd::interrupted) {
     fmt::print(stderr, "formation: interrupted at {:.1f} s; {}\n", sim->time(),
                opt.backend.backend == "sim" ? "outputs written" : "every robot stopped");
     return kExitInterrupted;
@@ -448,10 +345,10 @@ struct RenderOptions {
   bool quiet = false;
 };
 
-int render_command(RenderOptions opt, formation::app::OutputOptions outputs) {
+int render_command(RenderOptions opt, formation::run::OutputOptions outputs) {
   check_outputs(outputs);
   if (!opt.layers.empty()) outputs.layers = parse_layers(opt.layers);
-  formation::app::Progress progress("formation render", formation::app::progress_settings(opt.quiet));
+  formation::run::Progress progress("formation render", formation::app::progress_settings(opt.quiet));
   const fs::path dir = opt.run_dir;
   const fs::path scenario = dir / "scenario.yaml";
   std::error_code ec;
@@ -478,7 +375,7 @@ int render_command(RenderOptions opt, formation::app::OutputOptions outputs) {
   const fs::path out = opt.out.empty() ? dir : fs::path(opt.out);
   create_dir(out);
   std::vector<std::string> written, notes;
-  if (auto err = formation::app::write_outputs(sim->world(), rec, scn.name, out, outputs, written, notes, &progress);
+  if (auto err = formation::run::write_outputs(sim->world(), rec, scn.name, out, outputs, written, notes, &progress);
       !err.empty()) {
     throw UsageError{err};
   }
@@ -596,14 +493,14 @@ struct BenchOptions {
 
 // A standard world's or a placement's progress, as the scenario layer
 // reports it, shown as stages of `progress`.
-formation::scenario::PlacementProgress placement_progress(formation::app::Progress& progress) {
+formation::scenario::PlacementProgress placement_progress(formation::run::Progress& progress) {
   return [&progress, stage = std::string()](std::string_view name, std::size_t done, std::size_t total) mutable {
     if (name != stage) {
       stage = name;
       progress.stage(stage, total > 0 ? "robots" : "");
     }
     progress.update([&] {
-      return formation::app::ProgressState{static_cast<double>(done), static_cast<double>(total),
+      return formation::run::ProgressState{static_cast<double>(done), static_cast<double>(total),
                                            static_cast<std::int64_t>(done),
                                            total > 0 ? fmt::format("{}/{}", done, total) : std::string()};
     });
@@ -613,7 +510,7 @@ formation::scenario::PlacementProgress placement_progress(formation::app::Progre
 // The scenario a bench steps: a standard world (docs/worlds.md) of the
 // robots asked for, or a scenario file (or bundled name, or a ch8 world by
 // its short name) with its robots, or that many placed in its world.
-formation::scenario::Scenario bench_scenario(const BenchOptions& opt, formation::app::Progress& progress) {
+formation::scenario::Scenario bench_scenario(const BenchOptions& opt, formation::run::Progress& progress) {
   if (formation::scenario::is_standard_world(opt.world)) {
     formation::scenario::StandardWorldOptions w;
     w.world = opt.world;
@@ -644,7 +541,7 @@ formation::scenario::Scenario bench_scenario(const BenchOptions& opt, formation:
 }
 
 int bench_command(const BenchOptions& opt) {
-  formation::app::Progress progress("formation bench", formation::app::progress_settings(opt.quiet));
+  formation::run::Progress progress("formation bench", formation::app::progress_settings(opt.quiet));
   auto scn = bench_scenario(opt, progress);
   scn.sim.threads = opt.threads;
   const fs::path file = scn.file.empty() ? fs::path(scn.name) : scn.file;
@@ -667,7 +564,7 @@ int bench_command(const BenchOptions& opt) {
       // Inside the timed part: a counter and a comparison, the clock read only every so often.
       progress.update([&] {
         const std::int64_t n = done_steps + k + 1;
-        return formation::app::ProgressState{static_cast<double>(n), static_cast<double>(opt.steps), n,
+        return formation::run::ProgressState{static_cast<double>(n), static_cast<double>(opt.steps), n,
                                              fmt::format("step {}/{}", n, opt.steps)};
       });
     }
@@ -822,7 +719,7 @@ int new_command(const NewOptions& opt) {
       throw UsageError{fmt::format("--out '{}' is the --world file itself; write the new scenario elsewhere", opt.out)};
     }
   }
-  formation::app::Progress progress("formation new", formation::app::progress_settings(opt.quiet));
+  formation::run::Progress progress("formation new", formation::app::progress_settings(opt.quiet));
   sc::Scenario scn;
   std::string made;
   try {
@@ -983,7 +880,7 @@ int main(int argc, char** argv) {
   formation::app::add_backend_options(run_cmd, run.backend);
 
   RenderOptions render_opt;
-  formation::app::OutputOptions render_outputs;
+  formation::run::OutputOptions render_outputs;
   auto* render_cmd = app.add_subcommand("render", "redraw a run directory's pictures from its files");
   render_cmd
       ->add_option("run_dir", render_opt.run_dir, "a run's output directory (with scenario.yaml and trajectory.csv)")
@@ -1092,6 +989,9 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   } catch (const UsageError& e) {
     fmt::print(stderr, "formation: error: {}\n", e.message);
+    return kExitBadInput;
+  } catch (const formation::run::RunError& e) {
+    fmt::print(stderr, "formation: error: {}\n", e.what());
     return kExitBadInput;
   } catch (const formation::hardware::AddressError& e) {
     fmt::print(stderr, "formation: error: {}\n", e.what());

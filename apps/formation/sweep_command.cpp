@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <thread>
 
-#include "formation/progress.hpp"
+#include "formation/progress_settings.hpp"
 #include "formation/stop_on_signal.hpp"
 #include "formation/study/spec.hpp"
 #include "formation/study/sweep.hpp"
@@ -76,7 +76,7 @@ int sweep_command(const SweepCliOptions& o, const SweepCommands& which) {
   opt.out = o.out.empty() ? fs::path("out") / ("sweep-" + spec.name) : fs::path(o.out);
   opt.jobs = o.jobs > 0 ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
   opt.stop = &interrupt.flag();
-  Progress progress("formation sweep", progress_settings(o.quiet));
+  run::Progress progress("formation sweep", progress_settings(o.quiet));
   bool staged = false;
   std::size_t resumed = 0;
   opt.progress = [&](const study::SweepProgress& p) {
@@ -88,7 +88,7 @@ int sweep_command(const SweepCliOptions& o, const SweepCommands& which) {
     }
     progress.update([&] {
       const std::size_t now = p.done - resumed;
-      return ProgressState{static_cast<double>(now), static_cast<double>(p.total - resumed),
+      return run::ProgressState{static_cast<double>(now), static_cast<double>(p.total - resumed),
                            static_cast<std::int64_t>(now),
                            fmt::format("runs {}/{}, success {}/{}{}", p.done, p.total, p.successes, p.done,
                                        resumed ? fmt::format(" ({} resumed)", resumed) : "")};

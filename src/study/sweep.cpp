@@ -19,8 +19,10 @@
 #include <set>
 #include <sstream>
 #include <thread>
+#include <utility>
 
 #include "formation/io/atomic_file.hpp"
+#include "formation/run/runner.hpp"
 #include "formation/study/summary.hpp"
 
 namespace formation::study {
@@ -221,10 +223,11 @@ std::optional<Row> run_one(const SweepSpec& spec, const RunPlan& plan, const std
   scenario::Scenario& scn = loaded.scenario;
   scn.sim.threads = 1;  // the sweep's parallelism is across runs
   const auto sim = scenario::make_simulation(scn);
-  while (!sim->done()) {
-    if (stop.load(std::memory_order_relaxed)) return std::nullopt;
-    sim->step();
-  }
+  // No directory: a row is all a sweep keeps of a run.
+  run::RunSettings settings;
+  settings.stop_requested = [&stop] { return stop.load(std::memory_order_relaxed); };
+  run::Runner runner(scn, std::move(settings));
+  if (runner.run(*sim).end == run::RunEnd::interrupted) return std::nullopt;
   Outcome o = measure(scn, *sim);
   o.wall_time_s = seconds_since(start);
   return make_row(spec, plan, loaded, std::move(o));

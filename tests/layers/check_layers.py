@@ -25,7 +25,8 @@ USES = {
     "io": ["sim"],
     "render": ["sim", "io"],
     "hardware": ["robot", "control", "sim"],
-    "study": ["scenario", "io", "render"],
+    "run": ["scenario", "io", "render", "hardware"],
+    "study": ["run"],
 }
 INCLUDE = re.compile(r'^\s*#\s*include\s+"(?:formation/)?([a-z_]+)/')
 

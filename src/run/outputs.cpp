@@ -1,4 +1,4 @@
-#include "formation/outputs.hpp"
+#include "formation/run/outputs.hpp"
 
 #include <fmt/format.h>
 
@@ -12,7 +12,7 @@
 #include "formation/render/scene_builder.hpp"
 #include "formation/render/video.hpp"
 
-namespace formation::app {
+namespace formation::run {
 
 namespace fs = std::filesystem;
 
@@ -271,4 +271,4 @@ std::string write_outputs(const world::World& world, const sim::Recording& rec, 
   return {};
 }
 
-}  // namespace formation::app
+}  // namespace formation::run

@@ -9,7 +9,7 @@
 #include <cstdio>
 #include <string>
 
-namespace formation::app {
+namespace formation::run {
 
 /// How progress is shown.
 struct ProgressSettings {
@@ -19,14 +19,6 @@ struct ProgressSettings {
   double interval_s = 10.0;  ///< not a terminal: one line every this long [s]; > 0
   double refresh_s = 0.25;   ///< a terminal: the line is rewritten this often [s]; > 0
 };
-
-/// The name of the environment variable that sets ProgressSettings::interval_s.
-inline constexpr const char* kProgressIntervalEnv = "FORMATION_PROGRESS_INTERVAL";
-
-/// The settings for this process: a terminal when stderr is one, the
-/// interval from $FORMATION_PROGRESS_INTERVAL (seconds) when set, nothing
-/// when quiet. Throws UsageError when the variable is not a number > 0.
-ProgressSettings progress_settings(bool quiet);
 
 /// Where the work stands, asked for only when a line is due.
 struct ProgressState {
@@ -89,4 +81,4 @@ class Progress {
 /// A duration as a person reads it: "42s", "3m05s", "2h07m".
 std::string format_duration(double seconds);
 
-}  // namespace formation::app
+}  // namespace formation::run

@@ -1,18 +1,13 @@
-#include "formation/progress.hpp"
+#include "formation/run/progress.hpp"
 
 #include <fmt/format.h>
 #include <sys/ioctl.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <string_view>
 
-#include "formation/io/text.hpp"
-#include "formation/usage_error.hpp"
-
-namespace formation::app {
+namespace formation::run {
 
 namespace {
 
@@ -47,22 +42,6 @@ std::string format_duration(double s) {
   if (total < 60) return fmt::format("{}s", total);
   if (total < 3600) return fmt::format("{}m{:02}s", total / 60, total % 60);
   return fmt::format("{}h{:02}m", total / 3600, (total % 3600) / 60);
-}
-
-ProgressSettings progress_settings(bool quiet) {
-  ProgressSettings s;
-  s.enabled = !quiet;
-  s.terminal = ::isatty(STDERR_FILENO) == 1;
-  if (const char* env = std::getenv(kProgressIntervalEnv); env && *env) {
-    const std::string_view text(env);
-    const auto v = io::parse_number(text);
-    if (!v || !(*v > 0.0)) {
-      throw UsageError{fmt::format("{}='{}': expected the seconds between progress lines, a number > 0",
-                                   kProgressIntervalEnv, text)};
-    }
-    s.interval_s = *v;
-  }
-  return s;
 }
 
 Progress::Progress(std::string command, const ProgressSettings& settings, std::FILE* out)
@@ -139,4 +118,4 @@ void Progress::clear() {
   line_shown_ = false;
 }
 
-}  // namespace formation::app
+}  // namespace formation::run

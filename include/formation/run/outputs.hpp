@@ -9,12 +9,12 @@
 #include <string>
 #include <vector>
 
-#include "formation/progress.hpp"
 #include "formation/render/final_image.hpp"
+#include "formation/run/progress.hpp"
 #include "formation/sim/recording.hpp"
 #include "formation/world/world.hpp"
 
-namespace formation::app {
+namespace formation::run {
 
 struct OutputOptions {
   bool final_picture = true;          ///< final.<format>
@@ -58,4 +58,4 @@ std::string write_outputs(const world::World& world, const sim::Recording& rec, 
 /// be removed, empty on success.
 std::string remove_earlier_run(const std::filesystem::path& dir);
 
-}  // namespace formation::app
+}  // namespace formation::run
