@@ -5,11 +5,12 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 option(FORMATION_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(FORMATION_BUILD_TESTS "Build the tests" ON)
-option(FORMATION_BUILD_BENCH "Build the benchmarks" ON)
+# Off by default when formation is a subproject (add_subdirectory).
+option(FORMATION_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
+option(FORMATION_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
 
 # Determinism: no fused multiply-add contraction, so results do not depend
 # on which instructions the compiler picks.
@@ -38,15 +39,28 @@ find_package(GIF REQUIRED)
 find_package(TBB REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
+include(GNUInstallDirs)
+
 # One target per layer; each links only the layers above it (DESIGN.md),
-# so a forbidden include fails to link.
+# so a forbidden include fails to link. A layer's target is formation::NAME,
+# but the formation layer's (shapes, slots, the team), which is
+# formation::team: formation::formation is the whole library.
+set(formation_layers)
 function(formation_layer name)
   cmake_parse_arguments(L "" "" "DEPS" ${ARGN})
-  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${name}/*.cpp)
-  add_library(formation_${name} STATIC ${srcs})
-  target_include_directories(formation_${name} PUBLIC ${CMAKE_SOURCE_DIR}/include PRIVATE ${CMAKE_SOURCE_DIR}/src)
-  target_link_libraries(formation_${name} PUBLIC ${L_DEPS})
-  add_library(formation::${name} ALIAS formation_${name})
+  set(target ${name})
+  if(name STREQUAL "formation")
+    set(target team)
+  endif()
+  file(GLOB srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${name}/*.cpp)
+  add_library(formation_${target} STATIC ${srcs})
+  target_include_directories(formation_${target}
+    PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+    PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(formation_${target} PUBLIC ${L_DEPS})
+  set_target_properties(formation_${target} PROPERTIES EXPORT_NAME ${target})
+  add_library(formation::${target} ALIAS formation_${target})
+  set(formation_layers ${formation_layers} formation_${target} PARENT_SCOPE)
 endfunction()
 
 formation_layer(geometry)
@@ -55,7 +69,7 @@ formation_layer(robot DEPS formation::geometry)
 formation_layer(sensing DEPS formation::world formation::robot)
 formation_layer(control DEPS formation::geometry fmt::fmt)
 formation_layer(formation DEPS formation::control fmt::fmt)
-formation_layer(sim DEPS formation::sensing formation::control formation::formation)
+formation_layer(sim DEPS formation::sensing formation::control formation::team)
 target_link_libraries(formation_sim PRIVATE TBB::tbb)
 formation_layer(scenario DEPS formation::sim yaml-cpp fmt::fmt)
 formation_layer(io DEPS formation::sim nlohmann_json::nlohmann_json fmt::fmt)
@@ -65,22 +79,32 @@ formation_layer(run DEPS formation::scenario formation::io formation::render for
 formation_layer(study DEPS formation::run formation::scenario formation::io formation::render yaml-cpp nlohmann_json::nlohmann_json fmt::fmt)
 # The replay player (src/render/replay/) embedded in the render library as
 # string literals, regenerated whenever one of its files changes.
-set(replay_player ${CMAKE_SOURCE_DIR}/src/render/replay)
-add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/generated/replay_assets.cpp
-  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${replay_player} -DOUTPUT=${CMAKE_BINARY_DIR}/generated/replay_assets.cpp
+set(replay_player ${PROJECT_SOURCE_DIR}/src/render/replay)
+add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/generated/replay_assets.cpp
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${replay_player} -DOUTPUT=${PROJECT_BINARY_DIR}/generated/replay_assets.cpp
           -P ${replay_player}/embed.cmake
   DEPENDS ${replay_player}/embed.cmake ${replay_player}/replay.html ${replay_player}/replay.css ${replay_player}/replay.js
   COMMENT "Embedding the replay player")
-target_sources(formation_render PRIVATE ${CMAKE_BINARY_DIR}/generated/replay_assets.cpp)
+target_sources(formation_render PRIVATE ${PROJECT_BINARY_DIR}/generated/replay_assets.cpp)
+
+# The whole library, for programs built on it (docs/library.md).
+add_library(formation_library INTERFACE)
+target_link_libraries(formation_library INTERFACE ${formation_layers})
+set_target_properties(formation_library PROPERTIES EXPORT_NAME formation)
+if(FORMATION_SANITIZE)
+  # An instrumented library needs the sanitizers' runtime in what links it.
+  target_link_options(formation_library INTERFACE -fsanitize=address,undefined,float-cast-overflow)
+endif()
+add_library(formation::formation ALIAS formation_library)
 
 # The version and the commit the CLI reports (--version, metrics.json). The
 # commit is read at every build, not at configure time, so it is the one
 # built; the source is rewritten only when it changes.
 find_package(Git QUIET)
-set(build_info ${CMAKE_BINARY_DIR}/generated/build_info.cpp)
+set(build_info ${PROJECT_BINARY_DIR}/generated/build_info.cpp)
 add_custom_target(formation_build_info
-  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUTPUT=${build_info} -DVERSION=${PROJECT_VERSION}
-          -DGIT=${GIT_EXECUTABLE} -P ${CMAKE_SOURCE_DIR}/apps/formation/build_info.cmake
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${build_info} -DVERSION=${PROJECT_VERSION}
+          -DGIT=${GIT_EXECUTABLE} -P ${PROJECT_SOURCE_DIR}/apps/formation/build_info.cmake
   BYPRODUCTS ${build_info}
   COMMENT "Reading the commit being built")
 
@@ -88,12 +112,24 @@ add_executable(formation apps/formation/main.cpp apps/formation/progress_setting
                apps/formation/x80_commands.cpp apps/formation/sweep_command.cpp ${build_info})
 add_dependencies(formation formation_build_info)
 target_link_libraries(formation PRIVATE formation::run formation::scenario formation::io formation::render formation::hardware formation::study CLI11::CLI11 fmt::fmt)
-target_include_directories(formation PRIVATE ${CMAKE_SOURCE_DIR}/apps)
+target_include_directories(formation PRIVATE ${PROJECT_SOURCE_DIR}/apps)
 
 # An installed CLI finds its bundled scenarios in PREFIX/share/formation/scenarios.
-include(GNUInstallDirs)
 install(TARGETS formation RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/formation/scenarios)
+# The library as a CMake package: find_package(formation) and
+# target_link_libraries(app formation::formation).
+install(TARGETS ${formation_layers} formation_library EXPORT formationTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/formation DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(formation_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/formation)
+install(EXPORT formationTargets NAMESPACE formation:: DESTINATION ${formation_cmake_dir})
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/formationConfig.cmake.in ${PROJECT_BINARY_DIR}/formationConfig.cmake
+  INSTALL_DESTINATION ${formation_cmake_dir})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/formationConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/formationConfig.cmake ${PROJECT_BINARY_DIR}/formationConfigVersion.cmake
+  DESTINATION ${formation_cmake_dir})
 
 if(FORMATION_BUILD_TESTS)
   enable_testing()

@@ -140,7 +140,7 @@ add_test(NAME cli.x80_backend
 add_test(NAME cli.install
   COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_install.py $<TARGET_FILE:formation> ${CMAKE_SOURCE_DIR}
           ${CMAKE_BINARY_DIR})
-set_tests_properties(cli.install PROPERTIES ENVIRONMENT "${lsan_env}" TIMEOUT 600)
+set_tests_properties(cli.install PROPERTIES ENVIRONMENT "${lsan_env}" TIMEOUT 1800)
 add_test(NAME cli.x80_teleop
   COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_x80_teleop.py $<TARGET_FILE:formation> ${CMAKE_SOURCE_DIR})
 # Outputs never lost or mixed: a full disk, signals, kill -9, used directories, render's refusals.

@@ -1,11 +1,14 @@
 #!/usr/bin/env python3
 """An installed or moved CLI finds its bundled scenarios, and a user's
 folder given by FORMATION_SCENARIOS takes their place; no path of the
-build machine is baked in.
+build machine is baked in. A program of one's own (examples/cpp) builds
+against the installed CMake package and against the source tree added as
+a subdirectory, and runs its own controller in the library's loop.
 
 usage: test_install.py FORMATION_CLI SOURCE_DIR BUILD_DIR
 """
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -22,7 +25,51 @@ def run(cli, *args, env=None, cwd="/"):
     return subprocess.run([cli, *args], capture_output=True, text=True, timeout=300, cwd=cwd, env=full)
 
 
+def cmake(*args):
+    p = subprocess.run(["cmake", *args], capture_output=True, text=True, timeout=1200)
+    if p.returncode != 0:
+        raise AssertionError(f"cmake {' '.join(args)} exited {p.returncode}:\n{p.stdout[-3000:]}\n{p.stderr[-3000:]}")
+
+
+def check_example_output(test, exe):
+    p = subprocess.run([exe], capture_output=True, text=True, timeout=300)
+    test.assertEqual(p.returncode, 0, p.stderr)
+    # Its own controller was asked every step, and the library's navigator
+    # brings the twenty across.
+    m = re.search(r"keep_right decided (\d+) times", p.stdout)
+    test.assertIsNotNone(m, p.stdout)
+    test.assertGreater(int(m.group(1)), 20 * 100)
+    test.assertRegex(p.stdout, r"velocity_potential: \d+ steps, arrived 20/20 at [0-9.]+ s \(all_arrived\), "
+                               r"contacts 0 with robots, 0 with posts")
+
+
 class Install(unittest.TestCase):
+    def test_a_program_builds_against_the_installed_package(self):
+        with tempfile.TemporaryDirectory() as prefix, tempfile.TemporaryDirectory() as build:
+            cmake("--install", BUILD, "--prefix", prefix)
+            for f in ("formationConfig.cmake", "formationConfigVersion.cmake", "formationTargets.cmake"):
+                self.assertTrue(os.path.isfile(os.path.join(prefix, "lib", "cmake", "formation", f)), f)
+            self.assertTrue(os.path.isfile(os.path.join(prefix, "include", "formation", "run", "runner.hpp")))
+            cmake("-S", os.path.join(SRC, "examples", "cpp"), "-B", build, f"-DCMAKE_PREFIX_PATH={prefix}")
+            cmake("--build", build, "-j2")
+            check_example_output(self, os.path.join(build, "keep_right"))
+
+    def test_a_program_builds_with_the_source_tree_as_a_subdirectory(self):
+        with tempfile.TemporaryDirectory() as d:
+            os.makedirs(os.path.join(d, "app"))
+            with open(os.path.join(d, "app", "CMakeLists.txt"), "w") as f:
+                f.write("cmake_minimum_required(VERSION 3.25)\nproject(app LANGUAGES CXX)\n"
+                        "set(CMAKE_CXX_STANDARD 20)\n"
+                        f"add_subdirectory({SRC} formation)\n"
+                        f"add_executable(keep_right {os.path.join(SRC, 'examples', 'cpp', 'keep_right.cpp')})\n"
+                        "target_link_libraries(keep_right PRIVATE formation::formation)\n")
+            build = os.path.join(d, "build")
+            cmake("-S", os.path.join(d, "app"), "-B", build, "-DCMAKE_BUILD_TYPE=Release")
+            cmake("--build", build, "--target", "keep_right", "-j2")
+            # The subproject's tests and benchmarks are not built unless asked.
+            self.assertFalse(os.path.exists(os.path.join(build, "formation", "tests")))
+            check_example_output(self, os.path.join(build, "keep_right"))
+
     def test_an_installed_cli_finds_its_scenarios_from_any_folder(self):
         with tempfile.TemporaryDirectory() as prefix:
             p = subprocess.run(["cmake", "--install", BUILD, "--prefix", prefix], capture_output=True, text=True,
