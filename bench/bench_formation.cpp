@@ -32,7 +32,7 @@ std::unique_ptr<fm::sim::Simulation> make_team(std::size_t followers) {
     f.role = "follower";
     f.pose = {fm::formation::slot_position(leader, slots[i]), 0.0};
     f.controller = std::make_unique<fm::control::FormationFollower>(fm::control::LeaderFollowerParams{},
-                                                                   fm::control::VelocityPotentialParams{});
+                                                                    fm::control::VelocityPotentialParams{});
     robots.push_back(std::move(f));
   }
   fm::sim::SimConfig config;

@@ -77,12 +77,13 @@ void read_all(benchmark::State& state, const formation::world::World& world, con
     index.visit_near(pose.position, rig.reach() + model.radius_m, [&](const formation::world::DiscIndex::Entry& e) {
       if (e.id != id) nearby.push_back({e.center, model.radius_m});
     });
-    rays += formation::sensing::read_sensors(world, rig, nearby, static_cast<std::size_t>(-1), pose, noise, scratch,
-                                             out);
+    rays +=
+        formation::sensing::read_sensors(world, rig, nearby, static_cast<std::size_t>(-1), pose, noise, scratch, out);
     benchmark::DoNotOptimize(out.data());
     id = (id + 1) % poses.size();
   }
-  state.counters["reads_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["reads_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["rays_per_s"] = benchmark::Counter(static_cast<double>(rays), benchmark::Counter::kIsRate);
 }
 
@@ -119,7 +120,8 @@ void BM_BitmapCastRay(benchmark::State& state) {
     benchmark::DoNotOptimize(map.cast_ray(rays[k]));
     k = (k + 1) % rays.size();
   }
-  state.counters["rays_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["rays_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_BitmapCastRay)->Arg(80)->Arg(255)->Arg(2000);  // range in cm: IR, sonar, long
 
@@ -150,7 +152,8 @@ void BM_DiscIndexQuery(benchmark::State& state) {
   for (auto _ : state) {
     std::size_t near = 0;
     const Vec2 p = centers[id];
-    index.visit_near(p, reach, [&](const formation::world::DiscIndex::Entry& e) { near += norm2(e.center - p) <= reach * reach; });
+    index.visit_near(
+        p, reach, [&](const formation::world::DiscIndex::Entry& e) { near += norm2(e.center - p) <= reach * reach; });
     benchmark::DoNotOptimize(near);
     id = (id + 7919) % centers.size();
   }

@@ -11,7 +11,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcairo2-dev nlohmann-json3-dev libgif-dev libtbb-dev
   ffmpeg
-  clang libclang-rt-dev
+  clang libclang-rt-dev clang-format
   python3 python3-yaml
   chromium
 )

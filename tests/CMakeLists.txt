@@ -152,6 +152,7 @@ add_test(NAME checker.planted_faults
 set_tests_properties(golden.bundled_scenarios golden.family_instances cli.commands cli.bad_input cli.pictures cli.x80_emulator cli.x80_backend
   cli.x80_teleop cli.outputs_safety checker.planted_faults PROPERTIES ENVIRONMENT "${lsan_env}" TIMEOUT 1200)
 add_test(NAME layers.includes COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py ${CMAKE_SOURCE_DIR})
+add_test(NAME style.clang_format COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/style/check_format.py ${CMAKE_SOURCE_DIR})
 
 # The replay player in headless Chromium (Debian's /usr/bin/chromium through
 # playwright-core, installed into tests/browser/ by scripts/install-deps.sh):

@@ -168,13 +168,14 @@ void check_outputs(const formation::run::OutputOptions& o) {
 formation::render::Layers parse_layers(const std::string& text) {
   using L = formation::render::Layers;
   static constexpr std::pair<std::string_view, bool L::*> kNames[] = {
-      {"trails", &L::trails}, {"beams", &L::beams}, {"links", &L::links},
+      {"trails", &L::trails}, {"beams", &L::beams},     {"links", &L::links},
       {"goals", &L::goals},   {"scale", &L::scale_bar}, {"caption", &L::caption}};
   L l{false, false, false, false, false, false};
   std::stringstream in(text);
   std::string name;
   while (std::getline(in, name, ',')) {
-    const auto* named = std::find_if(std::begin(kNames), std::end(kNames), [&](const auto& n) { return n.first == name; });
+    const auto* named =
+        std::find_if(std::begin(kNames), std::end(kNames), [&](const auto& n) { return n.first == name; });
     if (name == "all") {
       for (const auto& n : kNames) l.*n.second = true;
     } else if (named != std::end(kNames)) {
@@ -207,7 +208,8 @@ std::string arrivals_summary(const formation::sim::Simulation& sim) {
     const std::size_t followers = sim.robot_count() - 1;
     if (sim.config().stop == formation::sim::StopCondition::team_arrived) {
       const auto& f = *m.formation;
-      if (f.team_arrival_time_s) return text + fmt::format("; the team was in its slots at {:.1f} s", *f.team_arrival_time_s);
+      if (f.team_arrival_time_s)
+        return text + fmt::format("; the team was in its slots at {:.1f} s", *f.team_arrival_time_s);
       return text + fmt::format("; {} follower{}, the farthest {:.2f} m from its slot", followers,
                                 followers == 1 ? "" : "s", f.final_error_m);
     }
@@ -396,8 +398,8 @@ int validate_command(const std::string& arg, const std::vector<std::string>& set
     const auto cell = scn.map->cell_size();
     map = fmt::format(", a {} x {} px map ({:g} x {:g} m cells)", scn.map->cols(), scn.map->rows(), cell.x, cell.y);
   }
-  fmt::print("{}: ok: '{}', {} robot{}, {} obstacle{}{}{}, controller {}\n", file.string(), scn.name,
-             scn.robots.size(), scn.robots.size() == 1 ? "" : "s", scn.polygons.size() + scn.circles.size(),
+  fmt::print("{}: ok: '{}', {} robot{}, {} obstacle{}{}{}, controller {}\n", file.string(), scn.name, scn.robots.size(),
+             scn.robots.size() == 1 ? "" : "s", scn.polygons.size() + scn.circles.size(),
              scn.polygons.size() + scn.circles.size() == 1 ? "" : "s", scn.bounds ? ", bounds" : "", map,
              scn.controller.type);
   return kExitOk;
@@ -473,10 +475,11 @@ int params_command(const std::string& what, bool markdown) {
     fmt::print("controller:\n");
     print_fields(control::self_organizing_fields());
   } else if (print_keys(what, markdown) != kExitOk) {
-    throw UsageError{fmt::format("'{}' is neither a controller (velocity_potential | apf | leader_follower | "
-                                 "self_organizing) nor a scenario section (sim, world, goal, robots, controller, "
-                                 "formation, ...)",
-                                 what)};
+    throw UsageError{
+        fmt::format("'{}' is neither a controller (velocity_potential | apf | leader_follower | "
+                    "self_organizing) nor a scenario section (sim, world, goal, robots, controller, "
+                    "formation, ...)",
+                    what)};
   }
   return kExitOk;
 }
@@ -623,9 +626,10 @@ struct NewOptions {
 // The families and their parameters, as --list-worlds prints them.
 void print_world_families() {
   namespace sc = formation::scenario;
-  fmt::print("World families (formation new --world NAME --seed S [--team single|swarm|v|platoon] [--robots N]\n"
-             "[--param NAME=VALUE|NAME=MIN:MAX]...; docs/worlds.md). Each instance draws every parameter uniformly\n"
-             "from its range; --param fixes it or narrows the range, within the limits.\n");
+  fmt::print(
+      "World families (formation new --world NAME --seed S [--team single|swarm|v|platoon] [--robots N]\n"
+      "[--param NAME=VALUE|NAME=MIN:MAX]...; docs/worlds.md). Each instance draws every parameter uniformly\n"
+      "from its range; --param fixes it or narrows the range, within the limits.\n");
   for (const sc::WorldFamily& f : sc::world_families()) {
     fmt::print("\n{}: {}\n", f.name, f.doc);
     for (const sc::FamilyParam& p : f.params) {
@@ -641,9 +645,10 @@ std::map<std::string, formation::scenario::ParamRange, std::less<>> parse_family
     const std::vector<std::string>& params) {
   std::map<std::string, formation::scenario::ParamRange, std::less<>> out;
   for (const std::string& text : params) {
-    const UsageError bad{fmt::format("--param '{}': expected NAME=VALUE or NAME=MIN:MAX, e.g. --param width=1.2 or "
-                                     "--param width=0.8:1.5 (formation new --list-worlds lists the names)",
-                                     text)};
+    const UsageError bad{
+        fmt::format("--param '{}': expected NAME=VALUE or NAME=MIN:MAX, e.g. --param width=1.2 or "
+                    "--param width=0.8:1.5 (formation new --list-worlds lists the names)",
+                    text)};
     const auto eq = text.find('=');
     if (eq == std::string::npos || eq == 0) throw bad;
     auto number = [&](std::string_view part) {
@@ -697,9 +702,10 @@ int new_command(const NewOptions& opt) {
   const bool family = sc::find_world_family(opt.world) != nullptr &&
                       (!sc::is_standard_world(opt.world) || opt.family || !opt.team.empty() || !opt.params.empty());
   if (!family && (opt.family || !opt.team.empty() || !opt.params.empty())) {
-    throw UsageError{fmt::format("--family, --team and --param are for a world family (trap, gap, rooms, maze, clutter, "
-                                 "cave), not --world {}",
-                                 opt.world)};
+    throw UsageError{
+        fmt::format("--family, --team and --param are for a world family (trap, gap, rooms, maze, clutter, "
+                    "cave), not --world {}",
+                    opt.world)};
   }
   if (!family && opt.robots == 0) throw UsageError{"--robots is required (robots to place)"};
   std::optional<formation::geometry::Vec2> goal;
@@ -707,8 +713,8 @@ int new_command(const NewOptions& opt) {
   // What validate would refuse is refused here, before the work and before
   // anything is written.
   if (opt.robots > sc::kLimits.max_robots) {
-    throw UsageError{fmt::format("--robots {}: at most {} robots are allowed in a scenario", opt.robots,
-                                 sc::kLimits.max_robots)};
+    throw UsageError{
+        fmt::format("--robots {}: at most {} robots are allowed in a scenario", opt.robots, sc::kLimits.max_robots)};
   }
   const bool standard = !family && sc::is_standard_world(opt.world);
   if (!standard && !family) {
@@ -725,7 +731,8 @@ int new_command(const NewOptions& opt) {
   try {
     if (family) {
       if (opt.area_per_robot || goal) {
-        throw UsageError{"--area-per-robot and --goal are for the standard worlds; a family draws its own size and goal"};
+        throw UsageError{
+            "--area-per-robot and --goal are for the standard worlds; a family draws its own size and goal"};
       }
       sc::FamilyOptions o;
       o.family = opt.world;
@@ -735,16 +742,19 @@ int new_command(const NewOptions& opt) {
       if (!travellers) throw UsageError{fmt::format("--team '{}': expected single, swarm, v or platoon", opt.team)};
       o.travellers = *travellers;
       // A swarm of five by default; a formation of three, as the thesis' X80 runs.
-      o.robots = opt.robots != 0 ? opt.robots : *travellers == sc::Travellers::single ? 1
-                                            : *travellers == sc::Travellers::swarm  ? 5
-                                                                                     : 3;
+      o.robots = opt.robots != 0                         ? opt.robots
+                 : *travellers == sc::Travellers::single ? 1
+                 : *travellers == sc::Travellers::swarm  ? 5
+                                                         : 3;
       o.params = parse_family_params(opt.params);
       progress.stage(fmt::format("building a {} world", opt.world), "");
       sc::GenerationReport report;
       scn = sc::generate_world(o, &report);
-      made = fmt::format("formation new --world {} --seed {} --team {} --robots {}", opt.world, opt.seed, team, o.robots);
+      made =
+          fmt::format("formation new --world {} --seed {} --team {} --robots {}", opt.world, opt.seed, team, o.robots);
       for (const auto& [name, r] : o.params) {
-        made += r.min == r.max ? fmt::format(" --param {}={}", name, r.min) : fmt::format(" --param {}={}:{}", name, r.min, r.max);
+        made += r.min == r.max ? fmt::format(" --param {}={}", name, r.min)
+                               : fmt::format(" --param {}={}:{}", name, r.min, r.max);
       }
     } else if (standard) {
       sc::StandardWorldOptions o;
@@ -811,9 +821,10 @@ int new_command(const NewOptions& opt) {
   if (scn.map) {
     const auto pixels = static_cast<std::uint64_t>(scn.map->cols()) * static_cast<std::uint64_t>(scn.map->rows());
     if (pixels > formation::world::OccupancyMap::kMaxMapPixels) {
-      throw UsageError{fmt::format("the world's map would be {} x {} px; a map has at most {} pixels (fewer robots, "
-                                   "or another world)",
-                                   scn.map->cols(), scn.map->rows(), formation::world::OccupancyMap::kMaxMapPixels)};
+      throw UsageError{
+          fmt::format("the world's map would be {} x {} px; a map has at most {} pixels (fewer robots, "
+                      "or another world)",
+                      scn.map->cols(), scn.map->rows(), formation::world::OccupancyMap::kMaxMapPixels)};
     }
     // Beside the scenario, named after it; the file refers to it relatively.
     yaml.map_image = png.filename().string();
@@ -926,9 +937,10 @@ int main(int argc, char** argv) {
   NewOptions new_opt;
   auto* new_cmd = app.add_subcommand(
       "new", "write a scenario: N robots in a standard world or a scenario's world, or a certified world of a family");
-  new_cmd->add_option("--robots", new_opt.robots,
-                      "robots to place (required for a standard world or a file's; a family's default: single 1, "
-                      "swarm 5, v and platoon 3)")
+  new_cmd
+      ->add_option("--robots", new_opt.robots,
+                   "robots to place (required for a standard world or a file's; a family's default: single 1, "
+                   "swarm 5, v and platoon 3)")
       ->check(CLI::Range(1, 10000000))
       ->default_str("");  // the default depends on the world; the text says what it is
   new_cmd->add_option("--world", new_opt.world,
@@ -937,9 +949,10 @@ int main(int argc, char** argv) {
                       "world to use (docs/worlds.md)");
   new_cmd->add_flag("--family", new_opt.family, "build clutter or cave as a world family, not the standard world");
   new_cmd->add_option("--team", new_opt.team, "a family's travellers: single | swarm | v | platoon (default single)");
-  new_cmd->add_option("--param", new_opt.params,
-                      "a family's parameter: NAME=VALUE fixes it, NAME=MIN:MAX narrows its range (repeatable; default: "
-                      "every parameter drawn from its default range, see --list-worlds)")
+  new_cmd
+      ->add_option("--param", new_opt.params,
+                   "a family's parameter: NAME=VALUE fixes it, NAME=MIN:MAX narrows its range (repeatable; default: "
+                   "every parameter drawn from its default range, see --list-worlds)")
       ->allow_extra_args(false);
   new_cmd->add_flag("--list-worlds", new_opt.list_worlds, "list the world families and their parameters, and exit");
   new_cmd->add_option("--goal", new_opt.goal,

@@ -89,9 +89,9 @@ int sweep_command(const SweepCliOptions& o, const SweepCommands& which) {
     progress.update([&] {
       const std::size_t now = p.done - resumed;
       return run::ProgressState{static_cast<double>(now), static_cast<double>(p.total - resumed),
-                           static_cast<std::int64_t>(now),
-                           fmt::format("runs {}/{}, success {}/{}{}", p.done, p.total, p.successes, p.done,
-                                       resumed ? fmt::format(" ({} resumed)", resumed) : "")};
+                                static_cast<std::int64_t>(now),
+                                fmt::format("runs {}/{}, success {}/{}{}", p.done, p.total, p.successes, p.done,
+                                            resumed ? fmt::format(" ({} resumed)", resumed) : "")};
     });
   };
   study::SweepResult r;

@@ -1,8 +1,7 @@
 #include "formation/x80_commands.hpp"
 
-#include <fmt/format.h>
-
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <poll.h>
 #include <sys/stat.h>
 #include <termios.h>
@@ -91,8 +90,8 @@ std::vector<hardware::PlantRobot> mapped_robots(const scenario::Scenario& scn, c
     // for it (and the emulator answers only one).
     for (std::size_t j = 0; j < robots.size(); ++j) {
       if (mapped[j] && hardware::to_string(robots[j].address) == hardware::to_string(*address))
-        throw UsageError{fmt::format("--robot {}: robot '{}' is already at {}", m, robots[j].name,
-                                     hardware::to_string(*address))};
+        throw UsageError{
+            fmt::format("--robot {}: robot '{}' is already at {}", m, robots[j].name, hardware::to_string(*address))};
     }
     it->address = *address;
     mapped[i] = true;
@@ -113,7 +112,8 @@ std::vector<std::string> robot_addresses(const scenario::Scenario& scn, const Ba
   return out;
 }
 
-std::unique_ptr<sim::Plant> make_plant(const scenario::Scenario& scn, const BackendOptions& o, StopOnSignal* interrupt) {
+std::unique_ptr<sim::Plant> make_plant(const scenario::Scenario& scn, const BackendOptions& o,
+                                       StopOnSignal* interrupt) {
   if (o.backend == "sim") {
     if (!o.robots.empty()) throw UsageError{"--robot maps robots to X80s: it needs --backend x80"};
     return nullptr;
@@ -133,14 +133,16 @@ std::unique_ptr<sim::Plant> make_plant(const scenario::Scenario& scn, const Back
 CLI::App* add_teleop_command(CLI::App& app, TeleopCliOptions& o) {
   auto* cmd = app.add_subcommand("teleop", "drive an X80 by joystick (hold the dead-man button) or keyboard");
   cmd->add_option("--robot", o.robot, "NAME=HOST:PORT, HOST:PORT or /dev/DEVICE of the robot")->required();
-  cmd->add_option("--joystick", o.joystick, "a Linux joystick device, /dev/input/js0 (default: the keyboard: w a s d, space, q)");
+  cmd->add_option("--joystick", o.joystick,
+                  "a Linux joystick device, /dev/input/js0 (default: the keyboard: w a s d, space, q)");
   cmd->add_option("--deadman", o.teleop.deadman_button, "the joystick button to hold for the robot to move")
       ->check(CLI::Range(0, 255));
   cmd->add_option("--speed-axis", o.teleop.speed_axis, "joystick axis of the speed (forward reads negative)")
       ->check(CLI::Range(0, 255));
   cmd->add_option("--turn-axis", o.teleop.turn_axis, "joystick axis of the turn")->check(CLI::Range(0, 255));
   cmd->add_option("--max-speed", o.teleop.max_speed_mps, "speed at full stick [m/s]")->check(CLI::Range(0.0, 1.0));
-  cmd->add_option("--max-turn", o.teleop.max_turn_radps, "turn rate at full stick [rad/s]")->check(CLI::Range(0.0, 6.0));
+  cmd->add_option("--max-turn", o.teleop.max_turn_radps, "turn rate at full stick [rad/s]")
+      ->check(CLI::Range(0.0, 6.0));
   cmd->add_option("--key-timeout", o.teleop.key_timeout_s, "keyboard: stop this long after the last key [s]")
       ->check(CLI::Range(0.05, 10.0));
   cmd->add_option("--rate", o.rate_hz, "commands per second")->check(CLI::Range(1.0, 100.0));
@@ -253,8 +255,9 @@ int teleop_command(const TeleopCliOptions& o) {
       // Open but silent: a writer that hangs must not leave the robot moving.
       joystick.release();
       silent = true;
-      if (!o.quiet) fmt::print("teleop: no joystick input for {:g} s; robot stopped until the dead-man is pressed again\n",
-                               input_timeout_s);
+      if (!o.quiet)
+        fmt::print("teleop: no joystick input for {:g} s; robot stopped until the dead-man is pressed again\n",
+                   input_timeout_s);
     }
     if (seconds() < next_tick) continue;
     next_tick += period;
@@ -285,8 +288,10 @@ int teleop_command(const TeleopCliOptions& o) {
 
 CLI::App* add_emulator_command(CLI::App& app, EmulatorOptions& o) {
   auto* cmd = app.add_subcommand("x80-emulator", "answer like Dr Robot X80s on the network, from the simulator");
-  cmd->add_option("--listen", o.listen, "HOST:PORT of the first robot; the next ones on the ports after it (port 0: any free)");
-  cmd->add_option("--scenario", o.scenario, "play the robots of this scenario, in its world (default: one robot on an open floor)");
+  cmd->add_option("--listen", o.listen,
+                  "HOST:PORT of the first robot; the next ones on the ports after it (port 0: any free)");
+  cmd->add_option("--scenario", o.scenario,
+                  "play the robots of this scenario, in its world (default: one robot on an open floor)");
   cmd->add_option("--robot", o.robots, "play only this robot of the scenario (repeatable)");
   cmd->add_option("--loss", o.faults.loss, "probability a datagram is lost, each way");
   cmd->add_option("--corrupt", o.faults.corrupt, "probability a datagram has a bit flipped");
@@ -339,7 +344,8 @@ int emulator_command(const EmulatorOptions& o) {
     const scenario::Scenario scn = scenario::load(*file);
     config.world = std::make_shared<const world::World>(scn.make_world());
     for (const std::string& name : o.robots) {
-      const bool known = std::any_of(scn.robots.begin(), scn.robots.end(), [&](const auto& r) { return r.name == name; });
+      const bool known =
+          std::any_of(scn.robots.begin(), scn.robots.end(), [&](const auto& r) { return r.name == name; });
       if (!known) throw UsageError{fmt::format("--robot {}: the scenario has no robot of that name", name)};
     }
     for (const scenario::RobotSpec& r : scn.robots) {

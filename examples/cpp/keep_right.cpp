@@ -49,10 +49,10 @@ class KeepRight : public formation::control::Controller {
   std::string_view type() const override { return "keep_right"; }
 
  private:
-  static constexpr double kLookM = 0.8;       // readings nearer than this slow and turn it [m]
-  static constexpr double kStopM = 0.15;      // ... and at this it stops [m]
-  static constexpr double kCruiseMps = 0.3;   // [m/s]
-  static constexpr double kSwerveRadps = 0.8; // [rad/s]
+  static constexpr double kLookM = 0.8;        // readings nearer than this slow and turn it [m]
+  static constexpr double kStopM = 0.15;       // ... and at this it stops [m]
+  static constexpr double kCruiseMps = 0.3;    // [m/s]
+  static constexpr double kSwerveRadps = 0.8;  // [rad/s]
   long& decisions_;
 };
 
@@ -84,10 +84,9 @@ void cross_the_field(const char* title, Make make) {
 
   const auto& m = sim.metrics();
   const std::string_view why = *sim.stop_reason();
-  std::printf("%s: %lld steps, arrived %zu/%d at %.1f s (%.*s), contacts %lld with robots, %lld with posts\n",
-              title, static_cast<long long>(sim.tick()), m.arrived_count, kRobots, sim.time(),
-              static_cast<int>(why.size()), why.data(), static_cast<long long>(m.robot_collisions),
-              static_cast<long long>(m.obstacle_collisions));
+  std::printf("%s: %lld steps, arrived %zu/%d at %.1f s (%.*s), contacts %lld with robots, %lld with posts\n", title,
+              static_cast<long long>(sim.tick()), m.arrived_count, kRobots, sim.time(), static_cast<int>(why.size()),
+              why.data(), static_cast<long long>(m.robot_collisions), static_cast<long long>(m.obstacle_collisions));
 }
 
 }  // namespace

@@ -29,8 +29,8 @@ namespace {
 // One scale for both components, so the command keeps its direction in
 // (v, omega) at the drive limits.
 Command saturate(Command c, const LeaderFollowerParams& p) {
-  const double scale = std::min(
-      {1.0, p.v_max / std::max(std::abs(c.v), 1e-12), p.omega_max / std::max(std::abs(c.omega), 1e-12)});
+  const double scale =
+      std::min({1.0, p.v_max / std::max(std::abs(c.v), 1e-12), p.omega_max / std::max(std::abs(c.omega), 1e-12)});
   return {c.v * scale, c.omega * scale};
 }
 
@@ -164,7 +164,8 @@ std::optional<geometry::Vec2> FormationFollower::trail_target(const Observation&
   // The trail's last rho_d is where the leader and the robots ahead are
   // now: not a place to head for.
   std::size_t end = trail.size();
-  for (double back = 0.0; end > 1 && back < obs.formation->rho_d; --end) back += distance(trail[end - 1], trail[end - 2]);
+  for (double back = 0.0; end > 1 && back < obs.formation->rho_d; --end)
+    back += distance(trail[end - 1], trail[end - 2]);
   // Only forward from where it has come along the trail: a trail that
   // loops (the leader explored) would otherwise be gone round for ever.
   const std::size_t dropped = obs.formation->trail_dropped;
@@ -194,8 +195,7 @@ Command FormationFollower::decide(const Observation& obs) {
   // their headings differ (a turning leader) the slot is where the follower
   // sees the leader at alpha_d + (theta_L - theta_F), so the law holds the
   // slot in the leader's frame, not rotated with the follower's heading.
-  const double alpha_d =
-      p_.leader_frame ? wrap_angle(f.alpha_d + f.reference_pose.theta - obs.pose.theta) : f.alpha_d;
+  const double alpha_d = p_.leader_frame ? wrap_angle(f.alpha_d + f.reference_pose.theta - obs.pose.theta) : f.alpha_d;
   const geometry::Vec2 slot = desired_position(f.reference_pose, f.rho_d, f.alpha_d);
   // With the leader at its goal the law of eq. 4.112 can stall: with rho
   // right and alpha off, the leader-frame law only turns on the spot (its

@@ -63,10 +63,14 @@ void walk_cells(Vec2 a, Vec2 b, double cell, Visit&& visit) {
 
 double step_weight(CellCost c) {
   switch (c) {
-    case CellCost::free: return 1.0;
-    case CellCost::soft: return 1.6;
-    case CellCost::inflated: return 6.0;
-    case CellCost::lethal: return 50.0;
+    case CellCost::free:
+      return 1.0;
+    case CellCost::soft:
+      return 1.6;
+    case CellCost::inflated:
+      return 6.0;
+    case CellCost::lethal:
+      return 50.0;
   }
   return 1.0;
 }
@@ -115,7 +119,8 @@ void LocalMap::Tiles<T>::clear() {
 }
 
 LocalMap::LocalMap(const LocalMapParams& p) : p_(p) {
-  assert(p.cell_m > 0.0 && p.lethal_radius_m >= 0.0 && p.inflation_m >= 0.0 && p.soft_m >= 0.0 && p.edge_hit_range_m >= 0.0);
+  assert(p.cell_m > 0.0 && p.lethal_radius_m >= 0.0 && p.inflation_m >= 0.0 && p.soft_m >= 0.0 &&
+         p.edge_hit_range_m >= 0.0);
   const double r_lethal = p.lethal_radius_m;
   const double r_inflated = r_lethal + p.inflation_m;
   const double r_soft = r_inflated + p.soft_m;
@@ -387,7 +392,8 @@ class SearchCells {
   // The cell's node, its cost read from the map with its block.
   Node& at(LocalMap::Cell c) {
     const std::int32_t bx = (c.x >> kBits) - bx0_, by = (c.y >> kBits) - by0_;
-    std::int32_t& b = blocks_of_[static_cast<std::size_t>(by) * static_cast<std::size_t>(columns_) + static_cast<std::size_t>(bx)];
+    std::int32_t& b =
+        blocks_of_[static_cast<std::size_t>(by) * static_cast<std::size_t>(columns_) + static_cast<std::size_t>(bx)];
     if (b < 0) {
       b = static_cast<std::int32_t>(blocks_.size());
       Block& block = blocks_.emplace_back();

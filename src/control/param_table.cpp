@@ -17,7 +17,8 @@ constexpr std::string_view kNeighbourSources[] = {"sensed", "communicated"};
 constexpr std::string_view kNavigatorVariants[] = {"memory", "thesis"};
 
 const std::array<ParamField<VP>, 24> kVelocityPotential{{
-    {"variant", "", "memory: the field steered by a local map of what was sensed and a path over it; thesis: the "
+    {"variant", "",
+     "memory: the field steered by a local map of what was sensed and a path over it; thesis: the "
      "thesis' navigator, each step from that step's readings alone (the default for self_organizing)",
      choice_of<VP, NavigatorVariant, &VP::variant>(kNavigatorVariants)},
     {"v_max", "m/s", "v_max: speed of the attractive flow and the speed limit (eq. 4.57)", &VP::v_max, 0, kInf, true},
@@ -52,12 +53,13 @@ const std::array<ParamField<VP>, 24> kVelocityPotential{{
      kInf, false},
     {"lookahead", "m", "memory: the attraction heads for the farthest point in sight this far along the path",
      &VP::lookahead, 0, kInf, true},
-    {"path_obstacle_radius", "m", "memory: rho_OR of eq. 4.62 (the path keeps the robot clear of what is farther)", &VP::path_obstacle_radius, 0,
-     kInf, true},
-    {"replan_period", "s", "memory: the path is planned again at least this often", &VP::replan_period, 0, kInf,
-     true},
-    {"plan_after_s", "s", "memory: a path is followed only after this long without nearing the goal, until the goal "
-     "is in sight (0: whenever it is out of sight)", &VP::plan_after_s, 0, kInf, false},
+    {"path_obstacle_radius", "m", "memory: rho_OR of eq. 4.62 (the path keeps the robot clear of what is farther)",
+     &VP::path_obstacle_radius, 0, kInf, true},
+    {"replan_period", "s", "memory: the path is planned again at least this often", &VP::replan_period, 0, kInf, true},
+    {"plan_after_s", "s",
+     "memory: a path is followed only after this long without nearing the goal, until the goal "
+     "is in sight (0: whenever it is out of sight)",
+     &VP::plan_after_s, 0, kInf, false},
 }};
 
 const std::array<ParamField<AP>, 7> kApf{{
@@ -74,8 +76,8 @@ const std::array<ParamField<LF>, 15> kFollower{{
     {"k", "1/s", "k: rho and alpha errors decay as exp(-k t) (eq. 4.105-4.106)", &LF::k, 0, kInf, true},
     {"v_max", "m/s", "follower speed limit (above the leader's, so it can catch up)", &LF::v_max, 0, kInf, true},
     {"omega_max", "rad/s", "follower turn-rate limit", &LF::omega_max, 0, kInf, true},
-    {"min_cos_alpha", "", "|cos(alpha)| floor in eq. 4.112 (singular with the leader abeam)", &LF::min_cos_alpha, 0,
-     1, true},
+    {"min_cos_alpha", "", "|cos(alpha)| floor in eq. 4.112 (singular with the leader abeam)", &LF::min_cos_alpha, 0, 1,
+     true},
     {"min_rho", "m", "rho floor where eq. 4.112 divides by it", &LF::min_rho, 0, kInf, true},
     {"leader_frame", "bool",
      "hold the slot in the leader's frame: track alpha_d + (theta_L - theta_F), so behind a turning leader the "
@@ -84,14 +86,12 @@ const std::array<ParamField<LF>, 15> kFollower{{
     {"pd", "bool", "use the experimental PD law of appendix J (k_p, k_d) instead of eq. 4.112", &LF::pd},
     {"k_p", "1/s", "K_p of the PD law (appendix J)", &LF::k_p, 0, kInf, true},
     {"k_d", "", "K_d of the PD law (appendix J); below 1", &LF::k_d, 0, 0.99, false},
-    {"avoid_radius", "m", "readings nearer than this blend in velocity-potential avoidance", &LF::avoid_radius, 0,
-     kInf, true},
-    {"avoid_full", "m", "at or below this range the command is the avoidance alone", &LF::avoid_full, 0, kInf,
-     false},
-    {"stop_distance", "m", "never drive nearer than this to a reading in the way", &LF::stop_distance, 0, kInf,
-     false},
-    {"brake_time", "s", "speed toward a reading in the way is at most (range - stop_distance) / this",
-     &LF::brake_time, 0, kInf, true},
+    {"avoid_radius", "m", "readings nearer than this blend in velocity-potential avoidance", &LF::avoid_radius, 0, kInf,
+     true},
+    {"avoid_full", "m", "at or below this range the command is the avoidance alone", &LF::avoid_full, 0, kInf, false},
+    {"stop_distance", "m", "never drive nearer than this to a reading in the way", &LF::stop_distance, 0, kInf, false},
+    {"brake_time", "s", "speed toward a reading in the way is at most (range - stop_distance) / this", &LF::brake_time,
+     0, kInf, true},
     {"hit_memory", "s", "hits are remembered (world frame) and braked for this long; 0: live hits only",
      &LF::hit_memory, 0, 60, false},
     {"follow_trail", "bool",
@@ -101,10 +101,12 @@ const std::array<ParamField<LF>, 15> kFollower{{
 }};
 
 const std::array<ParamField<SO>, 2> kSelfOrganizing{{
-    {"neighbours", "", "sensed: range sensors only (the thesis); communicated: also the footprints of robots within "
+    {"neighbours", "",
+     "sensed: range sensors only (the thesis); communicated: also the footprints of robots within "
      "communication_radius",
      choice_of<SO, NeighbourSource, &SO::neighbours>(kNeighbourSources)},
-    {"communication_radius", "m", "with communicated: robots whose centres are this near are told each other's "
+    {"communication_radius", "m",
+     "with communicated: robots whose centres are this near are told each other's "
      "footprints",
      &SO::communication_radius, 0, kInf, true},
 }};

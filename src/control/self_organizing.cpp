@@ -35,8 +35,9 @@ Command SelfOrganizing::decide(const Observation& obs) {
       readings[n++] = r;
     } else {
       // Full: replace the farthest kept, if this one is nearer.
-      auto far = std::max_element(readings.begin(), readings.end(),
-                                  [](const RangeObservation& a, const RangeObservation& b) { return a.range_m < b.range_m; });
+      auto far =
+          std::max_element(readings.begin(), readings.end(),
+                           [](const RangeObservation& a, const RangeObservation& b) { return a.range_m < b.range_m; });
       if (r.range_m < far->range_m) *far = r;
     }
   }

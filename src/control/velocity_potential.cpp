@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <array>
-#include <utility>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "formation/geometry/angle.hpp"
 
@@ -31,7 +31,8 @@ double nearest_ahead(std::span<const RangeObservation> a, std::span<const RangeO
   double ahead = std::numeric_limits<double>::infinity();
   for (const auto set : {a, b}) {
     for (const RangeObservation& r : set) {
-      if (r.hit && std::abs(geometry::wrap_angle(r.bearing_rad)) <= kAheadHalfAngleRad) ahead = std::min(ahead, r.range_m);
+      if (r.hit && std::abs(geometry::wrap_angle(r.bearing_rad)) <= kAheadHalfAngleRad)
+        ahead = std::min(ahead, r.range_m);
     }
   }
   return ahead;
@@ -264,9 +265,8 @@ namespace {
 bool on_teammate(const Observation& obs, const RangeObservation& r) {
   if (!r.hit || obs.teammates.empty()) return false;
   const Vec2 end = obs.pose.position + rotate(r.mount + r.range_m * unit(r.bearing_rad), obs.pose.theta);
-  return std::any_of(obs.teammates.begin(), obs.teammates.end(), [&](const geometry::Circle& t) {
-    return distance(end, t.center) <= t.radius + kTeammateSlackM;
-  });
+  return std::any_of(obs.teammates.begin(), obs.teammates.end(),
+                     [&](const geometry::Circle& t) { return distance(end, t.center) <= t.radius + kTeammateSlackM; });
 }
 }  // namespace
 
@@ -287,8 +287,8 @@ std::span<const RangeObservation> VelocityPotential::remembered_readings(const O
     for (const RangeObservation& beam : obs.ranges) {
       if (std::abs(angle_diff(b, beam.bearing_rad)) <= 0.5 * beam.fov_rad + kBeamSlackRad) return;
     }
-    const auto k = static_cast<std::size_t>(
-        std::clamp((b + kPi) / (2.0 * kPi) * kMemorySectors, 0.0, kMemorySectors - 1.0));
+    const auto k =
+        static_cast<std::size_t>(std::clamp((b + kPi) / (2.0 * kPi) * kMemorySectors, 0.0, kMemorySectors - 1.0));
     if (d < best[k]) {
       best[k] = d;
       bearing[k] = b;
@@ -344,9 +344,9 @@ Command VelocityPotential::decide_with_memory(const Observation& obs, std::span<
   const double theta = obs.pose.theta;
   const Vec2 to_target = target - p;
   const bool to_goal = target == *obs.goal;
-  const double rho_g = distance(*obs.goal, p);                  // eq. 4.53, to the goal itself
-  const double theta_a = std::atan2(to_target.y, to_target.x);  // eq. 4.54, toward the target
-  const double f_g = std::exp(-rho_g / p_.goal_radius);         // eq. 4.56
+  const double rho_g = distance(*obs.goal, p);                       // eq. 4.53, to the goal itself
+  const double theta_a = std::atan2(to_target.y, to_target.x);       // eq. 4.54, toward the target
+  const double f_g = std::exp(-rho_g / p_.goal_radius);              // eq. 4.56
   Vec2 resultant = p_.k_a * (1.0 - f_g) * p_.v_max * unit(theta_a);  // eq. 4.57-4.59
   double turn_gain = p_.k_a * (1.0 - f_g);                           // eq. 4.60
 
@@ -365,8 +365,8 @@ Command VelocityPotential::decide_with_memory(const Observation& obs, std::span<
     const double rho_o = std::max(r.range_m, 1e-3);
     const double theta_o = theta + b;
     const double f_o = std::exp(-rho_o / reach);  // eq. 4.62
-    const double mag = 1.0 / rho_o;              // eq. 4.61
-    const double theta_n = theta_o - kPi;        // eq. 4.63
+    const double mag = 1.0 / rho_o;               // eq. 4.61
+    const double theta_n = theta_o - kPi;         // eq. 4.63
     int side = b > 0.0 ? 1 : -1;
     if (what != Sensed::neighbour) {
       // The tangent nearer the target's direction (eq. 4.64's open sign).
@@ -394,8 +394,8 @@ Command VelocityPotential::decide_with_memory(const Observation& obs, std::span<
       }
       weight = std::max({0.0, into, 1.0 - rho_o / kCloseM});
     }
-    const Vec2 u_n = mag * unit(theta_n);                     // eq. 4.65
-    const Vec2 u_t = mag * unit(theta_n + side * kPi / 2.0);  // eq. 4.64, 4.66
+    const Vec2 u_n = mag * unit(theta_n);                       // eq. 4.65
+    const Vec2 u_t = mag * unit(theta_n + side * kPi / 2.0);    // eq. 4.64, 4.66
     resultant += weight * f_o * (p_.k_n * u_n + p_.k_t * u_t);  // eq. 4.69
     nearest = std::min(nearest, rho_o);
   };
@@ -403,7 +403,8 @@ Command VelocityPotential::decide_with_memory(const Observation& obs, std::span<
     add_vortex(r, on_teammate(obs, r) ? Sensed::neighbour : sensed_neighbours_ ? Sensed::unknown : Sensed::obstacle);
   }
   for (const RangeObservation& r : extra) add_vortex(r, Sensed::neighbour);
-  for (const RangeObservation& r : remembered_readings(obs, reach)) add_vortex(r, sensed_neighbours_ ? Sensed::unknown : Sensed::obstacle);
+  for (const RangeObservation& r : remembered_readings(obs, reach))
+    add_vortex(r, sensed_neighbours_ ? Sensed::unknown : Sensed::obstacle);
   if (nearest < reach) turn_gain = std::max(turn_gain, p_.k_o * std::exp(-nearest / reach));  // eq. 4.71
   Command c = steer(obs, resultant, turn_gain);
   if (c.v <= 0.0 || p_.brake_distance <= 0.0) return c;
@@ -437,7 +438,8 @@ Command VelocityPotential::decide_with_memory(const Observation& obs, std::span<
     const double look = obs.radius_m + c.v * p_.turn_time + p_.brake_distance;
     for (double s = 0.0; s <= look + 1e-9; s += p_.map_cell) {
       const Vec2 at = p + s * unit(theta);
-      if (const auto q = memory_->map.nearest_occupied(at, obs.radius_m)) note_hit(obs.pose.to_local(*q), map_half_width);
+      if (const auto q = memory_->map.nearest_occupied(at, obs.radius_m))
+        note_hit(obs.pose.to_local(*q), map_half_width);
     }
   }
   auto cap = [&](double range) { return std::max(0.0, range - p_.brake_distance) / p_.turn_time; };
@@ -454,7 +456,8 @@ Command VelocityPotential::decide_with_memory(const Observation& obs, std::span<
   // ahead, the robot would stand dithering for ever; the target is on a
   // path planned round what was sensed, so facing it faces the way out.
   stopped_s_ = meant >= kMovingMps && c.v < kMovingMps ? stopped_s_ + obs.dt_s : 0.0;
-  if (stopped_s_ > kHeldS) c.omega = std::clamp(2.0 * angle_diff(theta_a, theta) / p_.turn_time, -p_.omega_max, p_.omega_max);
+  if (stopped_s_ > kHeldS)
+    c.omega = std::clamp(2.0 * angle_diff(theta_a, theta) / p_.turn_time, -p_.omega_max, p_.omega_max);
   // Meaning to move and held in one place (a passage the beams saw open
   // that the footprint cannot pass, a wedge it stalls in), the robot has
   // learned what its beams could not tell it: the way toward the target is

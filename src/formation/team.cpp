@@ -213,8 +213,8 @@ void Team::update(double time_s, double leader_travel_m, std::span<const Vec2> l
     // Widening waits until the leader has gone far enough with room, so
     // the whole team is past what narrowed it and a flickering reading
     // does not open and close the shape.
-    const double reopen = p_.reopen_distance_m > 0.0 ? p_.reopen_distance_m
-                                                     : static_cast<double>(followers_.size()) * p_.spacing_m;
+    const double reopen =
+        p_.reopen_distance_m > 0.0 ? p_.reopen_distance_m : static_cast<double>(followers_.size()) * p_.spacing_m;
     if (wider_since_m_ < 0.0) wider_since_m_ = leader_travel_m;
     if (leader_travel_m - wider_since_m_ >= reopen) {
       const std::optional<double> w = corridor_.width();

@@ -74,7 +74,7 @@ bool folds_back(Vec2 before_shared, Vec2 shared, Vec2 after_shared) {
 bool non_adjacent_edges_meet(const std::vector<Vec2>& v) {
   const std::size_t n = v.size();
   struct Edge {
-    Vec2 left;   // the endpoint the sweep meets first
+    Vec2 left;  // the endpoint the sweep meets first
     Vec2 right;
   };
   std::vector<Edge> edges(n);
@@ -83,9 +83,7 @@ bool non_adjacent_edges_meet(const std::vector<Vec2>& v) {
     const Vec2 b = v[(i + 1) % n];
     edges[i] = before(a, b) ? Edge{a, b} : Edge{b, a};
   }
-  auto adjacent = [n](std::size_t i, std::size_t j) {
-    return (i + 1) % n == j || (j + 1) % n == i;
-  };
+  auto adjacent = [n](std::size_t i, std::size_t j) { return (i + 1) % n == j || (j + 1) % n == i; };
   // Edge i below edge j where both cross the sweep line, judged from the
   // line of the one the sweep met first (the other's endpoints are not to
   // its left); ties (collinear edges, which then meet) by index, so the

@@ -30,10 +30,14 @@ JoystickEvent decode_joystick_event(std::span<const std::uint8_t, kJoystickEvent
 
 std::array<std::uint8_t, kJoystickEventBytes> encode_joystick_event(const JoystickEvent& e) {
   const auto v = static_cast<std::uint16_t>(e.value);
-  return {static_cast<std::uint8_t>(e.time_ms & 0xff),         static_cast<std::uint8_t>((e.time_ms >> 8) & 0xff),
-          static_cast<std::uint8_t>((e.time_ms >> 16) & 0xff), static_cast<std::uint8_t>(e.time_ms >> 24),
-          static_cast<std::uint8_t>(v & 0xff),                 static_cast<std::uint8_t>(v >> 8),
-          e.type,                                              e.number};
+  return {static_cast<std::uint8_t>(e.time_ms & 0xff),
+          static_cast<std::uint8_t>((e.time_ms >> 8) & 0xff),
+          static_cast<std::uint8_t>((e.time_ms >> 16) & 0xff),
+          static_cast<std::uint8_t>(e.time_ms >> 24),
+          static_cast<std::uint8_t>(v & 0xff),
+          static_cast<std::uint8_t>(v >> 8),
+          e.type,
+          e.number};
 }
 
 bool plausible(const JoystickEvent& e) {

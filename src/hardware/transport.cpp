@@ -124,7 +124,8 @@ class SerialLink final : public Transport {
       throw AddressError("cannot use serial device " + device + ": " + std::strerror(err));
     }
     if (!S_ISCHR(before.st_mode))
-      throw AddressError(device + " is " + file_kind(before.st_mode) + ", not a serial device (a character device that is a terminal)");
+      throw AddressError(device + " is " + file_kind(before.st_mode) +
+                         ", not a serial device (a character device that is a terminal)");
     fd_ = FileDescriptor(::open(device.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC));
     if (!fd_.valid()) {
       const int err = errno;
@@ -253,8 +254,7 @@ std::optional<Datagram> UdpServer::receive() {
   d.bytes.resize(2048);
   sockaddr_in from{};
   socklen_t len = sizeof from;
-  const ssize_t n =
-      ::recvfrom(fd_.get(), d.bytes.data(), d.bytes.size(), 0, reinterpret_cast<sockaddr*>(&from), &len);
+  const ssize_t n = ::recvfrom(fd_.get(), d.bytes.data(), d.bytes.size(), 0, reinterpret_cast<sockaddr*>(&from), &len);
   if (n < 0) {
     if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR || errno == ECONNREFUSED) return std::nullopt;
     fail("cannot receive on port " + std::to_string(port_), errno);

@@ -236,7 +236,7 @@ Emulator::Emulator(EmulatorConfig config) : config_(std::move(config)) {
   if (config_.robots.empty()) throw AddressError("the emulator needs at least one robot");
   if (config_.port != 0 && config_.port + config_.robots.size() - 1 > 65535)
     throw AddressError("ports " + std::to_string(config_.port) + " and on do not fit " +
-                    std::to_string(config_.robots.size()) + " robots");
+                       std::to_string(config_.robots.size()) + " robots");
   for (std::size_t i = 0; i < config_.robots.size(); ++i) {
     if (config_.port != 0 && config_.port + i > 65535)
       throw AddressError("no port after " + std::to_string(config_.port) + " for robot " + config_.robots[i].name);

@@ -98,7 +98,8 @@ WheelSpeeds wheel_speeds(double v, double omega) { return {v - kWheelToCentreM *
 
 std::array<Frame, 2> drive(double v, double omega) {
   const WheelSpeeds w = wheel_speeds(v, omega);
-  return {motor_velocity(Wheel::left, ticks_per_s(w.left_mps)), motor_velocity(Wheel::right, ticks_per_s(-w.right_mps))};
+  return {motor_velocity(Wheel::left, ticks_per_s(w.left_mps)),
+          motor_velocity(Wheel::right, ticks_per_s(-w.right_mps))};
 }
 
 void Odometry::update(std::uint16_t left_count, std::uint16_t right_count) {

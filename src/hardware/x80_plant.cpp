@@ -42,7 +42,8 @@ X80Plant::X80Plant(const std::vector<PlantRobot>& robots, const X80RobotOptions&
       silent += (silent.empty() ? "" : ", ") + names_[i] + " (" + robots_[i]->describe() + ")";
     }
     stop();
-    throw LinkError(fmt::format("no feedback within {:.1f} s from {}", std::chrono::duration<double>(ready_timeout).count(), silent));
+    throw LinkError(fmt::format("no feedback within {:.1f} s from {}",
+                                std::chrono::duration<double>(ready_timeout).count(), silent));
   }
 }
 
@@ -60,13 +61,14 @@ void X80Plant::check_links() {
   for (std::size_t i = 0; i < robots_.size(); ++i) {
     const X80Robot& r = *robots_[i];
     if (!r.lost() && !r.fault()) continue;
-    const std::string what = r.fault() ? "implausible feedback: " + *r.fault()
-                                       : fmt::format("no feedback for {:.2f} s on the {} stream", r.silence_s(), r.stalest_stream());
+    const std::string what =
+        r.fault() ? "implausible feedback: " + *r.fault()
+                  : fmt::format("no feedback for {:.2f} s on the {} stream", r.silence_s(), r.stalest_stream());
     stop();
     // With the feedback not to be believed, a stop may be sent but not seen.
-    throw LinkError(fmt::format("robot {} ({}): {}; {}", names_[i], r.describe(), what,
-                                unconfirmed_.empty() ? "every robot stopped"
-                                                     : "a stop sent to every robot, but " + unconfirmed_));
+    throw LinkError(
+        fmt::format("robot {} ({}): {}; {}", names_[i], r.describe(), what,
+                    unconfirmed_.empty() ? "every robot stopped" : "a stop sent to every robot, but " + unconfirmed_));
   }
 }
 
@@ -96,8 +98,9 @@ std::string stop_and_confirm(std::span<X80Robot* const> robots, std::span<const 
     }
     for (std::size_t i = 0; i < robots.size(); ++i) {
       if (robots[i]->stop_confirmed()) continue;
-      unconfirmed += fmt::format("{}{} did not report standing still after {} stops {:.1f} s apart", unconfirmed.empty() ? "" : "; ",
-                                 names[i], kStopTries, std::chrono::duration<double>(kStopRetry).count());
+      unconfirmed += fmt::format("{}{} did not report standing still after {} stops {:.1f} s apart",
+                                 unconfirmed.empty() ? "" : "; ", names[i], kStopTries,
+                                 std::chrono::duration<double>(kStopRetry).count());
     }
   } catch (const std::exception& e) {
     unconfirmed = std::string("the stop could not be confirmed: ") + e.what();
@@ -113,8 +116,9 @@ void X80Plant::read(std::span<sensing::RangeReading> readings) {
     for (std::size_t k = 0; k < per; ++k) {
       // As simulated readings are: within the sensor's range, max range when nothing.
       const robot::RangeSensorSpec& spec = model_.sensors[k];
-      readings[i * per + k] = r[k].hit ? sensing::RangeReading{std::clamp(r[k].range_m, spec.min_range_m, spec.max_range_m), true}
-                                       : sensing::RangeReading{spec.max_range_m, false};
+      readings[i * per + k] =
+          r[k].hit ? sensing::RangeReading{std::clamp(r[k].range_m, spec.min_range_m, spec.max_range_m), true}
+                   : sensing::RangeReading{spec.max_range_m, false};
     }
   }
 }

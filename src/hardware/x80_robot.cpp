@@ -38,9 +38,7 @@ double X80Robot::now() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - epoch_).count();
 }
 
-double X80Robot::silence_s() const {
-  return now() - *std::min_element(last_packet_.begin(), last_packet_.end());
-}
+double X80Robot::silence_s() const { return now() - *std::min_element(last_packet_.begin(), last_packet_.end()); }
 
 const char* X80Robot::stalest_stream() const {
   return kStreamNames[std::min_element(last_packet_.begin(), last_packet_.end()) - last_packet_.begin()];
@@ -91,17 +89,19 @@ bool X80Robot::plausible(const x80::MotorFeedback& m, std::span<const std::uint8
   const bool same = std::equal(payload.begin(), payload.end(), last_motor_payload_.begin(), last_motor_payload_.end());
   identical_run_ = same && fastest * dt >= 2.0 ? identical_run_ + 1 : 0;
   if (identical_run_ + 1 >= options_.identical_packets) {
-    fault_ = fmt::format("the same motor packet came {} times in a row while it reports the wheels turning at {:.0f} ticks/s: "
-                         "a replay?",
-                         identical_run_ + 1, fastest);
+    fault_ = fmt::format(
+        "the same motor packet came {} times in a row while it reports the wheels turning at {:.0f} ticks/s: "
+        "a replay?",
+        identical_run_ + 1, fastest);
     return false;
   }
   if (moved) encoders_moved_at_ = t;
   if (told_to_turn_ && t - told_to_turn_since_ > options_.frozen_timeout_s &&
       t - encoders_moved_at_ > options_.frozen_timeout_s) {
-    fault_ = fmt::format("the encoders have not moved for {:.2f} s while the wheels were told to turn: "
-                         "a stalled robot, or a link replaying a standing one",
-                         t - encoders_moved_at_);
+    fault_ = fmt::format(
+        "the encoders have not moved for {:.2f} s while the wheels were told to turn: "
+        "a stalled robot, or a link replaying a standing one",
+        t - encoders_moved_at_);
     return false;
   }
   return true;

@@ -105,7 +105,8 @@ std::string write_metrics_json(const sim::Simulation& sim, const std::string& sc
     // shortest way, or with one of zero length (it started at its goal).
     const std::optional<double>& shortest = info.robots[id].shortest_path_m;
     rj["shortest_path"] = optional_number(shortest);
-    rj["path_ratio"] = shortest && *shortest > 0.0 ? nlohmann::json(r.path_length_m / *shortest) : nlohmann::json(nullptr);
+    rj["path_ratio"] =
+        shortest && *shortest > 0.0 ? nlohmann::json(r.path_length_m / *shortest) : nlohmann::json(nullptr);
     rj["obstacle_collisions"] = r.obstacle_collisions;
     rj["robot_collisions"] = r.robot_collisions;
     const geometry::Pose2& p = sim.poses()[id];
@@ -118,7 +119,8 @@ std::string write_metrics_json(const sim::Simulation& sim, const std::string& sc
     for (const RobotRunInfo& r : info.robots) addresses.push_back(r.address);
     j["addresses"] = std::move(addresses);
   }
-  if (const formation::Team* team = sim.team(); team && m.formation) j["formation"] = formation_json(*team, *m.formation);
+  if (const formation::Team* team = sim.team(); team && m.formation)
+    j["formation"] = formation_json(*team, *m.formation);
   // Written last by a run, and whole or not at all: its presence says every
   // other file of the run is written.
   j["complete"] = true;

@@ -90,11 +90,12 @@ std::string check_one_complete_run(const fs::path& dir) {
   const auto named_crc = j.find("trajectory_crc32");
   const bool names_one = named_crc != j.end() && named_crc->is_string();
   if (has_trajectory != names_one) {
-    return fmt::format("'{}' mixes runs: {}", dir.string(),
-                       has_trajectory ? fmt::format("{} names no trajectory (a run with --no-trajectory) but {} is there",
-                                                    metrics.string(), trajectory.string())
-                                      : fmt::format("{} names a trajectory but {} is not there", metrics.string(),
-                                                    trajectory.string()));
+    return fmt::format(
+        "'{}' mixes runs: {}", dir.string(),
+        has_trajectory
+            ? fmt::format("{} names no trajectory (a run with --no-trajectory) but {} is there", metrics.string(),
+                          trajectory.string())
+            : fmt::format("{} names a trajectory but {} is not there", metrics.string(), trajectory.string()));
   }
   if (has_trajectory) {
     std::ifstream t(trajectory, std::ios::binary);
@@ -113,7 +114,8 @@ std::string check_one_complete_run(const fs::path& dir) {
           "'{}' mixes runs: {} is not the trajectory {} of run {} was written with ({} bytes, CRC-32 {}; it names {}, "
           "{}); run again into an empty directory (or the same one: a run removes an earlier run's files)",
           dir.string(), trajectory.string(), metrics.string(), run, bytes, crc32_text(crc),
-          named_bytes == j.end() ? std::string("no size") : named_bytes->dump() + " bytes", named_crc->get<std::string>());
+          named_bytes == j.end() ? std::string("no size") : named_bytes->dump() + " bytes",
+          named_crc->get<std::string>());
     }
   }
   const fs::path scenario = dir / "scenario.yaml";

@@ -119,10 +119,10 @@ RunResult Runner::run(sim::Simulation& sim) {
     if (progress) {
       progress->update([&] {
         const double max_time = sim.config().max_time_s;
-        return ProgressState{sim.time(), max_time, sim.tick(),
-                             fmt::format("t {:.1f}/{:g} s, arrived {}/{}", sim.time(), max_time,
-                                         sim.metrics().arrived_count, with_goal),
-                             true};
+        return ProgressState{
+            sim.time(), max_time, sim.tick(),
+            fmt::format("t {:.1f}/{:g} s, arrived {}/{}", sim.time(), max_time, sim.metrics().arrived_count, with_goal),
+            true};
       });
     }
   }

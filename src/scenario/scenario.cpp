@@ -29,11 +29,11 @@
 namespace formation::scenario {
 
 namespace fs = std::filesystem;
+using detail::DiscGrid;
 using geometry::Circle;
 using geometry::Pose2;
 using geometry::Rect;
 using geometry::Vec2;
-using detail::DiscGrid;
 
 std::string format(const Diagnostic& d, std::string_view severity) {
   // Always FILE:LINE:COLUMN, so every message has the one shape tools parse.
@@ -171,8 +171,9 @@ class Reader {
 
   // A map whose keys must all be in `allowed`.
   bool expect_map(const YAML::Node& n, const std::string& path, const std::vector<std::string>& allowed) {
-    return check_mapping_keys(n, path, allowed, "a scenario is a mapping of keys (sim, world, goal, robots, ...)",
-                              [this](const YAML::Node& at, const std::string& p, const std::string& m) { error(at, p, m); });
+    return check_mapping_keys(
+        n, path, allowed, "a scenario is a mapping of keys (sim, world, goal, robots, ...)",
+        [this](const YAML::Node& at, const std::string& p, const std::string& m) { error(at, p, m); });
   }
 
   static std::string join(const std::string& path, const std::string& key) { return join_key(path, key); }
@@ -372,7 +373,9 @@ std::string yaml_message(const YAML::Exception& e) {
 // then is the text parsed again, by a parser that builds nothing and stops
 // at the second.
 std::optional<YAML::Mark> second_document(const std::string& text) {
-  auto marker = [&text](std::string_view m) { return text.starts_with(m) || text.find("\n" + std::string(m)) != std::string::npos; };
+  auto marker = [&text](std::string_view m) {
+    return text.starts_with(m) || text.find("\n" + std::string(m)) != std::string::npos;
+  };
   if (!marker("---") && !marker("...")) return std::nullopt;
   struct Starts : YAML::EventHandler {
     int documents = 0;
@@ -563,8 +566,9 @@ class Loader {
         return;
       }
       if (p.size() > limits_.max_polygon_vertices) {
-        r_.error(p, pp,
-                 fmt::format("a polygon of {} vertices; at most {} are allowed", p.size(), limits_.max_polygon_vertices));
+        r_.error(
+            p, pp,
+            fmt::format("a polygon of {} vertices; at most {} are allowed", p.size(), limits_.max_polygon_vertices));
         return;
       }
       // Counted over all polygons, one repeated by aliases each time.
@@ -607,7 +611,8 @@ class Loader {
         return;
       }
       auto center = r_.point(c["center"], cp + ".center");
-      auto radius = r_.number(c["radius"], cp + ".radius", 0.0, limits_.max_coordinate_m, true, "> 0 and <= 1e6 (metres)");
+      auto radius =
+          r_.number(c["radius"], cp + ".radius", 0.0, limits_.max_coordinate_m, true, "> 0 and <= 1e6 (metres)");
       if (center && radius) s.circles.push_back({*center, *radius});
     } else if (auto rc = r_.rect(n["rect"], path + ".rect")) {
       s.polygons.push_back(geometry::rect_polygon(*rc));
@@ -773,12 +778,12 @@ class Loader {
           }
         }
       }
-      if (p.shape != formation::ShapeKind::custom) r_.warn(sl, "formation.slots", "slots are for shape custom; ignored");
+      if (p.shape != formation::ShapeKind::custom)
+        r_.warn(sl, "formation.slots", "slots are for shape custom; ignored");
     }
     if (const YAML::Node lm = n["leader_motion"]) {
       if (r_.expect_map(lm, "formation.leader_motion", keys_of("formation.leader_motion"))) {
-        auto v = lm["v"] ? r_.number(lm["v"], "formation.leader_motion.v", -10.0, 10.0, false,
-                                     "within [-10, 10] (m/s)")
+        auto v = lm["v"] ? r_.number(lm["v"], "formation.leader_motion.v", -10.0, 10.0, false, "within [-10, 10] (m/s)")
                          : std::optional<double>(0.0);
         auto w = lm["omega_deg"] ? r_.number(lm["omega_deg"], "formation.leader_motion.omega_deg", -3600.0, 3600.0,
                                              false, "within [-3600, 3600] (deg/s)")
@@ -906,11 +911,13 @@ class Loader {
         auto p = r_.numbers(item["pose"], path + ".pose", 3, "a pose [x, y, yaw] (metres, metres, degrees)");
         if (!p) continue;
         if (std::abs((*p)[0]) > limits_.max_coordinate_m || std::abs((*p)[1]) > limits_.max_coordinate_m) {
-          r_.error(item["pose"], path + ".pose", fmt::format("x and y must be within +-{:g} m", limits_.max_coordinate_m));
+          r_.error(item["pose"], path + ".pose",
+                   fmt::format("x and y must be within +-{:g} m", limits_.max_coordinate_m));
           continue;
         }
         if (std::abs((*p)[2]) > limits_.max_yaw_deg) {
-          r_.error(item["pose"][2], path + ".pose.2", fmt::format("the yaw {} must be {}", (*p)[2], yaw_range(limits_.max_yaw_deg)));
+          r_.error(item["pose"][2], path + ".pose.2",
+                   fmt::format("the yaw {} must be {}", (*p)[2], yaw_range(limits_.max_yaw_deg)));
           continue;
         }
         spec.pose = {{(*p)[0], (*p)[1]}, geometry::wrap_angle(geometry::deg_to_rad((*p)[2]))};
@@ -952,7 +959,8 @@ class Loader {
     constexpr double kInf = std::numeric_limits<double>::infinity();
     Rect box{{kInf, kInf}, {-kInf, -kInf}};
     auto grow = [&box](Vec2 lo, Vec2 hi) {
-      box = {{std::min(box.min.x, lo.x), std::min(box.min.y, lo.y)}, {std::max(box.max.x, hi.x), std::max(box.max.y, hi.y)}};
+      box = {{std::min(box.min.x, lo.x), std::min(box.min.y, lo.y)},
+             {std::max(box.max.x, hi.x), std::max(box.max.y, hi.y)}};
     };
     for (std::size_t id = 0; id < s.robots.size(); ++id) {
       if (!in_group[id]) grow(s.robots[id].pose.position, s.robots[id].pose.position);
@@ -990,8 +998,8 @@ class Loader {
       }
       if (auto other = placed.overlapping(c, radius)) {
         r_.error(decls[id].where, decls[id].where_path,
-                 fmt::format("robot '{}' overlaps robot '{}'{}", s.robots[id].name,
-                             s.robots[placed_robot[*other]].name, free_point(c)));
+                 fmt::format("robot '{}' overlaps robot '{}'{}", s.robots[id].name, s.robots[placed_robot[*other]].name,
+                             free_point(c)));
       }
       place_disc(c, id);
     }
@@ -1078,7 +1086,8 @@ class Loader {
     if (!s.formation) s.formation = FormationSpec{};
     if (!s.formation->leader.empty()) {
       const std::string& want = s.formation->leader;
-      const auto named = std::find_if(s.robots.begin(), s.robots.end(), [&](const RobotSpec& r) { return r.name == want; });
+      const auto named =
+          std::find_if(s.robots.begin(), s.robots.end(), [&](const RobotSpec& r) { return r.name == want; });
       if (named != s.robots.end()) {
         s.sim.leader = static_cast<std::size_t>(named - s.robots.begin());
       } else if (is_index(want) && std::stoul(want) < s.robots.size()) {
@@ -1096,10 +1105,9 @@ class Loader {
     const formation::FormationParams& p = s.formation->params;
     const std::size_t followers = s.robots.size() - 1;
     if (p.shape == formation::ShapeKind::custom && p.custom.size() < followers) {
-      r_.error(formation_node_ && formation_node_["slots"] ? formation_node_["slots"] : formation_node_,
-               "formation.slots",
-               fmt::format("shape custom needs a slot per follower: {} followers, {} slots", followers,
-                           p.custom.size()));
+      r_.error(
+          formation_node_ && formation_node_["slots"] ? formation_node_["slots"] : formation_node_, "formation.slots",
+          fmt::format("shape custom needs a slot per follower: {} followers, {} slots", followers, p.custom.size()));
     }
     if (!s.formation->leader_motion && !s.robots[s.sim.leader].goal) {
       r_.error(robots, "robots",
@@ -1170,7 +1178,8 @@ Scenario load_text(std::string text, const fs::path& file, const std::vector<Ove
   std::vector<Diagnostic> diags;
   if (text.size() > limits.max_file_bytes) {
     throw ScenarioError(
-        {{file.string(), 0, 0, fmt::format("the scenario is {} bytes; at most {} are read", text.size(), limits.max_file_bytes)}});
+        {{file.string(), 0, 0,
+          fmt::format("the scenario is {} bytes; at most {} are read", text.size(), limits.max_file_bytes)}});
   }
   // YAML counts a lone CR (old Mac line endings) as a line break, as it
   // does CR LF; yaml-cpp does not, so make them LF (lines keep their numbers).
@@ -1246,8 +1255,8 @@ std::unique_ptr<sim::Simulation> make_simulation(const Scenario& s, std::unique_
         setup.controller =
             std::make_unique<control::FormationFollower>(s.controller.follower, s.controller.velocity_potential);
       } else if (s.formation->leader_motion) {
-        setup.controller =
-            std::make_unique<control::PrescribedMotion>(s.formation->leader_motion->v, s.formation->leader_motion->omega);
+        setup.controller = std::make_unique<control::PrescribedMotion>(s.formation->leader_motion->v,
+                                                                       s.formation->leader_motion->omega);
       } else {
         setup.controller = std::make_unique<control::VelocityPotential>(s.controller.velocity_potential);
       }

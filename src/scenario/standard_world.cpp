@@ -80,7 +80,6 @@ constexpr std::size_t kClutterMaxMisses = 2000;
 constexpr int kClutterSizings = 12;                 // arena sizes tried for a small clutter world
 constexpr double kClutterDensityTolerance = 0.005;  // free area this much over the target will do
 
-
 // Random streams, one per use and attempt: sensing's placement purpose,
 // the use and the attempt in the robot-id slot, so a regrown world starts
 // from fresh numbers and the robots' draws never depend on the world's.

@@ -167,8 +167,8 @@ struct Team {
   Travellers kind = Travellers::single;
   std::size_t robots = 1;
   std::vector<formation::Slot> slots;  // a formation's followers'
-  double depth_m = 0.0;  // from the leader's centre to the back of the last footprint, along its heading
-  double half_width_m = 0.0;  // from its centre line to the side of the widest footprint
+  double depth_m = 0.0;                // from the leader's centre to the back of the last footprint, along its heading
+  double half_width_m = 0.0;           // from its centre line to the side of the widest footprint
 };
 
 Team make_team(const FamilyOptions& o, double radius) {
@@ -204,9 +204,7 @@ Polygon polygon(std::vector<Vec2> v) {
   return *poly;
 }
 
-Polygon box(double x0, double y0, double x1, double y1) {
-  return polygon({{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}});
-}
+Polygon box(double x0, double y0, double x1, double y1) { return polygon({{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}); }
 
 Rect grown(Rect r, double by) { return {{r.min.x - by, r.min.y - by}, {r.max.x + by, r.max.y + by}}; }
 
@@ -235,8 +233,8 @@ std::optional<Layout> build_trap(const Drawn& d, sensing::NoiseStream&, const Te
   const double facing = geometry::deg_to_rad(d["facing"]);
   // The U opening toward +x, its box's centre at the origin.
   const double cx = 0.5 * (depth - t);
-  std::vector<Vec2> u = {{-t, -0.5 * mouth - t}, {depth, -0.5 * mouth - t}, {depth, -0.5 * mouth},
-                         {0.0, -0.5 * mouth},   {0.0, 0.5 * mouth},        {depth, 0.5 * mouth},
+  std::vector<Vec2> u = {{-t, -0.5 * mouth - t},   {depth, -0.5 * mouth - t}, {depth, -0.5 * mouth},
+                         {0.0, -0.5 * mouth},      {0.0, 0.5 * mouth},        {depth, 0.5 * mouth},
                          {depth, 0.5 * mouth + t}, {-t, 0.5 * mouth + t}};
   const double reach = std::hypot(0.5 * (depth + t), 0.5 * mouth + t);
   Layout l;
@@ -434,7 +432,8 @@ std::optional<Layout> build_grid_maze(const Drawn& d, sensing::NoiseStream& rng,
   const int n = d.whole("cells");
   const double t = d["thickness"], c = d["width"] + t;
   // open_east[i][j]: no wall between (i, j) and (i + 1, j); open_north likewise.
-  std::vector<std::uint8_t> open_east(static_cast<std::size_t>(n * n), 0), open_north(static_cast<std::size_t>(n * n), 0);
+  std::vector<std::uint8_t> open_east(static_cast<std::size_t>(n * n), 0),
+      open_north(static_cast<std::size_t>(n * n), 0);
   std::vector<std::uint8_t> seen(static_cast<std::size_t>(n * n), 0);
   auto at = [n](int i, int j) { return static_cast<std::size_t>(j * n + i); };
   std::vector<std::pair<int, int>> stack = {{0, 0}};
@@ -471,8 +470,10 @@ std::optional<Layout> build_grid_maze(const Drawn& d, sensing::NoiseStream& rng,
   l.polygons.push_back(box(side - h, h, side + h, side - h));
   for (int j = 0; j < n; ++j) {
     for (int i = 0; i < n; ++i) {
-      if (i + 1 < n && !open_east[at(i, j)]) l.polygons.push_back(box((i + 1) * c - h, j * c - h, (i + 1) * c + h, (j + 1) * c + h));
-      if (j + 1 < n && !open_north[at(i, j)]) l.polygons.push_back(box(i * c - h, (j + 1) * c - h, (i + 1) * c + h, (j + 1) * c + h));
+      if (i + 1 < n && !open_east[at(i, j)])
+        l.polygons.push_back(box((i + 1) * c - h, j * c - h, (i + 1) * c + h, (j + 1) * c + h));
+      if (j + 1 < n && !open_north[at(i, j)])
+        l.polygons.push_back(box(i * c - h, (j + 1) * c - h, (i + 1) * c + h, (j + 1) * c + h));
     }
   }
   l.bounds = rounded({{-h, -h}, {side + h, side + h}});
@@ -560,7 +561,7 @@ std::optional<Layout> build_clutter(const Drawn& d, sensing::NoiseStream& rng, c
 
 // ---- cave
 
-constexpr double kCaveCell = 0.1;    // bitmap cell [m]
+constexpr double kCaveCell = 0.1;  // bitmap cell [m]
 
 std::optional<Layout> build_cave(const Drawn& d, sensing::NoiseStream& rng, const Team&) {
   const double side = d["size"], feature = d["feature"];
@@ -722,12 +723,13 @@ bool goals_open(const Scenario& s, const Certified& c, const world::FreeSpaceGri
     if (home < 0) return false;
     bool open = false;
     for (int k = 0; k < kWays && !open; ++k) {
-      const Vec2 q = g + (clear(r.goal->tolerance_m) + 2.0 * grid.cell_m()) *
-                             geometry::unit(2.0 * geometry::kPi * k / kWays);
+      const Vec2 q =
+          g + (clear(r.goal->tolerance_m) + 2.0 * grid.cell_m()) * geometry::unit(2.0 * geometry::kPi * k / kWays);
       if (round.component(q) != home || !grid.segment_free(g, q)) continue;
       open = std::none_of(c.robots.begin(), c.robots.end(), [&](const RobotSpec& o) {
         const Vec2 h = o.goal->position;
-        return &o != &r && distance(geometry::closest_point(geometry::Segment{g, q}, h), h) < clear(o.goal->tolerance_m);
+        return &o != &r &&
+               distance(geometry::closest_point(geometry::Segment{g, q}, h), h) < clear(o.goal->tolerance_m);
       });
     }
     if (!open) return false;
@@ -871,7 +873,8 @@ Scenario generate_world(const FamilyOptions& o, GenerationReport* report) {
     s.map = std::move(l->map);
     const world::World w = s.make_world();
     // A team that does not fit at its start is known before the grid is built.
-    if (!l->ends_in_largest_region && !formation_starts(*l, team.kind == Travellers::swarm ? Team{} : team, w, radius)) {
+    if (!l->ends_in_largest_region &&
+        !formation_starts(*l, team.kind == Travellers::swarm ? Team{} : team, w, radius)) {
       continue;
     }
     const world::FreeSpaceGrid grid(w, inflation, kFamilyCell, l->bounds);

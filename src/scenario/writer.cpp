@@ -153,11 +153,10 @@ std::string to_yaml(const Scenario& s, const YamlOptions& options) {
   // through the bool member pointers of ApfParams, which has no bools.
   static const ControllerSpec any_type{};
   const ControllerSpec type_defaults = controller_defaults(s.controller.type);
-  const std::string params =
-      s.controller.type == "apf"
-          ? changed_params(s.controller.apf, any_type.apf, control::apf_fields())
-          : changed_params(s.controller.velocity_potential, type_defaults.velocity_potential,
-                           control::velocity_potential_fields());
+  const std::string params = s.controller.type == "apf"
+                                 ? changed_params(s.controller.apf, any_type.apf, control::apf_fields())
+                                 : changed_params(s.controller.velocity_potential, type_defaults.velocity_potential,
+                                                  control::velocity_potential_fields());
   if (!params.empty()) out += "  params: {" + params + "}\n";
   if (formation) {
     const std::string follower =

@@ -8,9 +8,7 @@
 
 namespace formation::scenario {
 
-std::string join_key(const std::string& path, const std::string& key) {
-  return path.empty() ? key : path + "." + key;
-}
+std::string join_key(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
 
 bool check_mapping_keys(const YAML::Node& n, const std::string& path, const std::vector<std::string>& allowed,
                         const std::string& top_level, const KeyProblem& report) {

@@ -13,7 +13,8 @@ constexpr std::string_view kStops[] = {"all_arrived", "first_arrived", "leader_a
 const std::array<control::ParamField<SC>, 8> kSim{{
     {"dt", "s", "the control and integration step", &SC::dt_s, 0, 1, true},
     {"max_time", "s", "the run stops at this simulated time whatever else happened", &SC::max_time_s, 0, 1e7, true},
-    {"stop", "", "when the run ends before max_time: every robot with a goal arrived, the first one did, the leader "
+    {"stop", "",
+     "when the run ends before max_time: every robot with a goal arrived, the first one did, the leader "
      "did, or only at max_time; team_arrived: a formation's leader did and every follower is within the goal's "
      "tolerance of its slot (default leader_arrived for a formation, else all_arrived)",
      choice_of<SC, StopCondition, &SC::stop>(kStops)},

@@ -84,7 +84,8 @@ Simulation::Simulation(world::World world, std::vector<RobotSetup> robots, const
   readings_.resize(offset);
   for (std::size_t id = 0; id < n; ++id) {
     const robot::RobotModel& m = model(id);
-    for (std::size_t k = 0; k < m.sensors.size(); ++k) readings_[reading_offset_[id] + k] = {m.sensors[k].max_range_m, false};
+    for (std::size_t k = 0; k < m.sensors.size(); ++k)
+      readings_[reading_offset_[id] + k] = {m.sensors[k].max_range_m, false};
   }
   previous_poses_ = poses_;
   commands_.assign(n, {});
@@ -194,8 +195,8 @@ void Simulation::sense_robot(std::size_t id, Scratch& s) {
     if (e.id != id) s.nearby.push_back({e.center, models_[model_of_[e.id]].radius_m});
   });
   const auto out = std::span<sensing::RangeReading>(readings_).subspan(reading_offset_[id], rig.sensor_count());
-  s.rays += sensing::read_sensors(world_, rig, s.nearby, static_cast<std::size_t>(-1), pose, noise_[id], s.sensing,
-                                  out);
+  s.rays +=
+      sensing::read_sensors(world_, rig, s.nearby, static_cast<std::size_t>(-1), pose, noise_[id], s.sensing, out);
 }
 
 void Simulation::reshape() {
@@ -232,10 +233,9 @@ void Simulation::reshape() {
   team_->settle(metrics_.robots[leader].arrived, max_radius_, kRestMargin);
   for (std::size_t id : team_->followers()) {
     const formation::FollowerTarget t = team_->target(id);
-    targets_[id] = control::FormationTarget{poses_[t.reference], executed_[t.reference].v,
-                                            executed_[t.reference].omega, t.rho_d_m, t.alpha_d_rad,
-                                            team_->leader_path(), team_->leader_path_dropped(),
-                                            metrics_.robots[leader].arrived};
+    targets_[id] = control::FormationTarget{
+        poses_[t.reference], executed_[t.reference].v, executed_[t.reference].omega, t.rho_d_m,
+        t.alpha_d_rad,       team_->leader_path(),     team_->leader_path_dropped(), metrics_.robots[leader].arrived};
   }
 }
 
@@ -260,8 +260,8 @@ void Simulation::decide_robot(std::size_t id, Scratch& s) {
   obs.ranges.resize(r.size());
   for (std::size_t k = 0; k < r.size(); ++k) {
     const robot::RangeSensorSpec& spec = m.sensors[k];
-    obs.ranges[k] = {spec.mount.position, spec.mount.theta, r[k].range_m, spec.max_range_m, r[k].hit, spec.fov_rad,
-                     spec.min_range_m};
+    obs.ranges[k] = {spec.mount.position, spec.mount.theta, r[k].range_m, spec.max_range_m, r[k].hit,
+                     spec.fov_rad,        spec.min_range_m};
   }
   obs.formation.reset();
   obs.teammates.clear();
@@ -331,7 +331,8 @@ void Simulation::act() {
     }
   });
   double max_move = 0.0;
-  for (std::size_t id = 0; id < n; ++id) max_move = std::max(max_move, norm2(proposed_[id].position - poses_[id].position));
+  for (std::size_t id = 0; id < n; ++id)
+    max_move = std::max(max_move, norm2(proposed_[id].position - poses_[id].position));
   max_move = std::sqrt(max_move);
   // Then sequentially in id order against the poses already carried out, so
   // no two footprints ever overlap and the outcome does not depend on threads.
@@ -489,8 +490,8 @@ void Simulation::measure() {
     }
   });
   // The first robot's own clearance is the cap, and found by no search below it.
-  double clearance = clearance0 && !metrics_.min_obstacle_clearance_m ? *clearance0
-                                                                      : std::numeric_limits<double>::infinity();
+  double clearance =
+      clearance0 && !metrics_.min_obstacle_clearance_m ? *clearance0 : std::numeric_limits<double>::infinity();
   double separation = std::numeric_limits<double>::infinity();
   for (const Scratch& s : scratch_) {
     clearance = std::min(clearance, s.clearance);
@@ -506,8 +507,8 @@ void Simulation::measure() {
       separation = std::numeric_limits<double>::infinity();
       for (std::size_t i = 0; i < n; ++i) {
         for (std::size_t j = i + 1; j < n; ++j) {
-          separation = std::min(separation, distance(poses_[i].position, poses_[j].position) - model(i).radius_m -
-                                                model(j).radius_m);
+          separation = std::min(
+              separation, distance(poses_[i].position, poses_[j].position) - model(i).radius_m - model(j).radius_m);
         }
       }
     }

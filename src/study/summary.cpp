@@ -8,7 +8,6 @@
 #include <nlohmann/json.hpp>
 
 #include "formation/io/text.hpp"
-
 #include "formation/render/plots.hpp"
 
 namespace formation::study {
@@ -248,7 +247,6 @@ std::string slug(const std::string& text) {
   return out.empty() ? "x" : out;
 }
 
-
 // A world's boxes beyond this are left out of its box plot (said in its
 // title): the labels would not be legible.
 constexpr std::size_t kMaxBoxes = 60;
@@ -286,8 +284,9 @@ render::Plot success_plot(const std::vector<Row>& rows, const std::string& world
   bool numeric = key != nullptr;
   for (const std::string& v : values) numeric = numeric && io::parse_number(v).has_value();
   if (numeric) {
-    std::stable_sort(values.begin(), values.end(),
-                     [](const std::string& a, const std::string& b) { return *io::parse_number(a) < *io::parse_number(b); });
+    std::stable_sort(values.begin(), values.end(), [](const std::string& a, const std::string& b) {
+      return *io::parse_number(a) < *io::parse_number(b);
+    });
   }
   plot.x_categories = values;
   auto add_series = [&](const std::string& name, auto&& belongs) {

@@ -124,7 +124,8 @@ std::optional<OccupancyMap> OccupancyMap::decode_png(std::span<const std::uint8_
   };
   // Cairo says "out of memory" of a file that is not a PNG: look first.
   const std::string because = not_png_because(bytes.data(), bytes.size());
-  if (!because.empty()) return fail("the map image " + name + " is not a PNG file: " + because + " (maps are read as PNG only)");
+  if (!because.empty())
+    return fail("the map image " + name + " is not a PNG file: " + because + " (maps are read as PNG only)");
   // The image's size, from its header (the first chunk, IHDR), before
   // anything is decoded: a small file can claim a huge image.
   constexpr std::size_t kHeaderEnd = 8 + 4 + 4 + 8;  // signature, length, type, width and height
@@ -134,7 +135,8 @@ std::optional<OccupancyMap> OccupancyMap::decode_png(std::span<const std::uint8_
   }
   const std::uint32_t w = big_endian(bytes.data() + 16);
   const std::uint32_t h = big_endian(bytes.data() + 20);
-  if (w == 0 || h == 0) return fail("the PNG image " + name + " is empty (" + std::to_string(w) + " x " + std::to_string(h) + " px)");
+  if (w == 0 || h == 0)
+    return fail("the PNG image " + name + " is empty (" + std::to_string(w) + " x " + std::to_string(h) + " px)");
   if (w > kMaxMapSide || h > kMaxMapSide || std::uint64_t{w} * h > kMaxMapPixels) {
     return fail("the PNG image " + name + " is " + std::to_string(w) + " x " + std::to_string(h) +
                 " px; a map has at most " + std::to_string(kMaxMapPixels) + " pixels and " +

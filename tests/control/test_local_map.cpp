@@ -76,10 +76,10 @@ TEST(LocalMap, CostsGrowFromAMarkedCellAsItsParametersSay) {
     for (int dx = -15; dx <= 15; ++dx) {
       const LocalMap::Cell n{c.x + dx, c.y + dy};
       const double d = distance(map.centre_of(n), map.centre_of(c));
-      const CellCost want = d <= p.lethal_radius_m                               ? CellCost::lethal
-                            : d <= p.lethal_radius_m + p.inflation_m             ? CellCost::inflated
+      const CellCost want = d <= p.lethal_radius_m                              ? CellCost::lethal
+                            : d <= p.lethal_radius_m + p.inflation_m            ? CellCost::inflated
                             : d <= p.lethal_radius_m + p.inflation_m + p.soft_m ? CellCost::soft
-                                                                                 : CellCost::free;
+                                                                                : CellCost::free;
       EXPECT_EQ(map.cost(n), want) << dx << "," << dy;
     }
   }
@@ -97,7 +97,7 @@ CellCost brute_cost(const LocalMap& map, const LocalMapParams& p, LocalMap::Cell
       if (map.occupied(n)) nearest = std::min(nearest, distance(map.centre_of(n), map.centre_of(c)));
     }
   }
-  return nearest <= p.lethal_radius_m                  ? CellCost::lethal
+  return nearest <= p.lethal_radius_m                   ? CellCost::lethal
          : nearest <= p.lethal_radius_m + p.inflation_m ? CellCost::inflated
          : nearest <= r_soft                            ? CellCost::soft
                                                         : CellCost::free;

@@ -71,8 +71,8 @@ TEST(SelfOrganizing, ACommunicatedNeighbourAheadTheSensorsMissTurnsAndSlowsTheRo
   SelfOrganizing swarm2(vp, {NeighbourSource::communicated, 2.0});
   const Command avoid = swarm2.decide(told);
   EXPECT_NEAR(free_run.omega, 0.0, 1e-12);
-  EXPECT_LT(avoid.v, free_run.v);      // it brakes for what is ahead
-  EXPECT_LT(avoid.omega, -1e-3);       // and turns right, keeping the neighbour on its left
+  EXPECT_LT(avoid.v, free_run.v);  // it brakes for what is ahead
+  EXPECT_LT(avoid.omega, -1e-3);   // and turns right, keeping the neighbour on its left
 }
 
 TEST(SelfOrganizing, OnlyTheNearestNeighboursCountAndFarOnesNot) {

@@ -261,7 +261,7 @@ TEST(Team, AVTradesRanksBetweenRowsOnlyNotAcrossItsArms) {
   EXPECT_NEAR(t.target(a).alpha_d_rad, ta.alpha_d_rad, 1e-12);
   // A robot of the second row standing next to the leader takes the first
   // row's rank it is nearer than.
-  const std::size_t c = v.followers[0];  // on slot 2, second row
+  const std::size_t c = v.followers[0];                     // on slot 2, second row
   poses[c].position = poses[2].position + Vec2{-0.3, 0.0};  // robot 2 is the leader
   t.rerank_from_front(poses);
   EXPECT_NEAR(t.target(c).rho_d_m, v.p.spacing_m, 1e-12);
@@ -345,10 +345,10 @@ TEST(Team, TheReopenDistanceCountsFromTheLastNarrowReading) {
   Team t = VTeam().team();
   t.update(1.0, 0.0, passage(1.2));
   ASSERT_EQ(t.shape().kind, ShapeKind::platoon);
-  t.update(2.0, 1.0, {});             // clear from 1 m ...
-  t.update(3.0, 3.0, passage(1.2));   // ... but narrow again at 3 m
-  t.update(4.0, 3.5, {});             // clear from 3.5 m
-  t.update(5.0, 6.0, {});             // 5 m after the first clear, 2.5 m after the last
+  t.update(2.0, 1.0, {});            // clear from 1 m ...
+  t.update(3.0, 3.0, passage(1.2));  // ... but narrow again at 3 m
+  t.update(4.0, 3.5, {});            // clear from 3.5 m
+  t.update(5.0, 6.0, {});            // 5 m after the first clear, 2.5 m after the last
   EXPECT_EQ(t.shape().kind, ShapeKind::platoon);
   EXPECT_EQ(t.reconfigurations().size(), 1u);
   t.update(6.0, 6.5, {});
@@ -603,7 +603,8 @@ TEST(Team, ACustomShapeFallsIntoSingleFileWhereItDoesNotFit) {
   // Half width 1.0 sin(30 deg) = 0.5 m: it fits corridors of 4 * 0.5 = 2 m.
   p.custom = {{1.0, deg_to_rad(30.0)}, {1.0, deg_to_rad(-30.0)}};
   const Pose2 leader{{0.0, 0.0}, 0.0};
-  std::vector<Pose2> poses{leader, {slot_position(leader, p.custom[0]), 0.0}, {slot_position(leader, p.custom[1]), 0.0}};
+  std::vector<Pose2> poses{
+      leader, {slot_position(leader, p.custom[0]), 0.0}, {slot_position(leader, p.custom[1]), 0.0}};
   Team t(p, 0, {1, 2}, poses);
   t.update(1.0, 0.0, passage(2.1));
   EXPECT_EQ(t.shape().kind, ShapeKind::custom);

@@ -116,16 +116,16 @@ TEST(SimplePolygon, AgreesWithAllPairsOnStarsAndDisturbedStars) {
 // Collinear and touching cases, each beside the brute force's verdict.
 TEST(SimplePolygon, DegenerateCasesAgreeWithAllPairs) {
   const std::vector<std::vector<Vec2>> cases = {
-      {{0, 0}, {2, 0}, {2, 2}, {1, 0}},                  // a vertex on a non-adjacent edge
-      {{0, 0}, {4, 0}, {4, 4}, {2, 0}, {0, 4}},          // a spike touching the base
-      {{0, 0}, {1, 0}, {2, 0}, {2, 1}, {0, 1}},          // collinear consecutive vertices
-      {{0, 0}, {2, 0}, {1, 0}, {1, 1}},                  // an edge folding back
-      {{0, 0}, {0, 2}, {1, 1}, {0, 1}, {-1, 1}},         // vertical edges, a vertex on one
-      {{0, 0}, {3, 0}, {3, 3}, {2, 3}, {2, 0}, {1, 3}},  // an edge on another, collinear
-      {{0, 0}, {2, 2}, {2, 0}, {0, 2}},                  // a bow tie
-      {{0, 0}, {1, 1}, {2, 0}, {2, 2}, {1, 1}, {0, 2}},  // two lobes sharing a point (repeated)
+      {{0, 0}, {2, 0}, {2, 2}, {1, 0}},                          // a vertex on a non-adjacent edge
+      {{0, 0}, {4, 0}, {4, 4}, {2, 0}, {0, 4}},                  // a spike touching the base
+      {{0, 0}, {1, 0}, {2, 0}, {2, 1}, {0, 1}},                  // collinear consecutive vertices
+      {{0, 0}, {2, 0}, {1, 0}, {1, 1}},                          // an edge folding back
+      {{0, 0}, {0, 2}, {1, 1}, {0, 1}, {-1, 1}},                 // vertical edges, a vertex on one
+      {{0, 0}, {3, 0}, {3, 3}, {2, 3}, {2, 0}, {1, 3}},          // an edge on another, collinear
+      {{0, 0}, {2, 2}, {2, 0}, {0, 2}},                          // a bow tie
+      {{0, 0}, {1, 1}, {2, 0}, {2, 2}, {1, 1}, {0, 2}},          // two lobes sharing a point (repeated)
       {{0, 0}, {4, 0}, {4, 4}, {0, 4}, {0, 3}, {2, 2}, {0, 1}},  // a notch, simple
-      {{0, 0}, {1, 0}, {1, 1}},                          // a triangle
+      {{0, 0}, {1, 0}, {1, 1}},                                  // a triangle
   };
   for (const auto& v : cases) {
     EXPECT_EQ(make_polygon(v).has_value(), brute_force_simple(v)) << describe(v);

@@ -37,7 +37,7 @@ TEST(X80Infrared, AdValuesAreVoltsOnAThreeVoltScale) {
 
 TEST(X80Infrared, TheCurveThroughItsPoints) {
   // The points of the sensor's data plot (thesis appendix F).
-  const double points[][2] = {{2.3, 0.10}, {2.0, 0.12}, {1.7, 0.15}, {1.36, 0.20}, {0.9, 0.30},
+  const double points[][2] = {{2.3, 0.10},  {2.0, 0.12}, {1.7, 0.15}, {1.36, 0.20}, {0.9, 0.30},
                               {0.81, 0.35}, {0.7, 0.40}, {0.5, 0.60}, {0.4, 0.80}};
   for (const auto& p : points) {
     const Range r = infrared_range(p[0]);

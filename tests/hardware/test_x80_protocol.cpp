@@ -135,17 +135,17 @@ TEST(X80Commands, PayloadsAreLaidOutAsTheBoardReadsThem) {
 
 TEST(X80Commands, UnknownOrMalformedAreNotCommands) {
   const std::vector<Frame> bad = {
-      {1, 0, 99, {}},                  // an id the board's driver never sends
-      {1, 0, 26, {0, 1}},              // velocity without its high byte
-      {1, 0, 26, {2, 0, 0}},           // a third wheel
-      {1, 0, 30, {2}},                 // suspend/resume neither
-      {1, 0, 7, {0x06, 0, 0}},         // polarity 0
-      {1, 0, 7, {0x0d, 0, 9}},         // an unknown sensor
-      {1, 0, 7, {0x08, 0, 4, 0, 0}},   // an unknown gain
-      {1, 0, 7, {0x08, 0, 1, 0}},      // a gain without its high byte
-      {1, 0, 7, {0x42, 0, 0}},         // an unknown parameter
-      {1, 0, 125, {1}},                // a stream request that is neither on nor off
-      {1, 0, 255, {}},                 // a keep-alive without its byte
+      {1, 0, 99, {}},                 // an id the board's driver never sends
+      {1, 0, 26, {0, 1}},             // velocity without its high byte
+      {1, 0, 26, {2, 0, 0}},          // a third wheel
+      {1, 0, 30, {2}},                // suspend/resume neither
+      {1, 0, 7, {0x06, 0, 0}},        // polarity 0
+      {1, 0, 7, {0x0d, 0, 9}},        // an unknown sensor
+      {1, 0, 7, {0x08, 0, 4, 0, 0}},  // an unknown gain
+      {1, 0, 7, {0x08, 0, 1, 0}},     // a gain without its high byte
+      {1, 0, 7, {0x42, 0, 0}},        // an unknown parameter
+      {1, 0, 125, {1}},               // a stream request that is neither on nor off
+      {1, 0, 255, {}},                // a keep-alive without its byte
   };
   for (const Frame& f : bad) EXPECT_FALSE(decode_command(f).has_value()) << "data id " << int{f.id};
 }

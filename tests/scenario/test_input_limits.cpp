@@ -81,8 +81,7 @@ TEST(InputLimits, PolygonVertices) {
   ASSERT_EQ(errs.size(), 1u);
   EXPECT_EQ(errs[0].line, 6);
   EXPECT_EQ(errs[0].column, 16);
-  EXPECT_NE(errs[0].message.find("a polygon of 100001 vertices; at most 100000"), std::string::npos)
-      << errs[0].message;
+  EXPECT_NE(errs[0].message.find("a polygon of 100001 vertices; at most 100000"), std::string::npos) << errs[0].message;
 }
 
 // A polygon repeated by aliases counts its vertices every time: far more
@@ -104,8 +103,7 @@ TEST(InputLimits, PolygonsRepeatedByAliases) {
 
 // Deeply nested YAML is refused with a message, not a crash.
 TEST(InputLimits, DeepNesting) {
-  for (const std::string& deep : {std::string(100000, '[') + std::string(100000, ']'),
-                                  [] {
+  for (const std::string& deep : {std::string(100000, '[') + std::string(100000, ']'), [] {
                                     std::string t;
                                     for (int k = 0; k < 50000; ++k) t += "{a: ";
                                     return t + "1" + std::string(50000, '}');

@@ -146,36 +146,45 @@ TEST(ParamTables, EachKeyOfEachSectionSetsOnlyItsMember) {
   const fs::path nav = write_file("nav", "goal: {position: [5, 5]}\nrobots:\n  - pose: [0, 0, 0]\n");
   expect_each_key_sets_its_member(nav, "sim", formation::sim::sim_fields(),
                                   [](const sc::Scenario& s) -> const formation::sim::SimConfig& { return s.sim; });
-  expect_each_key_sets_its_member(nav, "controller.params", control::velocity_potential_fields(),
-                                  [](const sc::Scenario& s) -> const auto& { return s.controller.velocity_potential; });
-  const fs::path apf = write_file("apf", "goal: {position: [5, 5]}\nrobots:\n  - pose: [0, 0, 0]\n"
-                                         "controller: {type: apf}\n");
-  expect_each_key_sets_its_member(apf, "controller.params", control::apf_fields(),
-                                  [](const sc::Scenario& s) -> const auto& { return s.controller.apf; });
-  const fs::path swarm = write_file("swarm", "goal: {position: [5, 5]}\nrobots:\n  - pose: [0, 0, 0]\n"
-                                             "controller: {type: self_organizing}\n");
-  expect_each_key_sets_its_member(swarm, "controller", control::self_organizing_fields(),
-                                  [](const sc::Scenario& s) -> const auto& { return s.controller.self_organizing; });
-  const fs::path team = write_file("team", "goal: {position: [5, 5]}\nrobots:\n  - pose: [0, 0, 0]\n"
-                                           "  - pose: [-1, 0, 0]\ncontroller: {type: leader_follower}\n"
-                                           "formation: {shape: v, slots: [[0.75, 180]]}\n");
-  expect_each_key_sets_its_member(team, "controller.follower", control::leader_follower_fields(),
-                                  [](const sc::Scenario& s) -> const auto& { return s.controller.follower; });
-  expect_each_key_sets_its_member(team, "formation", formation::formation::formation_fields(),
-                                  [](const sc::Scenario& s) -> const auto& { return s.formation->params; });
+  expect_each_key_sets_its_member(
+      nav, "controller.params", control::velocity_potential_fields(),
+      [](const sc::Scenario& s) -> const auto& { return s.controller.velocity_potential; });
+  const fs::path apf = write_file("apf",
+                                  "goal: {position: [5, 5]}\nrobots:\n  - pose: [0, 0, 0]\n"
+                                  "controller: {type: apf}\n");
+  expect_each_key_sets_its_member(
+      apf, "controller.params", control::apf_fields(),
+      [](const sc::Scenario& s) -> const auto& { return s.controller.apf; });
+  const fs::path swarm = write_file("swarm",
+                                    "goal: {position: [5, 5]}\nrobots:\n  - pose: [0, 0, 0]\n"
+                                    "controller: {type: self_organizing}\n");
+  expect_each_key_sets_its_member(
+      swarm, "controller", control::self_organizing_fields(),
+      [](const sc::Scenario& s) -> const auto& { return s.controller.self_organizing; });
+  const fs::path team = write_file("team",
+                                   "goal: {position: [5, 5]}\nrobots:\n  - pose: [0, 0, 0]\n"
+                                   "  - pose: [-1, 0, 0]\ncontroller: {type: leader_follower}\n"
+                                   "formation: {shape: v, slots: [[0.75, 180]]}\n");
+  expect_each_key_sets_its_member(
+      team, "controller.follower", control::leader_follower_fields(),
+      [](const sc::Scenario& s) -> const auto& { return s.controller.follower; });
+  expect_each_key_sets_its_member(
+      team, "formation", formation::formation::formation_fields(),
+      [](const sc::Scenario& s) -> const auto& { return s.formation->params; });
 }
 
 TEST(ParamTables, TheFollowersLeaderFrameIsAKey) {
-  const fs::path team = write_file("frame", "goal: {position: [5, 5]}\nrobots:\n  - pose: [0, 0, 0]\n"
-                                            "  - pose: [-1, 0, 0]\ncontroller:\n  type: leader_follower\n"
-                                            "  follower: {leader_frame: false}\n");
+  const fs::path team = write_file("frame",
+                                   "goal: {position: [5, 5]}\nrobots:\n  - pose: [0, 0, 0]\n"
+                                   "  - pose: [-1, 0, 0]\ncontroller:\n  type: leader_follower\n"
+                                   "  follower: {leader_frame: false}\n");
   EXPECT_FALSE(sc::load(team).controller.follower.leader_frame);
 }
 
 TEST(ScenarioKeys, EverySectionTheLoaderReadsHasKeys) {
-  for (const char* section : {"", "sim", "world", "world.bounds", "world.obstacles[]", "world.obstacles[].circle",
-                              "world.map", "goal", "robots[]", "controller", "controller.params",
-                              "controller.follower", "formation", "formation.leader_motion"}) {
+  for (const char* section :
+       {"", "sim", "world", "world.bounds", "world.obstacles[]", "world.obstacles[].circle", "world.map", "goal",
+        "robots[]", "controller", "controller.params", "controller.follower", "formation", "formation.leader_motion"}) {
     SCOPED_TRACE(section);
     EXPECT_FALSE(sc::keys_of(section).empty());
   }
@@ -186,8 +195,9 @@ TEST(ScenarioKeys, EverySectionTheLoaderReadsHasKeys) {
 
 // An unknown key's error lists what the section takes, from the same table.
 TEST(ScenarioKeys, AnUnknownKeyIsRefusedWithTheSectionsKeys) {
-  const fs::path p = write_file("unknown", "goal: {position: [5, 5]}\nrobots:\n  - pose: [0, 0, 0]\n"
-                                           "sim: {dt: 0.1, steps: 3}\n");
+  const fs::path p = write_file("unknown",
+                                "goal: {position: [5, 5]}\nrobots:\n  - pose: [0, 0, 0]\n"
+                                "sim: {dt: 0.1, steps: 3}\n");
   try {
     sc::load(p);
     FAIL() << "sim.steps was accepted";
@@ -254,9 +264,10 @@ TEST(ScenarioKeys, EveryKeyTheDocsNameIsAccepted) {
 // formation and the follower tables, whatever their values: the writer
 // walks the tables, so a key added to one is written too.
 TEST(ParamTables, TheWriterWritesEveryKeyOfTheTables) {
-  const fs::path team = write_file("written", "goal: {position: [5, 5]}\nrobots:\n  - pose: [0, 0, 0]\n"
-                                              "  - pose: [-1, 0, 0]\ncontroller: {type: leader_follower}\n"
-                                              "formation: {shape: custom, slots: [[0.75, 180]]}\n");
+  const fs::path team = write_file("written",
+                                   "goal: {position: [5, 5]}\nrobots:\n  - pose: [0, 0, 0]\n"
+                                   "  - pose: [-1, 0, 0]\ncontroller: {type: leader_follower}\n"
+                                   "formation: {shape: custom, slots: [[0.75, 180]]}\n");
   std::vector<sc::Override> sets;
   auto set_all = [&sets](const std::string& section, auto table, std::string_view skip = {}) {
     for (const auto& f : table) {

@@ -793,11 +793,14 @@ std::vector<Diagnostic> errors_of(const std::string& path, const std::vector<Ove
 }
 
 TEST(Loader, TheFormationLeaderIsResolvedByNameOrId) {
-  const std::string p = temp_scenario("leader", std::string(kOneRobot) + "controller: {type: leader_follower}\nformation: {leader: b}\n");
+  const std::string p =
+      temp_scenario("leader", std::string(kOneRobot) + "controller: {type: leader_follower}\nformation: {leader: b}\n");
   EXPECT_EQ(load(p).sim.leader, 1u);
-  const std::string by_id = temp_scenario("leader_id", std::string(kOneRobot) + "controller: {type: leader_follower}\nformation: {leader: '1'}\n");
+  const std::string by_id = temp_scenario(
+      "leader_id", std::string(kOneRobot) + "controller: {type: leader_follower}\nformation: {leader: '1'}\n");
   EXPECT_EQ(load(by_id).sim.leader, 1u);
-  const std::string bad = temp_scenario("leader_bad", std::string(kOneRobot) + "controller: {type: leader_follower}\nformation: {leader: nosuch}\n");
+  const std::string bad = temp_scenario(
+      "leader_bad", std::string(kOneRobot) + "controller: {type: leader_follower}\nformation: {leader: nosuch}\n");
   const auto errs = errors_of(bad);
   ASSERT_EQ(errs.size(), 1u);
   EXPECT_EQ(errs[0].line, 6);
@@ -824,9 +827,11 @@ TEST(Loader, FarCoordinatesAndBadTextAreRejected) {
 // Old Mac line endings (CR alone) are line breaks, as YAML says; errors
 // keep their line numbers.
 TEST(Loader, CarriageReturnLineEndingsAreRead) {
-  const std::string p = temp_scenario("cr", "goal: {position: [3, 0]}\rrobots:\r  - pose: [0, 0, 0]\rsim: {dt: 0.05}\r");
+  const std::string p =
+      temp_scenario("cr", "goal: {position: [3, 0]}\rrobots:\r  - pose: [0, 0, 0]\rsim: {dt: 0.05}\r");
   EXPECT_NEAR(load(p).sim.dt_s, 0.05, 1e-12);
-  const std::string bad = temp_scenario("cr_bad", "goal: {position: [3, 0]}\rrobots:\r  - pose: [0, 0, 0]\rsim: {dt: -1}\r");
+  const std::string bad =
+      temp_scenario("cr_bad", "goal: {position: [3, 0]}\rrobots:\r  - pose: [0, 0, 0]\rsim: {dt: -1}\r");
   const auto errs = errors_of(bad);
   ASSERT_EQ(errs.size(), 1u);
   EXPECT_EQ(errs[0].line, 4);
@@ -838,9 +843,10 @@ TEST(Loader, CarriageReturnLineEndingsAreRead) {
 // robots[].shortest_path is read, written back exactly, and absent where
 // not given (tests/scenarios/bad/shortest_path_* are the refusals).
 TEST(Loader, TheShortestPathOfARobotRoundTrips) {
-  const std::string p = temp_scenario("shortest", "goal: {position: [3, 0]}\nrobots:\n"
-                                                  "  - {pose: [0, 0, 0], shortest_path: 3.0000000000000004}\n"
-                                                  "  - {pose: [0, 1, 0], shortest_path: 0}\n  - pose: [0, 2, 0]\n");
+  const std::string p = temp_scenario("shortest",
+                                      "goal: {position: [3, 0]}\nrobots:\n"
+                                      "  - {pose: [0, 0, 0], shortest_path: 3.0000000000000004}\n"
+                                      "  - {pose: [0, 1, 0], shortest_path: 0}\n  - pose: [0, 2, 0]\n");
   const sc::Scenario s = load(p);
   ASSERT_EQ(s.robots.size(), 3u);
   EXPECT_EQ(s.robots[0].shortest_path_m, 3.0000000000000004);
@@ -859,7 +865,8 @@ TEST(Loader, AMapWithNonSquareCellsIsAWarning) {
   std::string why;
   const std::string png = ::testing::TempDir() + "/review_map_4x2.png";
   ASSERT_TRUE(m.save_png(png, &why)) << why;
-  const std::string head = "goal: {position: [3, 0.5]}\nrobots:\n  - pose: [0.5, 0.5, 0]\nworld:\n  map: {image: " + png;
+  const std::string head =
+      "goal: {position: [3, 0.5]}\nrobots:\n  - pose: [0.5, 0.5, 0]\nworld:\n  map: {image: " + png;
   EXPECT_TRUE(load(temp_scenario("square", head + ", size: [4, 2]}\n")).warnings.empty());
   const Scenario s = load(temp_scenario("stretched", head + ", size: [4, 4]}\n"));
   ASSERT_EQ(s.warnings.size(), 1u);
@@ -867,8 +874,10 @@ TEST(Loader, AMapWithNonSquareCellsIsAWarning) {
   // A file that is not a PNG is named as such.
   const std::string text = ::testing::TempDir() + "/review_map.txt";
   std::ofstream(text) << "not an image";
-  const auto errs = errors_of(temp_scenario("notpng", "goal: {position: [3, 0.5]}\nrobots:\n  - pose: [0.5, 0.5, 0]\n"
-                                                      "world:\n  map: {image: " + text + ", size: [4, 2]}\n"));
+  const auto errs = errors_of(temp_scenario("notpng",
+                                            "goal: {position: [3, 0.5]}\nrobots:\n  - pose: [0.5, 0.5, 0]\n"
+                                            "world:\n  map: {image: " +
+                                                text + ", size: [4, 2]}\n"));
   ASSERT_EQ(errs.size(), 1u);
   EXPECT_NE(errs[0].message.find("is not a PNG file"), std::string::npos) << errs[0].message;
 }
@@ -882,8 +891,7 @@ TEST(Loader, AGoalNoRobotCanReachIsAnError) {
       "  obstacles:\n    - circle: {center: [3, 0], radius: 0.5}\n";
   EXPECT_TRUE(load(temp_scenario("goal_free", world + "goal: {position: [5, 0]}\n")).warnings.empty());
   // At the rim: a centre 0.19 m out, within the tolerance of 0.2 m.
-  EXPECT_TRUE(
-      load(temp_scenario("goal_rim", world + "goal: {position: [3.5, 0], tolerance: 0.2}\n")).warnings.empty());
+  EXPECT_TRUE(load(temp_scenario("goal_rim", world + "goal: {position: [3.5, 0], tolerance: 0.2}\n")).warnings.empty());
   for (const char* goal : {"[3, 0]", "[5.95, 0]", "[8, 0]"}) {
     SCOPED_TRACE(goal);
     const auto errs = errors_of(temp_scenario("goal_bad", world + "goal: {position: " + std::string(goal) + "}\n"));
@@ -895,13 +903,13 @@ TEST(Loader, AGoalNoRobotCanReachIsAnError) {
     const std::regex point(R"(the nearest free point is \((-?[0-9.e+-]+), (-?[0-9.e+-]+)\))");
     std::smatch m;
     ASSERT_TRUE(std::regex_search(errs[0].message, m, point)) << errs[0].message;
-    const Scenario ok = load(temp_scenario(
-        "goal_fixed", world + "goal: {position: [" + m[1].str() + ", " + m[2].str() + "]}\n"));
+    const Scenario ok =
+        load(temp_scenario("goal_fixed", world + "goal: {position: [" + m[1].str() + ", " + m[2].str() + "]}\n"));
     EXPECT_TRUE(ok.warnings.empty());
   }
-  const auto own = errors_of(temp_scenario(
-      "goal_own", "robots:\n  - {pose: [0, 0, 0], goal: {position: [3, 0.1]}}\nworld:\n"
-                  "  obstacles:\n    - circle: {center: [3, 0], radius: 0.5}\n"));
+  const auto own = errors_of(temp_scenario("goal_own",
+                                           "robots:\n  - {pose: [0, 0, 0], goal: {position: [3, 0.1]}}\nworld:\n"
+                                           "  obstacles:\n    - circle: {center: [3, 0], radius: 0.5}\n"));
   ASSERT_EQ(own.size(), 1u);
   EXPECT_NE(own[0].message.find("robots.0.goal.position: no robot can arrive"), std::string::npos) << own[0].message;
 }

@@ -1,22 +1,21 @@
-#include "formation/scenario/world_families.hpp"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <queue>
-#include <tuple>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <queue>
 #include <set>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "formation/geometry/shapes.hpp"
 #include "formation/scenario/scenario.hpp"
 #include "formation/scenario/standard_world.hpp"
+#include "formation/scenario/world_families.hpp"
 #include "formation/scenario/writer.hpp"
 #include "formation/world/path_search.hpp"
 #include "formation/world/world.hpp"
@@ -27,7 +26,7 @@ namespace {
 namespace fs = std::filesystem;
 using geometry::Vec2;
 
-constexpr double kRadius = 0.19;                       // the X80's
+constexpr double kRadius = 0.19;                        // the X80's
 constexpr double kInflation = kRadius + kFamilyMargin;  // what the certificate clears
 // Seeds per family: enough to meet most shapes (every facing of the trap,
 // every wall of the door), few enough for the sanitized build.
@@ -264,8 +263,8 @@ TEST(WorldFamilies, TheGapIsAsWideAsDrawnAndTheOnlyWayThrough) {
     ASSERT_LE(pieces.size(), 2u);
     const double low = pieces.front().first == s.bounds->min.y ? pieces.front().second : s.bounds->min.y;
     const double high = pieces.back().second == s.bounds->max.y && pieces.size() == 2 ? pieces.back().first
-                        : pieces.front().first == s.bounds->min.y                   ? s.bounds->max.y
-                                                                                    : pieces.front().first;
+                        : pieces.front().first == s.bounds->min.y                     ? s.bounds->max.y
+                                                                                      : pieces.front().first;
     EXPECT_NEAR(high - low, width, 1e-9) << seed;
     EXPECT_NEAR(s.bounds->max.y - s.bounds->min.y, value_of(report, "length"), 1e-9);
     // Start and goal on either side, and not all on the gap's axis.
@@ -281,8 +280,8 @@ TEST(WorldFamilies, TheGapIsAsWideAsDrawnAndTheOnlyWayThrough) {
 
 TEST(WorldFamilies, FixedParametersAreHonoured) {
   GenerationReport report;
-  const Scenario trap = make("trap", 4, Travellers::single, 1, {{"depth", {2.5, 2.5}}, {"mouth", {3.0, 3.0}},
-                                                                 {"facing", {0.0, 0.0}}}, &report);
+  const Scenario trap = make("trap", 4, Travellers::single, 1,
+                             {{"depth", {2.5, 2.5}}, {"mouth", {3.0, 3.0}}, {"facing", {0.0, 0.0}}}, &report);
   EXPECT_EQ(value_of(report, "depth"), 2.5);
   // Facing the start: the robot sees the inside of the pocket, the goal behind.
   ASSERT_EQ(trap.polygons.size(), 1u);
@@ -366,11 +365,11 @@ TEST(WorldFamilies, BadOptionsAreRefused) {
   };
   refused("nowhere", {});
   refused("open", {});
-  refused("gap", {{"depth", {1, 2}}});             // the trap's, not the gap's
-  refused("gap", {{"width", {2.0, 1.0}}});         // the wrong way round
-  refused("gap", {{"width", {0.1, 1.0}}});         // below its limit
+  refused("gap", {{"depth", {1, 2}}});      // the trap's, not the gap's
+  refused("gap", {{"width", {2.0, 1.0}}});  // the wrong way round
+  refused("gap", {{"width", {0.1, 1.0}}});  // below its limit
   refused("gap", {{"width", {1.0, std::nan("")}}});
-  refused("rooms", {{"rooms", {1.5, 2}}});         // a count
+  refused("rooms", {{"rooms", {1.5, 2}}});  // a count
   refused("trap", {}, Travellers::single, 2);
   refused("trap", {}, Travellers::v, 1);
   refused("trap", {}, Travellers::swarm, kMaxFamilyRobots + 1);

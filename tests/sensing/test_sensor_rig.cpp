@@ -71,8 +71,9 @@ TEST(SensorRig, RaysSpanEachBeamFromItsMount) {
     for (std::size_t k = 0; k < rays.size(); ++k) {
       EXPECT_NEAR(distance(rays[k].origin, mount.position), 0.0, 1e-12);
       const double frac = static_cast<double>(k) / static_cast<double>(rays.size() - 1) - 0.5;
-      EXPECT_NEAR(geometry::angle_diff(geometry::angle_of(rays[k].direction), mount.theta + frac * m.sensors[i].fov_rad),
-                  0.0, 1e-12);
+      EXPECT_NEAR(
+          geometry::angle_diff(geometry::angle_of(rays[k].direction), mount.theta + frac * m.sensors[i].fov_rad), 0.0,
+          1e-12);
       EXPECT_EQ(rays[k].max_range, m.sensors[i].max_range_m);
     }
   }

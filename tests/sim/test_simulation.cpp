@@ -267,8 +267,8 @@ Simulation swarm(int threads, std::size_t n, double communication_radius = 0.0) 
     const Vec2 goal = Vec2{side, side} - p;
     control::VelocityPotentialParams vp;
     vp.sum_readings = true;
-    robots.push_back(robot_at({p, geometry::kPi * jitter(rng)}, std::make_unique<control::VelocityPotential>(vp),
-                              Goal{goal, 0.2}));
+    robots.push_back(
+        robot_at({p, geometry::kPi * jitter(rng)}, std::make_unique<control::VelocityPotential>(vp), Goal{goal, 0.2}));
   }
   std::vector<geometry::Circle> circles;
   for (int k = 0; k < 6; ++k) circles.push_back({{side * (0.15 + 0.14 * k), side * 0.5 + 0.02}, 0.35});
@@ -276,9 +276,9 @@ Simulation swarm(int threads, std::size_t n, double communication_radius = 0.0) 
   cfg.threads = threads;
   cfg.max_time_s = 1000.0;
   cfg.communication_radius_m = communication_radius;
-  return Simulation(world::World({}, std::move(circles), geometry::Rect{{-0.5, -0.5}, {side + 0.5, side + 0.5}},
-                                 std::nullopt),
-                    std::move(robots), cfg);
+  return Simulation(
+      world::World({}, std::move(circles), geometry::Rect{{-0.5, -0.5}, {side + 0.5, side + 0.5}}, std::nullopt),
+      std::move(robots), cfg);
 }
 
 TEST(SimulationThreads, TwoThreadsGiveBitIdenticalRunsToOne) {

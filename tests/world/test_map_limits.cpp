@@ -44,7 +44,8 @@ std::vector<std::uint8_t> zlib_stored(const std::vector<std::uint8_t>& raw) {
     out.push_back(static_cast<std::uint8_t>(n >> 8));
     out.push_back(static_cast<std::uint8_t>(~n & 0xff));
     out.push_back(static_cast<std::uint8_t>((~n >> 8) & 0xff));
-    out.insert(out.end(), raw.begin() + static_cast<std::ptrdiff_t>(at), raw.begin() + static_cast<std::ptrdiff_t>(at + n));
+    out.insert(out.end(), raw.begin() + static_cast<std::ptrdiff_t>(at),
+               raw.begin() + static_cast<std::ptrdiff_t>(at + n));
     at += n;
   } while (at < raw.size());
   std::uint32_t a = 1;
@@ -86,8 +87,8 @@ std::vector<std::uint8_t> white_png(std::uint32_t w, std::uint32_t h, bool heade
 
 std::string write_file(const std::string& name, const std::vector<std::uint8_t>& bytes) {
   const std::string path = ::testing::TempDir() + "/formation_test_map_limits_" + name;
-  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()),
-                                              static_cast<std::streamsize>(bytes.size()));
+  std::ofstream(path, std::ios::binary)
+      .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
   return path;
 }
 

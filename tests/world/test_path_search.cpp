@@ -1,5 +1,3 @@
-#include "formation/world/path_search.hpp"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -15,6 +13,7 @@
 #include "formation/geometry/angle.hpp"
 #include "formation/geometry/shapes.hpp"
 #include "formation/world/occupancy_map.hpp"
+#include "formation/world/path_search.hpp"
 #include "formation/world/world.hpp"
 
 namespace formation::world {
@@ -41,8 +40,8 @@ void expect_clear(const World& w, const Path& p, double inflation) {
     const int n = std::max(1, static_cast<int>(std::ceil(distance(a, b) / 2e-4)));
     for (int k = 0; k <= n; ++k) {
       const Vec2 x = a + (static_cast<double>(k) / n) * (b - a);
-      ASSERT_GE(w.signed_distance(x, inflation + 1.0), inflation - 1e-9) << "segment " << i << " at " << x.x << ", "
-                                                                         << x.y;
+      ASSERT_GE(w.signed_distance(x, inflation + 1.0), inflation - 1e-9)
+          << "segment " << i << " at " << x.x << ", " << x.y;
     }
   }
   EXPECT_NEAR(p.length_m, polyline_length(p.points), 1e-12);
@@ -121,10 +120,9 @@ TEST(PathSearch, BlockedHasNone) {
   EXPECT_FALSE(shortest_path(v, {0.0, 2.0}, {2, 1.5}, kInflation, kCell));
   EXPECT_FALSE(shortest_path(v, {-5.0, 0.0}, {2, 1.5}, kInflation, kCell));
   // A closed box round the goal.
-  const World boxed(
-      {geometry::rect_polygon({{1, 1}, {3, 1.2}}), geometry::rect_polygon({{1, 2.8}, {3, 3}}),
-       geometry::rect_polygon({{1, 1}, {1.2, 3}}), geometry::rect_polygon({{2.8, 1}, {3, 3}})},
-      {}, std::nullopt, std::nullopt);
+  const World boxed({geometry::rect_polygon({{1, 1}, {3, 1.2}}), geometry::rect_polygon({{1, 2.8}, {3, 3}}),
+                     geometry::rect_polygon({{1, 1}, {1.2, 3}}), geometry::rect_polygon({{2.8, 1}, {3, 3}})},
+                    {}, std::nullopt, std::nullopt);
   EXPECT_FALSE(shortest_path(boxed, {-2, 0}, {2, 2}, kInflation, kCell));
 }
 
@@ -196,8 +194,8 @@ double exact_among_discs(const std::vector<Circle>& inflated, Vec2 a, Vec2 b) {
       const Node& nj = nodes[static_cast<std::size_t>(j)];
       if (ni.disc != nj.disc) continue;
       const Circle& c = inflated[static_cast<std::size_t>(ni.disc)];
-      const double angle = std::abs(geometry::wrap_angle(geometry::angle_of(ni.p - c.center) -
-                                                         geometry::angle_of(nj.p - c.center)));
+      const double angle =
+          std::abs(geometry::wrap_angle(geometry::angle_of(ni.p - c.center) - geometry::angle_of(nj.p - c.center)));
       link(i, j, c.radius * angle);  // the shorter way round; the longer is never shorter
     }
   }
@@ -277,7 +275,8 @@ std::optional<double> brute_force(const World& w, const Rect& b, Vec2 from, Vec2
   std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
   auto corners = [&](Vec2 p) {
     std::vector<int> out;
-    const int c = static_cast<int>(std::floor((p.x - b.min.x) / h)), r = static_cast<int>(std::floor((p.y - b.min.y) / h));
+    const int c = static_cast<int>(std::floor((p.x - b.min.x) / h)),
+              r = static_cast<int>(std::floor((p.y - b.min.y) / h));
     for (int dr = 0; dr <= 1; ++dr) {
       for (int dc = 0; dc <= 1; ++dc) {
         if (c + dc >= 0 && r + dr >= 0 && c + dc < cols && r + dr < rows) out.push_back((r + dr) * cols + c + dc);

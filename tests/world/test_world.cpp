@@ -634,9 +634,8 @@ TEST(OccupancyMapPng, UnreadableFilesGiveAReason) {
   EXPECT_NE(why.find("PGM"), std::string::npos) << why;
 
   // A real PNG cut short is damaged, not "out of memory".
-  const std::string good = write_png("whole", CAIRO_FORMAT_ARGB32, 64, 64, [](int x, int y) {
-    return (x * y) % 7 == 0 ? 0xff000000u : 0xffffffffu;
-  });
+  const std::string good = write_png("whole", CAIRO_FORMAT_ARGB32, 64, 64,
+                                     [](int x, int y) { return (x * y) % 7 == 0 ? 0xff000000u : 0xffffffffu; });
   std::string bytes;
   {
     std::ifstream in(good, std::ios::binary);

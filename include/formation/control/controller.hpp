@@ -49,13 +49,13 @@ struct FormationTarget {
 /// Everything a controller may know, as plain data: the simulator fills it
 /// from its sensors, the hardware backend from its packets.
 struct Observation {
-  double time_s = 0.0;                   ///< time since the start [s]
-  double dt_s = 0.1;                     ///< control period [s]; > 0
-  geometry::Pose2 pose;                  ///< the robot's pose in the world frame
-  std::optional<geometry::Vec2> goal;    ///< goal position [m], if it has one
-  double goal_tolerance_m = 0.1;         ///< arrival distance [m]
-  double radius_m = 0.19;                ///< the robot's footprint radius [m]
-  std::vector<RangeObservation> ranges;  ///< one per sensor
+  double time_s = 0.0;                       ///< time since the start [s]
+  double dt_s = 0.1;                         ///< control period [s]; > 0
+  geometry::Pose2 pose;                      ///< the robot's pose in the world frame
+  std::optional<geometry::Vec2> goal;        ///< goal position [m], if it has one
+  double goal_tolerance_m = 0.1;             ///< arrival distance [m]
+  double radius_m = 0.19;                    ///< the robot's footprint radius [m]
+  std::vector<RangeObservation> ranges;      ///< one per sensor
   std::optional<FormationTarget> formation;  ///< set for formation followers
   /// Footprints of the teammates whose poses are communicated (world frame).
   std::vector<geometry::Circle> teammates;

@@ -115,11 +115,11 @@ class FormationFollower final : public Controller {
   /// The point of the leader's trail to head for, when the slot is out of
   /// sight over the map; nullopt: the slot is in sight (or no map, no trail).
   std::optional<geometry::Vec2> trail_target(const Observation& obs, geometry::Vec2 slot);
-  std::unique_ptr<LocalMap> map_;  // what it sensed, made at its first hit
+  std::unique_ptr<LocalMap> map_;                        // what it sensed, made at its first hit
   std::vector<std::pair<double, std::size_t>> nearest_;  // trail points by squared distance, reused
   std::size_t trail_reached_ = 0;  // the farthest trail point (counted from the leader's start) headed along from
-  int blocked_turn_ = 0;       // +1/-1 while blocked and turning on the spot; else 0
-  bool turning_away_ = false;  // that turn is away from what blocks (true) or to face the slot
+  int blocked_turn_ = 0;           // +1/-1 while blocked and turning on the spot; else 0
+  bool turning_away_ = false;      // that turn is away from what blocks (true) or to face the slot
 };
 
 /// A prescribed leader: constant forward speed and turn rate (the thesis'
@@ -130,9 +130,7 @@ class PrescribedMotion final : public Controller {
   PrescribedMotion(double v, double omega) : cmd_{v, omega} {}
   Command decide(const Observation&) override { return cmd_; }
   std::string_view type() const override { return "prescribed"; }
-  std::optional<CommandLimits> limits() const override {
-    return CommandLimits{std::abs(cmd_.v), std::abs(cmd_.omega)};
-  }
+  std::optional<CommandLimits> limits() const override { return CommandLimits{std::abs(cmd_.v), std::abs(cmd_.omega)}; }
 
  private:
   Command cmd_;

@@ -15,11 +15,11 @@ namespace formation::control {
 
 /// How a LocalMap accumulates what a robot sensed.
 struct LocalMapParams {
-  double cell_m = 0.05;         ///< side of a square cell [m]; > 0
+  double cell_m = 0.05;           ///< side of a square cell [m]; > 0
   double lethal_radius_m = 0.19;  ///< a cell this near an occupied one would put the footprint in contact [m]
-  double inflation_m = 0.05;    ///< cells within lethal + this of an occupied one are costly [m]
-  double soft_m = 0.3;          ///< cells within lethal + inflation + this cost a little more [m]
-  double max_hit_range_m = 1.6; ///< readings farther than this clear cells but mark none (beam spread) [m]
+  double inflation_m = 0.05;      ///< cells within lethal + this of an occupied one are costly [m]
+  double soft_m = 0.3;            ///< cells within lethal + inflation + this cost a little more [m]
+  double max_hit_range_m = 1.6;   ///< readings farther than this clear cells but mark none (beam spread) [m]
   /// A hit within this also marks where its beam's two edges end: the echo
   /// may have come from anywhere across the beam, and the edge nearer the
   /// robot's way is the one that matters [m]; 0: the axis only.
@@ -155,7 +155,7 @@ class LocalMap {
   void make_tiles_within_reach(Cell c);
 
   LocalMapParams p_;
-  std::vector<Offset> near_disc_;                 // the cells an occupied one makes lethal or inflated
+  std::vector<Offset> near_disc_;                                 // the cells an occupied one makes lethal or inflated
   std::vector<std::pair<std::int32_t, std::int32_t>> soft_disc_;  // ... soft
   // How far the discs go either side along each row, from dy = -reach on
   // [cells]: the tiles an occupied cell's costs reach are made with it, so

@@ -122,15 +122,15 @@ class VelocityPotential final : public Controller {
   bool sensed_neighbours_;
   double view_half_angle_rad_;
   double front_half_angle_rad_;
-  int committed_turn_ = 0;  // +1/-1 while turning on the spot toward a heading far off; else 0
-  int side_ = 0;            // +1: tangent at theta_n + pi/2; -1: at theta_n - pi/2; 0: not chosen
-  double held_s_ = 0.0;     // how long the memory variant's cone brake has held it still, its way clear
-  double stopped_s_ = 0.0;  // how long the memory variant's brakes have stopped it while it meant to move
-  geometry::Vec2 anchor_{};  // where the memory variant last made headway from
-  double stuck_s_ = 0.0;     // how long it has meant to move without leaving anchor_'s neighbourhood
+  int committed_turn_ = 0;          // +1/-1 while turning on the spot toward a heading far off; else 0
+  int side_ = 0;                    // +1: tangent at theta_n + pi/2; -1: at theta_n - pi/2; 0: not chosen
+  double held_s_ = 0.0;             // how long the memory variant's cone brake has held it still, its way clear
+  double stopped_s_ = 0.0;          // how long the memory variant's brakes have stopped it while it meant to move
+  geometry::Vec2 anchor_{};         // where the memory variant last made headway from
+  double stuck_s_ = 0.0;            // how long it has meant to move without leaving anchor_'s neighbourhood
   geometry::Vec2 progress_goal_{};  // with plan_after_s: the goal progress_m_ is measured to
   double progress_m_ = std::numeric_limits<double>::infinity();  // the nearest it has come to that goal
-  double no_progress_s_ = 0.0;  // how long since it came 0.15 m nearer than before
+  double no_progress_s_ = 0.0;                                   // how long since it came 0.15 m nearer than before
   // With plan_after_s: on a path, from a stall until the goal is in sight
   // (kept when the path itself is dropped: a plan that failed, a way
   // found shut).
@@ -155,9 +155,9 @@ class VelocityPotential final : public Controller {
   // robot in the open keeps one pointer.
   struct Memory {
     LocalMap map;
-    std::vector<geometry::Vec2> path;  // the path followed, from where it was planned
-    std::size_t path_index = 0;        // the path point nearest the robot, last step
-    double planned_at_s = -1e300;      // when path was planned
+    std::vector<geometry::Vec2> path;                         // the path followed, from where it was planned
+    std::size_t path_index = 0;                               // the path point nearest the robot, last step
+    double planned_at_s = -1e300;                             // when path was planned
     std::array<RangeObservation, kMemorySectors> remembered;  // what remembered_readings returns
   };
   std::unique_ptr<Memory> memory_;

@@ -27,7 +27,7 @@ enum class Reference { leader, predecessor };
 /// section maps onto them one to one.
 struct FormationParams {
   ShapeKind shape = ShapeKind::v;
-  double spacing_m = 0.75;                       ///< rho_d between neighbours [m] (9.1.4: 0.75 m); > 0
+  double spacing_m = 0.75;                        ///< rho_d between neighbours [m] (9.1.4: 0.75 m); > 0
   double angle_rad = geometry::deg_to_rad(30.0);  ///< alpha_d of the V [rad] (9.2.4: 30 deg); in [0, 90 deg)
   /// custom: one slot per follower. With Reference::leader each is relative
   /// to the leader; with predecessor, to the previous slot's robot.
@@ -162,7 +162,7 @@ class Team {
   std::span<const geometry::Vec2> leader_path() const { return leader_path_; }
   /// How many points leader_path() has dropped from its front.
   std::size_t leader_path_dropped() const { return leader_path_dropped_; }
-  static constexpr double kPathStep = 0.05;      ///< [m]
+  static constexpr double kPathStep = 0.05;       ///< [m]
   static constexpr std::size_t kPathKept = 4000;  ///< points (200 m)
 
  private:
@@ -190,7 +190,7 @@ class Team {
   double wider_since_m_ = -1.0;  // leader odometer when the corridor first allowed a wider shape; < 0: not
   double custom_half_width_m_ = 0.0;
   std::vector<Reconfiguration> events_;
-  std::vector<geometry::Pose2> poses_;            // as last recorded, by robot id
+  std::vector<geometry::Pose2> poses_;               // as last recorded, by robot id
   std::vector<std::vector<geometry::Vec2>> trails_;  // by robot id, oldest first; members only
   std::vector<geometry::Vec2> leader_path_;          // oldest first
   std::size_t leader_path_dropped_ = 0;

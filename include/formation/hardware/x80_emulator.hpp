@@ -36,9 +36,9 @@
 namespace formation::hardware {
 
 struct BoardOptions {
-  double feedback_period_s = 0.05;  ///< each requested stream, this often [s]
-  double watchdog_s = 1.0;          ///< host silent this long: motors stop, streams pause [s]
-  double step_s = 0.005;            ///< the physics' step [s]
+  double feedback_period_s = 0.05;                      ///< each requested stream, this often [s]
+  double watchdog_s = 1.0;                              ///< host silent this long: motors stop, streams pause [s]
+  double step_s = 0.005;                                ///< the physics' step [s]
   double top_wheel_speed_mps = x80::kTopWheelSpeedMps;  ///< set points beyond it are clipped
 };
 
@@ -84,10 +84,10 @@ class X80Board {
   double next_feedback_ = 0.0;
   bool heard_ = false;
   bool watchdog_tripped_ = false;
-  double wheel_[2] = {0.0, 0.0};          // forward speed [m/s], left and right
+  double wheel_[2] = {0.0, 0.0};  // forward speed [m/s], left and right
   std::int8_t polarity_[2] = {1, 1};
-  double travel_ticks_[2] = {0.0, 0.0};   // not yet counted fractions of a tick
-  std::uint16_t count_[2] = {0, 0};       // the encoder counters
+  double travel_ticks_[2] = {0.0, 0.0};  // not yet counted fractions of a tick
+  std::uint16_t count_[2] = {0, 0};      // the encoder counters
   double speed_ticks_[2] = {0.0, 0.0};
   bool stream_motor_ = false;
   bool stream_custom_ = false;
@@ -107,7 +107,7 @@ struct FaultOptions {
   double corrupt = 0.0;
   double duplicate = 0.0;
   double reorder = 0.0;
-  double delay_s = 0.0;        ///< every datagram, this much late
+  double delay_s = 0.0;           ///< every datagram, this much late
   double reorder_delay_s = 0.03;  ///< a reordered one, this much later still
   std::uint64_t seed = 1;
   bool any() const { return loss > 0 || corrupt > 0 || duplicate > 0 || reorder > 0 || delay_s > 0; }

@@ -17,7 +17,7 @@
 
 namespace formation::hardware::x80 {
 
-inline constexpr double kWheelDiameterM = 0.17;  ///< X80_WHEEL_DIAMETER
+inline constexpr double kWheelDiameterM = 0.17;   ///< X80_WHEEL_DIAMETER
 inline constexpr double kWheelToCentreM = 0.155;  ///< X80_MIN_TURN_RADIUS: half the track
 inline constexpr int kTicksPerRevolution = 800;   ///< X80_WHEEL_TICKS_PER_REV
 /// The encoder counter restarts after this many ticks (X80_MAX_ENCODER_TICKS):

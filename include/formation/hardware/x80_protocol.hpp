@@ -68,7 +68,11 @@ enum class SystemParam : std::uint8_t {
   control_method = 0x0e,
 };
 enum class PidGain : std::uint8_t { kp = 0x01, kd = 0x02, ki = 0x03 };
-enum class ControlSensor : std::uint8_t { single_potentiometer = 0x00, double_potentiometer = 0x01, quadrature_encoder = 0x02 };
+enum class ControlSensor : std::uint8_t {
+  single_potentiometer = 0x00,
+  double_potentiometer = 0x01,
+  quadrature_encoder = 0x02
+};
 enum class ControlMethod : std::uint8_t { pwm = 0x00, position = 0x01, velocity = 0x02 };
 /// The streams the board can be asked for (their data ids).
 enum class Feedback : std::uint8_t { motor = 123, custom = 124, sensor = 125, all = 127 };

@@ -31,7 +31,7 @@ struct RunInfo {
   /// trajectory.csv's size and CRC-32 (run_id.hpp); none with --no-trajectory.
   std::optional<std::uint64_t> trajectory_bytes;
   std::uint32_t trajectory_crc32 = 0;
-  double wall_time_s = 0.0;     ///< the run's wall-clock time [s]
+  double wall_time_s = 0.0;  ///< the run's wall-clock time [s]
   /// By robot id; one per robot of the simulation.
   std::vector<RobotRunInfo> robots;
 };

@@ -31,7 +31,7 @@ struct OutputOptions {
   /// everything but beams in final.*, beams too in snapshots, the GIF and
   /// the MP4 when there are at most kMostRobotsWithBeams robots.
   std::optional<render::Layers> layers;
-  double from_s = 0.0;    ///< time window shown
+  double from_s = 0.0;  ///< time window shown
   double to_s = std::numeric_limits<double>::infinity();
 };
 

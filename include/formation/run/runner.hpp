@@ -71,9 +71,9 @@ enum class RunEnd {
 /// What a run did and wrote.
 struct RunResult {
   RunEnd end = RunEnd::done;
-  std::string link_error;     ///< with RunEnd::link_lost: what the link reported
-  double wall_time_s = 0.0;   ///< the steps' wall-clock time [s]
-  std::string run_id;         ///< in every file of the run
+  std::string link_error;    ///< with RunEnd::link_lost: what the link reported
+  double wall_time_s = 0.0;  ///< the steps' wall-clock time [s]
+  std::string run_id;        ///< in every file of the run
   /// The files written: metrics.json first, then trajectory.csv and the
   /// pictures, as paths under RunSettings::out.
   std::vector<std::string> written;

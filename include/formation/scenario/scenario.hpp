@@ -12,8 +12,8 @@
 #include "formation/control/apf.hpp"
 #include "formation/control/leader_follower.hpp"
 #include "formation/control/self_organizing.hpp"
-#include "formation/formation/team.hpp"
 #include "formation/control/velocity_potential.hpp"
+#include "formation/formation/team.hpp"
 #include "formation/geometry/pose2.hpp"
 #include "formation/sim/simulation.hpp"
 #include "formation/world/world.hpp"
@@ -25,18 +25,18 @@ namespace formation::scenario {
 /// (docs/scenario-format.md, "Limits"); `formation new` writes nothing
 /// beyond them. A map image's pixels are limited by world::OccupancyMap.
 struct Limits {
-  double max_coordinate_m = 1e6;         ///< |x| and |y| of every point, pose and corner [m]
-  double max_yaw_deg = 1e4;              ///< |yaw| of a pose or a group [deg]
+  double max_coordinate_m = 1e6;  ///< |x| and |y| of every point, pose and corner [m]
+  double max_yaw_deg = 1e4;       ///< |yaw| of a pose or a group [deg]
   /// Robots in all, groups expanded: a group of a million takes the
   /// sanitized debug build 0.9 GB and 41 s to load and place.
   std::size_t max_robots = 1'000'000;
-  std::size_t max_polygon_vertices = 100'000;   ///< of one polygon
+  std::size_t max_polygon_vertices = 100'000;  ///< of one polygon
   std::size_t max_total_vertices = 4'000'000;  ///< of all polygons: about what a file of max_file_bytes holds
   /// A scenario file's size: yaml-cpp holds some 75 bytes per byte read,
   /// so this is about 5 GB and a minute or two of parsing; room for
   /// 700,000 robots listed one by one (`formation new` writes 89 bytes each).
   std::uintmax_t max_file_bytes = 64u << 20;
-  double min_map_cell_m = 1e-6;          ///< a map cell's width and height [m]
+  double min_map_cell_m = 1e-6;  ///< a map cell's width and height [m]
 };
 inline constexpr Limits kLimits{};
 

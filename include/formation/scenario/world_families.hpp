@@ -54,21 +54,21 @@ struct ParamRange {
 
 /// Who travels through a family's world.
 enum class Travellers {
-  single,     ///< one robot, velocity_potential
-  swarm,      ///< `robots` self_organizing robots sharing one goal
-  v,          ///< a V formation of `robots` (leader_follower)
-  platoon,    ///< a platoon of `robots` (leader_follower)
+  single,   ///< one robot, velocity_potential
+  swarm,    ///< `robots` self_organizing robots sharing one goal
+  v,        ///< a V formation of `robots` (leader_follower)
+  platoon,  ///< a platoon of `robots` (leader_follower)
 };
 
 /// What generate_world builds.
 struct FamilyOptions {
-  std::string family;          ///< a name of world_families()
-  std::uint64_t seed = 1;      ///< the same options and seed give the same scenario
+  std::string family;      ///< a name of world_families()
+  std::uint64_t seed = 1;  ///< the same options and seed give the same scenario
   /// Ranges for some of the family's parameters (by name); the others keep
   /// their default ranges.
   std::map<std::string, ParamRange, std::less<>> params;
   Travellers travellers = Travellers::single;
-  std::size_t robots = 1;      ///< 1 for single; >= 1 for a swarm, >= 2 for a formation; <= kMaxFamilyRobots
+  std::size_t robots = 1;  ///< 1 for single; >= 1 for a swarm, >= 2 for a formation; <= kMaxFamilyRobots
 };
 
 /// The most robots generate_world places: every one is given a certified

@@ -92,8 +92,7 @@ class Simulation {
   /// The same loop with real robots: the plant senses and moves them (its
   /// poses start where the robots' setups say), the simulation decides and
   /// measures; contacts are judged from the poses the plant reports.
-  Simulation(world::World world, std::vector<RobotSetup> robots, const SimConfig& config,
-             std::unique_ptr<Plant> plant);
+  Simulation(world::World world, std::vector<RobotSetup> robots, const SimConfig& config, std::unique_ptr<Plant> plant);
   ~Simulation();
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;

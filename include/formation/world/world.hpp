@@ -2,8 +2,8 @@
 
 #include <cstdint>
 #include <limits>
-#include <span>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "formation/geometry/ray.hpp"
