@@ -246,7 +246,7 @@ std::string shape_text(const formation::formation::ShapeState& s) {
 void print_summary(const formation::scenario::Scenario& scn, const formation::sim::Simulation& sim, double wall) {
   const auto& m = sim.metrics();
   fmt::print("{} ({}): {} after {:.1f} s ({} steps, {:.3f} s wall)\n", scn.name, sim.controller_type(),
-             *sim.stop_reason(), sim.time(), sim.tick(), wall);
+             to_string(*sim.stop_reason()), sim.time(), sim.tick(), wall);
   fmt::print("  {}\n", arrivals_summary(sim));
   if (const formation::formation::Team* team = sim.team(); team && m.formation) {
     const formation::sim::FormationMetrics& f = *m.formation;

@@ -83,7 +83,7 @@ void cross_the_field(const char* title, Make make) {
   while (!sim.done()) sim.step();
 
   const auto& m = sim.metrics();
-  const std::string_view why = *sim.stop_reason();
+  const std::string_view why = formation::sim::to_string(*sim.stop_reason());
   std::printf("%s: %lld steps, arrived %zu/%d at %.1f s (%.*s), contacts %lld with robots, %lld with posts\n", title,
               static_cast<long long>(sim.tick()), m.arrived_count, kRobots, sim.time(), static_cast<int>(why.size()),
               why.data(), static_cast<long long>(m.robot_collisions), static_cast<long long>(m.obstacle_collisions));

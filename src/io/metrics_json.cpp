@@ -71,7 +71,7 @@ std::string write_metrics_json(const sim::Simulation& sim, const std::string& sc
   j["steps"] = sim.tick();
   j["sim_time"] = sim.time();
   j["wall_time"] = info.wall_time_s;
-  j["stop_reason"] = sim.stop_reason() ? std::string(*sim.stop_reason()) : std::string("running");
+  j["stop_reason"] = sim.stop_reason() ? std::string(to_string(*sim.stop_reason())) : std::string("running");
   const std::size_t with_goal = sim.goal_count();
   j["all_arrived"] = with_goal > 0 && m.arrived_count == with_goal;
   j["arrived_count"] = m.arrived_count;

@@ -50,6 +50,26 @@ std::string_view to_string(StopCondition s) {
   return "max_time";
 }
 
+std::string_view to_string(StopReason r) {
+  switch (r) {
+    case StopReason::all_arrived:
+      return "all_arrived";
+    case StopReason::first_arrived:
+      return "first_arrived";
+    case StopReason::leader_arrived:
+      return "leader_arrived";
+    case StopReason::team_arrived:
+      return "team_arrived";
+    case StopReason::max_time:
+      return "max_time";
+    case StopReason::interrupted:
+      return "interrupted";
+    case StopReason::link_lost:
+      return "link_lost";
+  }
+  return "max_time";
+}
+
 Simulation::Simulation(world::World world, std::vector<RobotSetup> robots, const SimConfig& config,
                        std::unique_ptr<Plant> plant)
     : Simulation(std::move(world), std::move(robots), config) {
@@ -523,7 +543,7 @@ double FormationMetrics::rms_error_m() const {
 
 void Simulation::interrupt(bool link_lost) {
   if (plant_) plant_->stop();
-  if (!stop_reason_) stop_reason_ = link_lost ? "link_lost" : "interrupted";
+  if (!stop_reason_) stop_reason_ = link_lost ? StopReason::link_lost : StopReason::interrupted;
 }
 
 void Simulation::update_stop() {
@@ -533,21 +553,21 @@ void Simulation::update_stop() {
   const std::size_t arrived = metrics_.arrived_count;
   switch (config_.stop) {
     case StopCondition::all_arrived:
-      if (with_goal > 0 && arrived == with_goal) stop_reason_ = "all_arrived";
+      if (with_goal > 0 && arrived == with_goal) stop_reason_ = StopReason::all_arrived;
       break;
     case StopCondition::first_arrived:
-      if (arrived > 0) stop_reason_ = "first_arrived";
+      if (arrived > 0) stop_reason_ = StopReason::first_arrived;
       break;
     case StopCondition::leader_arrived:
-      if (config_.leader < n && metrics_.robots[config_.leader].arrived) stop_reason_ = "leader_arrived";
+      if (config_.leader < n && metrics_.robots[config_.leader].arrived) stop_reason_ = StopReason::leader_arrived;
       break;
     case StopCondition::team_arrived:
-      if (metrics_.formation && metrics_.formation->team_arrival_time_s) stop_reason_ = "team_arrived";
+      if (metrics_.formation && metrics_.formation->team_arrival_time_s) stop_reason_ = StopReason::team_arrived;
       break;
     case StopCondition::max_time:
       break;
   }
-  if (!stop_reason_ && tick_ >= max_ticks_) stop_reason_ = "max_time";
+  if (!stop_reason_ && tick_ >= max_ticks_) stop_reason_ = StopReason::max_time;
 }
 
 std::uint64_t Simulation::state_hash() const {

@@ -18,7 +18,7 @@ using json = nlohmann::ordered_json;
 Outcome measure(const scenario::Scenario& scn, const sim::Simulation& sim) {
   const sim::RunMetrics& m = sim.metrics();
   Outcome o;
-  o.stop_reason = std::string(sim.stop_reason().value_or("running"));
+  o.stop_reason = sim.stop_reason() ? std::string(to_string(*sim.stop_reason())) : std::string("running");
   o.robots = sim.robot_count();
   o.with_goal = sim.goal_count();
   o.arrived = m.arrived_count;

@@ -86,7 +86,7 @@ TEST(Runner, AStopRequestEndsTheRunAtThatStepWithEveryOutputWritten) {
   const RunResult result = runner.run(*sim);
   EXPECT_EQ(result.end, RunEnd::interrupted);
   EXPECT_EQ(sim->tick(), 40);
-  EXPECT_EQ(sim->stop_reason(), "interrupted");
+  EXPECT_EQ(sim->stop_reason(), sim::StopReason::interrupted);
   const nlohmann::json m = metrics_of(dir);
   EXPECT_EQ(m["complete"], true);
   EXPECT_EQ(m["stop_reason"], "interrupted");

@@ -412,7 +412,7 @@ TEST(WorldFamilies, AFormationGetsThroughAWallGapOnTheLeadersTrail) {
       if (trail) {
         EXPECT_TRUE(in) << "seed " << seed << ": a follower " << m.formation->final_error_m << " m from its slot";
         EXPECT_EQ(m.obstacle_collisions + m.robot_collisions, 0) << "seed " << seed;
-        EXPECT_EQ(run->stop_reason().value_or(""), in ? "team_arrived" : "max_time");
+        EXPECT_EQ(run->stop_reason(), in ? sim::StopReason::team_arrived : sim::StopReason::max_time);
       }
       (trail ? with_trail : without) += in;
     }

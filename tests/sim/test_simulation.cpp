@@ -115,7 +115,7 @@ TEST(Simulation, MaxTimeEndsAfterExactlyItsTicks) {
   Simulation sim(world::World{}, std::move(robots), cfg);
   while (!sim.done()) sim.step();
   EXPECT_EQ(sim.tick(), 73);
-  EXPECT_EQ(*sim.stop_reason(), "max_time");
+  EXPECT_EQ(*sim.stop_reason(), StopReason::max_time);
   EXPECT_FALSE(sim.metrics().robots[0].arrived);
 }
 
@@ -129,11 +129,11 @@ TEST(Simulation, FirstArrivedStopsAtTheFirstArrivalAndAllArrivedWaitsForAll) {
     Simulation sim(world::World{}, std::move(robots), cfg);
     while (!sim.done()) sim.step();
     if (stop == StopCondition::first_arrived) {
-      EXPECT_EQ(*sim.stop_reason(), "first_arrived");
+      EXPECT_EQ(*sim.stop_reason(), StopReason::first_arrived);
       EXPECT_EQ(sim.metrics().arrived_count, 1u);
       EXPECT_NEAR(*sim.metrics().robots[0].arrival_time_s, 1.9, 1e-9);  // within 0.05 of x = 1 at 0.95 m
     } else {
-      EXPECT_EQ(*sim.stop_reason(), "all_arrived");
+      EXPECT_EQ(*sim.stop_reason(), StopReason::all_arrived);
       EXPECT_EQ(sim.metrics().arrived_count, 2u);
       // An arrived robot stops where it arrived.
       EXPECT_NEAR(sim.poses()[0].position.x, 0.95, 1e-9);
@@ -155,7 +155,7 @@ TEST(Simulation, VelocityPotentialArrivesFromRandomStartsInTheOpen) {
     cfg.max_time_s = 120.0;
     Simulation sim(world::World{}, std::move(robots), cfg);
     while (!sim.done()) sim.step();
-    EXPECT_EQ(*sim.stop_reason(), "all_arrived") << "case " << k;
+    EXPECT_EQ(*sim.stop_reason(), StopReason::all_arrived) << "case " << k;
     EXPECT_LE(distance(sim.poses()[0].position, goal), 0.1 + kTol);
   }
 }

@@ -36,6 +36,14 @@ enum class StopCondition { all_arrived, first_arrived, leader_arrived, max_time,
 /// The scenario name of a stop condition.
 std::string_view to_string(StopCondition s);
 
+/// Why a run ended: its stop condition held, max_time came, or it was
+/// ended from outside (interrupted by the user, or a real robot's link
+/// lost).
+enum class StopReason { all_arrived, first_arrived, leader_arrived, team_arrived, max_time, interrupted, link_lost };
+
+/// Its name in metrics.json and a sweep's rows ("all_arrived", ...).
+std::string_view to_string(StopReason r);
+
 /// One robot as the simulation is given it.
 struct RobotSetup {
   std::string name;
@@ -99,15 +107,15 @@ class Simulation {
 
   /// Advances one step of dt. Precondition: !done().
   void step();
-  /// Ends the run now, stopping real robots: stop reason "interrupted" (by
-  /// the user), or "link_lost" (a robot fell silent).
+  /// Ends the run now, stopping real robots: StopReason::interrupted (by
+  /// the user), or link_lost (a robot fell silent).
   void interrupt(bool link_lost = false);
   /// The real robots' plant; null when the robots are simulated.
   const Plant* plant() const { return plant_.get(); }
   /// True once the stop condition holds or max_time is reached.
   bool done() const { return stop_reason_.has_value(); }
-  /// Why the run ended (nullopt while it runs): "all_arrived", ..., "max_time", "interrupted", "link_lost".
-  std::optional<std::string_view> stop_reason() const { return stop_reason_; }
+  /// Why the run ended; nullopt while it runs.
+  std::optional<StopReason> stop_reason() const { return stop_reason_; }
 
   /// Steps taken so far; time is tick * dt, never accumulated.
   std::int64_t tick() const { return tick_; }
@@ -212,7 +220,7 @@ class Simulation {
   std::vector<std::uint8_t> robot_contact_;
   RunMetrics metrics_;
   std::uint64_t rays_cast_ = 0;
-  std::optional<std::string_view> stop_reason_;
+  std::optional<StopReason> stop_reason_;
   std::unique_ptr<Plant> plant_;  // null: simulated robots
 };
 
