@@ -75,7 +75,7 @@ formation_layer(scenario DEPS formation::sim yaml-cpp fmt::fmt)
 formation_layer(io DEPS formation::sim nlohmann_json::nlohmann_json fmt::fmt)
 formation_layer(render DEPS formation::sim formation::io PkgConfig::CAIRO GIF::GIF)
 formation_layer(hardware DEPS formation::sim fmt::fmt)
-formation_layer(run DEPS formation::scenario formation::io formation::render formation::hardware fmt::fmt)
+formation_layer(run DEPS formation::scenario formation::io formation::render fmt::fmt)
 formation_layer(study DEPS formation::run formation::scenario formation::io formation::render yaml-cpp nlohmann_json::nlohmann_json fmt::fmt)
 # The replay player (src/render/replay/) embedded in the render library as
 # string literals, regenerated whenever one of its files changes.

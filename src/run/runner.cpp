@@ -11,11 +11,11 @@
 #include <system_error>
 #include <utility>
 
-#include "formation/hardware/transport.hpp"
 #include "formation/io/atomic_file.hpp"
 #include "formation/io/metrics_json.hpp"
 #include "formation/io/run_id.hpp"
 #include "formation/io/trajectory_writer.hpp"
+#include "formation/sim/plant.hpp"
 #include "formation/sim/recording.hpp"
 
 namespace formation::run {
@@ -103,7 +103,7 @@ RunResult Runner::run(sim::Simulation& sim) {
     }
     try {
       sim.step();
-    } catch (const hardware::LinkError& e) {
+    } catch (const sim::LinkLost& e) {
       // The robots are stopped; what was measured until then is written.
       result.end = RunEnd::link_lost;
       result.link_error = e.what();

@@ -25,7 +25,7 @@ USES = {
     "io": ["sim"],
     "render": ["sim", "io"],
     "hardware": ["robot", "control", "sim"],
-    "run": ["scenario", "io", "render", "hardware"],
+    "run": ["scenario", "io", "render"],
     "study": ["run"],
 }
 INCLUDE = re.compile(r'^\s*#\s*include\s+"(?:formation/)?([a-z_]+)/')

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <span>
+#include <stdexcept>
 #include <string>
 
 #include "formation/geometry/pose2.hpp"
@@ -8,6 +9,14 @@
 #include "formation/sensing/range_sensing.hpp"
 
 namespace formation::sim {
+
+/// What Plant::act throws when a robot's link fails, after stopping every
+/// robot: whoever runs the loop ends the run there (StopReason::link_lost)
+/// and keeps what was measured, without knowing which plant it drives.
+class LinkLost : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 /// Robots that are not simulated: real ones (or emulated ones on a
 /// network), which sense and move by themselves. With a plant the
@@ -23,7 +32,7 @@ class Plant {
   /// sensors in its model's order.
   virtual void read(std::span<sensing::RangeReading> readings) = 0;
   /// Carries out commands[id] for dt seconds, returning at the step's end,
-  /// and writes the poses then reached. Throws when it cannot (a lost link),
+  /// and writes the poses then reached. Throws LinkLost when it cannot,
   /// after stopping every robot.
   virtual void act(std::span<const robot::Twist> commands, double dt, std::span<geometry::Pose2> poses) = 0;
   /// Stops every robot at once, and (real robots) waits a bounded time
