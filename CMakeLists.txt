@@ -11,6 +11,13 @@ option(FORMATION_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSani
 # Off by default when formation is a subproject (add_subdirectory).
 option(FORMATION_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
 option(FORMATION_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
+option(FORMATION_BUILD_PYTHON "Build the Python module (pybind11)" ${PROJECT_IS_TOP_LEVEL})
+if(FORMATION_BUILD_PYTHON)
+  # The library's static archives go into the Python module, a shared object.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  # ... without the cost of calls that a shared object could interpose.
+  add_compile_options(-fno-semantic-interposition)
+endif()
 
 # Determinism: no fused multiply-add contraction, so results do not depend
 # on which instructions the compiler picks.
@@ -131,6 +138,9 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/formationConfigVersion.cm
 install(FILES ${PROJECT_BINARY_DIR}/formationConfig.cmake ${PROJECT_BINARY_DIR}/formationConfigVersion.cmake
   DESTINATION ${formation_cmake_dir})
 
+if(FORMATION_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 if(FORMATION_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -12,7 +12,7 @@ packages=(
   libcairo2-dev nlohmann-json3-dev libgif-dev libtbb-dev
   ffmpeg
   clang libclang-rt-dev clang-format
-  python3 python3-yaml
+  python3 python3-yaml python3-dev pybind11-dev python3-numpy python3-matplotlib
   chromium
 )
 # The browser test runs on Node (any recent one will do): Debian's nodejs

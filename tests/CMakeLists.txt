@@ -140,7 +140,7 @@ add_test(NAME cli.x80_backend
 add_test(NAME cli.install
   COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_install.py $<TARGET_FILE:formation> ${CMAKE_SOURCE_DIR}
           ${CMAKE_BINARY_DIR})
-set_tests_properties(cli.install PROPERTIES ENVIRONMENT "${lsan_env}" TIMEOUT 1800)
+
 add_test(NAME cli.x80_teleop
   COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_x80_teleop.py $<TARGET_FILE:formation> ${CMAKE_SOURCE_DIR})
 # Outputs never lost or mixed: a full disk, signals, kill -9, used directories, render's refusals.
@@ -168,3 +168,32 @@ set_tests_properties(browser.replay PROPERTIES ENVIRONMENT "${lsan_env}" TIMEOUT
 add_test(NAME cli.sweep
   COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_sweep.py $<TARGET_FILE:formation> ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli.sweep PROPERTIES ENVIRONMENT "${lsan_env}" TIMEOUT 1200)
+
+# The Python module (python/), with Python's unittest: from the build tree.
+# In the sanitized build the interpreter is not instrumented, so the
+# sanitizer's runtime is preloaded, and the interpreter's own leaks on exit
+# (it frees nothing it need not) are not reported.
+if(FORMATION_BUILD_PYTHON)
+  set(python_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
+  if(FORMATION_SANITIZE)
+    # libstdc++ too: the sanitizer finds the C++ runtime's __cxa_throw when
+    # it starts, or the first exception thrown from the module aborts.
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+                    OUTPUT_VARIABLE asan_so OUTPUT_STRIP_TRAILING_WHITESPACE)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so
+                    OUTPUT_VARIABLE stdcxx_so OUTPUT_STRIP_TRAILING_WHITESPACE)
+    set(asan_runtime "${asan_so}:${stdcxx_so}")
+    list(APPEND python_env "LD_PRELOAD=${asan_runtime}" "ASAN_OPTIONS=detect_leaks=0")
+  endif()
+  add_test(NAME python.module
+    COMMAND ${FORMATION_PYTHON_INTERPRETER} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_formation.py ${PROJECT_SOURCE_DIR})
+  set_tests_properties(python.module PROPERTIES ENVIRONMENT "${python_env}" TIMEOUT 900)
+endif()
+# The installed package, the module in it and the example built on it; the
+# interpreter that imports the module is given the same preload as above
+# (by the test, so that cmake and the compiler are not).
+set(install_env "${lsan_env}")
+if(FORMATION_BUILD_PYTHON AND FORMATION_SANITIZE)
+  list(APPEND install_env "FORMATION_TEST_PRELOAD=${asan_runtime}")
+endif()
+set_tests_properties(cli.install PROPERTIES ENVIRONMENT "${install_env}" TIMEOUT 1800)

@@ -47,8 +47,7 @@ nlohmann::json formation_json(const formation::Team& team, const sim::FormationM
 }
 }  // namespace
 
-std::string write_metrics_json(const sim::Simulation& sim, const std::string& scenario_name, const RunInfo& info,
-                               const std::string& path) {
+std::string metrics_json_text(const sim::Simulation& sim, const std::string& scenario_name, const RunInfo& info) {
   assert(info.robots.size() == sim.robot_count());
   const sim::RunMetrics& m = sim.metrics();
   nlohmann::json j;
@@ -125,7 +124,12 @@ std::string write_metrics_json(const sim::Simulation& sim, const std::string& sc
   // other file of the run is written.
   j["complete"] = true;
   // Names are checked UTF-8 at load; replace keeps a stray byte from costing the whole file.
-  return write_file_atomically(path, j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + '\n');
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + '\n';
+}
+
+std::string write_metrics_json(const sim::Simulation& sim, const std::string& scenario_name, const RunInfo& info,
+                               const std::string& path) {
+  return write_file_atomically(path, metrics_json_text(sim, scenario_name, info));
 }
 
 }  // namespace formation::io

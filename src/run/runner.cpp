@@ -133,23 +133,12 @@ RunResult Runner::run(sim::Simulation& sim) {
     traj->finish(sim);
     if (!traj->ok()) throw RunError(traj->error());
   }
-  io::RunInfo info;
-  info.version = settings_.version;
-  info.commit = settings_.commit;
-  info.backend = settings_.backend;
-  info.threads = sim.config().threads;
-  info.host = host_name();
+  io::RunInfo info = run_info(scn_, sim, settings_, result.wall_time_s);
   info.start_time = start_time_;
   info.run_id = run_id_;
   if (traj) {
     info.trajectory_bytes = traj->bytes();
     info.trajectory_crc32 = traj->crc32();
-  }
-  info.wall_time_s = result.wall_time_s;
-  const std::vector<std::string>& addresses = settings_.addresses;
-  for (std::size_t id = 0; id < sim.robot_count(); ++id) {
-    const std::optional<double> shortest = id < scn_.robots.size() ? scn_.robots[id].shortest_path_m : std::nullopt;
-    info.robots.push_back({id < addresses.size() ? addresses[id] : "", shortest});
   }
   result.written = {(out / "metrics.json").string()};
   if (traj) result.written.push_back((out / "trajectory.csv").string());
@@ -158,6 +147,23 @@ RunResult Runner::run(sim::Simulation& sim) {
   // Last: "complete": true in it says every other file is written.
   throw_if(io::write_metrics_json(sim, scn_.name, info, (out / "metrics.json").string()));
   return result;
+}
+
+io::RunInfo run_info(const scenario::Scenario& scn, const sim::Simulation& sim, const RunSettings& settings,
+                     double wall_time_s) {
+  io::RunInfo info;
+  info.version = settings.version;
+  info.commit = settings.commit;
+  info.backend = settings.backend;
+  info.threads = sim.config().threads;
+  info.host = host_name();
+  info.start_time = utc_now_iso8601();
+  info.wall_time_s = wall_time_s;
+  for (std::size_t id = 0; id < sim.robot_count(); ++id) {
+    const std::optional<double> shortest = id < scn.robots.size() ? scn.robots[id].shortest_path_m : std::nullopt;
+    info.robots.push_back({id < settings.addresses.size() ? settings.addresses[id] : "", shortest});
+  }
+  return info;
 }
 
 RunResult run_scenario(const scenario::Scenario& scn, RunSettings settings) {

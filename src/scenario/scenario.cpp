@@ -1226,7 +1226,7 @@ ControllerSpec controller_defaults(const std::string& type) {
 
 std::unique_ptr<sim::Simulation> make_simulation(const Scenario& s) { return make_simulation(s, nullptr); }
 
-std::unique_ptr<sim::Simulation> make_simulation(const Scenario& s, std::unique_ptr<sim::Plant> plant) {
+std::vector<sim::RobotSetup> make_robots(const Scenario& s) {
   std::vector<sim::RobotSetup> robots;
   robots.reserve(s.robots.size());
   // One model per noise level, shared by the robots that have it.
@@ -1271,14 +1271,22 @@ std::unique_ptr<sim::Simulation> make_simulation(const Scenario& s, std::unique_
     }
     robots.push_back(std::move(setup));
   }
+  return robots;
+}
+
+sim::SimConfig make_config(const Scenario& s) {
   sim::SimConfig config = s.sim;
   if (s.controller.type == "leader_follower" && s.formation) config.formation = s.formation->params;
   if (s.controller.type == "self_organizing" &&
       s.controller.self_organizing.neighbours == control::NeighbourSource::communicated) {
     config.communication_radius_m = s.controller.self_organizing.communication_radius;
   }
-  if (plant) return std::make_unique<sim::Simulation>(s.make_world(), std::move(robots), config, std::move(plant));
-  return std::make_unique<sim::Simulation>(s.make_world(), std::move(robots), config);
+  return config;
+}
+
+std::unique_ptr<sim::Simulation> make_simulation(const Scenario& s, std::unique_ptr<sim::Plant> plant) {
+  if (plant) return std::make_unique<sim::Simulation>(s.make_world(), make_robots(s), make_config(s), std::move(plant));
+  return std::make_unique<sim::Simulation>(s.make_world(), make_robots(s), make_config(s));
 }
 
 fs::path bundled_dir() {
@@ -1296,12 +1304,14 @@ fs::path bundled_dir() {
   return "scenarios";
 }
 
-std::optional<fs::path> resolve(const std::string& arg) {
+std::optional<fs::path> resolve(const std::string& arg) { return resolve(arg, bundled_dir()); }
+
+std::optional<fs::path> resolve(const std::string& arg, const fs::path& dir) {
   std::error_code ec;
   if (fs::is_regular_file(arg, ec)) return fs::path(arg);
-  fs::path bundled = bundled_dir() / (arg + ".yaml");
+  fs::path bundled = dir / (arg + ".yaml");
   if (fs::is_regular_file(bundled, ec)) return bundled;
-  bundled = bundled_dir() / arg;
+  bundled = dir / arg;
   if (fs::is_regular_file(bundled, ec)) return bundled;
   // Something that is there but no regular file (a directory, a FIFO): as
   // it is, so that load says what it is rather than that nothing is there.
@@ -1309,10 +1319,11 @@ std::optional<fs::path> resolve(const std::string& arg) {
   return std::nullopt;
 }
 
-std::vector<BundledScenario> list_bundled() {
+std::vector<BundledScenario> list_bundled() { return list_bundled(bundled_dir()); }
+
+std::vector<BundledScenario> list_bundled(const fs::path& dir) {
   std::vector<BundledScenario> out;
   std::error_code ec;
-  const fs::path dir = bundled_dir();
   for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator();
        it.increment(ec)) {
     if (!it->is_regular_file() || it->path().extension() != ".yaml") continue;

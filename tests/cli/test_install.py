@@ -7,6 +7,8 @@ a subdirectory, and runs its own controller in the library's loop.
 
 usage: test_install.py FORMATION_CLI SOURCE_DIR BUILD_DIR
 """
+import glob
+import json
 import os
 import re
 import shutil
@@ -53,6 +55,33 @@ class Install(unittest.TestCase):
             cmake("-S", os.path.join(SRC, "examples", "cpp"), "-B", build, f"-DCMAKE_PREFIX_PATH={prefix}")
             cmake("--build", build, "-j2")
             check_example_output(self, os.path.join(build, "keep_right"))
+
+    def test_the_installed_python_module_imports_and_runs(self):
+        with tempfile.TemporaryDirectory() as prefix:
+            cmake("--install", BUILD, "--prefix", prefix)
+            found = glob.glob(os.path.join(prefix, "lib", "python3*", "*-packages", "formation", "_core*.so"))
+            self.assertEqual(len(found), 1, f"the module under {prefix}: {found}")
+            env = dict(os.environ)
+            env.pop("FORMATION_SCENARIOS", None)
+            env["PYTHONPATH"] = os.path.dirname(os.path.dirname(found[0]))
+            # A sanitized build's module needs the sanitizer's runtime first.
+            if os.environ.get("FORMATION_TEST_PRELOAD"):
+                env["LD_PRELOAD"] = os.environ["FORMATION_TEST_PRELOAD"]
+                env["ASAN_OPTIONS"] = "detect_leaks=0"
+            script = ("import formation, json\n"
+                      "print(formation.scenarios_dir())\n"
+                      "r = formation.run(formation.load('thesis/ch8-concave'))\n"
+                      "print(r['metrics']['state_hash'])\n")
+            with tempfile.TemporaryDirectory() as elsewhere:
+                p = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300,
+                                   cwd=elsewhere, env=env)
+            self.assertEqual(p.returncode, 0, p.stderr)
+            scenarios, state_hash = p.stdout.split()
+            self.assertEqual(os.path.realpath(scenarios),
+                             os.path.realpath(os.path.join(prefix, "share", "formation", "scenarios")))
+            with open(os.path.join(SRC, "tests", "golden", "expected.json")) as f:
+                expected = json.load(f)["scenarios/thesis/ch8-concave.yaml"]["state_hash"]
+            self.assertEqual(state_hash, expected)
 
     def test_a_program_builds_with_the_source_tree_as_a_subdirectory(self):
         with tempfile.TemporaryDirectory() as d:

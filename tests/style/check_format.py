@@ -2,7 +2,7 @@
 """Every C++ source of the project is as .clang-format lays it out.
 
 Runs clang-format (Debian 12's, 14, from scripts/install-deps.sh) in
-dry-run mode over the .cpp and .hpp files under apps/, bench/, examples/,
+dry-run mode over the .cpp and .hpp files under apps/, bench/, examples/, python/,
 include/, src/ and tests/, and lists those it would change, with the
 first lines it would change. Fix with: clang-format -i FILE...
 
@@ -13,7 +13,7 @@ import shutil
 import subprocess
 import sys
 
-ROOTS = ("apps", "bench", "examples", "include", "src", "tests")
+ROOTS = ("apps", "bench", "examples", "include", "python", "src", "tests")
 
 
 def sources(src):

@@ -36,6 +36,11 @@ struct RunInfo {
   std::vector<RobotRunInfo> robots;
 };
 
+/// The text of metrics.json for the run as it stands (with "complete":
+/// true, and "stop_reason": "running" while it runs). Precondition:
+/// info.robots.size() == sim.robot_count().
+std::string metrics_json_text(const sim::Simulation& sim, const std::string& scenario_name, const RunInfo& info);
+
 /// Writes metrics.json for a finished (or stopped) run, with "complete":
 /// true: call it after every other file of the run is written. The file is
 /// written atomically (AtomicFile): whole under path, or not there. Returns

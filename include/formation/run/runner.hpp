@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "formation/io/metrics_json.hpp"
 #include "formation/run/outputs.hpp"
 #include "formation/run/progress.hpp"
 #include "formation/scenario/scenario.hpp"
@@ -106,6 +107,12 @@ class Runner {
   std::string start_time_;
   bool ran_ = false;
 };
+
+/// metrics.json's provenance for `sim`, made from `scn`, as a run with
+/// `settings` writes it: the program, the host, now as the start time, the
+/// robots' addresses and shortest ways (no run id, no trajectory).
+io::RunInfo run_info(const scenario::Scenario& scn, const sim::Simulation& sim, const RunSettings& settings,
+                     double wall_time_s);
 
 /// Runs `scn` in simulation into settings.out: a Runner over
 /// scenario::make_simulation(scn). Throws RunError (and what making the

@@ -158,6 +158,14 @@ Scenario load(const std::filesystem::path& file, const std::vector<Override>& ov
 Scenario load_text(std::string text, const std::filesystem::path& file, const std::vector<Override>& overrides = {},
                    const Limits& limits = kLimits);
 
+/// The robots a scenario describes, in id order, each with its model,
+/// role, pose, goal and controller: what make_simulation gives the
+/// simulation, for a caller that puts controllers of its own in.
+std::vector<sim::RobotSetup> make_robots(const Scenario& scenario);
+/// The scenario's run-wide settings as the simulation takes them (the
+/// formation, a swarm's communication radius).
+sim::SimConfig make_config(const Scenario& scenario);
+
 /// Builds the simulation a scenario describes: world, robots, controllers.
 std::unique_ptr<sim::Simulation> make_simulation(const Scenario& scenario);
 /// The same with real robots: the plant senses and moves them.
@@ -173,6 +181,9 @@ std::filesystem::path bundled_dir();
 /// directory, a FIFO: load refuses it, saying what it is). nullopt when
 /// nothing is there.
 std::optional<std::filesystem::path> resolve(const std::string& arg);
+/// The same with the bundled scenarios in `dir` (a program that finds them
+/// its own way, such as the Python module).
+std::optional<std::filesystem::path> resolve(const std::string& arg, const std::filesystem::path& dir);
 
 /// A bundled scenario: its name (path under bundled_dir() without .yaml) and description.
 struct BundledScenario {
@@ -182,5 +193,7 @@ struct BundledScenario {
 };
 /// Every bundled scenario, sorted by name.
 std::vector<BundledScenario> list_bundled();
+/// Every scenario under `dir`, sorted by name.
+std::vector<BundledScenario> list_bundled(const std::filesystem::path& dir);
 
 }  // namespace formation::scenario
