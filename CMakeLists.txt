@@ -76,14 +76,37 @@ formation_layer(robot DEPS formation::geometry)
 formation_layer(sensing DEPS formation::world formation::robot)
 formation_layer(control DEPS formation::geometry fmt::fmt)
 formation_layer(formation DEPS formation::control fmt::fmt)
-formation_layer(sim DEPS formation::sensing formation::control formation::team)
+formation_layer(plant DEPS formation::robot)
+formation_layer(sim DEPS formation::sensing formation::control formation::team formation::plant)
 target_link_libraries(formation_sim PRIVATE TBB::tbb)
 formation_layer(scenario DEPS formation::sim yaml-cpp fmt::fmt)
 formation_layer(io DEPS formation::sim nlohmann_json::nlohmann_json fmt::fmt)
 formation_layer(render DEPS formation::sim formation::io PkgConfig::CAIRO GIF::GIF)
-formation_layer(hardware DEPS formation::sim fmt::fmt)
+formation_layer(hardware DEPS formation::plant fmt::fmt)
+formation_layer(emulator DEPS formation::hardware formation::sensing)
 formation_layer(run DEPS formation::scenario formation::io formation::render fmt::fmt)
 formation_layer(study DEPS formation::run formation::scenario formation::io formation::render yaml-cpp nlohmann_json::nlohmann_json fmt::fmt)
+# A layer that includes one it may not use fails the build, not only a
+# test: tools/check_layers.py runs before any layer is compiled, again
+# whenever a header or source changes.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  file(GLOB_RECURSE layer_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/formation/*.hpp
+       ${PROJECT_SOURCE_DIR}/src/*.hpp ${PROJECT_SOURCE_DIR}/src/*.cpp)
+  set(layers_ok ${PROJECT_BINARY_DIR}/generated/layers.ok)
+  add_custom_command(OUTPUT ${layers_ok}
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_layers.py --quiet ${PROJECT_SOURCE_DIR}
+    COMMAND ${CMAKE_COMMAND} -E touch ${layers_ok}
+    DEPENDS ${PROJECT_SOURCE_DIR}/tools/check_layers.py ${layer_sources}
+    COMMENT "Checking that every layer includes only the layers it may use")
+  add_custom_target(formation_layers_check DEPENDS ${layers_ok})
+  foreach(t ${formation_layers})
+    add_dependencies(${t} formation_layers_check)
+  endforeach()
+else()
+  message(STATUS "No Python 3: the layers' includes are checked by the tests only")
+endif()
+
 # The replay player (src/render/replay/) embedded in the render library as
 # string literals, regenerated whenever one of its files changes.
 set(replay_player ${PROJECT_SOURCE_DIR}/src/render/replay)
@@ -118,7 +141,7 @@ add_custom_target(formation_build_info
 add_executable(formation apps/formation/main.cpp apps/formation/progress_settings.cpp
                apps/formation/x80_commands.cpp apps/formation/sweep_command.cpp ${build_info})
 add_dependencies(formation formation_build_info)
-target_link_libraries(formation PRIVATE formation::run formation::scenario formation::io formation::render formation::hardware formation::study CLI11::CLI11 fmt::fmt)
+target_link_libraries(formation PRIVATE formation::run formation::scenario formation::io formation::render formation::hardware formation::emulator formation::study CLI11::CLI11 fmt::fmt)
 target_include_directories(formation PRIVATE ${PROJECT_SOURCE_DIR}/apps)
 
 # An installed CLI finds its bundled scenarios in PREFIX/share/formation/scenarios.

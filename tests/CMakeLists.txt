@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One test binary per layer, from tests/<layer>/test_*.cpp.
-foreach(layer geometry world robot sensing control formation sim scenario io render hardware study run)
+foreach(layer geometry world robot sensing control formation plant sim scenario io render hardware emulator study run)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/test_*.cpp)
   if(srcs)
     add_executable(test_${layer} ${srcs})
@@ -16,6 +16,8 @@ foreach(layer geometry world robot sensing control formation sim scenario io ren
 endforeach()
 # Closed-loop follower tests move robots with the robot layer's exact arcs.
 target_link_libraries(test_control PRIVATE formation::robot)
+# The driver is tested against emulated robots.
+target_link_libraries(test_hardware PRIVATE formation::emulator)
 
 # The X80 stream decoder under libFuzzer (clang, from scripts/install-deps.sh),
 # built apart from the rest with clang's own sanitizers, run for a bounded time.
@@ -72,7 +74,7 @@ foreach(dir ${CAIRO_INCLUDE_DIRS})
 endforeach()
 # The objects of the layers the loader needs, by layer.
 set(fuzz_objects_by_layer)
-foreach(layer geometry world robot sensing control formation sim scenario)
+foreach(layer geometry world robot sensing control formation plant sim scenario)
   file(GLOB layer_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${layer}/*.cpp)
   set(fuzz_${layer}_objects)
   foreach(src ${layer_srcs})
@@ -109,7 +111,7 @@ function(formation_fuzzer name test seconds)
   set_tests_properties(${test} PROPERTIES TIMEOUT 300
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp" WORKING_DIRECTORY ${fuzz_out})
 endfunction()
-formation_fuzzer(scenario_loader scenario.fuzz_loader 10 geometry world robot sensing control formation sim scenario)
+formation_fuzzer(scenario_loader scenario.fuzz_loader 10 geometry world robot sensing control formation plant sim scenario)
 formation_fuzzer(png_map world.fuzz_png_map 10 geometry world)
 # ---- end of the input fuzzers ---------------------------------------------
 
@@ -151,7 +153,7 @@ add_test(NAME checker.planted_faults
   COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/checker/test_check_run.py $<TARGET_FILE:formation> ${CMAKE_SOURCE_DIR})
 set_tests_properties(golden.bundled_scenarios golden.family_instances cli.commands cli.bad_input cli.pictures cli.x80_emulator cli.x80_backend
   cli.x80_teleop cli.outputs_safety checker.planted_faults PROPERTIES ENVIRONMENT "${lsan_env}" TIMEOUT 1200)
-add_test(NAME layers.includes COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py ${CMAKE_SOURCE_DIR})
+add_test(NAME layers.includes COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layers/test_check_layers.py ${CMAKE_SOURCE_DIR})
 add_test(NAME style.clang_format COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/style/check_format.py ${CMAKE_SOURCE_DIR})
 
 # The replay player in headless Chromium (Debian's /usr/bin/chromium through

@@ -112,8 +112,8 @@ std::vector<std::string> robot_addresses(const scenario::Scenario& scn, const Ba
   return out;
 }
 
-std::unique_ptr<sim::Plant> make_plant(const scenario::Scenario& scn, const BackendOptions& o,
-                                       StopOnSignal* interrupt) {
+std::unique_ptr<plant::Plant> make_plant(const scenario::Scenario& scn, const BackendOptions& o,
+                                         StopOnSignal* interrupt) {
   if (o.backend == "sim") {
     if (!o.robots.empty()) throw UsageError{"--robot maps robots to X80s: it needs --backend x80"};
     return nullptr;
@@ -325,7 +325,7 @@ int emulator_command(const EmulatorOptions& o) {
   if (!at || at->kind != hardware::LinkAddress::Kind::udp) {
     throw UsageError{fmt::format("--listen {}: {}", o.listen, at ? "want HOST:PORT, not a device" : why)};
   }
-  hardware::EmulatorConfig config;
+  emulator::EmulatorConfig config;
   config.host = at->host;
   config.port = any_port ? 0 : at->port;
   config.faults = o.faults;
@@ -359,7 +359,7 @@ int emulator_command(const EmulatorOptions& o) {
     config.robots.push_back({"x80", {{0.0, 0.0}, 0.0}});
   }
   StopOnSignal stop;
-  hardware::Emulator emulator(std::move(config));
+  emulator::Emulator emulator(std::move(config));
   for (std::size_t i = 0; i < emulator.robots(); ++i) {
     fmt::print("x80-emulator: {} on udp://{}:{}\n", emulator.name(i), at->host, emulator.port(i));
   }

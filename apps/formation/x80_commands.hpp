@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
+#include "formation/emulator/x80_emulator.hpp"
 #include "formation/hardware/teleop.hpp"
-#include "formation/hardware/x80_emulator.hpp"
+#include "formation/plant/plant.hpp"
 #include "formation/scenario/scenario.hpp"
-#include "formation/sim/plant.hpp"
 
 namespace formation::app {
 
@@ -19,7 +19,7 @@ struct EmulatorOptions {
   std::string listen = "127.0.0.1:10001";
   std::optional<std::string> scenario;
   std::vector<std::string> robots;  // names; empty: all of the scenario's
-  hardware::FaultOptions faults;
+  emulator::FaultOptions faults;
   double watchdog_s = 1.0;
   double feedback_hz = 20.0;
   double peer_timeout_s = 1.0;
@@ -45,8 +45,8 @@ class StopOnSignal;
 /// address that cannot be a robot's, LinkError for a link, and
 /// hardware::Interrupted when `interrupt` goes off while it waits; a second
 /// signal then stops every robot from the signal's thread.
-std::unique_ptr<sim::Plant> make_plant(const scenario::Scenario& scn, const BackendOptions& options,
-                                       StopOnSignal* interrupt);
+std::unique_ptr<plant::Plant> make_plant(const scenario::Scenario& scn, const BackendOptions& options,
+                                         StopOnSignal* interrupt);
 /// Where each of the scenario's robots is reached, by robot id
 /// ("HOST:PORT" for UDP, the device for serial), for metrics.json; empty for
 /// the simulator. Throws UsageError for a bad mapping.

@@ -108,7 +108,7 @@ std::string stop_and_confirm(std::span<X80Robot* const> robots, std::span<const 
   return unconfirmed;
 }
 
-void X80Plant::read(std::span<sensing::RangeReading> readings) {
+void X80Plant::read(std::span<robot::RangeReading> readings) {
   const std::size_t per = model_.sensors.size();
   assert(readings.size() == per * robots_.size());
   for (std::size_t i = 0; i < robots_.size(); ++i) {
@@ -117,8 +117,8 @@ void X80Plant::read(std::span<sensing::RangeReading> readings) {
       // As simulated readings are: within the sensor's range, max range when nothing.
       const robot::RangeSensorSpec& spec = model_.sensors[k];
       readings[i * per + k] =
-          r[k].hit ? sensing::RangeReading{std::clamp(r[k].range_m, spec.min_range_m, spec.max_range_m), true}
-                   : sensing::RangeReading{spec.max_range_m, false};
+          r[k].hit ? robot::RangeReading{std::clamp(r[k].range_m, spec.min_range_m, spec.max_range_m), true}
+                   : robot::RangeReading{spec.max_range_m, false};
     }
   }
 }

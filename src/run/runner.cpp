@@ -15,7 +15,7 @@
 #include "formation/io/metrics_json.hpp"
 #include "formation/io/run_id.hpp"
 #include "formation/io/trajectory_writer.hpp"
-#include "formation/sim/plant.hpp"
+#include "formation/plant/plant.hpp"
 #include "formation/sim/recording.hpp"
 
 namespace formation::run {
@@ -103,7 +103,7 @@ RunResult Runner::run(sim::Simulation& sim) {
     }
     try {
       sim.step();
-    } catch (const sim::LinkLost& e) {
+    } catch (const plant::LinkLost& e) {
       // The robots are stopped; what was measured until then is written.
       result.end = RunEnd::link_lost;
       result.link_error = e.what();

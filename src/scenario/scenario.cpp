@@ -1284,7 +1284,7 @@ sim::SimConfig make_config(const Scenario& s) {
   return config;
 }
 
-std::unique_ptr<sim::Simulation> make_simulation(const Scenario& s, std::unique_ptr<sim::Plant> plant) {
+std::unique_ptr<sim::Simulation> make_simulation(const Scenario& s, std::unique_ptr<plant::Plant> plant) {
   if (plant) return std::make_unique<sim::Simulation>(s.make_world(), make_robots(s), make_config(s), std::move(plant));
   return std::make_unique<sim::Simulation>(s.make_world(), make_robots(s), make_config(s));
 }

@@ -71,7 +71,7 @@ std::string_view to_string(StopReason r) {
 }
 
 Simulation::Simulation(world::World world, std::vector<RobotSetup> robots, const SimConfig& config,
-                       std::unique_ptr<Plant> plant)
+                       std::unique_ptr<plant::Plant> plant)
     : Simulation(std::move(world), std::move(robots), config) {
   plant_ = std::move(plant);
 }

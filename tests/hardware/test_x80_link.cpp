@@ -12,7 +12,7 @@
 #include <cmath>
 #include <thread>
 
-#include "formation/hardware/x80_emulator.hpp"
+#include "formation/emulator/x80_emulator.hpp"
 #include "formation/hardware/x80_robot.hpp"
 #include "support/running_emulator.hpp"
 
@@ -21,6 +21,8 @@ namespace {
 
 using namespace std::chrono_literals;
 using geometry::Pose2;
+// The emulated robots these tests drive the driver against.
+using namespace ::formation::emulator;
 
 // A 10 m square room.
 std::shared_ptr<const world::World> room() {

@@ -19,8 +19,8 @@
 #include <fstream>
 #include <thread>
 
+#include "formation/emulator/x80_emulator.hpp"
 #include "formation/hardware/teleop.hpp"
-#include "formation/hardware/x80_emulator.hpp"
 #include "formation/hardware/x80_plant.hpp"
 #include "formation/hardware/x80_robot.hpp"
 #include "support/files.hpp"
@@ -31,6 +31,8 @@ namespace {
 
 using namespace std::chrono_literals;
 using geometry::Pose2;
+// The emulated robots these tests drive the driver against.
+using namespace ::formation::emulator;
 namespace fs = std::filesystem;
 
 // A link the test writes the robot's side of: datagrams queued by hand,

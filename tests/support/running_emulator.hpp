@@ -6,13 +6,13 @@
 #include <atomic>
 #include <thread>
 
-#include "formation/hardware/x80_emulator.hpp"
+#include "formation/emulator/x80_emulator.hpp"
 
 namespace formation::testing {
 
 class RunningEmulator {
  public:
-  explicit RunningEmulator(hardware::EmulatorConfig c)
+  explicit RunningEmulator(emulator::EmulatorConfig c)
       : emulator_(std::move(c)), thread_([this] { emulator_.serve(stop_); }) {}
   ~RunningEmulator() {
     stop_ = true;
@@ -20,11 +20,11 @@ class RunningEmulator {
   }
   RunningEmulator(const RunningEmulator&) = delete;
   RunningEmulator& operator=(const RunningEmulator&) = delete;
-  hardware::Emulator& operator*() { return emulator_; }
-  hardware::Emulator* operator->() { return &emulator_; }
+  emulator::Emulator& operator*() { return emulator_; }
+  emulator::Emulator* operator->() { return &emulator_; }
 
  private:
-  hardware::Emulator emulator_;
+  emulator::Emulator emulator_;
   std::atomic<bool> stop_{false};
   std::thread thread_;
 };

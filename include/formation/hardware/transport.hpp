@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "formation/hardware/x80_protocol.hpp"
-#include "formation/sim/plant.hpp"
+#include "formation/plant/plant.hpp"
 
 namespace formation::hardware {
 
@@ -26,9 +26,9 @@ inline constexpr std::size_t kMaxReceiveBytes = 4096;
 
 /// The link failed while in use (no feedback, implausible feedback, a
 /// robot that would not stop): the run ends with exit status 3.
-class LinkError : public sim::LinkLost {
+class LinkError : public plant::LinkLost {
  public:
-  using sim::LinkLost::LinkLost;
+  using plant::LinkLost::LinkLost;
 };
 
 /// The address cannot be a robot's: it does not resolve, the port cannot

@@ -20,7 +20,7 @@
 
 #include "formation/hardware/x80_robot.hpp"
 #include "formation/robot/robot_model.hpp"
-#include "formation/sim/plant.hpp"
+#include "formation/plant/plant.hpp"
 
 namespace formation::hardware {
 
@@ -43,7 +43,7 @@ class Interrupted : public std::runtime_error {
 inline constexpr int kStopTries = 10;
 inline constexpr std::chrono::milliseconds kStopRetry{100};
 
-class X80Plant final : public sim::Plant {
+class X80Plant final : public plant::Plant {
  public:
   /// Connects to every robot, sets each up and waits up to ready_timeout
   /// for all of them to report; throws LinkError naming those that did not
@@ -54,7 +54,7 @@ class X80Plant final : public sim::Plant {
            const std::atomic<bool>* interrupt = nullptr);
   ~X80Plant() override;
 
-  void read(std::span<sensing::RangeReading> readings) override;
+  void read(std::span<robot::RangeReading> readings) override;
   void act(std::span<const robot::Twist> commands, double dt, std::span<geometry::Pose2> poses) override;
   void stop() noexcept override;
   std::string unconfirmed_stop() const override { return unconfirmed_; }

@@ -24,6 +24,13 @@ struct RangeSensorSpec {
   friend bool operator==(const RangeSensorSpec&, const RangeSensorSpec&) = default;
 };
 
+/// One range sensor's reading: what a simulated sensor reads and a real
+/// robot reports alike.
+struct RangeReading {
+  double range_m = 0.0;  ///< nearest hit over the sensor's rays, or its max range
+  bool hit = false;      ///< whether anything was within range
+};
+
 /// A differential-drive robot: disc footprint, drive limits, sensors.
 struct RobotModel {
   std::string name = "x80";

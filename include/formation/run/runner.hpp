@@ -93,7 +93,7 @@ class Runner {
 
   /// Steps `sim`, made from the same scenario, until it is done or
   /// settings.stop_requested() is true, recording it, then writes the
-  /// run's files, metrics.json last. A lost robot link (sim::LinkLost)
+  /// run's files, metrics.json last. A lost robot link (plant::LinkLost)
   /// ends the run as RunEnd::link_lost with what was measured until then.
   /// Throws RunError when a file cannot be written. Call once.
   RunResult run(sim::Simulation& sim);

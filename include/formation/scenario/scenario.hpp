@@ -169,7 +169,7 @@ sim::SimConfig make_config(const Scenario& scenario);
 /// Builds the simulation a scenario describes: world, robots, controllers.
 std::unique_ptr<sim::Simulation> make_simulation(const Scenario& scenario);
 /// The same with real robots: the plant senses and moves them.
-std::unique_ptr<sim::Simulation> make_simulation(const Scenario& scenario, std::unique_ptr<sim::Plant> plant);
+std::unique_ptr<sim::Simulation> make_simulation(const Scenario& scenario, std::unique_ptr<plant::Plant> plant);
 
 /// Where the bundled scenarios live: $FORMATION_SCENARIOS if set, else
 /// found from the executable's own place (a build in the source tree, or

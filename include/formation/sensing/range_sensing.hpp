@@ -12,11 +12,8 @@
 
 namespace formation::sensing {
 
-/// One sensor's reading.
-struct RangeReading {
-  double range_m = 0.0;  ///< nearest hit over the sensor's rays, or its max range
-  bool hit = false;      ///< whether anything was within range
-};
+/// What sensing fills in: the robot's reading type (robot_model.hpp).
+using robot::RangeReading;
 
 /// The other robots a sensor can see, as discs; `self` is skipped.
 struct RobotDiscs {

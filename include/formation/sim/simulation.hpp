@@ -11,12 +11,12 @@
 #include "formation/control/controller.hpp"
 #include "formation/formation/team.hpp"
 #include "formation/geometry/pose2.hpp"
+#include "formation/plant/plant.hpp"
 #include "formation/robot/kinematics.hpp"
 #include "formation/robot/robot_model.hpp"
 #include "formation/sensing/noise.hpp"
 #include "formation/sensing/range_sensing.hpp"
 #include "formation/sim/metrics.hpp"
-#include "formation/sim/plant.hpp"
 #include "formation/world/disc_index.hpp"
 #include "formation/world/world.hpp"
 
@@ -100,7 +100,8 @@ class Simulation {
   /// The same loop with real robots: the plant senses and moves them (its
   /// poses start where the robots' setups say), the simulation decides and
   /// measures; contacts are judged from the poses the plant reports.
-  Simulation(world::World world, std::vector<RobotSetup> robots, const SimConfig& config, std::unique_ptr<Plant> plant);
+  Simulation(world::World world, std::vector<RobotSetup> robots, const SimConfig& config,
+             std::unique_ptr<plant::Plant> plant);
   ~Simulation();
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
@@ -111,7 +112,7 @@ class Simulation {
   /// the user), or link_lost (a robot fell silent).
   void interrupt(bool link_lost = false);
   /// The real robots' plant; null when the robots are simulated.
-  const Plant* plant() const { return plant_.get(); }
+  const plant::Plant* plant() const { return plant_.get(); }
   /// True once the stop condition holds or max_time is reached.
   bool done() const { return stop_reason_.has_value(); }
   /// Why the run ended; nullopt while it runs.
@@ -221,7 +222,7 @@ class Simulation {
   RunMetrics metrics_;
   std::uint64_t rays_cast_ = 0;
   std::optional<StopReason> stop_reason_;
-  std::unique_ptr<Plant> plant_;  // null: simulated robots
+  std::unique_ptr<plant::Plant> plant_;  // null: simulated robots
 };
 
 }  // namespace formation::sim

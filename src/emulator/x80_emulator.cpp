@@ -1,4 +1,4 @@
-#include "formation/hardware/x80_emulator.hpp"
+#include "formation/emulator/x80_emulator.hpp"
 
 #include <poll.h>
 
@@ -10,7 +10,7 @@
 #include "formation/robot/kinematics.hpp"
 #include "formation/sensing/range_sensing.hpp"
 
-namespace formation::hardware {
+namespace formation::emulator {
 
 using geometry::Circle;
 using geometry::Pose2;
@@ -335,4 +335,4 @@ void Emulator::serve(const std::atomic<bool>& stop, double report_every_s, const
   }
 }
 
-}  // namespace formation::hardware
+}  // namespace formation::emulator

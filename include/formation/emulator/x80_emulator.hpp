@@ -33,7 +33,16 @@
 #include "formation/sensing/range_sensing.hpp"
 #include "formation/world/world.hpp"
 
-namespace formation::hardware {
+namespace formation::emulator {
+
+// The protocol and the links are the driver's (the hardware layer): the
+// board speaks what the host expects because it shares its codec.
+namespace x80 = hardware::x80;
+using hardware::AddressError;
+using hardware::Datagram;
+using hardware::kX80DefaultPort;
+using hardware::UdpPeer;
+using hardware::UdpServer;
 
 struct BoardOptions {
   double feedback_period_s = 0.05;                      ///< each requested stream, this often [s]
@@ -191,4 +200,4 @@ class Emulator {
   double started_ = 0.0;
 };
 
-}  // namespace formation::hardware
+}  // namespace formation::emulator

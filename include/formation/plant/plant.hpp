@@ -1,17 +1,22 @@
 #pragma once
 
+// The robots a simulation drives when it does not simulate them: the one
+// interface between the loop (sim) and real robots (hardware), in a layer
+// of its own so that neither knows the other and the driver links nothing
+// of the simulator.
+
 #include <span>
 #include <stdexcept>
 #include <string>
 
 #include "formation/geometry/pose2.hpp"
 #include "formation/robot/kinematics.hpp"
-#include "formation/sensing/range_sensing.hpp"
+#include "formation/robot/robot_model.hpp"
 
-namespace formation::sim {
+namespace formation::plant {
 
 /// What Plant::act throws when a robot's link fails, after stopping every
-/// robot: whoever runs the loop ends the run there (StopReason::link_lost)
+/// robot: whoever runs the loop ends the run there (sim::StopReason::link_lost)
 /// and keeps what was measured, without knowing which plant it drives.
 class LinkLost : public std::runtime_error {
  public:
@@ -27,10 +32,10 @@ class LinkLost : public std::runtime_error {
 /// simulation (DESIGN.md: the hardware backend replaces only the middle).
 class Plant {
  public:
-  virtual ~Plant() = default;
+  virtual ~Plant();
   /// The robots' latest readings, robot by robot in id order, each robot's
   /// sensors in its model's order.
-  virtual void read(std::span<sensing::RangeReading> readings) = 0;
+  virtual void read(std::span<robot::RangeReading> readings) = 0;
   /// Carries out commands[id] for dt seconds, returning at the step's end,
   /// and writes the poses then reached. Throws LinkLost when it cannot,
   /// after stopping every robot.
@@ -40,7 +45,7 @@ class Plant {
   virtual void stop() noexcept = 0;
   /// After stop(): the robots that did not report standing still, and
   /// what was seen; empty when every one did.
-  virtual std::string unconfirmed_stop() const { return {}; }
+  virtual std::string unconfirmed_stop() const;
 };
 
-}  // namespace formation::sim
+}  // namespace formation::plant

@@ -3,10 +3,11 @@
 
 Every include of "formation/<layer>/..." (public headers) or "<layer>/..."
 (a layer's private headers under src/) in include/formation/<L>/ and src/<L>/
-must name L itself or a layer L may use. The build gives every layer the one
-include root, so this check is what makes a forbidden include fail.
+must name L itself or a layer L may use. The build runs this check before it
+compiles any layer (CMakeLists.txt), so a forbidden include fails the build;
+make test runs it too.
 
-usage: check_layers.py SOURCE_DIR
+usage: check_layers.py [--quiet] SOURCE_DIR
 """
 import os
 import re
@@ -20,11 +21,13 @@ USES = {
     "sensing": ["world", "robot"],
     "control": ["geometry"],
     "formation": ["control"],
-    "sim": ["sensing", "control", "formation"],
+    "plant": ["robot"],
+    "sim": ["sensing", "control", "formation", "plant"],
     "scenario": ["sim"],
     "io": ["sim"],
     "render": ["sim", "io"],
-    "hardware": ["robot", "control", "sim"],
+    "hardware": ["plant"],
+    "emulator": ["hardware", "sensing"],
     "run": ["scenario", "io", "render"],
     "study": ["run"],
 }
@@ -41,7 +44,7 @@ def allowed(layer):
     return seen
 
 
-def main(src):
+def main(src, quiet=False):
     problems, checked = [], 0
     for layer in USES:
         ok = allowed(layer)
@@ -59,10 +62,14 @@ def main(src):
                                     problems.append(f"{rel}:{n}: layer '{layer}' may not include '{m.group(1)}'")
     for p in problems:
         print(p)
-    print(f"{checked} includes checked, {len(problems)} forbidden")
-    print(f"{checked - len(problems)} passed, {len(problems)} failed")
+    if problems or not quiet:
+        print(f"{checked} includes checked, {len(problems)} forbidden")
+        print(f"{checked - len(problems)} passed, {len(problems)} failed")
     return 1 if problems else 0
 
 
 if __name__ == "__main__":
-    sys.exit(main(os.path.abspath(sys.argv[1])))
+    args = [a for a in sys.argv[1:] if a != "--quiet"]
+    if len(args) != 1:
+        sys.exit(__doc__)
+    sys.exit(main(os.path.abspath(args[0]), quiet="--quiet" in sys.argv[1:]))
