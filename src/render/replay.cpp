@@ -44,8 +44,8 @@ constexpr double kTimeScale = 1e6;      // times in microseconds
 // Quantized values stay well inside what JavaScript doubles hold exactly (2^53),
 // deltas of deltas included.
 constexpr double kMaxQuantized = 1099511627776.0;  // 2^40
-// One byte per sensor reading: range / max_range * 255; 255 is "nothing in range".
-constexpr int kNoHit = 255;
+// One byte per sensor reading, as the recording keeps them (sim::quantise):
+// range / max_range * 255; sim::kNoHit (255) is "nothing in range".
 // An occupancy map whose run-length code is larger than this share of the
 // budget is halved in resolution until it is not.
 constexpr double kMaxMapShare = 0.25;
@@ -303,10 +303,18 @@ class BeamCache {
   std::size_t sensor_count() const { return offsets_.back(); }
   std::size_t offset(std::size_t robot) const { return offsets_[robot]; }
 
-  // Every robot's readings in frame f, sensors in order, robots by id.
+  // Every robot's readings in frame f, sensors in order, robots by id: as
+  // recorded, or (a recording read back from trajectory.csv) cast again.
   const std::vector<std::uint8_t>& frame(std::size_t f) {
     std::vector<std::uint8_t>& out = frames_[f];
-    if (out.empty() && sensor_count() > 0) compute(f, out);
+    if (out.empty() && sensor_count() > 0) {
+      if (rec_.has_readings()) {
+        const auto recorded = rec_.frame_readings(f);
+        out.assign(recorded.begin(), recorded.end());
+      } else {
+        compute(f, out);
+      }
+    }
     return out;
   }
 
@@ -325,7 +333,7 @@ class BeamCache {
       for (std::size_t i = 0; i < n; ++i)
         cells[cell_key(poses[i].position, 0, 0)].push_back(static_cast<std::uint32_t>(i));
     }
-    out.assign(sensor_count(), static_cast<std::uint8_t>(kNoHit));
+    out.assign(sensor_count(), sim::kNoHit);
     sensing::NoiseStream noise;  // never drawn from: the sensors have no noise
     for (std::size_t id = 0; id < n; ++id) {
       const robot::RobotModel& model = models_[id];
@@ -350,10 +358,7 @@ class BeamCache {
         sensing::read_sensors(world_, {discs_, id}, poses[id], model, noise, readings_);
       }
       for (std::size_t s = 0; s < readings_.size(); ++s) {
-        const double max_range = model.sensors[s].max_range_m;
-        if (!readings_[s].hit || !(max_range > 0.0)) continue;
-        const double q = std::round(readings_[s].range_m / max_range * 255.0);
-        out[offsets_[id] + s] = static_cast<std::uint8_t>(std::clamp(q, 0.0, 254.0));
+        out[offsets_[id] + s] = sim::quantise(readings_[s], model.sensors[s].max_range_m);
       }
     }
   }
@@ -421,7 +426,7 @@ FramesJson encode_frames(const sim::Recording& rec, BeamCache& beams, std::size_
   // Per robot: previous value and previous difference of x, y, theta.
   std::vector<std::array<std::int64_t, 6>> pose_state(n, std::array<std::int64_t, 6>{});
   std::vector<std::array<std::int64_t, 2>> twist_state(n, std::array<std::int64_t, 2>{});
-  std::vector<std::uint8_t> last_beams(beams.sensor_count(), static_cast<std::uint8_t>(kNoHit));
+  std::vector<std::uint8_t> last_beams(beams.sensor_count(), sim::kNoHit);
 
   for (const std::size_t f : kept) {
     const std::int64_t t = quantize(rec.times[f], kTimeScale);

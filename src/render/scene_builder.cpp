@@ -5,12 +5,39 @@
 #include <cmath>
 
 #include "formation/sensing/range_sensing.hpp"
+#include "formation/sim/recording.hpp"
 
 namespace formation::render {
 
 namespace {
 
+void add_beam(const geometry::Pose2& pose, const robot::RangeSensorSpec& sensor, const robot::RangeReading& r,
+              std::size_t id, Scene& scene) {
+  const geometry::Pose2 mount = pose.compose(sensor.mount);
+  scene.beams.push_back(
+      {mount.position, mount.position + r.range_m * geometry::unit(mount.theta), r.hit, id, sensor.fov_rad});
+}
+
+// The beams as the controllers got them: the recorded readings.
+void add_recorded_beams(const sim::Recording& rec, std::size_t frame, Scene& scene) {
+  const auto poses = rec.frame_poses(frame);
+  const auto readings = rec.frame_readings(frame);
+  for (std::size_t id = 0; id < poses.size(); ++id) {
+    const auto& sensors = rec.robots[id].model.sensors;
+    const std::size_t first = rec.reading_offsets[id];
+    for (std::size_t k = 0; k < sensors.size(); ++k) {
+      add_beam(poses[id], sensors[k], sim::dequantise(readings[first + k], sensors[k].max_range_m), id, scene);
+    }
+  }
+}
+
+// A recording without readings (read back from trajectory.csv): the beams
+// cast again, without noise, from the recorded poses.
 void add_beams(const world::World& world, const sim::Recording& rec, std::size_t frame, Scene& scene) {
+  if (rec.has_readings()) {
+    add_recorded_beams(rec, frame, scene);
+    return;
+  }
   const auto poses = rec.frame_poses(frame);
   std::vector<geometry::Circle> discs;
   discs.reserve(poses.size());
@@ -23,11 +50,8 @@ void add_beams(const world::World& world, const sim::Recording& rec, std::size_t
     for (auto& s : model.sensors) s.noise_sd_m = 0.0;
     readings.resize(model.sensors.size());
     sensing::read_sensors(world, {discs, id}, poses[id], model, silent, readings);
-    for (std::size_t k = 0; k < model.sensors.size(); ++k) {
-      const geometry::Pose2 mount = poses[id].compose(model.sensors[k].mount);
-      scene.beams.push_back({mount.position, mount.position + readings[k].range_m * geometry::unit(mount.theta),
-                             readings[k].hit, id, model.sensors[k].fov_rad});
-    }
+    for (std::size_t k = 0; k < model.sensors.size(); ++k)
+      add_beam(poses[id], model.sensors[k], readings[k], id, scene);
   }
 }
 

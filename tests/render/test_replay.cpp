@@ -263,6 +263,28 @@ TEST(render_replay, BeamsAreNoiseFreeReadingsOneBytePerSensor) {
   EXPECT_EQ(beams[1][n_sensors + 4], 33);
 }
 
+TEST(render_replay, RecordedReadingsGoIntoThePageAsTheyWere) {
+  // The same two frames, now with the readings the robots reported: the
+  // page carries those bytes, not readings cast again.
+  const world::World world({}, {}, Rect{{0.0, 0.0}, {6.0, 4.0}}, std::nullopt);
+  sim::Recording rec;
+  rec.robots.push_back({"seer", "navigator", robot::x80(), std::nullopt});
+  rec.robots.push_back({"blocker", "navigator", robot::x80(), std::nullopt});
+  rec.times = {0.0, 0.1};
+  rec.poses = {{{5.0, 2.0}, 0.0}, {{1.0, 3.0}, 0.0}, {{5.0, 2.0}, 0.0}, {{5.7, 2.0}, 0.0}};
+  rec.twists.resize(4);
+  const std::size_t n_sensors = robot::x80().sensors.size();
+  rec.reading_offsets = {0, n_sensors, 2 * n_sensors};
+  for (std::size_t k = 0; k < 2 * 2 * n_sensors; ++k) rec.readings.push_back(static_cast<std::uint8_t>(k % 200));
+  const std::string path = temp_path("replay_recorded_beams.html");
+  ASSERT_EQ(write_replay(world, rec, path), "");
+  const auto beams = decode_beams(read_file(path), 2, {n_sensors, n_sensors});
+  ASSERT_EQ(beams.size(), 2u);
+  for (std::size_t f = 0; f < 2; ++f) {
+    for (std::size_t k = 0; k < 2 * n_sensors; ++k) EXPECT_EQ(beams[f][k], rec.readings[f * 2 * n_sensors + k]);
+  }
+}
+
 TEST(render_replay, TwentyRobotsOverThreeThousandFramesFitWithoutDecimation) {
   const world::World world = hexagon_world();
   const sim::Recording rec = circling(20, 3000);

@@ -67,6 +67,35 @@ TEST(SceneBuilder, BeamsAreTheSensorsReadingsAtTheFrame) {
   EXPECT_NEAR(left.to.y, -0.19, 5e-3);  // the nearer of its two rays, off the axis
 }
 
+TEST(SceneBuilder, RecordedReadingsAreDrawnAsTheyWereSensed) {
+  // Readings the geometry would not give (a noisy sensor, a real robot):
+  // every sensor of every robot read 40 % of its range.
+  sim::Recording rec = facing_wall();
+  const auto& sensors = robot::x80().sensors;
+  rec.reading_offsets = {0, sensors.size(), 2 * sensors.size(), 3 * sensors.size()};
+  for (std::size_t f = 0; f < rec.frame_count(); ++f) {
+    for (int id = 0; id < 3; ++id) {
+      for (const auto& s : sensors) rec.readings.push_back(sim::quantise({0.4 * s.max_range_m, true}, s.max_range_m));
+    }
+  }
+  // ... but the rear sonar of the middle robot saw nothing in frame 2.
+  rec.readings[2 * 3 * sensors.size() + sensors.size() + 4] = sim::kNoHit;
+  SceneOptions opt;
+  opt.beams = true;
+  const Scene s = scene_at(kBox, rec, 2, "t", opt);
+  ASSERT_EQ(s.beams.size(), 3 * sensors.size());
+  for (std::size_t b = 0; b < s.beams.size(); ++b) {
+    const auto& spec = sensors[b % sensors.size()];
+    if (b == sensors.size() + 4) {
+      EXPECT_FALSE(s.beams[b].hit);
+      EXPECT_NEAR(distance(s.beams[b].from, s.beams[b].to), spec.max_range_m, 1e-9);
+      continue;
+    }
+    EXPECT_TRUE(s.beams[b].hit) << b;
+    EXPECT_NEAR(distance(s.beams[b].from, s.beams[b].to), 0.4 * spec.max_range_m, spec.max_range_m / 510.0) << b;
+  }
+}
+
 TEST(SceneBuilder, TheBeamsLayerDrawsHitPointsInRed) {
   const sim::Recording rec = facing_wall();
   SceneOptions so;

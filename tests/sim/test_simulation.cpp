@@ -6,6 +6,7 @@
 
 #include "formation/control/velocity_potential.hpp"
 #include "formation/geometry/angle.hpp"
+#include "formation/sensing/range_sensing.hpp"
 #include "formation/sim/simulation.hpp"
 #include "support/constant_controller.hpp"
 
@@ -243,6 +244,95 @@ TEST(Recorder, ThinsEvenlyAsTheRunGrowsAndEndsWithTheFinalStateStill) {
   EXPECT_EQ(r.frame_at(0.65), 1u);
   EXPECT_EQ(r.frame_at(-1.0), 0u);
   EXPECT_EQ(r.frame_at(99.0), 3u);
+}
+
+// Drives on and keeps every reading it is given.
+class Remembers final : public control::Controller {
+ public:
+  explicit Remembers(std::vector<std::vector<control::RangeObservation>>& seen) : seen_(seen) {}
+  control::Command decide(const control::Observation& obs) override {
+    seen_.push_back(obs.ranges);
+    return {0.3, 0.4};
+  }
+  std::string_view type() const override { return "remembers"; }
+
+ private:
+  std::vector<std::vector<control::RangeObservation>>& seen_;
+};
+
+TEST(Recorder, KeepsTheNoisyReadingsTheControllerGotFrameByFrame) {
+  // Noisy sensors in a small box: what the recording keeps is what the
+  // controller got, noise and all, through the halvings.
+  robot::RobotModel noisy = robot::x80();
+  for (robot::RangeSensorSpec& s : noisy.sensors) s.noise_sd_m = 0.05;
+  std::vector<std::vector<control::RangeObservation>> seen;
+  std::vector<RobotSetup> robots;
+  robots.push_back(robot_at({{0, 0}, 0.0}, std::make_unique<Remembers>(seen)));
+  robots.back().model = noisy;
+  robots.push_back(robot_at({{0.9, 0.3}, 2.0}, std::make_unique<Constant>(0.0, 0.0)));
+  SimConfig cfg;
+  cfg.max_time_s = 2.0;
+  cfg.stop = StopCondition::max_time;
+  Simulation sim(world::World({}, {}, geometry::Rect{{-1.5, -1.5}, {1.5, 1.5}}, std::nullopt), std::move(robots), cfg);
+  Recorder rec(sim, 2 * 8);  // halves twice over 20 steps: every 4th step kept
+  while (!sim.done()) {
+    sim.step();
+    rec.after_step(sim);
+  }
+  rec.finish(sim);
+  const Recording& r = rec.recording();
+  const std::size_t n_sensors = noisy.sensors.size();
+  ASSERT_TRUE(r.has_readings());
+  ASSERT_EQ(r.reading_offsets, (std::vector<std::size_t>{0, n_sensors, 2 * n_sensors}));
+  ASSERT_EQ(r.readings.size(), r.frame_count() * 2 * n_sensors);
+  ASSERT_EQ(seen.size(), 20u);
+  int hits = 0;
+  int unlike_a_clean_cast = 0;
+  const robot::RobotModel clean = robot::x80();
+  std::vector<robot::RangeReading> cast(n_sensors);
+  for (std::size_t f = 0; f + 1 < r.frame_count(); ++f) {
+    const auto step = static_cast<std::size_t>(std::lround(r.times[f] / cfg.dt_s));
+    const auto poses = r.frame_poses(f);
+    const std::vector<geometry::Circle> discs{{poses[0].position, clean.radius_m}, {poses[1].position, clean.radius_m}};
+    sensing::NoiseStream unused;
+    sensing::read_sensors(sim.world(), {discs, 0}, poses[0], clean, unused, cast);
+    for (std::size_t k = 0; k < n_sensors; ++k) {
+      const control::RangeObservation& got = seen[step][k];
+      const robot::RangeReading kept = dequantise(r.frame_readings(f)[k], noisy.sensors[k].max_range_m);
+      ASSERT_EQ(kept.hit, got.hit) << "frame " << f << " sensor " << k;
+      if (!got.hit) continue;
+      ++hits;
+      EXPECT_NEAR(kept.range_m, got.range_m, got.max_range_m / 510.0 + 1e-12);
+      // Cast again without noise, the sensor reads otherwise.
+      unlike_a_clean_cast += std::abs(kept.range_m - cast[k].range_m) > 0.01;
+    }
+  }
+  EXPECT_GT(hits, 10);
+  EXPECT_GT(unlike_a_clean_cast, hits / 2);
+  // The last frame, where no one sensed, repeats the last readings got.
+  const auto last = r.frame_readings(r.frame_count() - 1);
+  for (std::size_t k = 0; k < n_sensors; ++k) {
+    EXPECT_EQ(last[k], quantise({seen.back()[k].range_m, seen.back()[k].hit}, noisy.sensors[k].max_range_m));
+  }
+}
+
+TEST(Recording, AReadingKeptInAByteIsWithinHalfAStepOfItsRangeBelowItsTop) {
+  const double max = 2.55;
+  for (double range = 0.0; range <= max; range += 0.0037) {
+    const std::uint8_t q = quantise({range, true}, max);
+    ASSERT_NE(q, kNoHit);
+    // 255 is "no hit", so the last half step of the range reads as 254.
+    const double step = range <= 254.5 / 255.0 * max ? max / 510.0 : max / 255.0;
+    EXPECT_NEAR(dequantise(q, max).range_m, range, step + 1e-12);
+    EXPECT_TRUE(dequantise(q, max).hit);
+  }
+  EXPECT_EQ(quantise({1.0, false}, max), kNoHit);
+  EXPECT_EQ(quantise({std::numeric_limits<double>::quiet_NaN(), true}, max), kNoHit);
+  EXPECT_EQ(quantise({1.0, true}, 0.0), kNoHit);
+  EXPECT_EQ(quantise({9.0, true}, max), 254);
+  EXPECT_EQ(quantise({-1.0, true}, max), 0);
+  EXPECT_FALSE(dequantise(kNoHit, max).hit);
+  EXPECT_EQ(dequantise(kNoHit, max).range_m, max);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <span>
 #include <string>
@@ -21,6 +22,18 @@ struct RobotInfo {
   std::optional<Goal> goal;
 };
 
+/// A range reading kept in a byte (quantise): 0-254 a hit at that many
+/// 255ths of the sensor's max range; kNoHit nothing within range.
+inline constexpr std::uint8_t kNoHit = 255;
+
+/// The byte a reading is kept in: round(range / max_range * 255), at most
+/// 254, for a hit; kNoHit for none (or a sensor of no range).
+std::uint8_t quantise(const robot::RangeReading& r, double max_range_m);
+
+/// The reading a byte stands for: its range to within max_range / 510, or
+/// max_range / 255 in the last half step below max_range (read as 254).
+robot::RangeReading dequantise(std::uint8_t q, double max_range_m);
+
 /// A run as a sequence of frames, in memory: what pictures, plots, videos
 /// and replays are drawn from, filled either from a live simulation
 /// (Recorder) or from a run directory's trajectory.csv (io layer).
@@ -33,6 +46,14 @@ struct Recording {
   std::vector<double> times;  ///< [s], increasing
   std::vector<geometry::Pose2> poses;
   std::vector<robot::Twist> twists;
+  /// The readings the controllers got in each frame (sensed at its poses;
+  /// the last frame repeats the last ones got), quantised, frame-major,
+  /// each robot's sensors in its model's order from reading_offsets[id].
+  /// Empty when not recorded: a recording read back from trajectory.csv.
+  std::vector<std::uint8_t> readings;
+  /// Where each robot's sensors start in a frame's readings, and (last)
+  /// how many a frame has; empty with no readings.
+  std::vector<std::size_t> reading_offsets;
 
   std::size_t robot_count() const { return robots.size(); }
   std::size_t frame_count() const { return times.size(); }
@@ -44,13 +65,20 @@ struct Recording {
   std::span<const robot::Twist> frame_twists(std::size_t f) const {
     return std::span<const robot::Twist>(twists).subspan(f * robots.size(), robots.size());
   }
+  bool has_readings() const { return !readings.empty(); }
+  /// Every robot's quantised readings in frame f. Precondition: has_readings().
+  std::span<const std::uint8_t> frame_readings(std::size_t f) const {
+    const std::size_t per_frame = reading_offsets.back();
+    return std::span<const std::uint8_t>(readings).subspan(f * per_frame, per_frame);
+  }
   /// The last frame at or before time t (the first for t before the start).
   std::size_t frame_at(double t) const;
 };
 
 /// Fills a Recording from a running simulation: construct before the first
 /// step, call after_step() after every step and finish() at the end (which
-/// adds the final state with a zero twist). It keeps every step until the
+/// adds the final state with a zero twist). It keeps the readings the
+/// controllers got, as the simulation (or a real robot) gave them. It keeps every step until the
 /// recording would pass max_entries poses (robots x frames), then drops
 /// every other frame and keeps every second step from then on, and so on:
 /// a long run ends with evenly spaced frames, however early it stops.
@@ -68,7 +96,8 @@ class Recorder {
   static constexpr std::size_t kMaxEntries = 4'000'000;
 
  private:
-  void add_frame(double t, std::span<const geometry::Pose2> poses, std::span<const robot::Twist> twists);
+  void add_frame(double t, const Simulation& sim, std::span<const geometry::Pose2> poses,
+                 std::span<const robot::Twist> twists);
   void halve();
 
   Recording rec_;
