@@ -52,6 +52,13 @@ class Install(unittest.TestCase):
             for f in ("formationConfig.cmake", "formationConfigVersion.cmake", "formationTargets.cmake"):
                 self.assertTrue(os.path.isfile(os.path.join(prefix, "lib", "cmake", "formation", f)), f)
             self.assertTrue(os.path.isfile(os.path.join(prefix, "include", "formation", "run", "runner.hpp")))
+            # The X80 driver's target brings neither the simulator nor the renderer.
+            with open(os.path.join(prefix, "lib", "cmake", "formation", "formationTargets.cmake")) as f:
+                targets = f.read()
+            m = re.search(r'set_target_properties\(formation::hardware PROPERTIES.*?INTERFACE_LINK_LIBRARIES "([^"]*)"',
+                          targets, re.S)
+            self.assertIsNotNone(m, "formation::hardware's link libraries")
+            self.assertEqual(sorted(m.group(1).split(";")), ["fmt::fmt", "formation::plant"])
             cmake("-S", os.path.join(SRC, "examples", "cpp"), "-B", build, f"-DCMAKE_PREFIX_PATH={prefix}")
             cmake("--build", build, "-j2")
             check_example_output(self, os.path.join(build, "keep_right"))
