@@ -10,12 +10,12 @@
 #include <optional>
 #include <string>
 #include <string_view>
-#include <unordered_map>
 #include <vector>
 
 #include "formation/io/atomic_file.hpp"
 #include "formation/sensing/noise.hpp"
 #include "formation/sensing/range_sensing.hpp"
+#include "formation/world/disc_index.hpp"
 #include "render/drawing.hpp"
 
 // The player's sources (src/render/replay/), embedded at build time by
@@ -272,8 +272,9 @@ std::string model_json(const robot::RobotModel& m) {
   return "{\"radius\":" + num(m.radius_m) + ",\"sensors\":" + join(sensors) + "}";
 }
 
-// Noise-free sensor readings, computed on demand for the frames kept and
-// remembered, so a second try at another decimation reuses them.
+// The readings of the frames kept: the recorded ones, or (a recording read
+// back from trajectory.csv) noise-free ones cast again, computed on demand
+// and remembered, so a second try at another decimation reuses them.
 class BeamCache {
  public:
   BeamCache(const world::World& world, const sim::Recording& rec) : world_(world), rec_(rec) {
@@ -327,11 +328,15 @@ class BeamCache {
     const std::size_t n = poses.size();
     discs_.resize(n);
     for (std::size_t i = 0; i < n; ++i) discs_[i] = {poses[i].position, rec_.robots[i].model.radius_m};
-    const bool grid = n > kBruteForceRobots;
-    std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells;
+    const bool finite = std::all_of(poses.begin(), poses.end(), [](const Pose2& p) {
+      return std::isfinite(p.position.x) && std::isfinite(p.position.y);
+    });
+    const bool grid = n > kBruteForceRobots && finite;
     if (grid) {
-      for (std::size_t i = 0; i < n; ++i)
-        cells[cell_key(poses[i].position, 0, 0)].push_back(static_cast<std::uint32_t>(i));
+      // The simulation's own neighbour grid over the frame's centres.
+      centers_.resize(n);
+      for (std::size_t i = 0; i < n; ++i) centers_[i] = poses[i].position;
+      index_.rebuild(centers_, cell_m_);
     }
     out.assign(sensor_count(), sim::kNoHit);
     sensing::NoiseStream noise;  // never drawn from: the sensors have no noise
@@ -343,16 +348,10 @@ class BeamCache {
       if (grid) {
         local_.clear();
         std::size_t self = 0;
-        for (int dy = -1; dy <= 1; ++dy) {
-          for (int dx = -1; dx <= 1; ++dx) {
-            const auto it = cells.find(cell_key(poses[id].position, dx, dy));
-            if (it == cells.end()) continue;
-            for (const std::uint32_t j : it->second) {
-              if (j == id) self = local_.size();
-              local_.push_back(discs_[j]);
-            }
-          }
-        }
+        index_.visit_near(poses[id].position, cell_m_, [&](const world::DiscIndex::Entry& e) {
+          if (e.id == id) self = local_.size();
+          local_.push_back(discs_[e.id]);
+        });
         sensing::read_sensors(world_, {local_, self}, poses[id], model, noise, readings_);
       } else {
         sensing::read_sensors(world_, {discs_, id}, poses[id], model, noise, readings_);
@@ -361,12 +360,6 @@ class BeamCache {
         out[offsets_[id] + s] = sim::quantise(readings_[s], model.sensors[s].max_range_m);
       }
     }
-  }
-
-  std::uint64_t cell_key(Vec2 p, int dx, int dy) const {
-    const auto cx = static_cast<std::int64_t>(std::floor(p.x / cell_m_)) + dx;
-    const auto cy = static_cast<std::int64_t>(std::floor(p.y / cell_m_)) + dy;
-    return (static_cast<std::uint64_t>(cx) << 32) ^ (static_cast<std::uint64_t>(cy) & 0xffffffffULL);
   }
 
   const world::World& world_;
@@ -378,6 +371,8 @@ class BeamCache {
   std::vector<geometry::Circle> discs_;
   std::vector<geometry::Circle> local_;
   std::vector<sensing::RangeReading> readings_;
+  std::vector<Vec2> centers_;
+  world::DiscIndex index_;
 };
 
 // What goes into the page beside the poses.

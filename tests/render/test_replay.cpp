@@ -6,12 +6,14 @@
 #include <fstream>
 #include <iostream>
 #include <optional>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "formation/render/replay.hpp"
 #include "formation/robot/robot_model.hpp"
+#include "formation/sensing/range_sensing.hpp"
 
 namespace formation::render {
 namespace {
@@ -261,6 +263,40 @@ TEST(render_replay, BeamsAreNoiseFreeReadingsOneBytePerSensor) {
   EXPECT_EQ(beams[1][1], 32);
   // The blocker's rear sonar (-0.18, 0) sees the seer's front edge at 5.19: 0.33 m.
   EXPECT_EQ(beams[1][n_sensors + 4], 33);
+}
+
+TEST(render_replay, BeamsCastAgainForACrowdAreThoseOfABruteForceCast) {
+  // 60 robots, more than are checked one by one: the page's readings, cast
+  // through the neighbour grid, are those of a cast over every robot.
+  const world::World world({}, {}, Rect{{0.0, 0.0}, {12.0, 12.0}}, std::nullopt);
+  sim::Recording rec;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> at(0.5, 11.5);
+  std::uniform_real_distribution<double> heading(-3.1, 3.1);
+  const std::size_t n = 60;
+  for (std::size_t i = 0; i < n; ++i) rec.robots.push_back({"r", "member", robot::x80(), std::nullopt});
+  rec.times = {0.0};
+  for (std::size_t i = 0; i < n; ++i) rec.poses.push_back({{at(rng), at(rng)}, heading(rng)});
+  rec.twists.resize(n);
+  const std::string path = temp_path("replay_crowd_beams.html");
+  ASSERT_EQ(write_replay(world, rec, path), "");
+  const std::size_t n_sensors = robot::x80().sensors.size();
+  const auto beams = decode_beams(read_file(path), 1, std::vector<std::size_t>(n, n_sensors));
+  ASSERT_EQ(beams.size(), 1u);
+  std::vector<geometry::Circle> discs;
+  for (const auto& p : rec.poses) discs.push_back({p.position, robot::x80().radius_m});
+  std::vector<robot::RangeReading> cast(n_sensors);
+  sensing::NoiseStream unused;
+  int hits = 0;
+  for (std::size_t id = 0; id < n; ++id) {
+    sensing::read_sensors(world, {discs, id}, rec.poses[id], robot::x80(), unused, cast);
+    for (std::size_t k = 0; k < n_sensors; ++k) {
+      ASSERT_EQ(beams[0][id * n_sensors + k], sim::quantise(cast[k], robot::x80().sensors[k].max_range_m))
+          << "robot " << id << " sensor " << k;
+      hits += cast[k].hit;
+    }
+  }
+  EXPECT_GT(hits, 100);
 }
 
 TEST(render_replay, RecordedReadingsGoIntoThePageAsTheyWere) {
