@@ -93,7 +93,7 @@ find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
   file(GLOB_RECURSE layer_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/formation/*.hpp
        ${PROJECT_SOURCE_DIR}/src/*.hpp ${PROJECT_SOURCE_DIR}/src/*.cpp)
-  set(layers_ok ${PROJECT_BINARY_DIR}/generated/layers.ok)
+  set(layers_ok ${PROJECT_BINARY_DIR}/layers.ok)
   add_custom_command(OUTPUT ${layers_ok}
     COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_layers.py --quiet ${PROJECT_SOURCE_DIR}
     COMMAND ${CMAKE_COMMAND} -E touch ${layers_ok}

@@ -7,7 +7,8 @@ foreach(layer geometry world robot sensing control formation plant sim scenario 
   if(srcs)
     add_executable(test_${layer} ${srcs})
     target_link_libraries(test_${layer} PRIVATE formation::${layer} GTest::gtest_main)
-    target_include_directories(test_${layer} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    # The tests see a layer's private headers (src/<layer>/*.hpp) too.
+    target_include_directories(test_${layer} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
     target_compile_definitions(test_${layer} PRIVATE
       FORMATION_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
     gtest_discover_tests(test_${layer} TEST_PREFIX ${layer}. DISCOVERY_TIMEOUT 60

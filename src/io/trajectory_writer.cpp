@@ -1,4 +1,4 @@
-#include "formation/io/trajectory_writer.hpp"
+#include "io/trajectory_writer.hpp"
 
 #include <fmt/format.h>
 

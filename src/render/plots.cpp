@@ -1,4 +1,4 @@
-#include "formation/render/plots.hpp"
+#include "render/plots.hpp"
 
 #include <cairo-svg.h>
 #include <cairo.h>

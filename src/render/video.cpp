@@ -1,4 +1,4 @@
-#include "formation/render/video.hpp"
+#include "render/video.hpp"
 
 #include <fcntl.h>
 #include <gif_lib.h>

@@ -7,10 +7,10 @@
 #include <cmath>
 #include <string_view>
 
-#include "formation/render/plots.hpp"
 #include "formation/render/replay.hpp"
 #include "formation/render/scene_builder.hpp"
-#include "formation/render/video.hpp"
+#include "render/plots.hpp"
+#include "render/video.hpp"
 
 namespace formation::run {
 

@@ -10,8 +10,8 @@
 #include "formation/control/param_table.hpp"
 #include "formation/formation/param_table.hpp"
 #include "formation/scenario/scenario.hpp"
-#include "formation/sim/config_table.hpp"
 #include "formation/world/occupancy_map.hpp"
+#include "sim/config_table.hpp"
 
 namespace formation::scenario {
 

@@ -21,10 +21,10 @@
 #include "formation/geometry/angle.hpp"
 #include "formation/robot/robot_model.hpp"
 #include "formation/scenario/keys.hpp"
-#include "formation/scenario/yaml_keys.hpp"
 #include "formation/sensing/noise.hpp"
-#include "formation/sim/config_table.hpp"
 #include "scenario/disc_grid.hpp"
+#include "scenario/yaml_keys.hpp"
+#include "sim/config_table.hpp"
 
 namespace formation::scenario {
 

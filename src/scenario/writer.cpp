@@ -10,7 +10,7 @@
 #include "formation/formation/param_table.hpp"
 #include "formation/formation/team.hpp"
 #include "formation/geometry/angle.hpp"
-#include "formation/sim/config_table.hpp"
+#include "sim/config_table.hpp"
 
 namespace formation::scenario {
 

@@ -1,4 +1,4 @@
-#include "formation/scenario/yaml_keys.hpp"
+#include "scenario/yaml_keys.hpp"
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>

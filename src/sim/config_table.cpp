@@ -1,4 +1,4 @@
-#include "formation/sim/config_table.hpp"
+#include "sim/config_table.hpp"
 
 #include <array>
 

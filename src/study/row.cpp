@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "formation/io/text.hpp"
-#include "formation/study/stats.hpp"
+#include "study/stats.hpp"
 
 namespace formation::study {
 

@@ -14,7 +14,7 @@
 #include <thread>
 
 #include "formation/scenario/writer.hpp"
-#include "formation/scenario/yaml_keys.hpp"
+#include "scenario/yaml_keys.hpp"
 
 namespace formation::study {
 

@@ -1,4 +1,4 @@
-#include "formation/study/stats.hpp"
+#include "study/stats.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "formation/study/summary.hpp"
+#include "study/summary.hpp"
 
 #include <fmt/format.h>
 
@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "formation/io/text.hpp"
-#include "formation/render/plots.hpp"
+#include "render/plots.hpp"
 
 namespace formation::study {
 

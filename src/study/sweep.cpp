@@ -23,7 +23,7 @@
 
 #include "formation/io/atomic_file.hpp"
 #include "formation/run/runner.hpp"
-#include "formation/study/summary.hpp"
+#include "study/summary.hpp"
 
 namespace formation::study {
 

@@ -7,7 +7,7 @@
 
 #include "formation/io/run_id.hpp"
 #include "formation/io/trajectory_reader.hpp"
-#include "formation/io/trajectory_writer.hpp"
+#include "io/trajectory_writer.hpp"
 #include "support/constant_controller.hpp"
 #include "support/files.hpp"
 

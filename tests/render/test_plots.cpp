@@ -15,9 +15,9 @@
 #include <string>
 #include <vector>
 
-#include "formation/render/plots.hpp"
 #include "formation/sim/recording.hpp"
 #include "formation/sim/simulation.hpp"
+#include "render/plots.hpp"
 #include "support/constant_controller.hpp"
 #include "support/files.hpp"
 #include "support/png_probe.hpp"

@@ -20,7 +20,7 @@
 #include "formation/scenario/keys.hpp"
 #include "formation/scenario/scenario.hpp"
 #include "formation/scenario/writer.hpp"
-#include "formation/sim/config_table.hpp"
+#include "sim/config_table.hpp"
 #include "support/aggregate_members.hpp"
 
 namespace fs = std::filesystem;

@@ -7,7 +7,7 @@
 
 #include "formation/study/row.hpp"
 #include "formation/study/spec.hpp"
-#include "formation/study/summary.hpp"
+#include "study/summary.hpp"
 #include "support/files.hpp"
 
 namespace formation::study {

@@ -2,7 +2,7 @@
 
 #include <vector>
 
-#include "formation/study/stats.hpp"
+#include "study/stats.hpp"
 
 namespace formation::study {
 namespace {

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "formation/study/row.hpp"
-#include "formation/study/stats.hpp"
+#include "study/stats.hpp"
 
 namespace formation::study {
 
