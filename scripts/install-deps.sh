@@ -11,7 +11,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcairo2-dev nlohmann-json3-dev libgif-dev libtbb-dev
   ffmpeg
-  clang libclang-rt-dev clang-format
+  clang libclang-rt-dev clang-format clang-tidy
   python3 python3-yaml python3-dev pybind11-dev python3-numpy python3-matplotlib
   chromium
 )

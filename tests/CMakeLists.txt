@@ -156,6 +156,10 @@ set_tests_properties(golden.bundled_scenarios golden.family_instances cli.comman
   cli.x80_teleop cli.outputs_safety checker.planted_faults PROPERTIES ENVIRONMENT "${lsan_env}" TIMEOUT 1200)
 add_test(NAME layers.includes COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layers/test_check_layers.py ${CMAKE_SOURCE_DIR})
 add_test(NAME style.clang_format COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/style/check_format.py ${CMAKE_SOURCE_DIR})
+# .clang-tidy's checks over every source, as this build compiles it.
+add_test(NAME style.clang_tidy
+  COMMAND ${FORMATION_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/style/check_tidy.py ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} 2)
+set_tests_properties(style.clang_tidy PROPERTIES TIMEOUT 1800)
 
 # The replay player in headless Chromium (Debian's /usr/bin/chromium through
 # playwright-core, installed into tests/browser/ by scripts/install-deps.sh):

@@ -859,6 +859,10 @@ int new_command(const NewOptions& opt) {
 
 }  // namespace
 
+// What can throw outside main's try (building the options, printing an
+// error in a handler) is out of memory or a broken stderr: terminate is the
+// answer to those.
+// NOLINTNEXTLINE(bugprone-exception-escape)
 int main(int argc, char** argv) {
   // A video encoder that dies must show as a write error, not end us.
   std::signal(SIGPIPE, SIG_IGN);

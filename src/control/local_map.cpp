@@ -125,12 +125,12 @@ LocalMap::LocalMap(const LocalMapParams& p) : p_(p) {
   const double r_inflated = r_lethal + p.inflation_m;
   const double r_soft = r_inflated + p.soft_m;
   const auto reach = static_cast<std::int32_t>(std::ceil(r_soft / p.cell_m));
-  row_reach_.assign(static_cast<std::size_t>(2 * reach + 1), -1);
+  row_reach_.assign(2 * static_cast<std::size_t>(reach) + 1, -1);
   for (std::int32_t dy = -reach; dy <= reach; ++dy) {
     for (std::int32_t dx = -reach; dx <= reach; ++dx) {
       const double d = std::hypot(dx, dy) * p.cell_m;
       if (d > r_soft) continue;
-      auto& row = row_reach_[static_cast<std::size_t>(dy + reach)];
+      auto& row = row_reach_[static_cast<std::size_t>(dy) + static_cast<std::size_t>(reach)];
       row = std::max(row, std::abs(dx));
       if (d <= r_inflated) {
         near_disc_.push_back({dx, dy, static_cast<std::uint8_t>(d <= r_lethal ? 0 : 1)});

@@ -16,7 +16,7 @@ constexpr std::size_t kBlockBytes = 1 << 16;
 
 fs::path partial_path(const fs::path& path) { return fs::path(path.string() + ".partial"); }
 
-TrajectoryWriter::TrajectoryWriter(fs::path path, TrajectoryOptions opt)
+TrajectoryWriter::TrajectoryWriter(const fs::path& path, const TrajectoryOptions& opt)
     : file_(path, opt.partial.empty() ? partial_path(path) : opt.partial),
       record_every_(opt.record_every < 1 ? 1 : opt.record_every),
       flush_every_(opt.flush_every),

@@ -31,7 +31,7 @@ struct TrajectoryOptions {
 class TrajectoryWriter {
  public:
   /// Opens the partial file for writing; check ok() / error().
-  TrajectoryWriter(std::filesystem::path path, TrajectoryOptions opt);
+  TrajectoryWriter(const std::filesystem::path& path, const TrajectoryOptions& opt);
   TrajectoryWriter(const TrajectoryWriter&) = delete;
   TrajectoryWriter& operator=(const TrajectoryWriter&) = delete;
 

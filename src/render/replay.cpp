@@ -434,15 +434,15 @@ FramesJson encode_frames(const sim::Recording& rec, BeamCache& beams, std::size_
           quantize(ps[id].position.x, level.precision.pos), quantize(ps[id].position.y, level.precision.pos),
           std::clamp(quantize(geometry::wrap_angle(ps[id].theta), level.precision.theta), -half_turn, half_turn)};
       for (int k = 0; k < 3; ++k) {
-        std::int64_t d = q[k] - st[2 * k];
+        std::int64_t d = q[k] - st[2 * static_cast<std::size_t>(k)];
         if (k == 2) {
           // The shorter way round; the player reduces the sum modulo a turn.
           if (d > half_turn) d -= turn;
           if (d < -half_turn) d += turn;
         }
-        poses.svarint(d - st[2 * k + 1]);
-        st[2 * k] = q[k];
-        st[2 * k + 1] = d;
+        poses.svarint(d - st[2 * static_cast<std::size_t>(k) + 1]);
+        st[2 * static_cast<std::size_t>(k)] = q[k];
+        st[2 * static_cast<std::size_t>(k) + 1] = d;
       }
     }
     if (level.twists) {
@@ -725,6 +725,7 @@ std::string write_replay(const world::World& world, const sim::Recording& rec, c
   if (chosen->level.precision.pos != kFine.pos) notes.push_back("poses rounded to 1 cm and 0.001 rad");
 
   std::vector<std::string> note_json;
+  note_json.reserve(notes.size());
   for (const std::string& s : notes) note_json.push_back(json_string(s));
   std::string data = head + ",\"frames\":" + chosen->frames.json + ",\"notes\":" + join(note_json) + "}";
   page.insert(data_at, data);

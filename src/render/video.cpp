@@ -96,6 +96,7 @@ bool VideoEncoder::start(int width, int height) {
                                    "+faststart",
                                    file_->temp_path().string()};
   std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   child_ = fork();
@@ -263,7 +264,7 @@ void GifEncoder::add_frame(const PixelBuffer& frame) {
   for (int y = 0; y < height_; ++y) {
     const unsigned char* row = frame.data.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(frame.stride);
     for (int x = 0; x < width_; ++x) {
-      const unsigned char* px = row + 4 * x;  // B, G, R, X
+      const unsigned char* px = row + 4 * static_cast<std::ptrdiff_t>(x);  // B, G, R, X
       line[static_cast<std::size_t>(x)] = palette_index(px[2], px[1], px[0]);
     }
     if (EGifPutLine(gif, line.data(), width_) != GIF_OK) {

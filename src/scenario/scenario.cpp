@@ -401,7 +401,7 @@ std::optional<YAML::Mark> second_document(const std::string& text) {
 }
 
 // Applies one override to the document, creating maps on the way as needed.
-bool apply_override(YAML::Node root, const Override& o, std::vector<Diagnostic>& diags) {
+bool apply_override(const YAML::Node& root, const Override& o, std::vector<Diagnostic>& diags) {
   const std::string where = o.where();
   YAML::Node value;
   try {
@@ -1131,7 +1131,7 @@ class Loader {
 
 // The document as run, overrides applied, with the map image made absolute
 // so the copy works from wherever it is saved.
-std::string effective_yaml(YAML::Node root, const fs::path& file, const std::string& name) {
+std::string effective_yaml(const YAML::Node& root, const fs::path& file, const std::string& name) {
   YAML::Node doc = YAML::Clone(root);
   // Saved as scenario.yaml, the copy must not take its name from that.
   if (!doc["name"]) doc["name"] = name;
@@ -1222,124 +1222,6 @@ ControllerSpec controller_defaults(const std::string& type) {
   // in swarms of thousands costs over a hundred times the step.
   if (type == "self_organizing") c.velocity_potential.variant = control::NavigatorVariant::thesis;
   return c;
-}
-
-std::unique_ptr<sim::Simulation> make_simulation(const Scenario& s) { return make_simulation(s, nullptr); }
-
-std::vector<sim::RobotSetup> make_robots(const Scenario& s) {
-  std::vector<sim::RobotSetup> robots;
-  robots.reserve(s.robots.size());
-  // One model per noise level, shared by the robots that have it.
-  std::vector<std::shared_ptr<const robot::RobotModel>> models;
-  auto model_for = [&models](double noise_sd) {
-    for (const auto& m : models) {
-      if (!m->sensors.empty() && m->sensors.front().noise_sd_m == noise_sd) return m;
-    }
-    robot::RobotModel m = robot::x80();
-    for (robot::RangeSensorSpec& sensor : m.sensors) sensor.noise_sd_m = noise_sd;
-    models.push_back(std::make_shared<const robot::RobotModel>(std::move(m)));
-    return models.back();
-  };
-  for (const RobotSpec& r : s.robots) {
-    sim::RobotSetup setup;
-    setup.name = r.name;
-    setup.model = {};
-    setup.shared_model = model_for(r.range_noise_sd_m);
-    setup.pose = r.pose;
-    setup.goal = r.goal;
-    const std::size_t id = robots.size();
-    if (s.controller.type == "leader_follower" && s.formation) {
-      const bool leader = id == s.sim.leader;
-      setup.role = leader ? "leader" : "follower";
-      if (!leader) {
-        setup.controller =
-            std::make_unique<control::FormationFollower>(s.controller.follower, s.controller.velocity_potential);
-      } else if (s.formation->leader_motion) {
-        setup.controller = std::make_unique<control::PrescribedMotion>(s.formation->leader_motion->v,
-                                                                       s.formation->leader_motion->omega);
-      } else {
-        setup.controller = std::make_unique<control::VelocityPotential>(s.controller.velocity_potential);
-      }
-    } else if (s.controller.type == "apf") {
-      setup.controller = std::make_unique<control::Apf>(s.controller.apf);
-    } else if (s.controller.type == "self_organizing") {
-      setup.role = "member";
-      setup.controller =
-          std::make_unique<control::SelfOrganizing>(s.controller.velocity_potential, s.controller.self_organizing);
-    } else {
-      setup.controller = std::make_unique<control::VelocityPotential>(s.controller.velocity_potential);
-    }
-    robots.push_back(std::move(setup));
-  }
-  return robots;
-}
-
-sim::SimConfig make_config(const Scenario& s) {
-  sim::SimConfig config = s.sim;
-  if (s.controller.type == "leader_follower" && s.formation) config.formation = s.formation->params;
-  if (s.controller.type == "self_organizing" &&
-      s.controller.self_organizing.neighbours == control::NeighbourSource::communicated) {
-    config.communication_radius_m = s.controller.self_organizing.communication_radius;
-  }
-  return config;
-}
-
-std::unique_ptr<sim::Simulation> make_simulation(const Scenario& s, std::unique_ptr<plant::Plant> plant) {
-  if (plant) return std::make_unique<sim::Simulation>(s.make_world(), make_robots(s), make_config(s), std::move(plant));
-  return std::make_unique<sim::Simulation>(s.make_world(), make_robots(s), make_config(s));
-}
-
-fs::path bundled_dir() {
-  if (const char* env = std::getenv("FORMATION_SCENARIOS"); env && *env) return env;
-  // Beside the executable: a build in the source tree (build/bin/formation
-  // -> scenarios/) or an installed one (PREFIX/bin -> PREFIX/share/formation/).
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    for (const fs::path& rel : {fs::path("../../scenarios"), fs::path("../share/formation/scenarios")}) {
-      const fs::path dir = (exe.parent_path() / rel).lexically_normal();
-      if (fs::is_directory(dir, ec)) return dir;
-    }
-  }
-  return "scenarios";
-}
-
-std::optional<fs::path> resolve(const std::string& arg) { return resolve(arg, bundled_dir()); }
-
-std::optional<fs::path> resolve(const std::string& arg, const fs::path& dir) {
-  std::error_code ec;
-  if (fs::is_regular_file(arg, ec)) return fs::path(arg);
-  fs::path bundled = dir / (arg + ".yaml");
-  if (fs::is_regular_file(bundled, ec)) return bundled;
-  bundled = dir / arg;
-  if (fs::is_regular_file(bundled, ec)) return bundled;
-  // Something that is there but no regular file (a directory, a FIFO): as
-  // it is, so that load says what it is rather than that nothing is there.
-  if (fs::exists(fs::symlink_status(arg, ec)) && !arg.empty()) return fs::path(arg);
-  return std::nullopt;
-}
-
-std::vector<BundledScenario> list_bundled() { return list_bundled(bundled_dir()); }
-
-std::vector<BundledScenario> list_bundled(const fs::path& dir) {
-  std::vector<BundledScenario> out;
-  std::error_code ec;
-  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator();
-       it.increment(ec)) {
-    if (!it->is_regular_file() || it->path().extension() != ".yaml") continue;
-    fs::path rel = fs::relative(it->path(), dir, ec);
-    rel.replace_extension();
-    BundledScenario b{rel.generic_string(), "", it->path()};
-    try {
-      const YAML::Node n = YAML::LoadFile(it->path().string());
-      if (n.IsMap() && n["description"] && n["description"].IsScalar()) b.description = n["description"].Scalar();
-    } catch (const YAML::Exception&) {
-      b.description = "(unreadable)";
-    }
-    out.push_back(std::move(b));
-  }
-  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
-  return out;
 }
 
 }  // namespace formation::scenario

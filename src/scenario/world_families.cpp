@@ -432,10 +432,12 @@ std::optional<Layout> build_grid_maze(const Drawn& d, sensing::NoiseStream& rng,
   const int n = d.whole("cells");
   const double t = d["thickness"], c = d["width"] + t;
   // open_east[i][j]: no wall between (i, j) and (i + 1, j); open_north likewise.
-  std::vector<std::uint8_t> open_east(static_cast<std::size_t>(n * n), 0),
-      open_north(static_cast<std::size_t>(n * n), 0);
-  std::vector<std::uint8_t> seen(static_cast<std::size_t>(n * n), 0);
-  auto at = [n](int i, int j) { return static_cast<std::size_t>(j * n + i); };
+  std::vector<std::uint8_t> open_east(static_cast<std::size_t>(n) * static_cast<std::size_t>(n), 0),
+      open_north(static_cast<std::size_t>(n) * static_cast<std::size_t>(n), 0);
+  std::vector<std::uint8_t> seen(static_cast<std::size_t>(n) * static_cast<std::size_t>(n), 0);
+  auto at = [n](int i, int j) {
+    return static_cast<std::size_t>(j) * static_cast<std::size_t>(n) + static_cast<std::size_t>(i);
+  };
   std::vector<std::pair<int, int>> stack = {{0, 0}};
   seen[at(0, 0)] = 1;
   while (!stack.empty()) {
@@ -516,6 +518,7 @@ std::optional<Layout> build_clutter(const Drawn& d, sensing::NoiseStream& rng, c
     // Vertices on the circle, evenly spaced, each moved by up to a quarter
     // of the spacing: a convex polygon.
     std::vector<double> angles;
+    angles.reserve(static_cast<std::size_t>(vertices));
     const double spacing = geometry::kTwoPi / vertices, phase = rng.uniform() * spacing;
     for (int k = 0; k < vertices; ++k) angles.push_back(phase + k * spacing + (rng.uniform() - 0.5) * 0.5 * spacing);
     if (c.x - r < field.min.x || c.x + r > field.max.x || c.y - r < field.min.y || c.y + r > field.max.y) {
@@ -533,6 +536,7 @@ std::optional<Layout> build_clutter(const Drawn& d, sensing::NoiseStream& rng, c
     auto area_at = [&](double radius) {
       if (disc) return geometry::kPi * radius * radius;
       std::vector<Vec2> v;
+      v.reserve(angles.size());
       for (const double a : angles) v.push_back(radius * geometry::unit(a));
       return std::abs(geometry::signed_area(v));
     };
@@ -546,6 +550,7 @@ std::optional<Layout> build_clutter(const Drawn& d, sensing::NoiseStream& rng, c
       covered += geometry::kPi * circle.radius * circle.radius;
     } else {
       std::vector<Vec2> v;
+      v.reserve(angles.size());
       for (const double a : angles) v.push_back(c + r * geometry::unit(a));
       l.polygons.push_back(polygon(v));
       covered += std::abs(geometry::signed_area(l.polygons.back().vertices()));
@@ -569,7 +574,9 @@ std::optional<Layout> build_cave(const Drawn& d, sensing::NoiseStream& rng, cons
   const int m = static_cast<int>(std::ceil(side / feature)) + 1;  // automaton cells on a side
   const std::vector<std::uint8_t> rock = detail::cave_automaton(m, d["fill"], rng);
   auto rock_at = [&](int i, int j) {
-    return i < 0 || j < 0 || i >= m || j >= m ? 1 : rock[static_cast<std::size_t>(j * m + i)];
+    return i < 0 || j < 0 || i >= m || j >= m
+               ? 1
+               : rock[static_cast<std::size_t>(j) * static_cast<std::size_t>(m) + static_cast<std::size_t>(i)];
   };
   // The automaton interpolated bilinearly to the bitmap and cut at one
   // half: walls that run smoothly instead of along the automaton's cells.
@@ -583,7 +590,8 @@ std::optional<Layout> build_cave(const Drawn& d, sensing::NoiseStream& rng, cons
       const double value = (1 - fu) * (1 - fv) * rock_at(i, j) + fu * (1 - fv) * rock_at(i + 1, j) +
                            (1 - fu) * fv * rock_at(i, j + 1) + fu * fv * rock_at(i + 1, j + 1);
       const bool edge = row == 0 || col == 0 || row == n - 1 || col == n - 1;  // the cave's own wall
-      cells[static_cast<std::size_t>(row * n + col)] = edge || value >= 0.5 ? 1 : 0;
+      cells[static_cast<std::size_t>(row) * static_cast<std::size_t>(n) + static_cast<std::size_t>(col)] =
+          edge || value >= 0.5 ? 1 : 0;
     }
   }
   Layout l;

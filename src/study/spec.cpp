@@ -443,7 +443,7 @@ void read_draws(Reader& r, const YAML::Node& n, SweepSpec& spec) {
 
 }  // namespace
 
-SweepSpec parse_spec(std::string text, const fs::path& file) {
+SweepSpec parse_spec(const std::string& text, const fs::path& file) {
   if (text.size() > kMaxSpecBytes) {
     throw ScenarioError(
         {{file.string(), 0, 0, fmt::format("the spec is {} bytes; at most {} are read", text.size(), kMaxSpecBytes)}});

@@ -19,6 +19,7 @@ using json = nlohmann::ordered_json;
 
 std::vector<GroupSummary> summarize(const std::vector<Row>& rows) {
   std::vector<const Row*> sorted;
+  sorted.reserve(rows.size());
   for (const Row& r : rows) sorted.push_back(&r);
   std::sort(sorted.begin(), sorted.end(), [](const Row* a, const Row* b) { return a->index < b->index; });
   std::vector<GroupSummary> groups;

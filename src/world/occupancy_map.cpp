@@ -175,7 +175,7 @@ std::optional<OccupancyMap> OccupancyMap::decode_png(std::span<const std::uint8_
         lum = 0.0;
       } else if (format == CAIRO_FORMAT_ARGB32 || format == CAIRO_FORMAT_RGB24) {
         std::uint32_t px = 0;
-        std::copy_n(line + 4 * x, 4, reinterpret_cast<unsigned char*>(&px));
+        std::copy_n(line + 4 * static_cast<std::ptrdiff_t>(x), 4, reinterpret_cast<unsigned char*>(&px));
         const double a = (format == CAIRO_FORMAT_ARGB32) ? ((px >> 24) & 0xff) / 255.0 : 1.0;
         const double r = ((px >> 16) & 0xff) / 255.0;
         const double g = ((px >> 8) & 0xff) / 255.0;

@@ -19,8 +19,8 @@
 #include <vector>
 
 #include "formation/hardware/x80_robot.hpp"
-#include "formation/robot/robot_model.hpp"
 #include "formation/plant/plant.hpp"
+#include "formation/robot/robot_model.hpp"
 
 namespace formation::hardware {
 

@@ -104,7 +104,7 @@ inline constexpr std::size_t kMaxRuns = 1'000'000;
 /// bundled names.
 SweepSpec load_spec(const std::filesystem::path& file);
 /// The same from a spec's text.
-SweepSpec parse_spec(std::string text, const std::filesystem::path& file);
+SweepSpec parse_spec(const std::string& text, const std::filesystem::path& file);
 
 /// One run of the sweep.
 struct RunPlan {
