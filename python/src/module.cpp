@@ -15,6 +15,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -48,6 +49,9 @@ std::vector<scenario::Override> overrides_from(const py::object& set) {
       out.push_back({k, v, {}});
     }
     return out;
+  }
+  if (py::isinstance<py::str>(set) || py::isinstance<py::bytes>(set)) {
+    throw py::type_error("set takes a dict of keys to values or a list of 'KEY=VALUE', not one string");
   }
   for (const py::handle item : set) {
     const std::string text = py::str(item);
@@ -85,6 +89,12 @@ ScenarioPtr parse(const std::string& text, const py::object& set, const std::str
   return std::make_shared<scenario::Scenario>(scenario::load_text(text, name, overrides));
 }
 
+// Whether this is Python's main thread, the one that takes signals.
+bool is_main_thread() {
+  const py::object threading = py::module_::import("threading");
+  return threading.attr("current_thread")().is(threading.attr("main_thread")());
+}
+
 // As the command line's --threads.
 constexpr int kMostThreads = 1024;
 // Ctrl-C is looked for between steps this many steps apart.
@@ -102,16 +112,23 @@ py::dict read_json(const fs::path& file) {
 class PySimulation {
  public:
   PySimulation(ScenarioPtr scn, const py::object& controllers, std::optional<int> threads) : scn_(std::move(scn)) {
+    if (!scn_) throw py::type_error("a simulation needs a Scenario (formation.load makes one), not None");
     std::vector<sim::RobotSetup> robots = scenario::make_robots(*scn_);
     sim::SimConfig config = scenario::make_config(*scn_);
     if (!controllers.is_none()) {
       if (!py::isinstance<py::dict>(controllers)) {
         throw py::type_error("controllers must be a dict of robot names (or ids) to controllers");
       }
+      std::vector<bool> given(robots.size(), false);
       for (const auto& [key, target] : py::reinterpret_borrow<py::dict>(controllers)) {
         const std::size_t id = robot_id(robots, key);
-        robots[id].controller =
-            std::make_unique<PythonController>(py::reinterpret_borrow<py::object>(target), robots[id].name);
+        if (given[id]) {
+          throw py::value_error(
+              fmt::format("robot '{}' is given two controllers (by name and by id)", robots[id].name));
+        }
+        given[id] = true;
+        robots[id].controller = std::make_unique<PythonController>(py::reinterpret_borrow<py::object>(target),
+                                                                   robots[id].name, interrupted_);
         python_controlled_ = true;
       }
     }
@@ -139,12 +156,20 @@ class PySimulation {
     }
     return *sim_;
   }
-  const sim::Simulation& view() const { return *sim_; }
+  // For reading: refused on another thread while one steps it (a decide of
+  // its own controllers, on the stepping thread, may read it).
+  const sim::Simulation& view() const {
+    if (busy_ && busy_owner_ != std::this_thread::get_id()) {
+      throw std::runtime_error("this simulation is being stepped by another thread");
+    }
+    return *sim_;
+  }
   bool python_controlled() const { return python_controlled_; }
 
   // Steps up to n times, stopping when done or at Ctrl-C (between steps,
-  // raising KeyboardInterrupt); an exception from within a step (a Python
-  // controller's) leaves the simulation unusable.
+  // raising what the signal's handler raised, KeyboardInterrupt for Ctrl-C);
+  // an exception from within a step (a Python controller's) leaves the
+  // simulation unusable.
   void step(long n) {
     if (n < 0) throw py::value_error(fmt::format("cannot take {} steps", n));
     sim::Simulation& s = sim();
@@ -152,7 +177,7 @@ class PySimulation {
     bool signalled = false;
     {
       py::gil_scoped_release release;
-      for (long k = 0; k < n && !s.done(); ++k) {
+      for (long k = 0; k < n && !s.done() && !interrupted_->load(); ++k) {
         if (k > 0 && k % kStepsBetweenSignalChecks == 0) {
           const py::gil_scoped_acquire gil;
           if (PyErr_CheckSignals() != 0) {
@@ -169,6 +194,7 @@ class PySimulation {
       }
     }
     if (signalled) throw py::error_already_set();
+    raise_if_interrupted();
   }
 
   // Runs to the end, through the library's runner: into out, if given.
@@ -180,15 +206,18 @@ class PySimulation {
     run::RunSettings settings = base;
     if (!out.is_none()) settings.out = out.cast<fs::path>();
     settings.trajectory = trajectory;
-    // Ctrl-C in Python ends the run, its files written up to then.
-    bool interrupted = false;
-    settings.stop_requested = [&interrupted] {
-      py::gil_scoped_acquire gil;
-      if (PyErr_CheckSignals() != 0) {
-        PyErr_Clear();
-        interrupted = true;
-      }
-      return interrupted;
+    // Ctrl-C in Python ends the run, its files written up to then. Only the
+    // main thread takes signals; it looks for them every so many steps (the
+    // GIL taken each time), or hears of them from a Python controller.
+    const bool main_thread = is_main_thread();
+    std::optional<py::error_already_set> signalled;
+    long calls = 0;
+    settings.stop_requested = [&] {
+      if (interrupted_->load()) return true;
+      if (!main_thread || ++calls % kStepsBetweenSignalChecks != 0) return false;
+      const py::gil_scoped_acquire gil;
+      if (PyErr_CheckSignals() != 0) signalled.emplace();
+      return signalled.has_value();
     };
     run::RunResult result;
     {
@@ -210,11 +239,9 @@ class PySimulation {
     d["notes"] = result.notes;
     // What metrics.json holds when one was written (its run id, its times).
     d["metrics"] = settings.out.empty() ? metrics(base, result.wall_time_s) : read_json(settings.out / "metrics.json");
-    if (interrupted) {
-      // The run's files are written; the interrupt is Python's to handle.
-      PyErr_SetNone(PyExc_KeyboardInterrupt);
-      throw py::error_already_set();
-    }
+    // The run's files are written; the interrupt is Python's to handle.
+    if (signalled) throw *signalled;
+    raise_if_interrupted();
     return d;
   }
 
@@ -237,6 +264,7 @@ class PySimulation {
 
  private:
   static std::size_t robot_id(const std::vector<sim::RobotSetup>& robots, const py::handle& key) {
+    if (py::isinstance<py::bool_>(key)) throw py::type_error("a robot is named by its name or its id, not a bool");
     if (py::isinstance<py::int_>(key)) {
       const long id = key.cast<long>();
       if (id < 0 || static_cast<std::size_t>(id) >= robots.size()) {
@@ -251,14 +279,27 @@ class PySimulation {
     throw py::key_error(fmt::format("no robot named '{}' in the scenario", name));
   }
 
+  // A Ctrl-C a Python controller took: the stepping ended after its step,
+  // and KeyboardInterrupt goes to the caller.
+  void raise_if_interrupted() {
+    if (!interrupted_->exchange(false)) return;
+    PyErr_SetNone(PyExc_KeyboardInterrupt);
+    throw py::error_already_set();
+  }
+
   // Marks the simulation in use for a call that releases the GIL: another
-  // Python thread stepping it meanwhile is refused, not a data race.
+  // Python thread stepping it, or reading it through the module, meanwhile
+  // is refused (numpy views already made are the reader's to leave alone).
   class Busy {
    public:
     explicit Busy(PySimulation& s) : s_(s) {
       if (s_.busy_.exchange(true)) throw std::runtime_error("this simulation is being stepped by another thread");
+      s_.busy_owner_ = std::this_thread::get_id();
     }
-    ~Busy() { s_.busy_ = false; }
+    ~Busy() {
+      s_.busy_owner_ = std::thread::id();
+      s_.busy_ = false;
+    }
     Busy(const Busy&) = delete;
     Busy& operator=(const Busy&) = delete;
 
@@ -269,8 +310,10 @@ class PySimulation {
   ScenarioPtr scn_;
   std::unique_ptr<sim::Simulation> sim_;
   std::atomic<bool> busy_{false};
+  std::atomic<std::thread::id> busy_owner_{};
+  std::shared_ptr<std::atomic<bool>> interrupted_ = std::make_shared<std::atomic<bool>>(false);
   bool python_controlled_ = false;
-  bool failed_ = false;
+  std::atomic<bool> failed_{false};
   bool ran_ = false;
 };
 
@@ -320,6 +363,14 @@ py::array readings_array(const PySimulation& self, py::handle owner, Field field
   return a;
 }
 
+// A robot's name or role, of every robot by id.
+std::vector<std::string> per_robot(const PySimulation& self,
+                                   const std::string& (sim::Simulation::*of)(std::size_t) const) {
+  std::vector<std::string> out;
+  for (std::size_t id = 0; id < self.view().robot_count(); ++id) out.push_back((self.view().*of)(id));
+  return out;
+}
+
 run::RunSettings settings_of_build() {
   run::RunSettings s;
   s.version = std::string(app::version());
@@ -345,6 +396,8 @@ PYBIND11_MODULE(_core, m) {
   static py::exception<scenario::ScenarioError> scenario_error(m, "ScenarioError", PyExc_ValueError);
   static py::exception<run::RunError> run_error(m, "RunError", PyExc_OSError);
   static py::exception<study::SweepError> sweep_error(m, "SweepError", PyExc_ValueError);
+  // pybind11 takes a translator of this very signature, by value.
+  // NOLINTNEXTLINE(performance-unnecessary-value-param)
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
@@ -445,7 +498,7 @@ PYBIND11_MODULE(_core, m) {
       .def("step", &PySimulation::step, py::arg("n") = 1, "Takes up to n steps (fewer once done).")
       .def(
           "run",
-          [](PySimulation& self, py::object out, bool trajectory, bool pictures, bool plots, bool replay) {
+          [](PySimulation& self, const py::object& out, bool trajectory, bool pictures, bool plots, bool replay) {
             run::RunSettings s = settings_of_build();
             s.outputs = outputs_from(pictures, plots, replay);
             return self.run(s, out, trajectory);
@@ -464,25 +517,11 @@ PYBIND11_MODULE(_core, m) {
           "dt", [](const PySimulation& self) { return self.view().config().dt_s; }, "[s]")
       .def_property_readonly("threads", [](const PySimulation& self) { return self.view().config().threads; })
       .def("__len__", [](const PySimulation& self) { return self.view().robot_count(); })
-      .def_property_readonly("names",
-                             [](const PySimulation& self) {
-                               std::vector<std::string> out;
-                               for (std::size_t id = 0; id < self.view().robot_count(); ++id) {
-                                 out.push_back(self.view().name(id));
-                               }
-                               return out;
-                             })
-      .def_property_readonly("roles",
-                             [](const PySimulation& self) {
-                               std::vector<std::string> out;
-                               for (std::size_t id = 0; id < self.view().robot_count(); ++id) {
-                                 out.push_back(self.view().role(id));
-                               }
-                               return out;
-                             })
+      .def_property_readonly("names", [](const PySimulation& self) { return per_robot(self, &sim::Simulation::name); })
+      .def_property_readonly("roles", [](const PySimulation& self) { return per_robot(self, &sim::Simulation::role); })
       .def_property_readonly(
           "poses",
-          [](py::object self) {
+          [](const py::object& self) {
             const sim::Simulation& s = self.cast<const PySimulation&>().view();
             static_assert(sizeof(geometry::Pose2) == 3 * sizeof(double));
             return view(&s.poses().data()->position.x, {static_cast<py::ssize_t>(s.robot_count()), 3},
@@ -491,7 +530,7 @@ PYBIND11_MODULE(_core, m) {
           "(n, 3) read-only view of x, y [m] and theta [rad] by robot id")
       .def_property_readonly(
           "twists",
-          [](py::object self) {
+          [](const py::object& self) {
             const sim::Simulation& s = self.cast<const PySimulation&>().view();
             static_assert(sizeof(robot::Twist) == 2 * sizeof(double));
             return view(&s.executed().data()->v, {static_cast<py::ssize_t>(s.robot_count()), 2},
@@ -500,7 +539,7 @@ PYBIND11_MODULE(_core, m) {
           "(n, 2) read-only view of v [m/s] and omega [rad/s] carried out over the last step")
       .def_property_readonly(
           "ranges",
-          [](py::object self) {
+          [](const py::object& self) {
             return readings_array<double>(self.cast<const PySimulation&>(), self,
                                           offsetof(sensing::RangeReading, range_m),
                                           std::numeric_limits<double>::quiet_NaN());
@@ -508,7 +547,7 @@ PYBIND11_MODULE(_core, m) {
           "(n, sensors) read-only view of the last readings [m], as the controllers got them")
       .def_property_readonly(
           "hits",
-          [](py::object self) {
+          [](const py::object& self) {
             return readings_array<bool>(self.cast<const PySimulation&>(), self, offsetof(sensing::RangeReading, hit),
                                         false);
           },
@@ -534,8 +573,8 @@ PYBIND11_MODULE(_core, m) {
 
   m.def(
       "run",
-      [](ScenarioPtr scn, py::object out, py::object controllers, bool trajectory, bool pictures, bool plots,
-         bool replay) {
+      [](ScenarioPtr scn, const py::object& out, const py::object& controllers, bool trajectory, bool pictures,
+         bool plots, bool replay) {
         PySimulation sim(std::move(scn), controllers, std::nullopt);
         run::RunSettings s = settings_of_build();
         s.outputs = outputs_from(pictures, plots, replay);
@@ -548,7 +587,14 @@ PYBIND11_MODULE(_core, m) {
   m.def(
       "sweep",
       [](const fs::path& spec_file, const fs::path& out, std::size_t jobs) {
-        if (jobs < 1) throw py::value_error("jobs must be at least 1");
+        if (jobs < 1 || jobs > static_cast<std::size_t>(kMostThreads)) {
+          throw py::value_error(fmt::format("jobs must be from 1 to {}, not {}", kMostThreads, jobs));
+        }
+        // Ctrl-C (on the main thread) stops the sweep as it does
+        // `formation sweep`'s: no run is started, what finished is kept.
+        const bool main_thread = is_main_thread();
+        std::atomic<bool> stop{false};
+        std::optional<py::error_already_set> signalled;
         study::SweepResult r;
         {
           py::gil_scoped_release release;
@@ -556,8 +602,18 @@ PYBIND11_MODULE(_core, m) {
           study::SweepOptions options;
           options.out = out;
           options.jobs = jobs;
+          options.stop = &stop;
+          options.progress = [&](const study::SweepProgress&) {
+            if (!main_thread || signalled) return;
+            const py::gil_scoped_acquire gil;
+            if (PyErr_CheckSignals() != 0) {
+              signalled.emplace();
+              stop = true;
+            }
+          };
           r = study::run_sweep(spec, options);
         }
+        if (signalled) throw *signalled;
         py::dict d;
         d["total"] = r.total;
         d["resumed"] = r.resumed;

@@ -11,8 +11,8 @@ namespace formation::python {
 
 namespace py = pybind11;
 
-PythonController::PythonController(py::object target, std::string robot)
-    : target_(std::move(target)), robot_(std::move(robot)) {
+PythonController::PythonController(py::object target, std::string robot, std::shared_ptr<std::atomic<bool>> interrupted)
+    : target_(std::move(target)), robot_(std::move(robot)), interrupted_(std::move(interrupted)) {
   if (!py::hasattr(target_, "decide")) {
     throw py::type_error(fmt::format("the controller given for robot '{}' has no decide(observation) method", robot_));
   }
@@ -22,6 +22,8 @@ PythonController::PythonController(py::object target, std::string robot)
   }
 }
 
+// Taking the GIL throws only when the interpreter is gone, where ending is right.
+// NOLINTNEXTLINE(bugprone-exception-escape)
 PythonController::~PythonController() {
   // The simulation may be freed where the GIL is not held (a run's thread).
   py::gil_scoped_acquire gil;
@@ -31,7 +33,17 @@ PythonController::~PythonController() {
 
 control::Command PythonController::decide(const control::Observation& obs) {
   py::gil_scoped_acquire gil;
-  const py::object result = decide_(py::cast(PyObservation(obs, robot_)));
+  if (interrupted_->load()) return {};
+  py::object result;
+  try {
+    result = decide_(py::cast(PyObservation(obs, robot_)));
+  } catch (py::error_already_set& e) {
+    // Python takes Ctrl-C in whatever Python code runs next: most often
+    // here. The step goes on with this robot standing; the run ends after it.
+    if (!e.matches(PyExc_KeyboardInterrupt)) throw;
+    interrupted_->store(true);
+    return {};
+  }
   return to_command(result, robot_, obs.time_s);
 }
 
@@ -51,6 +63,7 @@ control::Command to_command(const py::handle& result, const std::string& robot, 
   };
   double v = 0.0;
   double omega = 0.0;
+  if (py::isinstance<py::bool_>(result)) throw refuse(py::repr(result).cast<std::string>());
   try {
     if (py::hasattr(result, "v") && py::hasattr(result, "omega")) {
       v = py::cast<double>(result.attr("v"));
@@ -58,6 +71,9 @@ control::Command to_command(const py::handle& result, const std::string& robot, 
     } else {
       const auto pair = py::reinterpret_borrow<py::sequence>(result);
       if (!PySequence_Check(result.ptr()) || py::isinstance<py::str>(result) || pair.size() != 2) {
+        throw refuse(py::repr(result).cast<std::string>());
+      }
+      if (py::isinstance<py::bool_>(pair[0]) || py::isinstance<py::bool_>(pair[1])) {
         throw refuse(py::repr(result).cast<std::string>());
       }
       v = py::cast<double>(pair[0]);
@@ -84,6 +100,16 @@ namespace {
 
 py::tuple xy(geometry::Vec2 p) { return py::make_tuple(p.x, p.y); }
 py::tuple pose(const geometry::Pose2& p) { return py::make_tuple(p.position.x, p.position.y, p.theta); }
+
+// One field of every reading, as an array over the sensors.
+template <class T, class Field>
+py::array_t<T> per_sensor(const PyObservation& o, Field field) {
+  const auto& ranges = o.obs().ranges;
+  py::array_t<T> a(static_cast<py::ssize_t>(ranges.size()));
+  auto w = a.template mutable_unchecked<1>();
+  for (std::size_t k = 0; k < ranges.size(); ++k) w(static_cast<py::ssize_t>(k)) = ranges[k].*field;
+  return a;
+}
 
 }  // namespace
 
@@ -136,35 +162,14 @@ void bind_observation(py::module_& m) {
       .def_property_readonly(
           "sensors", [](const PyObservation& o) { return o.obs().ranges; }, "one Sensor per range sensor")
       .def_property_readonly(
-          "ranges",
-          [](const PyObservation& o) {
-            py::array_t<double> a(static_cast<py::ssize_t>(o.obs().ranges.size()));
-            auto w = a.mutable_unchecked<1>();
-            for (std::size_t k = 0; k < o.obs().ranges.size(); ++k)
-              w(static_cast<py::ssize_t>(k)) = o.obs().ranges[k].range_m;
-            return a;
-          },
+          "ranges", [](const PyObservation& o) { return per_sensor<double>(o, &control::RangeObservation::range_m); },
           "every sensor's range [m], as an array")
       .def_property_readonly(
           "bearings",
-          [](const PyObservation& o) {
-            py::array_t<double> a(static_cast<py::ssize_t>(o.obs().ranges.size()));
-            auto w = a.mutable_unchecked<1>();
-            for (std::size_t k = 0; k < o.obs().ranges.size(); ++k) {
-              w(static_cast<py::ssize_t>(k)) = o.obs().ranges[k].bearing_rad;
-            }
-            return a;
-          },
+          [](const PyObservation& o) { return per_sensor<double>(o, &control::RangeObservation::bearing_rad); },
           "every sensor's axis in the robot frame [rad], as an array")
       .def_property_readonly(
-          "hits",
-          [](const PyObservation& o) {
-            py::array_t<bool> a(static_cast<py::ssize_t>(o.obs().ranges.size()));
-            auto w = a.mutable_unchecked<1>();
-            for (std::size_t k = 0; k < o.obs().ranges.size(); ++k)
-              w(static_cast<py::ssize_t>(k)) = o.obs().ranges[k].hit;
-            return a;
-          },
+          "hits", [](const PyObservation& o) { return per_sensor<bool>(o, &control::RangeObservation::hit); },
           "whether each sensor saw anything within its range")
       .def_property_readonly(
           "teammates",

@@ -7,6 +7,8 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <atomic>
+#include <memory>
 #include <span>
 #include <string>
 #include <string_view>
@@ -37,14 +39,17 @@ class PyObservation {
 class PythonController final : public control::Controller {
  public:
   /// `target` has a decide method; `robot` names the robot in errors.
-  PythonController(pybind11::object target, std::string robot);
-  ~PythonController() override;
+  /// `interrupted` is set when Ctrl-C reaches Python inside decide: the
+  /// robot is then told to stand still, and whoever steps the simulation
+  /// ends the run between steps.
+  PythonController(pybind11::object target, std::string robot, std::shared_ptr<std::atomic<bool>> interrupted);
+  ~PythonController() override;  // NOLINT(bugprone-exception-escape): see the definition
   PythonController(const PythonController&) = delete;
   PythonController& operator=(const PythonController&) = delete;
 
   /// Calls target.decide(observation) with the GIL held. Throws what it
-  /// raised, or ValueError when what it returned is no (v, omega) pair of
-  /// finite numbers.
+  /// raised (but KeyboardInterrupt, see above), or ValueError when what it
+  /// returned is no (v, omega) pair of finite numbers.
   control::Command decide(const control::Observation& obs) override;
   std::string_view type() const override { return "python"; }
 
@@ -52,6 +57,7 @@ class PythonController final : public control::Controller {
   pybind11::object target_;
   pybind11::object decide_;
   std::string robot_;
+  std::shared_ptr<std::atomic<bool>> interrupted_;
 };
 
 /// The command a Python controller returned: a pair (v, omega), or an

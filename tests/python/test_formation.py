@@ -21,6 +21,7 @@ import tempfile
 import threading
 import time
 import unittest
+import weakref
 
 import numpy as np
 
@@ -86,6 +87,12 @@ class Scenarios(unittest.TestCase):
             formation.load("no/such/scenario")
         with self.assertRaises(ValueError):
             formation.load("thesis/ch8-concave", set=["no equals sign"])
+        with self.assertRaises(TypeError):
+            formation.load("thesis/ch8-concave", set="seed=7")
+        with self.assertRaises(TypeError):
+            formation.Simulation(None)
+        with self.assertRaises(TypeError):
+            formation.run(None)
 
 
 class Stepping(unittest.TestCase):
@@ -129,10 +136,16 @@ class Stepping(unittest.TestCase):
         # The metrics' final poses are these.
         final = np.array([r["final_pose"] for r in sim.metrics()["robots"]])
         self.assertTrue(np.array_equal(final, poses))
-        # A view outlives the name it was read from.
+        # A view keeps its simulation alive: it outlives the name it was read from.
+        self.assertIs(poses.base, sim)
+        alive = weakref.ref(sim)
         del sim
         gc.collect()
+        self.assertIsNotNone(alive())
         self.assertTrue(np.all(np.isfinite(poses)))
+        del poses, twists, ranges, hits, before
+        gc.collect()
+        self.assertIsNone(alive())
 
     def test_the_readings_are_those_the_controllers_got(self):
         ctl = GoStraight()
@@ -209,7 +222,7 @@ class PythonControllers(unittest.TestCase):
             sim.step()
 
     def test_a_command_that_is_not_two_finite_numbers_is_refused(self):
-        for bad in [(math.nan, 0.0), (0.1, math.inf), "go", (1.0, 2.0, 3.0), None, 0.3]:
+        for bad in [(math.nan, 0.0), (0.1, math.inf), "go", (1.0, 2.0, 3.0), None, 0.3, True, (True, 0.0)]:
             with self.subTest(bad=bad):
                 class Bad:
                     def decide(self, obs, bad=bad):
@@ -228,6 +241,10 @@ class PythonControllers(unittest.TestCase):
             formation.Simulation(scn, controllers={"nobody": GoStraight()})
         with self.assertRaises(KeyError):
             formation.Simulation(scn, controllers={5: GoStraight()})
+        with self.assertRaises(TypeError):
+            formation.Simulation(scn, controllers={True: GoStraight()})
+        with self.assertRaises(ValueError):
+            formation.Simulation(scn, controllers={0: GoStraight(), "x80": GoStraight()})
 
 
 def formation_command(v, omega):
@@ -284,6 +301,53 @@ class Runs(unittest.TestCase):
             self.assertTrue(m["complete"])
             self.assertEqual(m["stop_reason"], "interrupted")
             self.assertGreater(m["steps"], 0)
+
+    def test_ctrl_c_ends_a_run_of_python_controllers_with_its_files_written(self):
+        # Python takes the Ctrl-C inside a decide: the run still ends whole.
+        with tempfile.TemporaryDirectory() as d:
+            script = ("import formation, time\n"
+                      "class Slow:\n"
+                      "    def decide(self, obs):\n"
+                      "        time.sleep(0.001)\n"
+                      "        return (0.1, 0.2)\n"
+                      "scn = formation.load('thesis/ch10-swarm-12', set={'sim.max_time': 100000, "
+                      "'sim.stop': 'max_time'})\n"
+                      "print('running', flush=True)\n"
+                      f"formation.run(scn, out={d!r}, pictures=False, controllers={{i: Slow() for i in range(12)}})\n")
+            p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                 text=True)
+            self.assertEqual(p.stdout.readline().strip(), "running")
+            time.sleep(2.0)
+            p.send_signal(signal.SIGINT)
+            _, err = p.communicate(timeout=120)
+            self.assertNotEqual(p.returncode, 0)
+            self.assertIn("KeyboardInterrupt", err)
+            with open(os.path.join(d, "metrics.json")) as f:
+                m = json.load(f)
+            self.assertTrue(m["complete"])
+            self.assertEqual(m["stop_reason"], "interrupted")
+            self.assertGreater(m["steps"], 0)
+            self.assertEqual(m["controller"], "python")
+
+    def test_a_run_lets_other_python_threads_run(self):
+        # The GIL is released while a run steps: a counting thread counts on.
+        scn = formation.load("thesis/ch10-circle-swap-100", set={"sim.max_time": 60, "sim.stop": "max_time"})
+        counted, running = [0], threading.Event()
+
+        def count():
+            running.set()
+            while running.is_set():
+                counted[0] += 1
+
+        t = threading.Thread(target=count)
+        t.start()
+        running.wait()
+        start = counted[0]
+        formation.run(scn, pictures=False)
+        during = counted[0] - start
+        running.clear()
+        t.join()
+        self.assertGreater(during, 10000)
 
     def test_ctrl_c_stops_stepping_between_steps(self):
         script = ("import formation\n"
