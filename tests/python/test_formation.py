@@ -414,6 +414,32 @@ class Runs(unittest.TestCase):
             # Run again: everything is found finished.
             self.assertEqual(formation.sweep(spec, os.path.join(d, "out"))["resumed"], 3)
 
+    def test_ctrl_c_stops_a_sweep_and_a_later_one_resumes(self):
+        with tempfile.TemporaryDirectory() as d:
+            spec, out = os.path.join(d, "study.yaml"), os.path.join(d, "out")
+            with open(spec, "w") as f:
+                f.write("name: long\nworlds:\n  - family: cave\nseeds: {from: 1, count: 400}\n"
+                        "controllers:\n  - {name: memory}\n")
+            script = ("import formation, sys\n"
+                      "print('sweeping', flush=True)\n"
+                      f"formation.sweep({spec!r}, {out!r}, jobs=1)\n")
+            p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                 text=True)
+            self.assertEqual(p.stdout.readline().strip(), "sweeping")
+            time.sleep(3.0)
+            p.send_signal(signal.SIGINT)
+            _, err = p.communicate(timeout=300)
+            self.assertNotEqual(p.returncode, 0)
+            self.assertIn("KeyboardInterrupt", err)
+            with open(os.path.join(out, "runs.jsonl")) as f:
+                finished = len(f.read().splitlines())
+            self.assertGreater(finished, 0)
+            self.assertLess(finished, 400)
+            # The rest, with what was finished found there.
+            r = formation.sweep(spec, out, jobs=2)
+            self.assertEqual(r["resumed"], finished)
+            self.assertEqual(r["resumed"] + r["ran"], 400)
+
 
 if __name__ == "__main__":
     SRC = os.path.abspath(sys.argv[1])
