@@ -115,6 +115,7 @@ class PySimulation {
     if (!scn_) throw py::type_error("a simulation needs a Scenario (formation.load makes one), not None");
     std::vector<sim::RobotSetup> robots = scenario::make_robots(*scn_);
     sim::SimConfig config = scenario::make_config(*scn_);
+    bool python_controlled = false;
     if (!controllers.is_none()) {
       if (!py::isinstance<py::dict>(controllers)) {
         throw py::type_error("controllers must be a dict of robot names (or ids) to controllers");
@@ -129,7 +130,7 @@ class PySimulation {
         given[id] = true;
         robots[id].controller = std::make_unique<PythonController>(py::reinterpret_borrow<py::object>(target),
                                                                    robots[id].name, interrupted_);
-        python_controlled_ = true;
+        python_controlled = true;
       }
     }
     if (threads) {
@@ -140,14 +141,13 @@ class PySimulation {
     }
     // Python controllers take the GIL in turn; one thread keeps their
     // calls in the simulation's own order, so a run is reproducible.
-    if (python_controlled_ && config.threads > 1) {
+    if (python_controlled && config.threads > 1) {
       if (threads) throw py::value_error("a simulation with Python controllers runs on one thread");
       config.threads = 1;
     }
     sim_ = std::make_unique<sim::Simulation>(scn_->make_world(), std::move(robots), config);
   }
 
-  const scenario::Scenario& scenario() const { return *scn_; }
   ScenarioPtr scenario_ptr() const { return scn_; }
   sim::Simulation& sim() {
     if (failed_) {
@@ -164,7 +164,6 @@ class PySimulation {
     }
     return *sim_;
   }
-  bool python_controlled() const { return python_controlled_; }
 
   // Steps up to n times, stopping when done or at Ctrl-C (between steps,
   // raising what the signal's handler raised, KeyboardInterrupt for Ctrl-C);
@@ -312,7 +311,6 @@ class PySimulation {
   std::atomic<bool> busy_{false};
   std::atomic<std::thread::id> busy_owner_{};
   std::shared_ptr<std::atomic<bool>> interrupted_ = std::make_shared<std::atomic<bool>>(false);
-  bool python_controlled_ = false;
   std::atomic<bool> failed_{false};
   bool ran_ = false;
 };

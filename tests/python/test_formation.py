@@ -247,6 +247,29 @@ class PythonControllers(unittest.TestCase):
             formation.Simulation(scn, controllers={0: GoStraight(), "x80": GoStraight()})
 
 
+def interrupted(test, script, ready, after_s, timeout_s=120):
+    """Runs `script` in a new interpreter, sends it SIGINT `after_s`
+    seconds after it printed `ready`, and returns (returncode, stdout, stderr)."""
+    p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    test.assertEqual(p.stdout.readline().strip(), ready)
+    time.sleep(after_s)
+    p.send_signal(signal.SIGINT)
+    out, err = p.communicate(timeout=timeout_s)
+    return p.returncode, out, err
+
+
+def assert_interrupted_run(test, returncode, err, out_dir):
+    """The run ended on KeyboardInterrupt with its files whole; returns its metrics."""
+    test.assertNotEqual(returncode, 0)
+    test.assertIn("KeyboardInterrupt", err)
+    with open(os.path.join(out_dir, "metrics.json")) as f:
+        m = json.load(f)
+    test.assertTrue(m["complete"])
+    test.assertEqual(m["stop_reason"], "interrupted")
+    test.assertGreater(m["steps"], 0)
+    return m
+
+
 def formation_command(v, omega):
     class Command:
         pass
@@ -288,19 +311,8 @@ class Runs(unittest.TestCase):
                       "scn = formation.load('thesis/ch10-circle-swap-100', set={'sim.max_time': 100000, 'sim.stop': 'max_time'})\n"
                       "print('running', flush=True)\n"
                       f"formation.run(scn, out={d!r}, pictures=False)\n")
-            p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                                 text=True)
-            self.assertEqual(p.stdout.readline().strip(), "running")
-            time.sleep(2.0)
-            p.send_signal(signal.SIGINT)
-            _, err = p.communicate(timeout=120)
-            self.assertNotEqual(p.returncode, 0)
-            self.assertIn("KeyboardInterrupt", err)
-            with open(os.path.join(d, "metrics.json")) as f:
-                m = json.load(f)
-            self.assertTrue(m["complete"])
-            self.assertEqual(m["stop_reason"], "interrupted")
-            self.assertGreater(m["steps"], 0)
+            rc, _, err = interrupted(self, script, "running", 2.0)
+            assert_interrupted_run(self, rc, err, d)
 
     def test_ctrl_c_ends_a_run_of_python_controllers_with_its_files_written(self):
         # Python takes the Ctrl-C inside a decide: the run still ends whole.
@@ -314,19 +326,8 @@ class Runs(unittest.TestCase):
                       "'sim.stop': 'max_time'})\n"
                       "print('running', flush=True)\n"
                       f"formation.run(scn, out={d!r}, pictures=False, controllers={{i: Slow() for i in range(12)}})\n")
-            p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                                 text=True)
-            self.assertEqual(p.stdout.readline().strip(), "running")
-            time.sleep(2.0)
-            p.send_signal(signal.SIGINT)
-            _, err = p.communicate(timeout=120)
-            self.assertNotEqual(p.returncode, 0)
-            self.assertIn("KeyboardInterrupt", err)
-            with open(os.path.join(d, "metrics.json")) as f:
-                m = json.load(f)
-            self.assertTrue(m["complete"])
-            self.assertEqual(m["stop_reason"], "interrupted")
-            self.assertGreater(m["steps"], 0)
+            rc, _, err = interrupted(self, script, "running", 2.0)
+            m = assert_interrupted_run(self, rc, err, d)
             self.assertEqual(m["controller"], "python")
 
     def test_a_run_lets_other_python_threads_run(self):
@@ -361,12 +362,8 @@ class Runs(unittest.TestCase):
                   "    tick = sim.tick\n"
                   "    sim.step()\n"
                   "    print('stopped', tick > 0, sim.tick == tick + 1, sim.done, flush=True)\n")
-        p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        self.assertEqual(p.stdout.readline().strip(), "stepping")
-        time.sleep(1.0)
-        p.send_signal(signal.SIGINT)
-        out, err = p.communicate(timeout=120)
-        self.assertEqual(p.returncode, 0, err)
+        rc, out, err = interrupted(self, script, "stepping", 1.0)
+        self.assertEqual(rc, 0, err)
         self.assertEqual(out.strip(), "stopped True True False")
 
     def test_a_simulation_stepped_by_another_thread_is_refused(self):
@@ -423,13 +420,8 @@ class Runs(unittest.TestCase):
             script = ("import formation, sys\n"
                       "print('sweeping', flush=True)\n"
                       f"formation.sweep({spec!r}, {out!r}, jobs=1)\n")
-            p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                                 text=True)
-            self.assertEqual(p.stdout.readline().strip(), "sweeping")
-            time.sleep(3.0)
-            p.send_signal(signal.SIGINT)
-            _, err = p.communicate(timeout=300)
-            self.assertNotEqual(p.returncode, 0)
+            rc, _, err = interrupted(self, script, "sweeping", 3.0, timeout_s=300)
+            self.assertNotEqual(rc, 0)
             self.assertIn("KeyboardInterrupt", err)
             with open(os.path.join(out, "runs.jsonl")) as f:
                 finished = len(f.read().splitlines())
