@@ -251,13 +251,14 @@ class PySimulation {
   }
 
   py::object stop_reason() const {
-    const std::optional<sim::StopReason> r = sim_->stop_reason();
+    const std::optional<sim::StopReason> r = view().stop_reason();
     return r ? py::object(py::str(std::string(sim::to_string(*r)))) : py::object(py::none());
   }
 
   py::dict metrics(const run::RunSettings& base, double wall_time_s = 0.0) const {
-    const io::RunInfo info = run::run_info(*scn_, *sim_, base, wall_time_s);
-    const std::string text = io::metrics_json_text(*sim_, scn_->name, info);
+    const sim::Simulation& s = view();
+    const io::RunInfo info = run::run_info(*scn_, s, base, wall_time_s);
+    const std::string text = io::metrics_json_text(s, scn_->name, info);
     return py::module_::import("json").attr("loads")(text).cast<py::dict>();
   }
 

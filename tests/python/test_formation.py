@@ -393,6 +393,9 @@ class Runs(unittest.TestCase):
             sim.step()
         with self.assertRaisesRegex(RuntimeError, "another thread"):
             sim.interrupt()
+        for read in (lambda: sim.metrics(), lambda: sim.stop_reason, lambda: sim.tick, lambda: sim.poses):
+            with self.assertRaisesRegex(RuntimeError, "another thread"):
+                read()
         release.set()
         t.join(60)
         self.assertEqual(errors, ["released"])
