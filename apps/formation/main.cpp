@@ -327,8 +327,8 @@ int run_command(RunOptions opt) {
     fmt::print(stderr, "formation: robot link: {} (at {:.1f} s)\n", result.link_error, sim->time());
     return kExitLink;
   }
-  if (const auto* plant = sim->plant(); plant && !plant->unconfirmed_stop().empty()) {
-    fmt::print(stderr, "formation: robot link: {}: the robots may still be moving\n", plant->unconfirmed_stop());
+  if (const std::string unconfirmed = sim->plant().unconfirmed_stop(); !unconfirmed.empty()) {
+    fmt::print(stderr, "formation: robot link: {}: the robots may still be moving\n", unconfirmed);
     return kExitLink;
   }
   if (result.end == formation::run::RunEnd::interrupted) {

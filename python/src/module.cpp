@@ -338,7 +338,7 @@ py::array readings_array(const PySimulation& self, py::handle owner, Field field
     most = std::max(most, r.size());
     regular = regular && r.size() == s.readings(0).size() && r.data() == s.readings(0).data() + id * r.size();
   }
-  constexpr auto kStride = static_cast<py::ssize_t>(sizeof(sensing::RangeReading));
+  constexpr auto kStride = static_cast<py::ssize_t>(sizeof(robot::RangeReading));
   if (regular && most > 0) {
     const auto* base = reinterpret_cast<const std::byte*>(s.readings(0).data());
     const auto* first = reinterpret_cast<const T*>(base + field);
@@ -540,14 +540,14 @@ PYBIND11_MODULE(_core, m) {
           "ranges",
           [](const py::object& self) {
             return readings_array<double>(self.cast<const PySimulation&>(), self,
-                                          offsetof(sensing::RangeReading, range_m),
+                                          offsetof(robot::RangeReading, range_m),
                                           std::numeric_limits<double>::quiet_NaN());
           },
           "(n, sensors) read-only view of the last readings [m], as the controllers got them")
       .def_property_readonly(
           "hits",
           [](const py::object& self) {
-            return readings_array<bool>(self.cast<const PySimulation&>(), self, offsetof(sensing::RangeReading, hit),
+            return readings_array<bool>(self.cast<const PySimulation&>(), self, offsetof(robot::RangeReading, hit),
                                         false);
           },
           "(n, sensors) read-only view: whether each reading saw anything")

@@ -108,23 +108,21 @@ std::string stop_and_confirm(std::span<X80Robot* const> robots, std::span<const 
   return unconfirmed;
 }
 
-void X80Plant::read(std::span<robot::RangeReading> readings) {
-  const std::size_t per = model_.sensors.size();
-  assert(readings.size() == per * robots_.size());
-  for (std::size_t i = 0; i < robots_.size(); ++i) {
-    const auto r = robots_[i]->readings();
-    for (std::size_t k = 0; k < per; ++k) {
-      // As simulated readings are: within the sensor's range, max range when nothing.
-      const robot::RangeSensorSpec& spec = model_.sensors[k];
-      readings[i * per + k] =
-          r[k].hit ? robot::RangeReading{std::clamp(r[k].range_m, spec.min_range_m, spec.max_range_m), true}
-                   : robot::RangeReading{spec.max_range_m, false};
-    }
+void X80Plant::sense(std::size_t id, std::span<robot::RangeReading> out, int /*worker*/) {
+  // Only the robot's last report is read, which nothing changes between acts.
+  const auto r = robots_[id]->readings();
+  assert(out.size() == model_.sensors.size() && r.size() >= out.size());
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    // As simulated readings are: within the sensor's range, max range when nothing.
+    const robot::RangeSensorSpec& spec = model_.sensors[k];
+    out[k] = r[k].hit ? robot::RangeReading{std::clamp(r[k].range_m, spec.min_range_m, spec.max_range_m), true}
+                      : robot::RangeReading{spec.max_range_m, false};
   }
 }
 
-void X80Plant::act(std::span<const robot::Twist> commands, double dt, std::span<geometry::Pose2> poses) {
-  assert(commands.size() == robots_.size() && poses.size() == robots_.size());
+void X80Plant::act(std::span<const robot::Twist> commands, double dt, const plant::Motion& motion) {
+  assert(commands.size() == robots_.size() && motion.poses.size() == robots_.size() &&
+         motion.executed.size() == robots_.size());
   const auto step = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(dt));
   const auto now = Clock::now();
   // Ticks on a fixed grid, so the steps' waits for a fresh sample do not
@@ -152,7 +150,13 @@ void X80Plant::act(std::span<const robot::Twist> commands, double dt, std::span<
   };
   while (!fresh() && Clock::now() < give_up) poll_all(Clock::now());
   check_links();
-  for (std::size_t i = 0; i < robots_.size(); ++i) poses[i] = robots_[i]->pose();
+  for (std::size_t i = 0; i < robots_.size(); ++i) {
+    const geometry::Pose2 from = motion.poses[i];
+    const geometry::Pose2& p = robots_[i]->pose();
+    motion.poses[i] = {p.position, geometry::wrap_angle(p.theta)};
+    // What the robot did, not what it was told: the arc from its last pose to this one.
+    motion.executed[i] = robot::arc_between(from, motion.poses[i], dt);
+  }
 }
 
 void X80Plant::stop() noexcept {

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include "formation/world/disc_index.hpp"
+#include "sim/simulated_plant.hpp"
 #include "sim/worker_pool.hpp"
 
 namespace formation::sim {
@@ -70,14 +72,16 @@ std::string_view to_string(StopReason r) {
   return "max_time";
 }
 
+Simulation::Simulation(world::World world, std::vector<RobotSetup> robots, const SimConfig& config)
+    : Simulation(std::move(world), std::move(robots), config, nullptr) {}
+
 Simulation::Simulation(world::World world, std::vector<RobotSetup> robots, const SimConfig& config,
                        std::unique_ptr<plant::Plant> plant)
-    : Simulation(std::move(world), std::move(robots), config) {
-  plant_ = std::move(plant);
-}
-
-Simulation::Simulation(world::World world, std::vector<RobotSetup> robots, const SimConfig& config)
-    : world_(std::move(world)), config_(config), pool_(std::make_unique<detail::WorkerPool>(config.threads)) {
+    : world_(std::move(world)),
+      config_(config),
+      index_(std::make_unique<world::DiscIndex>()),
+      pool_(std::make_unique<detail::WorkerPool>(config.threads)),
+      plant_(std::move(plant)) {
   assert(config_.dt_s > 0.0 && config_.max_time_s > 0.0 && config_.communication_radius_m >= 0.0);
   // Compare ticks, not accumulated times: max_time / dt steps, rounded
   // (clamped in double first, so the cast cannot overflow).
@@ -85,22 +89,17 @@ Simulation::Simulation(world::World world, std::vector<RobotSetup> robots, const
   const std::size_t n = robots.size();
   static_.reserve(n);
   poses_.reserve(n);
-  noise_.reserve(n);
   std::uint32_t offset = 0;
   for (std::size_t id = 0; id < n; ++id) {
     RobotSetup& r = robots[id];
     const robot::RobotModel& m = r.shared_model ? *r.shared_model : r.model;
     poses_.push_back({r.pose.position, geometry::wrap_angle(r.pose.theta)});
-    noise_.emplace_back(config_.seed, id, static_cast<std::uint64_t>(sensing::StreamPurpose::range_noise));
     reading_offset_.push_back(offset);
     offset += static_cast<std::uint32_t>(m.sensors.size());
     max_radius_ = std::max(max_radius_, m.radius_m);
     model_of_.push_back(static_cast<std::uint32_t>(model_index(m)));
     static_.push_back({std::move(r.name), std::move(r.role), r.goal, std::move(r.controller)});
   }
-  // Each model's rig culls for the largest robot there is.
-  rigs_.reserve(models_.size());
-  for (const robot::RobotModel& m : models_) rigs_.emplace_back(m, max_radius_);
   readings_.resize(offset);
   for (std::size_t id = 0; id < n; ++id) {
     const robot::RobotModel& m = model(id);
@@ -110,13 +109,18 @@ Simulation::Simulation(world::World world, std::vector<RobotSetup> robots, const
   previous_poses_ = poses_;
   commands_.assign(n, {});
   executed_.assign(n, {});
-  proposed_.assign(n, {});
-  proposed_blocked_.assign(n, 0);
+  contacts_.assign(n, {});
+  in_contact_.assign(n, {});
   centers_.resize(n);
-  obstacle_contact_.assign(n, 0);
-  robot_contact_.assign(n, 0);
   metrics_.robots.assign(n, {});
   scratch_.resize(static_cast<std::size_t>(pool_->threads()));
+  if (!plant_) {
+    // The plant reads these arrays, which keep their size from here on.
+    auto sim = std::make_unique<detail::SimulatedPlant>(
+        world_, detail::SimulatedRobots{models_, model_of_, poses_, index_.get()}, config_.seed, *pool_);
+    simulated_ = sim.get();
+    plant_ = std::move(sim);
+  }
   if (config_.formation && config_.leader < n) {
     std::vector<std::size_t> followers;
     for (std::size_t id = 0; id < n; ++id)
@@ -149,74 +153,60 @@ std::string_view Simulation::controller_type() const {
   return "none";
 }
 
-std::span<const sensing::RangeReading> Simulation::readings(std::size_t id) const {
-  return std::span<const sensing::RangeReading>(readings_).subspan(reading_offset_[id], model(id).sensors.size());
+std::span<const robot::RangeReading> Simulation::readings(std::size_t id) const {
+  return std::span<const robot::RangeReading>(readings_).subspan(reading_offset_[id], model(id).sensors.size());
 }
+
+std::uint64_t Simulation::rays_cast() const { return simulated_ ? simulated_->rays_cast() : 0; }
 
 void Simulation::step() {
   assert(!done());
   // Every robot senses the same snapshot: the poses at the step's start,
   // indexed by the last measure().
-  for (Scratch& s : scratch_) s.rays = 0;
-  // Real robots sense themselves: the plant has their readings.
-  const bool simulated = !plant_;
-  if (!simulated) plant_->read(readings_);
   if (team_) {
-    // The leader's readings reshape the team before the followers decide.
-    if (simulated) {
-      pool_->for_chunks(poses_.size(), kGrain, [this](std::size_t b, std::size_t e, int slot) {
-        for (std::size_t id = b; id < e; ++id) sense_robot(id, scratch_[static_cast<std::size_t>(slot)]);
-      });
-    }
+    // The leader's readings reshape the team between sensing and deciding.
+    sense_all();
     reshape();
     pool_->for_chunks(poses_.size(), kGrain, [this](std::size_t b, std::size_t e, int slot) {
       for (std::size_t id = b; id < e; ++id) decide_robot(id, scratch_[static_cast<std::size_t>(slot)]);
     });
   } else {
-    // In the index's order, so robots near one another are sensed one
-    // after another and share what is in the cache (the map around them,
-    // their neighbours); each writes only its own slots, so the order
-    // changes nothing else.
-    const std::span<const world::DiscIndex::Entry> order = index_.entries();
+    // Each robot senses and decides at once, in the index's order, so
+    // robots near one another are sensed one after another and share what
+    // is in the cache (the map around them, their neighbours); each writes
+    // only its own slots, so the order changes nothing else.
+    const std::span<const world::DiscIndex::Entry> order = index_->entries();
     assert(order.size() == poses_.size());
-    pool_->for_chunks(order.size(), kGrain, [this, order, simulated](std::size_t b, std::size_t e, int slot) {
+    pool_->for_chunks(order.size(), kGrain, [this, order](std::size_t b, std::size_t e, int slot) {
       Scratch& s = scratch_[static_cast<std::size_t>(slot)];
       for (std::size_t k = b; k < e; ++k) {
         const std::size_t id = order[k].id;
-        if (simulated) sense_robot(id, s);
+        if (active(id)) plant_->sense(id, readings_span(id), slot);
         decide_robot(id, s);
       }
     });
   }
-  for (const Scratch& s : scratch_) rays_cast_ += s.rays;
-  if (simulated) {
-    act();
-  } else {
-    act_by_plant();
-  }
+  act();
   ++tick_;
   measure();
   update_stop();
-  if (!simulated && done()) plant_->stop();
+  if (done()) plant_->stop();
+}
+
+void Simulation::sense_all() {
+  const std::span<const world::DiscIndex::Entry> order = index_->entries();
+  pool_->for_chunks(order.size(), kGrain, [this, order](std::size_t b, std::size_t e, int slot) {
+    for (std::size_t k = b; k < e; ++k) {
+      const std::size_t id = order[k].id;
+      if (active(id)) plant_->sense(id, readings_span(id), slot);
+    }
+  });
 }
 
 bool Simulation::active(std::size_t id) const {
   // An arrived robot stops, unless it is a follower: the formation goes on.
   const bool follower = team_ && id != team_->leader();
   return static_[id].controller && (follower || !metrics_.robots[id].arrived);
-}
-
-void Simulation::sense_robot(std::size_t id, Scratch& s) {
-  if (!active(id)) return;
-  const sensing::SensorRig& rig = rigs_[model_of_[id]];
-  const Pose2& pose = poses_[id];
-  s.nearby.clear();
-  index_.visit_near(pose.position, rig.reach() + max_radius_, [&](const world::DiscIndex::Entry& e) {
-    if (e.id != id) s.nearby.push_back({e.center, models_[model_of_[e.id]].radius_m});
-  });
-  const auto out = std::span<sensing::RangeReading>(readings_).subspan(reading_offset_[id], rig.sensor_count());
-  s.rays +=
-      sensing::read_sensors(world_, rig, s.nearby, static_cast<std::size_t>(-1), pose, noise_[id], s.sensing, out);
 }
 
 void Simulation::reshape() {
@@ -297,7 +287,7 @@ void Simulation::decide_robot(std::size_t id, Scratch& s) {
   } else if (config_.communication_radius_m > 0.0) {
     const double radius = config_.communication_radius_m;
     const Vec2 p = poses_[id].position;
-    index_.visit_near(p, radius, [&](const world::DiscIndex::Entry& e) {
+    index_->visit_near(p, radius, [&](const world::DiscIndex::Entry& e) {
       if (e.id != id && norm2(e.center - p) <= radius * radius)
         obs.teammates.push_back({e.center, models_[model_of_[e.id]].radius_m});
     });
@@ -308,114 +298,44 @@ void Simulation::decide_robot(std::size_t id, Scratch& s) {
   commands_[id] = finite ? robot::clamp_twist({c.v, c.omega}, m.v_max_mps, m.omega_max_radps) : robot::Twist{};
 }
 
-bool Simulation::blocked_by_world(const Circle& disc, Vec2 from) const {
-  // Check the end, and points along the way when a step is long enough to
-  // jump a thin wall.
-  const double len = distance(from, disc.center);
-  const int pieces = std::max(1, static_cast<int>(std::ceil(len / (0.5 * disc.radius))));
-  for (int k = 1; k <= pieces; ++k) {
-    const Vec2 c = from + (disc.center - from) * (static_cast<double>(k) / pieces);
-    if (world_.clearance({c, disc.radius}, disc.radius) < 0.0) return true;
-  }
-  return false;
-}
-
-bool Simulation::blocked_by_robot(std::size_t id, const Circle& disc, Vec2 from, double reach) const {
-  // The whole way, not just the end: two robots meeting head-on at a large
-  // dt must not pass through each other. The arc is taken as its chord.
-  // The index holds the poses at the step's start; `reach` covers how far
-  // any robot can have moved since.
-  const geometry::Segment path{from, disc.center};
-  bool blocked = false;
-  index_.visit_near(from, reach, [&](const world::DiscIndex::Entry& e) {
-    if (blocked || e.id == id) return;
-    const Vec2 q = poses_[e.id].position;
-    const double r = disc.radius + models_[model_of_[e.id]].radius_m;
-    if (norm2(geometry::closest_point(path, q) - q) < r * r) blocked = true;
-  });
-  return blocked;
-}
-
 void Simulation::act() {
   previous_poses_ = poses_;
+  plant_->act(commands_, config_.dt_s, {poses_, executed_, contacts_});
+  if (!plant_->reports_contacts()) judge_contacts();
+  for (std::size_t id = 0; id < poses_.size(); ++id) count_contacts(id, contacts_[id]);
+}
+
+void Simulation::judge_contacts() {
+  // The robots moved themselves: a contact is a footprint, where the plant
+  // says it is, overlapping an obstacle or another robot.
   const std::size_t n = poses_.size();
-  // Where each robot would go, and whether the static world lets it: each
-  // robot on its own, in parallel.
-  pool_->for_chunks(n, kGrain, [this](std::size_t b, std::size_t e, int) {
-    for (std::size_t id = b; id < e; ++id) {
-      const robot::Twist cmd = commands_[id];
-      const Pose2& from = poses_[id];
-      proposed_[id] = robot::integrate_arc(from, cmd, config_.dt_s);
-      proposed_blocked_[id] =
-          cmd.v != 0.0 && blocked_by_world({proposed_[id].position, model(id).radius_m}, from.position);
-    }
-  });
-  double max_move = 0.0;
-  for (std::size_t id = 0; id < n; ++id)
-    max_move = std::max(max_move, norm2(proposed_[id].position - poses_[id].position));
-  max_move = std::sqrt(max_move);
-  // Then sequentially in id order against the poses already carried out, so
-  // no two footprints ever overlap and the outcome does not depend on threads.
   for (std::size_t id = 0; id < n; ++id) {
-    const robot::Twist cmd = commands_[id];
-    const Pose2 from = poses_[id];
-    Pose2 to = proposed_[id];
-    const Circle disc{to.position, model(id).radius_m};
-    const bool hit_obstacle = proposed_blocked_[id] != 0;
-    bool hit_robot = false;
-    if (cmd.v != 0.0 && !hit_obstacle) {
-      const double reach = 2.0 * max_move + disc.radius + max_radius_;
-      hit_robot = blocked_by_robot(id, disc, from.position, reach);
+    const Circle disc{poses_[id].position, model(id).radius_m};
+    plant::Contact& c = contacts_[id];
+    c.obstacle = world_.clearance(disc, disc.radius) < 0.0;
+    c.robot = false;
+    // A handful of real robots: every pair.
+    for (std::size_t other = 0; other < n && !c.robot; ++other) {
+      if (other == id) continue;
+      const double reach = disc.radius + model(other).radius_m;
+      c.robot = norm2(poses_[other].position - disc.center) < reach * reach;
     }
-    if (hit_obstacle || hit_robot) {
-      // Stalled, as in Stage: the translation is not carried out.
-      to = {from.position, geometry::wrap_angle(from.theta + cmd.omega * config_.dt_s)};
-      executed_[id] = {0.0, cmd.omega};
-    } else {
-      executed_[id] = cmd;
-    }
-    count_contacts(id, hit_obstacle, hit_robot);
-    poses_[id] = to;
   }
 }
 
-void Simulation::count_contacts(std::size_t id, bool hit_obstacle, bool hit_robot) {
+void Simulation::count_contacts(std::size_t id, plant::Contact c) {
   // An event when a contact begins, not every step it lasts.
   RobotMetrics& m = metrics_.robots[id];
-  if (hit_obstacle && !obstacle_contact_[id]) {
+  plant::Contact& before = in_contact_[id];
+  if (c.obstacle && !before.obstacle) {
     ++m.obstacle_collisions;
     ++metrics_.obstacle_collisions;
   }
-  if (hit_robot && !robot_contact_[id]) {
+  if (c.robot && !before.robot) {
     ++m.robot_collisions;
     ++metrics_.robot_collisions;
   }
-  obstacle_contact_[id] = hit_obstacle;
-  robot_contact_[id] = hit_robot;
-}
-
-void Simulation::act_by_plant() {
-  previous_poses_ = poses_;
-  plant_->act(commands_, config_.dt_s, poses_);
-  const std::size_t n = poses_.size();
-  for (std::size_t id = 0; id < n; ++id) {
-    poses_[id].theta = geometry::wrap_angle(poses_[id].theta);
-    // What the robot did, not what it was told (it lags, slips, or missed
-    // a message): the arc from its last pose to this one.
-    executed_[id] = robot::arc_between(previous_poses_[id], poses_[id], config_.dt_s);
-    // The robots moved themselves: a contact is a footprint, where the plant
-    // says it is, overlapping an obstacle or another robot.
-    const Circle disc{poses_[id].position, model(id).radius_m};
-    const bool hit_obstacle = world_.clearance(disc, disc.radius) < 0.0;
-    bool hit_robot = false;
-    // A handful of real robots: every pair.
-    for (std::size_t other = 0; other < n && !hit_robot; ++other) {
-      if (other == id) continue;
-      const double reach = disc.radius + model(other).radius_m;
-      hit_robot = norm2(poses_[other].position - disc.center) < reach * reach;
-    }
-    count_contacts(id, hit_obstacle, hit_robot);
-  }
+  before = c;
 }
 
 double Simulation::nearest_separation(std::size_t id, double cap) const {
@@ -423,7 +343,7 @@ double Simulation::nearest_separation(std::size_t id, double cap) const {
   const Vec2 p = poses_[id].position;
   const double r = model(id).radius_m;
   double best = cap;
-  index_.visit_near(p, cap + r + max_radius_, [&](const world::DiscIndex::Entry& e) {
+  index_->visit_near(p, cap + r + max_radius_, [&](const world::DiscIndex::Entry& e) {
     if (e.id <= id) return;
     best = std::min(best, std::sqrt(norm2(e.center - p)) - r - models_[model_of_[e.id]].radius_m);
   });
@@ -434,7 +354,7 @@ void Simulation::measure() {
   const std::size_t n = poses_.size();
   const double t = time();
   for (std::size_t id = 0; id < n; ++id) centers_[id] = poses_[id].position;
-  index_.rebuild(centers_, kIndexCell);
+  index_->rebuild(centers_, kIndexCell);
   if (team_) {
     // The poses after the step: trails and the targets reshape() reads next.
     team_->record(poses_);
@@ -493,7 +413,7 @@ void Simulation::measure() {
     s.separation = std::numeric_limits<double>::infinity();
   }
   // In the index's order, as in sensing: neighbours one after another.
-  const std::span<const world::DiscIndex::Entry> order = index_.entries();
+  const std::span<const world::DiscIndex::Entry> order = index_->entries();
   pool_->for_chunks(n, kGrain, [&](std::size_t b, std::size_t e, int slot) {
     Scratch& s = scratch_[static_cast<std::size_t>(slot)];
     for (std::size_t k = b; k < e; ++k) {
@@ -542,7 +462,7 @@ double FormationMetrics::rms_error_m() const {
 }
 
 void Simulation::interrupt(bool link_lost) {
-  if (plant_) plant_->stop();
+  plant_->stop();
   if (!stop_reason_) stop_reason_ = link_lost ? StopReason::link_lost : StopReason::interrupted;
 }
 

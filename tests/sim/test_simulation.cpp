@@ -1,11 +1,14 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
 
 #include "formation/control/velocity_potential.hpp"
 #include "formation/geometry/angle.hpp"
+#include "formation/plant/plant.hpp"
+#include "formation/robot/kinematics.hpp"
 #include "formation/sensing/range_sensing.hpp"
 #include "formation/sim/simulation.hpp"
 #include "support/constant_controller.hpp"
@@ -445,6 +448,82 @@ TEST(SimulationCommunication, RobotsWithinTheRadiusAreToldEachOthersFootprints) 
   ASSERT_EQ(seen.size(), 1u);
   EXPECT_EQ(seen[0].center, (Vec2{1.5, 0}));
   EXPECT_DOUBLE_EQ(seen[0].radius, 0.19);
+}
+
+// A plant of the user's own: robots that go exactly where they are told,
+// through walls and one another, and read a fixed range on every sensor.
+struct ScriptedPlant final : plant::Plant {
+  double range_m = 1.5;
+  std::vector<std::size_t> sensed;  // robot ids, in the order asked
+  int stops = 0;
+  void sense(std::size_t id, std::span<robot::RangeReading> out, int /*worker*/) override {
+    sensed.push_back(id);
+    for (robot::RangeReading& r : out) r = {range_m, true};
+  }
+  void act(std::span<const robot::Twist> commands, double dt, const plant::Motion& motion) override {
+    for (std::size_t id = 0; id < commands.size(); ++id) {
+      motion.poses[id] = robot::integrate_arc(motion.poses[id], commands[id], dt);
+      motion.executed[id] = {0.5 * commands[id].v, commands[id].omega};  // a plant may report other than told
+    }
+  }
+  void stop() noexcept override { ++stops; }
+};
+
+TEST(SimulationPlant, AGivenPlantSensesAndMovesTheRobotsAndTheLoopJudgesItsContacts) {
+  struct Spy final : control::Controller {
+    double* seen;
+    explicit Spy(double* s) : seen(s) {}
+    control::Command decide(const control::Observation& obs) override {
+      *seen = obs.ranges.front().range_m;
+      return {0.5, 0.0};
+    }
+    std::string_view type() const override { return "spy"; }
+  };
+  double seen = 0.0;
+  std::vector<RobotSetup> robots;
+  // Robot 0 drives at robot 1, which stands; robot 2 has no controller.
+  robots.push_back(robot_at({{0, 0}, 0.0}, std::make_unique<Spy>(&seen)));
+  robots.push_back(robot_at({{0.6, 0}, 0.0}, std::make_unique<Constant>(0.0, 0.0)));
+  robots.push_back(robot_at({{0, 0.7}, 0.0}, nullptr));
+  SimConfig cfg;
+  cfg.max_time_s = 2.0;
+  cfg.stop = StopCondition::max_time;
+  auto owned = std::make_unique<ScriptedPlant>();
+  ScriptedPlant& plant = *owned;
+  Simulation sim(box_world(1.0), std::move(robots), cfg, std::move(owned));
+  EXPECT_FALSE(sim.simulated());
+  EXPECT_EQ(&sim.plant(), &plant);
+  sim.step();
+  // Only the robots it controls are sensed, and the controller got what the plant read.
+  EXPECT_EQ(std::count(plant.sensed.begin(), plant.sensed.end(), 2u), 0);
+  EXPECT_EQ(plant.sensed.size(), 2u);
+  EXPECT_DOUBLE_EQ(seen, 1.5);
+  EXPECT_DOUBLE_EQ(sim.readings(0)[0].range_m, 1.5);
+  // The poses and the twists are the plant's.
+  EXPECT_NEAR(sim.poses()[0].position.x, 0.5 * cfg.dt_s, kTol);
+  EXPECT_DOUBLE_EQ(sim.executed()[0].v, 0.25);
+  EXPECT_EQ(sim.rays_cast(), 0u);
+  while (!sim.done()) sim.step();
+  // Robot 0 was let through robot 1 and then the wall: one contact of
+  // each, judged from the poses, each counted when it began.
+  EXPECT_EQ(sim.metrics().robots[0].robot_collisions, 1);
+  EXPECT_EQ(sim.metrics().robots[1].robot_collisions, 1);
+  EXPECT_EQ(sim.metrics().robots[0].obstacle_collisions, 1);
+  EXPECT_EQ(sim.metrics().robots[2].obstacle_collisions + sim.metrics().robots[2].robot_collisions, 0);
+  EXPECT_GT(sim.poses()[0].position.x, 1.0 - 0.19);
+  // The loop stops the plant when the run ends.
+  EXPECT_EQ(plant.stops, 1);
+}
+
+TEST(SimulationPlant, TheSimulatedRobotsAreThePlantWhenNoneIsGiven) {
+  std::vector<RobotSetup> robots;
+  robots.push_back(robot_at({{0, 0}, 0.0}, std::make_unique<Constant>(0.3, 0.0)));
+  Simulation sim(box_world(2.0), std::move(robots), SimConfig{});
+  EXPECT_TRUE(sim.simulated());
+  EXPECT_TRUE(sim.plant().reports_contacts());
+  sim.step();
+  EXPECT_GT(sim.rays_cast(), 0u);
+  EXPECT_EQ(sim.readings(0).size(), sim.model(0).sensors.size());
 }
 
 }  // namespace

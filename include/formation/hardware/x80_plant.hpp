@@ -54,8 +54,10 @@ class X80Plant final : public plant::Plant {
            const std::atomic<bool>* interrupt = nullptr);
   ~X80Plant() override;
 
-  void read(std::span<robot::RangeReading> readings) override;
-  void act(std::span<const robot::Twist> commands, double dt, std::span<geometry::Pose2> poses) override;
+  void sense(std::size_t id, std::span<robot::RangeReading> out, int worker) override;
+  /// The poses are the robots' odometry; the twists carried out, the arcs
+  /// between the poses reported (a robot lags, slips, or misses a message).
+  void act(std::span<const robot::Twist> commands, double dt, const plant::Motion& motion) override;
   void stop() noexcept override;
   std::string unconfirmed_stop() const override { return unconfirmed_; }
 

@@ -14,11 +14,12 @@
 #include "formation/plant/plant.hpp"
 #include "formation/robot/kinematics.hpp"
 #include "formation/robot/robot_model.hpp"
-#include "formation/sensing/noise.hpp"
-#include "formation/sensing/range_sensing.hpp"
 #include "formation/sim/metrics.hpp"
-#include "formation/world/disc_index.hpp"
 #include "formation/world/world.hpp"
+
+namespace formation::world {
+class DiscIndex;
+}  // namespace formation::world
 
 namespace formation::sim {
 
@@ -78,22 +79,26 @@ struct SimConfig {
 
 namespace detail {
 class WorkerPool;
-}
+class SimulatedPlant;
+}  // namespace detail
 
-/// The fixed-step simulation of DESIGN.md: each step every robot senses the
-/// world as it is at the step's start, every controller decides, then the
-/// motions are carried out in id order (exact arcs within the drive limits)
-/// and any that would overlap an obstacle, a wall or another robot is not:
-/// the robot only turns on the spot (a disc turning overlaps nothing new)
-/// and a collision event is counted when such a contact begins.
-/// With a formation, the leader's readings reshape it each step before the
-/// followers decide, and each follower is told its reference robot's pose
-/// and last twist (as communicated) and its slot. A follower that reaches a
-/// goal keeps following. Robot state is kept in arrays by id; robots of
-/// one model share it; the robots are indexed in a grid rebuilt every step,
-/// so sensing, contacts and metrics look only at neighbours; sensing and
-/// deciding run on config.threads threads. Once its buffers have grown,
-/// step() allocates nothing.
+/// The fixed-step loop of DESIGN.md over a plant::Plant: each step every
+/// controlled robot senses the world as it is at the step's start, every
+/// controller decides, the plant carries the motions out, and the loop
+/// measures and checks the stop condition. The plant is the simulated
+/// robots unless real ones are given: motions carried out in id order
+/// (exact arcs within the drive limits), and any that would overlap an
+/// obstacle, a wall or another robot is not: the robot only turns on the
+/// spot (a disc turning overlaps nothing new). A collision event is
+/// counted when a contact begins.
+/// With a formation, the leader's readings reshape it each step between
+/// sensing and deciding, and each follower is told its reference robot's
+/// pose and last twist (as communicated) and its slot. A follower that
+/// reaches a goal keeps following. Robot state is kept in arrays by id;
+/// robots of one model share it; the robots are indexed in a grid rebuilt
+/// every step, so sensing, contacts and metrics look only at neighbours;
+/// sensing and deciding run on config.threads threads. Once its buffers
+/// have grown, step() allocates nothing.
 class Simulation {
  public:
   Simulation(world::World world, std::vector<RobotSetup> robots, const SimConfig& config);
@@ -111,8 +116,11 @@ class Simulation {
   /// Ends the run now, stopping real robots: StopReason::interrupted (by
   /// the user), or link_lost (a robot fell silent).
   void interrupt(bool link_lost = false);
-  /// The real robots' plant; null when the robots are simulated.
-  const plant::Plant* plant() const { return plant_.get(); }
+  /// The robots the loop drives: the simulated ones, or the real ones it
+  /// was given.
+  const plant::Plant& plant() const { return *plant_; }
+  /// True when the robots are simulated (no plant was given).
+  bool simulated() const { return simulated_ != nullptr; }
   /// True once the stop condition holds or max_time is reached.
   bool done() const { return stop_reason_.has_value(); }
   /// Why the run ended; nullopt while it runs.
@@ -148,15 +156,15 @@ class Simulation {
   /// The twists carried out over the last step (zero before the first).
   std::span<const robot::Twist> executed() const { return executed_; }
   /// The last readings of robot id's sensors (max range before the first step).
-  std::span<const sensing::RangeReading> readings(std::size_t id) const;
+  std::span<const robot::RangeReading> readings(std::size_t id) const;
 
   /// The formation, if one runs.
   const formation::Team* team() const { return team_ ? &*team_ : nullptr; }
 
   /// What has been measured so far.
   const RunMetrics& metrics() const { return metrics_; }
-  /// Rays cast so far (for benchmarks).
-  std::uint64_t rays_cast() const { return rays_cast_; }
+  /// Rays cast so far (for benchmarks); 0 with real robots.
+  std::uint64_t rays_cast() const;
 
   /// A hash of the exact state (poses' bits, tick), for determinism checks.
   std::uint64_t state_hash() const;
@@ -171,23 +179,21 @@ class Simulation {
   // One worker thread's buffers, reused every step.
   struct Scratch {
     control::Observation obs;
-    sensing::SensingScratch sensing;
-    std::vector<geometry::Circle> nearby;
-    std::uint64_t rays = 0;   // cast this step
     double clearance = 0.0;   // least found this step [m]
     double separation = 0.0;  // least found this step [m]
   };
-  void sense_robot(std::size_t id, Scratch& s);
+  std::span<robot::RangeReading> readings_span(std::size_t id) {
+    return std::span<robot::RangeReading>(readings_).subspan(reading_offset_[id], model(id).sensors.size());
+  }
+  void sense_all();
   void decide_robot(std::size_t id, Scratch& s);
   void reshape();
   bool active(std::size_t id) const;
   void act();
-  void act_by_plant();
-  void count_contacts(std::size_t id, bool hit_obstacle, bool hit_robot);
+  void judge_contacts();
+  void count_contacts(std::size_t id, plant::Contact c);
   void measure();
   void update_stop();
-  bool blocked_by_world(const geometry::Circle& disc, geometry::Vec2 from) const;
-  bool blocked_by_robot(std::size_t id, const geometry::Circle& disc, geometry::Vec2 from, double reach) const;
   double nearest_separation(std::size_t id, double cap) const;
   std::size_t model_index(const robot::RobotModel& m);
 
@@ -197,32 +203,28 @@ class Simulation {
   std::int64_t max_ticks_ = 0;
   std::vector<Static> static_;
   std::vector<robot::RobotModel> models_;  // distinct models
-  std::vector<sensing::SensorRig> rigs_;   // by model
   std::vector<std::uint32_t> model_of_;    // by robot
   double max_radius_ = 0.0;                // of any robot [m]
   std::vector<geometry::Pose2> poses_;
   std::vector<geometry::Pose2> previous_poses_;
   std::vector<robot::Twist> commands_;
   std::vector<robot::Twist> executed_;
-  std::vector<geometry::Vec2> centers_;  // at the step's start, indexed
-  std::vector<geometry::Pose2> proposed_;
-  std::vector<std::uint8_t> proposed_blocked_;
-  world::DiscIndex index_;
-  std::vector<sensing::NoiseStream> noise_;
+  std::vector<plant::Contact> contacts_;  // over the last step
+  std::vector<geometry::Vec2> centers_;   // at the step's start, indexed
+  std::unique_ptr<world::DiscIndex> index_;
   std::vector<std::uint32_t> reading_offset_;
-  std::vector<sensing::RangeReading> readings_;
+  std::vector<robot::RangeReading> readings_;
   std::vector<Scratch> scratch_;  // by worker slot
   std::unique_ptr<detail::WorkerPool> pool_;
   std::optional<formation::Team> team_;
   std::vector<control::FormationTarget> targets_;  // by robot, for followers
   std::vector<geometry::Vec2> leader_hits_;
   std::vector<geometry::Circle> leader_seen_;  // the same hits, world frame, with their beams' spread
-  std::vector<std::uint8_t> obstacle_contact_;
-  std::vector<std::uint8_t> robot_contact_;
+  std::vector<plant::Contact> in_contact_;     // as of the step before, to count when a contact begins
   RunMetrics metrics_;
-  std::uint64_t rays_cast_ = 0;
   std::optional<StopReason> stop_reason_;
-  std::unique_ptr<plant::Plant> plant_;  // null: simulated robots
+  std::unique_ptr<plant::Plant> plant_;
+  detail::SimulatedPlant* simulated_ = nullptr;  // plant_, when it is the simulated robots
 };
 
 }  // namespace formation::sim
