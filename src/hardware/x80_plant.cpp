@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cassert>
 
+#include "formation/hardware/x80_physics.hpp"
+
 namespace formation::hardware {
 
 using Clock = std::chrono::steady_clock;
@@ -126,11 +128,24 @@ void X80Plant::act(std::span<const robot::Twist> commands, double dt, const plan
   const auto step = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(dt));
   const auto now = Clock::now();
   // Ticks on a fixed grid, so the steps' waits for a fresh sample do not
-  // add up; a host a whole step behind restarts the grid from now rather
-  // than rush to catch up.
+  // add up; a host a whole step behind restarts the grid rather than rush
+  // to catch up.
   if (!started_ || now > next_tick_ + step) {
     if (started_) ++late_steps_;
-    next_tick_ = now;
+    // A step ends at each robot's first sample after its tick, so the grid
+    // is laid by the robots' last samples, not by now: from now, the first
+    // step would last until up to a sample period past its tick, and its
+    // arc would be longer than the command could drive in dt. Half a
+    // period before the earliest last sample, the first step lasts no
+    // longer than the later ones (dt, with a dt a multiple of the period),
+    // and that robot's ticks fall between its samples, never on one, where
+    // jitter would make a step end a period early or late. Not more than
+    // a step back, so one stale robot cannot make the next step late.
+    const auto half_period =
+        std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(0.5 * x80::kFeedbackPeriodS));
+    auto earliest = now;
+    for (const auto& r : robots_) earliest = std::min(earliest, r->last_motor_sample_at());
+    next_tick_ = std::max(earliest - half_period, now - step);
     started_ = true;
   }
   next_tick_ += step;

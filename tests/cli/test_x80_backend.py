@@ -4,7 +4,7 @@ loopback: a scenario reaches its goal in real time, also over a link that
 loses 10 % of its datagrams; a formation of three emulated X80s runs; a
 controller killed outright leaves every robot stopped within one watchdog
 period; Ctrl-C, SIGHUP and SIGQUIT stop them at once, a second Ctrl-C
-forces the exit; a robot that falls silent, a replaying link and a robot
+forces the exit; no robot's first step is longer than dt; a robot that falls silent, a replaying link and a robot
 that does not hear the stop end the run with exit 3; bad mappings and
 paths that are not serial devices are refused. Every run passes
 tools/check_run.py.
@@ -12,6 +12,7 @@ tools/check_run.py.
 usage: test_x80_backend.py FORMATION_BINARY SOURCE_DIR
 """
 import json
+import math
 import os
 import signal
 import subprocess
@@ -27,6 +28,8 @@ from x80_emulator_process import EmulatorProcess  # noqa: E402
 
 BINARY = None
 SOURCE = None
+# How far a wheel moves per encoder tick (an X80's 0.17 m wheel, 800 ticks a turn) [m].
+METRES_PER_TICK = math.pi * 0.17 / 800
 
 
 def scenario(name):
@@ -110,6 +113,15 @@ class BackendTest(unittest.TestCase):
         for name, s in stats.items():
             self.assertEqual(s["wheels"], (0.0, 0.0), name)
             self.assertGreater(s["x"], -1.9, f"{name} moved up behind the leader")
+        # The first step lasts no longer than dt: no robot moves farther in it
+        # than its command limit allows, but for the encoders' resolution.
+        with open(os.path.join(out, "trajectory.csv")) as f:
+            rows = [line.split(",") for line in f.read().strip().splitlines()[1:]]
+        dt = m["dt"]
+        for rb in m["robots"]:
+            mine = [row for row in rows if int(row[1]) == rb["id"]]
+            step = math.hypot(float(mine[1][2]) - float(mine[0][2]), float(mine[1][3]) - float(mine[0][3]))
+            self.assertLessEqual(step, rb["v_max"] * dt + 3 * METRES_PER_TICK, rb["name"])
 
     def test_killing_the_controller_leaves_every_robot_stopped_within_a_watchdog_period(self):
         scn = scenario("x80-platoon.yaml")

@@ -24,6 +24,8 @@ inline constexpr int kTicksPerRevolution = 800;   ///< X80_WHEEL_TICKS_PER_REV
 /// it counts 0 .. 32766 and wraps.
 inline constexpr int kEncoderModulus = 32767;
 inline constexpr double kMetresPerTick = geometry::kPi * kWheelDiameterM / kTicksPerRevolution;
+/// How often the board sends each requested feedback stream (20 Hz) [s].
+inline constexpr double kFeedbackPeriodS = 0.05;
 /// The X80's top wheel speed (the board clips set points beyond it) [m/s].
 inline constexpr double kTopWheelSpeedMps = 1.0;
 /// The AD converter: 12 bits over 0 to 3 V (X80_AD_MULTIPLIER).

@@ -90,6 +90,12 @@ class X80Robot {
   const std::optional<std::string>& fault() const { return fault_; }
   /// Motor packets (odometry samples) taken so far.
   std::uint64_t motor_samples() const { return motor_samples_; }
+  /// When the last of them arrived, on the steady clock (before the first:
+  /// when the robot was made).
+  std::chrono::steady_clock::time_point last_motor_sample_at() const {
+    return epoch_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                        std::chrono::duration<double>(last_motor_at_));
+  }
   const x80::StreamDecoder::Stats& link_stats() const { return decoder_.stats(); }
   const std::string& describe() const { return link_->describe(); }
   /// The link, for a stop sent from another thread (a second Ctrl-C):
