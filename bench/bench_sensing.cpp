@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "formation/geometry/angle.hpp"
+#include "formation/random/stream.hpp"
 #include "formation/robot/robot_model.hpp"
-#include "formation/sensing/noise.hpp"
 #include "formation/sensing/range_sensing.hpp"
 #include "formation/world/disc_index.hpp"
 #include "formation/world/world.hpp"
@@ -29,7 +29,7 @@ std::vector<Pose2> crowd(std::size_t n, double& side) {
   side = std::sqrt(static_cast<double>(n) * kAreaPerRobot);
   const double pitch = std::sqrt(kAreaPerRobot);
   const auto per_row = static_cast<std::size_t>(std::ceil(side / pitch));
-  formation::sensing::NoiseStream rng(7, 0, 0);
+  formation::random::Stream rng(7, 0, 0);
   std::vector<Pose2> poses;
   for (std::size_t i = 0; i < n; ++i) {
     const double x = (static_cast<double>(i % per_row) + 0.5) * pitch + 0.6 * (rng.uniform() - 0.5);
@@ -44,7 +44,7 @@ formation::world::OccupancyMap boulders(double side) {
   const double cell = 0.2;
   const int n = static_cast<int>(std::ceil(side / cell));
   std::vector<std::uint8_t> occ(static_cast<std::size_t>(n) * n, 0);
-  formation::sensing::NoiseStream rng(11, 0, 0);
+  formation::random::Stream rng(11, 0, 0);
   const int count = static_cast<int>(side * side / 12.0);
   for (int b = 0; b < count; ++b) {
     const double cx = rng.uniform() * n, cy = rng.uniform() * n, r = 2.0 + 6.0 * rng.uniform();
@@ -66,7 +66,7 @@ void read_all(benchmark::State& state, const formation::world::World& world, con
   formation::world::DiscIndex index;
   index.rebuild(centers, 1.0);
   formation::sensing::SensingScratch scratch;
-  formation::sensing::NoiseStream noise(1, 0, 1);
+  formation::random::Stream noise(1, 0, 1);
   std::vector<Circle> nearby;
   std::vector<formation::sensing::RangeReading> out(model.sensors.size());
   std::size_t id = 0;
@@ -108,7 +108,7 @@ BENCHMARK(BM_ReadSensorsBitmapCrowd)->Arg(1000)->Arg(10000);
 
 void BM_BitmapCastRay(benchmark::State& state) {
   const formation::world::OccupancyMap map = boulders(100.0);
-  formation::sensing::NoiseStream rng(3, 0, 0);
+  formation::random::Stream rng(3, 0, 0);
   std::vector<formation::geometry::Ray> rays;
   for (int i = 0; i < 4096; ++i) {
     rays.push_back({{100.0 * rng.uniform(), 100.0 * rng.uniform()},

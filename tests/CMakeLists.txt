@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One test binary per layer, from tests/<layer>/test_*.cpp.
-foreach(layer geometry world robot sensing control formation plant sim scenario io render hardware emulator study run)
+foreach(layer geometry random world robot sensing control formation plant sim scenario io render hardware emulator study run)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/test_*.cpp)
   if(srcs)
     add_executable(test_${layer} ${srcs})
@@ -75,7 +75,7 @@ foreach(dir ${CAIRO_INCLUDE_DIRS})
 endforeach()
 # The objects of the layers the loader needs, by layer.
 set(fuzz_objects_by_layer)
-foreach(layer geometry world robot sensing control formation plant sim scenario)
+foreach(layer geometry random world robot sensing control formation plant sim scenario)
   file(GLOB layer_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${layer}/*.cpp)
   set(fuzz_${layer}_objects)
   foreach(src ${layer_srcs})
@@ -112,7 +112,7 @@ function(formation_fuzzer name test seconds)
   set_tests_properties(${test} PROPERTIES TIMEOUT 300
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp" WORKING_DIRECTORY ${fuzz_out})
 endfunction()
-formation_fuzzer(scenario_loader scenario.fuzz_loader 10 geometry world robot sensing control formation plant sim scenario)
+formation_fuzzer(scenario_loader scenario.fuzz_loader 10 geometry random world robot sensing control formation plant sim scenario)
 formation_fuzzer(png_map world.fuzz_png_map 10 geometry world)
 # ---- end of the input fuzzers ---------------------------------------------
 

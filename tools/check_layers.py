@@ -16,9 +16,10 @@ import sys
 # Direct uses; what a layer may include is their transitive closure.
 USES = {
     "geometry": [],
+    "random": [],
     "world": ["geometry"],
     "robot": ["geometry"],
-    "sensing": ["world", "robot"],
+    "sensing": ["world", "robot", "random"],
     "control": ["geometry"],
     "formation": ["control"],
     "plant": ["robot"],

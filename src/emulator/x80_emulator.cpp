@@ -33,7 +33,7 @@ X80Board::X80Board(std::shared_ptr<const world::World> world, const Pose2& start
       model_(robot::x80()),
       options_(options),
       pose_(start),
-      noise_(1, 0, static_cast<std::uint64_t>(sensing::StreamPurpose::range_noise)),
+      noise_(1, 0, static_cast<std::uint64_t>(random::Purpose::range_noise)),
       rig_(model_, model_.radius_m),
       readings_(model_.sensors.size()) {
   assert(world_ && options_.feedback_period_s > 0.0 && options_.step_s > 0.0 && options_.watchdog_s > 0.0);

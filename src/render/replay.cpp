@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "formation/io/atomic_file.hpp"
-#include "formation/sensing/noise.hpp"
+#include "formation/random/stream.hpp"
 #include "formation/sensing/range_sensing.hpp"
 #include "formation/world/disc_index.hpp"
 #include "render/drawing.hpp"
@@ -339,7 +339,7 @@ class BeamCache {
       index_.rebuild(centers_, cell_m_);
     }
     out.assign(sensor_count(), sim::kNoHit);
-    sensing::NoiseStream noise;  // never drawn from: the sensors have no noise
+    random::Stream noise;  // never drawn from: the sensors have no noise
     for (std::size_t id = 0; id < n; ++id) {
       const robot::RobotModel& model = models_[id];
       if (model.sensors.empty()) continue;

@@ -43,7 +43,7 @@ void add_beams(const world::World& world, const sim::Recording& rec, std::size_t
   discs.reserve(poses.size());
   for (std::size_t id = 0; id < poses.size(); ++id)
     discs.push_back({poses[id].position, rec.robots[id].model.radius_m});
-  sensing::NoiseStream silent;  // never drawn from: the copies below have no noise
+  random::Stream silent;  // never drawn from: the copies below have no noise
   std::vector<sensing::RangeReading> readings;
   for (std::size_t id = 0; id < poses.size(); ++id) {
     robot::RobotModel model = rec.robots[id].model;

@@ -9,7 +9,7 @@
 
 #include "formation/render/replay.hpp"
 #include "formation/render/scene_builder.hpp"
-#include "render/plots.hpp"
+#include "render/run_plots.hpp"
 #include "render/video.hpp"
 
 namespace formation::run {

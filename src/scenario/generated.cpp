@@ -9,7 +9,7 @@ constexpr int kRounds = 4;    // smoothing rounds
 constexpr int kRockFrom = 5;  // a cell becomes rock with this many rock cells in its 3 x 3
 }  // namespace
 
-std::vector<std::uint8_t> cave_automaton(int m, double rock_fill, sensing::NoiseStream& rng) {
+std::vector<std::uint8_t> cave_automaton(int m, double rock_fill, random::Stream& rng) {
   auto at = [m](int x, int y) { return static_cast<std::size_t>(y) * static_cast<std::size_t>(m) + x; };
   std::vector<std::uint8_t> g(static_cast<std::size_t>(m) * m);
   for (auto& c : g) c = rng.uniform() < rock_fill ? 1 : 0;

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "formation/geometry/vec2.hpp"
-#include "formation/sensing/noise.hpp"
+#include "formation/random/stream.hpp"
 
 // What the generated worlds (the standard worlds and the world families)
 // share: their numbers in whole millimetres, and the cave's automaton.
@@ -22,6 +22,6 @@ inline geometry::Vec2 to_mm(geometry::Vec2 p) { return {to_mm(p.x), to_mm(p.y)};
 // each cell rock with chance rock_fill, then rounds in which a cell is rock
 // when at least 5 of its 3 x 3 block are (outside counts as rock, so the
 // cave closes off at the edges).
-std::vector<std::uint8_t> cave_automaton(int m, double rock_fill, sensing::NoiseStream& rng);
+std::vector<std::uint8_t> cave_automaton(int m, double rock_fill, random::Stream& rng);
 
 }  // namespace formation::scenario::detail

@@ -19,21 +19,21 @@
 #include "formation/control/param_table.hpp"
 #include "formation/formation/param_table.hpp"
 #include "formation/geometry/angle.hpp"
+#include "formation/random/stream.hpp"
 #include "formation/robot/robot_model.hpp"
 #include "formation/scenario/keys.hpp"
-#include "formation/sensing/noise.hpp"
-#include "scenario/disc_grid.hpp"
 #include "scenario/yaml_keys.hpp"
 #include "sim/config_table.hpp"
+#include "world/disc_grid.hpp"
 
 namespace formation::scenario {
 
 namespace fs = std::filesystem;
-using detail::DiscGrid;
 using geometry::Circle;
 using geometry::Pose2;
 using geometry::Rect;
 using geometry::Vec2;
+using world::DiscGrid;
 
 std::string format(const Diagnostic& d, std::string_view severity) {
   // Always FILE:LINE:COLUMN, so every message has the one shape tools parse.
@@ -1003,7 +1003,7 @@ class Loader {
       }
       place_disc(c, id);
     }
-    sensing::NoiseStream rng(s.seed, 0, static_cast<std::uint64_t>(sensing::StreamPurpose::placement));
+    random::Stream rng(s.seed, 0, static_cast<std::uint64_t>(random::Purpose::placement));
     for (const GroupSpec& g : groups) {
       const Rect& reg = g.region;
       std::size_t done = 0;

@@ -12,23 +12,23 @@
 #include "formation/formation/shapes.hpp"
 #include "formation/geometry/angle.hpp"
 #include "formation/geometry/shapes.hpp"
+#include "formation/random/stream.hpp"
 #include "formation/robot/robot_model.hpp"
-#include "formation/sensing/noise.hpp"
 #include "formation/world/occupancy_map.hpp"
 #include "formation/world/world.hpp"
-#include "scenario/disc_grid.hpp"
 #include "scenario/generated.hpp"
+#include "world/disc_grid.hpp"
 
 namespace formation::scenario {
 
 namespace {
 
-using detail::DiscGrid;
 using detail::kPerMetre;
 using detail::to_mm;
 using geometry::Polygon;
 using geometry::Rect;
 using geometry::Vec2;
+using world::DiscGrid;
 
 // Footprints keep this much room from each other and from obstacles [m],
 // so that no start and no goal is a contact already.
@@ -84,12 +84,12 @@ constexpr double kClutterDensityTolerance = 0.005;  // free area this much over 
 // the use and the attempt in the robot-id slot, so a regrown world starts
 // from fresh numbers and the robots' draws never depend on the world's.
 enum class Use : std::uint64_t { world = 1, starts = 2 };
-sensing::NoiseStream stream(std::uint64_t seed, int attempt, Use use) {
+random::Stream stream(std::uint64_t seed, int attempt, Use use) {
   return {seed, (static_cast<std::uint64_t>(attempt) << 8) | static_cast<std::uint64_t>(use),
-          static_cast<std::uint64_t>(sensing::StreamPurpose::placement)};
+          static_cast<std::uint64_t>(random::Purpose::placement)};
 }
 
-double uniform(sensing::NoiseStream& rng, double lo, double hi) { return lo + rng.uniform() * (hi - lo); }
+double uniform(random::Stream& rng, double lo, double hi) { return lo + rng.uniform() * (hi - lo); }
 
 // Where a footprint may be centred: a box to draw candidates from, the
 // world's test (the footprint clear of every obstacle and wall), and
@@ -105,7 +105,7 @@ struct FreeSpace {
 // draw that fits the world and overlaps no footprint kept before, so the
 // robots are uniform over the free space. False when kMaxMisses draws in a
 // row find no room: the world is full.
-bool place_starts(const FreeSpace& free, std::size_t n, double radius, sensing::NoiseStream& rng,
+bool place_starts(const FreeSpace& free, std::size_t n, double radius, random::Stream& rng,
                   std::vector<RobotSpec>& robots, const PlacementProgress& progress) {
   const double disc = radius + 0.5 * kGap;
   DiscGrid placed(free.box, 2.0 * disc);
@@ -395,7 +395,7 @@ std::optional<Polygon> convex_polygon(Vec2 c, double across, double base, const 
 // band along the walls is a large part). At kClutterCover about one draw in
 // fifteen still places an obstacle; the rate then falls fast as the arena
 // jams (17.5 % took three times the draws of 16 %).
-double fill_clutter(Clutter& cl, double half, double cover_m2, sensing::NoiseStream& rng) {
+double fill_clutter(Clutter& cl, double half, double cover_m2, random::Stream& rng) {
   const double inner = half - kClutterGap;  // obstacles' circles stay inside this
   // Rounding to millimetres moves a vertex by under 1 mm off its circle.
   constexpr double kSlack = 1e-3;
@@ -441,7 +441,7 @@ double fill_clutter(Clutter& cl, double half, double cover_m2, sensing::NoiseStr
   return covered;
 }
 
-Built build_clutter(Scenario& s, double free_area, double radius, sensing::NoiseStream& rng) {
+Built build_clutter(Scenario& s, double free_area, double radius, random::Stream& rng) {
   double h = half_side_for(free_area / (1.0 - kClutterCover));
   std::shared_ptr<Clutter> cl;
   double covered = 0.0;
@@ -531,7 +531,7 @@ void blur(std::vector<float>& field, int n) {
 // grid (kNoiseCells) added so walls wander instead of running along rows of
 // automaton cells, then blurred: thresholded, it gives smooth walls instead
 // of 1.2 m steps or bilinear's octagons.
-std::vector<float> cave_field(int n, sensing::NoiseStream& rng) {
+std::vector<float> cave_field(int n, random::Stream& rng) {
   const int m = (n + kCoarse - 1) / kCoarse;
   const std::vector<std::uint8_t> g = detail::cave_automaton(m, kRockFill, rng);
   auto coarse = [&](int x, int y) -> double {
@@ -694,7 +694,7 @@ CaveRegion largest_region(const std::vector<float>& field, int n, float theta) {
 // far end in breadth-first order, which keeps it connected (each cell
 // joins after the neighbour it was reached from). Returns the free cells
 // it could offer when fewer than asked (the caller draws again, or grows).
-std::size_t make_cave(int n, std::size_t target_cells, sensing::NoiseStream& rng, Cave& out) {
+std::size_t make_cave(int n, std::size_t target_cells, random::Stream& rng, Cave& out) {
   const std::vector<float> field = cave_field(n, rng);
   const FieldHistogram hist(field);
   const auto aim = [&](double cells) {
@@ -732,7 +732,7 @@ std::size_t make_cave(int n, std::size_t target_cells, sensing::NoiseStream& rng
   return free_cells;
 }
 
-Built build_cave(Scenario& s, double free_area, sensing::NoiseStream& rng) {
+Built build_cave(Scenario& s, double free_area, random::Stream& rng) {
   const auto target = static_cast<std::size_t>(std::ceil(free_area / (kCaveCell * kCaveCell) - 1e-9));
   int n = std::max(kCaveMinCells, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(target) / kCaveFree))));
   auto cave = std::make_shared<Cave>();
@@ -825,13 +825,13 @@ Scenario standard_world(const StandardWorldOptions& o) {
     Scenario s;
     s.name = fmt::format("bench/{}-{}", o.world, o.robots);
     set_standard_run(s, o.seed);
-    sensing::NoiseStream world_rng = stream(o.seed, attempt, Use::world);
+    random::Stream world_rng = stream(o.seed, attempt, Use::world);
     if (o.progress) o.progress(fmt::format("building the {} world", o.world), 0, 0);
     const Built b = o.world == "open"   ? build_open(s, free_area, radius)
                     : o.world == "cave" ? build_cave(s, free_area, world_rng)
                                         : build_clutter(s, free_area, radius, world_rng);
     if (o.goal) check_common_goal(*o.goal, b.free, radius, o.world + " world");
-    sensing::NoiseStream start_rng = stream(o.seed, attempt, Use::starts);
+    random::Stream start_rng = stream(o.seed, attempt, Use::starts);
     if (!place_starts(b.free, o.robots, radius, start_rng, s.robots, o.progress)) continue;
     if (o.goal) {
       set_goals(s.robots, sim::Goal{*o.goal, kGoalTolerance});
@@ -943,7 +943,7 @@ void place_robots(Scenario& s, const PlacementOptions& o) {
                                        where, region.max.x - region.min.x, region.max.y - region.min.y, o.robots,
                                        static_cast<long long>(most)));
     }
-    sensing::NoiseStream rng = stream(o.seed, 0, Use::starts);
+    random::Stream rng = stream(o.seed, 0, Use::starts);
     if (!place_starts(free, o.robots, radius, rng, robots, o.progress)) {
       throw PlacementError(fmt::format("the {} cannot take {} robots: its free space was full after {}", where,
                                        o.robots, robots.size()));

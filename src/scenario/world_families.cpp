@@ -12,9 +12,9 @@
 #include "formation/formation/shapes.hpp"
 #include "formation/geometry/angle.hpp"
 #include "formation/geometry/shapes.hpp"
+#include "formation/random/stream.hpp"
 #include "formation/robot/robot_model.hpp"
 #include "formation/scenario/standard_world.hpp"
-#include "formation/sensing/noise.hpp"
 #include "formation/world/occupancy_map.hpp"
 #include "formation/world/path_search.hpp"
 #include "formation/world/world.hpp"
@@ -114,13 +114,12 @@ constexpr double kSwarmGoalSpacing = 1.4;
 // One random stream per draw: sensing's placement purpose, with the draw
 // in the robot-id slot under a tag of its own, so no family's numbers are
 // the standard worlds' (whose slot holds attempt << 8 | use, small).
-sensing::NoiseStream draw_stream(std::uint64_t seed, std::size_t draw) {
+random::Stream draw_stream(std::uint64_t seed, std::size_t draw) {
   constexpr std::uint64_t kTag = 0x46414d494c590000ULL;  // "FAMILY"
-  return {seed, kTag | (static_cast<std::uint64_t>(draw) << 8),
-          static_cast<std::uint64_t>(sensing::StreamPurpose::placement)};
+  return {seed, kTag | (static_cast<std::uint64_t>(draw) << 8), static_cast<std::uint64_t>(random::Purpose::placement)};
 }
 
-double uniform(sensing::NoiseStream& rng, double lo, double hi) { return lo + rng.uniform() * (hi - lo); }
+double uniform(random::Stream& rng, double lo, double hi) { return lo + rng.uniform() * (hi - lo); }
 
 // ---- the parameters of one draw
 
@@ -143,7 +142,7 @@ ParamRange range_of(const FamilyParam& p, const FamilyOptions& o) {
 // Every parameter drawn, in the family's order, whether fixed or not, so
 // each draw uses the same numbers of the stream; lengths to the
 // millimetre, angles to the tenth of a degree, fractions to 1e-4.
-Drawn draw_params(const WorldFamily& f, const FamilyOptions& o, sensing::NoiseStream& rng) {
+Drawn draw_params(const WorldFamily& f, const FamilyOptions& o, random::Stream& rng) {
   Drawn d;
   for (const FamilyParam& p : f.params) {
     const ParamRange r = range_of(p, o);
@@ -228,7 +227,7 @@ struct Layout {
 
 // ---- trap
 
-std::optional<Layout> build_trap(const Drawn& d, sensing::NoiseStream&, const Team& team) {
+std::optional<Layout> build_trap(const Drawn& d, random::Stream&, const Team& team) {
   const double depth = d["depth"], mouth = d["mouth"], t = d["thickness"];
   const double facing = geometry::deg_to_rad(d["facing"]);
   // The U opening toward +x, its box's centre at the origin.
@@ -259,7 +258,7 @@ std::optional<Layout> build_trap(const Drawn& d, sensing::NoiseStream&, const Te
 
 // ---- gap
 
-std::optional<Layout> build_gap(const Drawn& d, sensing::NoiseStream& rng, const Team& team) {
+std::optional<Layout> build_gap(const Drawn& d, random::Stream& rng, const Team& team) {
   const double w = d["width"], t = d["thickness"], len = d["length"];
   if (w + 0.1 > len) return std::nullopt;
   // The wall along x = 0 from y = 0 to its length, both whole millimetres.
@@ -278,7 +277,7 @@ std::optional<Layout> build_gap(const Drawn& d, sensing::NoiseStream& rng, const
 // ---- rooms
 
 // The team's room in the room is checked where it is placed.
-std::optional<Layout> build_rooms(const Drawn& d, sensing::NoiseStream& rng, const Team&) {
+std::optional<Layout> build_rooms(const Drawn& d, random::Stream& rng, const Team&) {
   const double door = d["door"], w = d["width"], h = d["height"], t = d["thickness"];
   const int rooms = d.whole("rooms");
   const double pitch = w + 2.0 * t + d["corridor"];
@@ -354,7 +353,7 @@ std::optional<Layout> build_rooms(const Drawn& d, sensing::NoiseStream& rng, con
 // leg `leg` long, turning left or right by 90 degrees at each bend; the
 // walls are its sides offset by half the width, thick `thickness`, as
 // trapezoids mitred at the bends, and the two ends closed.
-std::optional<Layout> build_corridor(const Drawn& d, sensing::NoiseStream& rng, const Team& team) {
+std::optional<Layout> build_corridor(const Drawn& d, random::Stream& rng, const Team& team) {
   const double w = d["width"], t = d["thickness"], leg = d["leg"];
   const int turns = d.whole("turns");
   const double radius = robot::x80().radius_m;
@@ -428,7 +427,7 @@ std::optional<Layout> build_corridor(const Drawn& d, sensing::NoiseStream& rng, 
 // A perfect maze (one way between any two cells) on an n x n grid of cells
 // of the corridor's width plus a wall, carved by a depth-first walk; walls
 // centred on the cells' sides, so every corridor is `width` wide.
-std::optional<Layout> build_grid_maze(const Drawn& d, sensing::NoiseStream& rng, const Team&) {
+std::optional<Layout> build_grid_maze(const Drawn& d, random::Stream& rng, const Team&) {
   const int n = d.whole("cells");
   const double t = d["thickness"], c = d["width"] + t;
   // open_east[i][j]: no wall between (i, j) and (i + 1, j); open_north likewise.
@@ -486,7 +485,7 @@ std::optional<Layout> build_grid_maze(const Drawn& d, sensing::NoiseStream& rng,
   return l;
 }
 
-std::optional<Layout> build_maze(const Drawn& d, sensing::NoiseStream& rng, const Team& team) {
+std::optional<Layout> build_maze(const Drawn& d, random::Stream& rng, const Team& team) {
   return d.whole("grid") == 1 ? build_grid_maze(d, rng, team) : build_corridor(d, rng, team);
 }
 
@@ -497,7 +496,7 @@ std::optional<Layout> build_maze(const Drawn& d, sensing::NoiseStream& rng, cons
 constexpr double kClutterApart = 0.05;
 constexpr int kClutterMisses = 2000;
 
-std::optional<Layout> build_clutter(const Drawn& d, sensing::NoiseStream& rng, const Team& team) {
+std::optional<Layout> build_clutter(const Drawn& d, random::Stream& rng, const Team& team) {
   const double len = d["length"], width = d["width"], size = d["size"];
   const Rect field{{1.0, -0.5 * width}, {len - 1.0, 0.5 * width}};
   const double field_area = (field.max.x - field.min.x) * width;
@@ -568,7 +567,7 @@ std::optional<Layout> build_clutter(const Drawn& d, sensing::NoiseStream& rng, c
 
 constexpr double kCaveCell = 0.1;  // bitmap cell [m]
 
-std::optional<Layout> build_cave(const Drawn& d, sensing::NoiseStream& rng, const Team&) {
+std::optional<Layout> build_cave(const Drawn& d, random::Stream& rng, const Team&) {
   const double side = d["size"], feature = d["feature"];
   const int n = std::max(8, static_cast<int>(std::lround(side / kCaveCell)));
   const int m = static_cast<int>(std::ceil(side / feature)) + 1;  // automaton cells on a side
@@ -603,7 +602,7 @@ std::optional<Layout> build_cave(const Drawn& d, sensing::NoiseStream& rng, cons
   return l;
 }
 
-using Builder = std::optional<Layout> (*)(const Drawn&, sensing::NoiseStream&, const Team&);
+using Builder = std::optional<Layout> (*)(const Drawn&, random::Stream&, const Team&);
 
 Builder builder_of(std::string_view family) {
   if (family == "trap") return build_trap;
@@ -747,7 +746,7 @@ bool goals_open(const Scenario& s, const Certified& c, const world::FreeSpaceGri
 
 // The cave's ends: the start in the left quarter of its largest free
 // region, the goal in the right quarter, drawn among the region's cells.
-bool choose_cave_ends(Layout& l, const world::FreeSpaceGrid& grid, sensing::NoiseStream& rng) {
+bool choose_cave_ends(Layout& l, const world::FreeSpaceGrid& grid, random::Stream& rng) {
   int best = -1;
   for (int id = 0; id < grid.component_count(); ++id) {
     if (best < 0 || grid.component_cells(id) > grid.component_cells(best)) best = id;
@@ -870,7 +869,7 @@ Scenario generate_world(const FamilyOptions& o, GenerationReport* report) {
   const Team team = make_team(o, radius);
   const Builder build = builder_of(family->name);
   for (std::size_t draw = 0; draw < kMaxFamilyDraws; ++draw) {
-    sensing::NoiseStream rng = draw_stream(o.seed, draw);
+    random::Stream rng = draw_stream(o.seed, draw);
     const Drawn d = draw_params(*family, o, rng);
     std::optional<Layout> l = build(d, rng, team);
     if (!l) continue;

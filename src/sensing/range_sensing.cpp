@@ -29,7 +29,7 @@ Vec2 rotate_by(Vec2 v, double c, double s) { return {c * v.x - s * v.y, s * v.x 
 
 // The nearest of a sensor's hits, noised and clamped as a reading is.
 RangeReading finish_reading(std::optional<double> nearest, double min_range, double max_range, double noise_sd,
-                            NoiseStream& noise) {
+                            random::Stream& noise) {
   if (!nearest) return {max_range, false};
   double r = *nearest;
   if (noise_sd > 0.0) r += noise_sd * noise.gaussian();
@@ -62,7 +62,7 @@ std::optional<double> cast_ray(const world::World& world, const RobotDiscs& robo
 }
 
 RangeReading read_sensor(const world::World& world, const RobotDiscs& robots, const geometry::Pose2& pose,
-                         const robot::RangeSensorSpec& sensor, NoiseStream& noise) {
+                         const robot::RangeSensorSpec& sensor, random::Stream& noise) {
   assert(sensor.rays >= 1);
   const geometry::Pose2 mount = pose.compose(sensor.mount);
   std::optional<double> nearest;
@@ -166,7 +166,7 @@ void SensorRig::rays(std::size_t sensor, const geometry::Pose2& pose, std::span<
 }
 
 std::size_t read_sensors(const world::World& world, const SensorRig& rig, std::span<const Circle> others,
-                         std::size_t skip, const geometry::Pose2& pose, NoiseStream& noise, SensingScratch& scratch,
+                         std::size_t skip, const geometry::Pose2& pose, random::Stream& noise, SensingScratch& scratch,
                          std::span<RangeReading> out) {
   assert(out.size() == rig.sensor_count());
   const double c = std::cos(pose.theta);
@@ -232,7 +232,7 @@ std::size_t read_sensors(const world::World& world, const SensorRig& rig, std::s
 }
 
 std::size_t read_sensors(const world::World& world, const RobotDiscs& robots, const geometry::Pose2& pose,
-                         const robot::RobotModel& model, NoiseStream& noise, std::span<RangeReading> out) {
+                         const robot::RobotModel& model, random::Stream& noise, std::span<RangeReading> out) {
   assert(out.size() == model.sensors.size());
   // Laid out for this one read: no cull grid, which would cost more to
   // build than it saves.

@@ -28,7 +28,7 @@ SimulatedPlant::SimulatedPlant(const world::World& world, const SimulatedRobots&
   const std::size_t n = robots_.poses.size();
   noise_.reserve(n);
   for (std::size_t id = 0; id < n; ++id)
-    noise_.emplace_back(seed, id, static_cast<std::uint64_t>(sensing::StreamPurpose::range_noise));
+    noise_.emplace_back(seed, id, static_cast<std::uint64_t>(random::Purpose::range_noise));
   proposed_.assign(n, {});
   proposed_blocked_.assign(n, 0);
 }

@@ -10,8 +10,8 @@
 
 #include "formation/geometry/shapes.hpp"
 #include "formation/plant/plant.hpp"
+#include "formation/random/stream.hpp"
 #include "formation/robot/robot_model.hpp"
-#include "formation/sensing/noise.hpp"
 #include "formation/sensing/range_sensing.hpp"
 #include "formation/world/disc_index.hpp"
 #include "formation/world/world.hpp"
@@ -67,7 +67,7 @@ class SimulatedPlant final : public plant::Plant {
   WorkerPool& pool_;
   double max_radius_ = 0.0;               // of any robot [m]
   std::vector<sensing::SensorRig> rigs_;  // by model
-  std::vector<sensing::NoiseStream> noise_;
+  std::vector<random::Stream> noise_;
   std::vector<Scratch> scratch_;  // by worker
   std::vector<geometry::Pose2> proposed_;
   std::vector<std::uint8_t> proposed_blocked_;

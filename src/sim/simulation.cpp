@@ -9,6 +9,7 @@
 #include "formation/world/disc_index.hpp"
 #include "sim/simulated_plant.hpp"
 #include "sim/worker_pool.hpp"
+#include "world/separation.hpp"
 
 namespace formation::sim {
 
@@ -443,14 +444,10 @@ void Simulation::measure() {
   if (n >= 2) {
     if (!metrics_.min_robot_separation_m && !(separation < separation_cap)) {
       // No two robots within the first cap of each other: they are sparse,
-      // and the exact least separation needs every pair, this once.
-      separation = std::numeric_limits<double>::infinity();
-      for (std::size_t i = 0; i < n; ++i) {
-        for (std::size_t j = i + 1; j < n; ++j) {
-          separation = std::min(
-              separation, distance(poses_[i].position, poses_[j].position) - model(i).radius_m - model(j).radius_m);
-        }
-      }
+      // and the exact least separation needs a search of its own, this once.
+      std::vector<double> radii(n);
+      for (std::size_t id = 0; id < n; ++id) radii[id] = model(id).radius_m;
+      separation = world::LeastSeparation{}(centers_, radii);
     }
     if (!metrics_.min_robot_separation_m || separation < *metrics_.min_robot_separation_m)
       metrics_.min_robot_separation_m = separation;

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "formation/io/text.hpp"
-#include "render/plots.hpp"
+#include "render/chart.hpp"
 
 namespace formation::study {
 

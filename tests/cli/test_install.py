@@ -53,7 +53,8 @@ class Install(unittest.TestCase):
                 self.assertTrue(os.path.isfile(os.path.join(prefix, "lib", "cmake", "formation", f)), f)
             self.assertTrue(os.path.isfile(os.path.join(prefix, "include", "formation", "run", "runner.hpp")))
             # A layer's private headers stay in the source tree.
-            for private in (("render", "plots.hpp"), ("io", "trajectory_writer.hpp"), ("study", "summary.hpp")):
+            for private in (("render", "chart.hpp"), ("render", "run_plots.hpp"), ("sim", "simulated_plant.hpp"),
+                            ("world", "disc_grid.hpp"), ("io", "trajectory_writer.hpp"), ("study", "summary.hpp")):
                 self.assertFalse(os.path.exists(os.path.join(prefix, "include", "formation", *private)), private)
             # The X80 driver's target brings neither the simulator nor the renderer.
             with open(os.path.join(prefix, "lib", "cmake", "formation", "formationTargets.cmake")) as f:

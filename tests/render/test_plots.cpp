@@ -17,7 +17,7 @@
 
 #include "formation/sim/recording.hpp"
 #include "formation/sim/simulation.hpp"
-#include "render/plots.hpp"
+#include "render/run_plots.hpp"
 #include "support/constant_controller.hpp"
 #include "support/files.hpp"
 #include "support/png_probe.hpp"

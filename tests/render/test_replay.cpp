@@ -286,7 +286,7 @@ TEST(render_replay, BeamsCastAgainForACrowdAreThoseOfABruteForceCast) {
   std::vector<geometry::Circle> discs;
   for (const auto& p : rec.poses) discs.push_back({p.position, robot::x80().radius_m});
   std::vector<robot::RangeReading> cast(n_sensors);
-  sensing::NoiseStream unused;
+  random::Stream unused;
   int hits = 0;
   for (std::size_t id = 0; id < n; ++id) {
     sensing::read_sensors(world, {discs, id}, rec.poses[id], robot::x80(), unused, cast);

@@ -8,8 +8,8 @@
 
 #include "formation/geometry/angle.hpp"
 #include "formation/geometry/shapes.hpp"
+#include "formation/random/stream.hpp"
 #include "formation/robot/robot_model.hpp"
-#include "formation/sensing/noise.hpp"
 #include "formation/sensing/range_sensing.hpp"
 #include "formation/world/world.hpp"
 
@@ -42,7 +42,7 @@ world::World wall_ahead(const Pose2& robot, double distance) {
 }
 
 RangeReading read(const world::World& w, const Pose2& pose, std::size_t sensor, RobotDiscs robots = {}) {
-  NoiseStream noise(1, 0, static_cast<std::uint64_t>(StreamPurpose::range_noise));
+  random::Stream noise(1, 0, static_cast<std::uint64_t>(random::Purpose::range_noise));
   return read_sensor(w, robots, pose, robot::x80().sensors[sensor], noise);
 }
 
@@ -176,7 +176,7 @@ TEST(ReadSensors, FillsEverySensorAndCountsRays) {
   const Pose2 pose{{0.5, 0.5}, 0.3};
   const world::World w = wall_ahead(pose, 1.0);
   std::vector<RangeReading> out(m.sensors.size(), RangeReading{-1.0, false});
-  NoiseStream noise(3, 4, 1);
+  random::Stream noise(3, 4, 1);
   const std::size_t rays = read_sensors(w, {}, pose, m, noise, out);
   EXPECT_EQ(rays, 6u * 3u + 7u * 2u);
   for (std::size_t i = 0; i < m.sensors.size(); ++i) {
@@ -198,7 +198,7 @@ TEST(ReadSensorNoise, ZeroSdIsExact) {
   const Pose2 pose{{0.0, 0.0}, 0.0};
   const world::World w = wall_ahead(pose, 1.19);
   const robot::RangeSensorSpec s = noisy_front_sonar(0.0);
-  NoiseStream noise(9, 9, 9);
+  random::Stream noise(9, 9, 9);
   for (int i = 0; i < 100; ++i) {
     const RangeReading r = read_sensor(w, {}, pose, s, noise);
     ASSERT_TRUE(r.hit);
@@ -212,7 +212,7 @@ TEST(ReadSensorNoise, MeanAndSdMatchOverManyDraws) {
   constexpr double kSd = 0.02;
   constexpr int kDraws = 20000;
   const robot::RangeSensorSpec s = noisy_front_sonar(kSd);
-  NoiseStream noise(2024, 3, static_cast<std::uint64_t>(StreamPurpose::range_noise));
+  random::Stream noise(2024, 3, static_cast<std::uint64_t>(random::Purpose::range_noise));
   double sum = 0.0;
   double sum2 = 0.0;
   for (int i = 0; i < kDraws; ++i) {
@@ -232,10 +232,10 @@ TEST(ReadSensorNoise, SameSeedSameSequence) {
   const Pose2 pose{{0.0, 0.0}, 0.0};
   const world::World w = wall_ahead(pose, 1.19);
   const robot::RangeSensorSpec s = noisy_front_sonar(0.05);
-  NoiseStream a(77, 5, 1);
-  NoiseStream b(77, 5, 1);
-  NoiseStream other_seed(78, 5, 1);
-  NoiseStream other_robot(77, 6, 1);
+  random::Stream a(77, 5, 1);
+  random::Stream b(77, 5, 1);
+  random::Stream other_seed(78, 5, 1);
+  random::Stream other_robot(77, 6, 1);
   int differ_seed = 0;
   int differ_robot = 0;
   for (int i = 0; i < 1000; ++i) {
@@ -252,7 +252,7 @@ TEST(ReadSensorNoise, SameSeedSameSequence) {
 TEST(ReadSensorNoise, MissesAreNotNoisyAndHitsStayInRange) {
   const Pose2 pose{{0.0, 0.0}, 0.0};
   const robot::RangeSensorSpec s = noisy_front_sonar(0.5);
-  NoiseStream noise(5, 5, 5);
+  random::Stream noise(5, 5, 5);
   const world::World empty;
   const world::World close = wall_ahead(pose, 0.19 + 0.1);
   const world::World far = wall_ahead(pose, 0.19 + 2.5);
@@ -274,64 +274,6 @@ TEST(ReadSensorNoise, MissesAreNotNoisyAndHitsStayInRange) {
   // Large noise near either end is clamped there often.
   EXPECT_GT(at_min, 500);
   EXPECT_GT(at_max, 500);
-}
-
-TEST(NoiseStream, GaussianHasZeroMeanAndUnitSd) {
-  NoiseStream noise(123, 4, static_cast<std::uint64_t>(StreamPurpose::range_noise));
-  constexpr int kDraws = 100000;
-  double sum = 0.0;
-  double sum2 = 0.0;
-  int within_one = 0;
-  int beyond_three = 0;
-  for (int i = 0; i < kDraws; ++i) {
-    const double g = noise.gaussian();
-    ASSERT_TRUE(std::isfinite(g));
-    sum += g;
-    sum2 += g * g;
-    if (std::abs(g) < 1.0) ++within_one;
-    if (std::abs(g) > 3.0) ++beyond_three;
-  }
-  const double mean = sum / kDraws;
-  const double sd = std::sqrt(sum2 / kDraws - mean * mean);
-  // Five standard errors: 5 / sqrt(1e5) for the mean, 5 / sqrt(2e5) for the sd.
-  EXPECT_NEAR(mean, 0.0, 0.016);
-  EXPECT_NEAR(sd, 1.0, 0.012);
-  // The shape too: 68.27 % within one sd, 0.27 % beyond three.
-  EXPECT_NEAR(static_cast<double>(within_one) / kDraws, 0.6827, 0.0075);
-  EXPECT_NEAR(static_cast<double>(beyond_three) / kDraws, 0.0027, 0.001);
-}
-
-TEST(NoiseStream, UniformIsInTheUnitInterval) {
-  NoiseStream noise(1, 2, 3);
-  constexpr int kDraws = 100000;
-  double sum = 0.0;
-  int low = 0;
-  for (int i = 0; i < kDraws; ++i) {
-    const double u = noise.uniform();
-    ASSERT_GE(u, 0.0);
-    ASSERT_LT(u, 1.0);
-    sum += u;
-    if (u < 0.1) ++low;
-  }
-  EXPECT_NEAR(sum / kDraws, 0.5, 0.005);
-  EXPECT_NEAR(static_cast<double>(low) / kDraws, 0.1, 0.005);
-}
-
-TEST(NoiseStream, StreamsAreDeterministicAndDistinct) {
-  NoiseStream a(42, 1, 1);
-  NoiseStream b(42, 1, 1);
-  NoiseStream other_purpose(42, 1, 2);
-  NoiseStream other_robot(42, 2, 1);
-  int same_as_purpose = 0;
-  int same_as_robot = 0;
-  for (int i = 0; i < 1000; ++i) {
-    const std::uint64_t x = a.next_u64();
-    ASSERT_EQ(x, b.next_u64()) << "draw " << i;
-    if (x == other_purpose.next_u64()) ++same_as_purpose;
-    if (x == other_robot.next_u64()) ++same_as_robot;
-  }
-  EXPECT_EQ(same_as_purpose, 0);
-  EXPECT_EQ(same_as_robot, 0);
 }
 
 }  // namespace

@@ -136,11 +136,11 @@ TEST(ReadSensorsFast, MatchesBruteForceOverTheRigsRaysInRandomWorlds) {
       const std::size_t self = std::uniform_int_distribution<std::size_t>(0, discs.size() - 1)(rng);
       const Pose2 pose{discs[self].center, std::uniform_real_distribution<double>(-geometry::kPi, geometry::kPi)(rng)};
       std::vector<RangeReading> fast(model.sensors.size());
-      NoiseStream noise(1, 0, 1);
+      random::Stream noise(1, 0, 1);
       read_sensors(world, rig, discs, self, pose, noise, scratch, fast);
       // Without the cull grid, every disc against every ray: the same.
       std::vector<RangeReading> plain(model.sensors.size());
-      NoiseStream noise_plain(1, 0, 1);
+      random::Stream noise_plain(1, 0, 1);
       read_sensors(world, plain_rig, discs, self, pose, noise_plain, scratch, plain);
       for (std::size_t i = 0; i < plain.size(); ++i) {
         ASSERT_EQ(plain[i].range_m, fast[i].range_m) << i;

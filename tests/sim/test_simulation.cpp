@@ -297,7 +297,7 @@ TEST(Recorder, KeepsTheNoisyReadingsTheControllerGotFrameByFrame) {
     const auto step = static_cast<std::size_t>(std::lround(r.times[f] / cfg.dt_s));
     const auto poses = r.frame_poses(f);
     const std::vector<geometry::Circle> discs{{poses[0].position, clean.radius_m}, {poses[1].position, clean.radius_m}};
-    sensing::NoiseStream unused;
+    random::Stream unused;
     sensing::read_sensors(sim.world(), {discs, 0}, poses[0], clean, unused, cast);
     for (std::size_t k = 0; k < n_sensors; ++k) {
       const control::RangeObservation& got = seen[step][k];

@@ -28,8 +28,8 @@
 #include "formation/hardware/transport.hpp"
 #include "formation/hardware/x80_physics.hpp"
 #include "formation/hardware/x80_protocol.hpp"
+#include "formation/random/stream.hpp"
 #include "formation/robot/robot_model.hpp"
-#include "formation/sensing/noise.hpp"
 #include "formation/sensing/range_sensing.hpp"
 #include "formation/world/world.hpp"
 
@@ -101,7 +101,7 @@ class X80Board {
   bool stream_motor_ = false;
   bool stream_custom_ = false;
   bool stream_sensor_ = false;
-  sensing::NoiseStream noise_;
+  random::Stream noise_;
   sensing::SensorRig rig_;  // culls for other X80s
   sensing::SensingScratch scratch_;
   std::vector<sensing::RangeReading> readings_;
@@ -138,7 +138,7 @@ class FaultyChannel {
     std::vector<std::uint8_t> bytes;
   };
   FaultOptions options_;
-  sensing::NoiseStream rng_;
+  random::Stream rng_;
   std::vector<Pending> pending_;
   std::uint64_t sent_ = 0;
 };

@@ -6,8 +6,8 @@
 
 #include "formation/geometry/pose2.hpp"
 #include "formation/geometry/shapes.hpp"
+#include "formation/random/stream.hpp"
 #include "formation/robot/robot_model.hpp"
-#include "formation/sensing/noise.hpp"
 #include "formation/world/world.hpp"
 
 namespace formation::sensing {
@@ -31,7 +31,7 @@ std::optional<double> cast_ray(const world::World& world, const RobotDiscs& robo
 /// on hits when the sensor has any (drawn from `noise`), clamped to range.
 /// Brute force over the discs, for tests and one-off reads.
 RangeReading read_sensor(const world::World& world, const RobotDiscs& robots, const geometry::Pose2& pose,
-                         const robot::RangeSensorSpec& sensor, NoiseStream& noise);
+                         const robot::RangeSensorSpec& sensor, random::Stream& noise);
 
 /// A robot model's sensors laid out for casting, computed once per model:
 /// each sensor's mount and its rays' directions in the robot frame, so a
@@ -118,12 +118,12 @@ struct SensingScratch {
 /// among them) into out (out.size() == rig.sensor_count()), exactly as
 /// read_sensor would with the rig's rays. Returns the number of rays cast.
 std::size_t read_sensors(const world::World& world, const SensorRig& rig, std::span<const geometry::Circle> others,
-                         std::size_t skip, const geometry::Pose2& pose, NoiseStream& noise, SensingScratch& scratch,
+                         std::size_t skip, const geometry::Pose2& pose, random::Stream& noise, SensingScratch& scratch,
                          std::span<RangeReading> out);
 
 /// Reads every sensor of `model` into out (out.size() == model.sensors.size()),
 /// building the rig and buffers for this one read. Returns the number of rays cast.
 std::size_t read_sensors(const world::World& world, const RobotDiscs& robots, const geometry::Pose2& pose,
-                         const robot::RobotModel& model, NoiseStream& noise, std::span<RangeReading> out);
+                         const robot::RobotModel& model, random::Stream& noise, std::span<RangeReading> out);
 
 }  // namespace formation::sensing

@@ -9,11 +9,13 @@
 #include "formation/geometry/shapes.hpp"
 #include "formation/geometry/vec2.hpp"
 
-namespace formation::scenario::detail {
+namespace formation::world {
 
-// Discs placed so far, over a box that should hold them: a flat grid of
-// cells, each the head of a list threaded through the discs, so placing N
-// robots costs O(N). A disc centred outside the box is filed in the nearest
+// Discs added one at a time, over a box that should hold them (random
+// placement: each new robot or obstacle is checked against those placed
+// before it), private to the library; DiscIndex is for a set rebuilt at
+// once. A flat grid of cells, each the head of a list threaded through the
+// discs, so placing N robots costs O(N). A disc centred outside the box is filed in the nearest
 // edge cell, so queries stay correct (only slower).
 class DiscGrid {
  public:
@@ -92,4 +94,4 @@ class DiscGrid {
   std::vector<double> radii_;
 };
 
-}  // namespace formation::scenario::detail
+}  // namespace formation::world

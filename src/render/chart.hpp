@@ -1,14 +1,12 @@
 #pragma once
 
-#include <array>
+// The chart engine: line plots, error bars and box plots with axes, units
+// and a legend, to PNG or SVG, from plain data (a run's plots, a sweep's
+// summary). Private to the library.
+
 #include <optional>
 #include <string>
-#include <string_view>
-#include <utility>
 #include <vector>
-
-#include "formation/sim/recording.hpp"
-#include "formation/world/world.hpp"
 
 namespace formation::render {
 
@@ -103,30 +101,5 @@ PlotFrame plot_frame(const Plot& plot, const PlotOptions& opt = {});
 /// Draws one plot to a file at path; returns an error message naming the
 /// path on failure, an empty string on success.
 std::string write_plot(const Plot& plot, const std::string& path, PlotFormat format, const PlotOptions& opt = {});
-
-/// Clearance is measured up to this distance [m] and plotted capped there:
-/// beyond the X80's longest range (2.55 m sonar) no controller sees the obstacle anyway.
-inline constexpr double kClearanceCapM = 3.0;
-
-/// The standard plots of a run, each with its key, in this order:
-/// "speed" (twist.v [m/s]) and "turn_rate" (twist.omega [rad/s]) per robot
-/// over time, the twist of a frame drawn at the frame's time (the last
-/// frame, which starts no step, is left out); "distance_to_goal" (centre to
-/// goal [m]) per robot with a goal, when any has one; "clearance" (to the
-/// nearest obstacle or wall [m], capped at kClearanceCapM) per robot, when
-/// the world has any geometry; "min_separation" (centre distance minus
-/// both radii, the minimum over all pairs [m]) for two or more robots.
-std::vector<std::pair<std::string, Plot>> standard_plots(const world::World& world, const sim::Recording& rec);
-
-/// Every key standard_plots() may give: what a run into a used directory
-/// removes from its plots/ (a run with fewer robots writes fewer).
-inline constexpr std::array<std::string_view, 5> kStandardPlotKeys = {"speed", "turn_rate", "distance_to_goal",
-                                                                      "clearance", "min_separation"};
-
-/// Writes every standard plot as DIR/<key>.png and DIR/<key>.svg, creating
-/// DIR and its parents; returns an error message naming the path that
-/// failed, an empty string on success. Builds one plot at a time, so a
-/// long run's plots are never all in memory at once.
-std::string write_standard_plots(const world::World& world, const sim::Recording& rec, const std::string& dir);
 
 }  // namespace formation::render
