@@ -21,7 +21,7 @@ std::unique_ptr<fm::sim::Simulation> make_team(std::size_t followers) {
   std::vector<fm::sim::RobotSetup> robots;
   fm::sim::RobotSetup lead;
   lead.name = "leader";
-  lead.role = "leader";
+  lead.role = formation::sim::Role::leader;
   lead.pose = leader;
   lead.controller = std::make_unique<fm::control::PrescribedMotion>(0.6, 0.0);
   robots.push_back(std::move(lead));
@@ -29,7 +29,7 @@ std::unique_ptr<fm::sim::Simulation> make_team(std::size_t followers) {
   for (std::size_t i = 0; i < followers; ++i) {
     fm::sim::RobotSetup f;
     f.name = "follower";
-    f.role = "follower";
+    f.role = formation::sim::Role::follower;
     f.pose = {fm::formation::slot_position(leader, slots[i]), 0.0};
     f.controller = std::make_unique<fm::control::FormationFollower>(fm::control::LeaderFollowerParams{},
                                                                     fm::control::VelocityPotentialParams{});

@@ -21,7 +21,8 @@ formation::sim::Recording circling(std::size_t n, std::size_t frames) {
   formation::sim::Recording rec;
   rec.dt_s = 0.1;
   for (std::size_t id = 0; id < n; ++id) {
-    rec.robots.push_back({"r" + std::to_string(id + 1), "member", formation::robot::x80(), std::nullopt});
+    rec.robots.push_back(
+        {"r" + std::to_string(id + 1), formation::sim::Role::member, formation::robot::x80(), std::nullopt});
   }
   for (std::size_t f = 0; f < frames; ++f) {
     rec.times.push_back(0.1 * static_cast<double>(f));

@@ -401,7 +401,7 @@ int validate_command(const std::string& arg, const std::vector<std::string>& set
   fmt::print("{}: ok: '{}', {} robot{}, {} obstacle{}{}{}, controller {}\n", file.string(), scn.name, scn.robots.size(),
              scn.robots.size() == 1 ? "" : "s", scn.polygons.size() + scn.circles.size(),
              scn.polygons.size() + scn.circles.size() == 1 ? "" : "s", scn.bounds ? ", bounds" : "", map,
-             scn.controller.type);
+             formation::scenario::to_string(scn.controller.type));
   return kExitOk;
 }
 
@@ -783,8 +783,8 @@ int new_command(const NewOptions& opt) {
         progress.clear();
         fmt::print(
             stderr, "note: kept {}'s world, {}sim and controller ({}){}; its {} robot{} replaced by {} new: {}\n",
-            file->string(), scn.goal ? "goal, " : "", scn.controller.type, scn.formation ? " and formation" : "", had,
-            had == 1 ? " is" : "s are", opt.robots,
+            file->string(), scn.goal ? "goal, " : "", formation::scenario::to_string(scn.controller.type),
+            scn.formation ? " and formation" : "", had, had == 1 ? " is" : "s are", opt.robots,
             scn.formation ? "the leader where the file has it, the followers in their slots" : "placed at random");
       }
     }

@@ -363,10 +363,10 @@ py::array readings_array(const PySimulation& self, py::handle owner, Field field
 }
 
 // A robot's name or role, of every robot by id.
-std::vector<std::string> per_robot(const PySimulation& self,
-                                   const std::string& (sim::Simulation::*of)(std::size_t) const) {
+template <class Of>
+std::vector<std::string> per_robot(const PySimulation& self, Of of) {
   std::vector<std::string> out;
-  for (std::size_t id = 0; id < self.view().robot_count(); ++id) out.push_back((self.view().*of)(id));
+  for (std::size_t id = 0; id < self.view().robot_count(); ++id) out.emplace_back(of(self.view(), id));
   return out;
 }
 
@@ -417,7 +417,8 @@ PYBIND11_MODULE(_core, m) {
       .def_readonly("file", &scenario::Scenario::file)
       .def_readonly("seed", &scenario::Scenario::seed)
       .def_readonly("yaml", &scenario::Scenario::effective_yaml, "the document as run, overrides applied")
-      .def_property_readonly("controller", [](const scenario::Scenario& s) { return s.controller.type; })
+      .def_property_readonly("controller",
+                             [](const scenario::Scenario& s) { return std::string(to_string(s.controller.type)); })
       .def_property_readonly(
           "dt", [](const scenario::Scenario& s) { return s.sim.dt_s; }, "[s]")
       .def_property_readonly(
@@ -471,7 +472,8 @@ PYBIND11_MODULE(_core, m) {
                                return out;
                              })
       .def("__repr__", [](const scenario::Scenario& s) {
-        return fmt::format("Scenario('{}', {} robots, controller {})", s.name, s.robots.size(), s.controller.type);
+        return fmt::format("Scenario('{}', {} robots, controller {})", s.name, s.robots.size(),
+                           to_string(s.controller.type));
       });
 
   m.def("load", &load, py::arg("source"), py::arg("set") = py::none(),
@@ -516,8 +518,16 @@ PYBIND11_MODULE(_core, m) {
           "dt", [](const PySimulation& self) { return self.view().config().dt_s; }, "[s]")
       .def_property_readonly("threads", [](const PySimulation& self) { return self.view().config().threads; })
       .def("__len__", [](const PySimulation& self) { return self.view().robot_count(); })
-      .def_property_readonly("names", [](const PySimulation& self) { return per_robot(self, &sim::Simulation::name); })
-      .def_property_readonly("roles", [](const PySimulation& self) { return per_robot(self, &sim::Simulation::role); })
+      .def_property_readonly("names",
+                             [](const PySimulation& self) {
+                               return per_robot(self,
+                                                [](const sim::Simulation& s, std::size_t id) { return s.name(id); });
+                             })
+      .def_property_readonly(
+          "roles",
+          [](const PySimulation& self) {
+            return per_robot(self, [](const sim::Simulation& s, std::size_t id) { return sim::to_string(s.role(id)); });
+          })
       .def_property_readonly(
           "poses",
           [](const py::object& self) {

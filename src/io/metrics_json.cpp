@@ -87,7 +87,7 @@ std::string metrics_json_text(const sim::Simulation& sim, const std::string& sce
     nlohmann::json rj;
     rj["id"] = id;
     rj["name"] = sim.name(id);
-    rj["role"] = sim.role(id);
+    rj["role"] = std::string(sim::to_string(sim.role(id)));
     rj["radius"] = model.radius_m;
     // What the controller ran with (the drive's own where it has none);
     // the drive's limits apart, which bound what is carried out.

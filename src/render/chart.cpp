@@ -34,7 +34,6 @@ constexpr double kPxLimit = 1e6;
 // legend lists only the first kLegendRowsWhenMany.
 constexpr std::size_t kManySeries = 12;
 constexpr std::size_t kLegendRowsWhenMany = 8;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 using detail::ContextPtr;

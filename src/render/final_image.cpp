@@ -162,9 +162,9 @@ Rgb from_hsv(double h, double s, double v) {
   }
 }
 
-Rgb robot_colour(const std::string& role, int& palette_index) {
-  if (role == "leader") return kLeader;
-  if (role == "follower") return kFollower;
+Rgb robot_colour(sim::Role role, int& palette_index) {
+  if (role == sim::Role::leader) return kLeader;
+  if (role == sim::Role::follower) return kFollower;
   const int k = palette_index++;
   if (k < static_cast<int>(kPalette.size())) return kPalette[static_cast<std::size_t>(k)];
   // Past the palette, hues a golden angle apart: every robot of a swarm

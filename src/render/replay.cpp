@@ -532,8 +532,9 @@ std::string robots_json(const sim::Recording& rec, std::vector<std::string>& goa
   std::vector<std::uint64_t> model_ids;
   std::vector<std::uint64_t> goal_ids;
   for (const sim::RobotInfo& r : rec.robots) {
-    auto [rit, rnew] = role_index.try_emplace(r.role, role_names.size());
-    if (rnew) role_names.push_back(json_string(r.role));
+    const std::string role(sim::to_string(r.role));
+    auto [rit, rnew] = role_index.try_emplace(role, role_names.size());
+    if (rnew) role_names.push_back(json_string(role));
     roles.push_back(rit->second);
     std::string mj = model_json(r.model);
     auto [mit, mnew] = model_index.try_emplace(mj, models.size());

@@ -87,11 +87,11 @@ Scene scene_at(const world::World& world, const sim::Recording& rec, std::size_t
   }
   // The thesis draws the formation as lines from the leader to each follower.
   const auto leader =
-      std::find_if(rec.robots.begin(), rec.robots.end(), [](const auto& r) { return r.role == "leader"; });
+      std::find_if(rec.robots.begin(), rec.robots.end(), [](const auto& r) { return r.role == sim::Role::leader; });
   if (leader != rec.robots.end()) {
     const auto l = static_cast<std::size_t>(leader - rec.robots.begin());
     for (std::size_t id = 0; id < n; ++id) {
-      if (rec.robots[id].role == "follower") scene.links.emplace_back(l, id);
+      if (rec.robots[id].role == sim::Role::follower) scene.links.emplace_back(l, id);
     }
   }
   if (opt.beams) add_beams(world, rec, frame, scene);

@@ -36,9 +36,9 @@ std::vector<sim::RobotSetup> make_robots(const Scenario& s) {
     setup.pose = r.pose;
     setup.goal = r.goal;
     const std::size_t id = robots.size();
-    if (s.controller.type == "leader_follower" && s.formation) {
+    if (s.controller.type == ControllerType::leader_follower && s.formation) {
       const bool leader = id == s.sim.leader;
-      setup.role = leader ? "leader" : "follower";
+      setup.role = leader ? sim::Role::leader : sim::Role::follower;
       if (!leader) {
         setup.controller =
             std::make_unique<control::FormationFollower>(s.controller.follower, s.controller.velocity_potential);
@@ -48,10 +48,10 @@ std::vector<sim::RobotSetup> make_robots(const Scenario& s) {
       } else {
         setup.controller = std::make_unique<control::VelocityPotential>(s.controller.velocity_potential);
       }
-    } else if (s.controller.type == "apf") {
+    } else if (s.controller.type == ControllerType::apf) {
       setup.controller = std::make_unique<control::Apf>(s.controller.apf);
-    } else if (s.controller.type == "self_organizing") {
-      setup.role = "member";
+    } else if (s.controller.type == ControllerType::self_organizing) {
+      setup.role = sim::Role::member;
       setup.controller =
           std::make_unique<control::SelfOrganizing>(s.controller.velocity_potential, s.controller.self_organizing);
     } else {
@@ -64,8 +64,8 @@ std::vector<sim::RobotSetup> make_robots(const Scenario& s) {
 
 sim::SimConfig make_config(const Scenario& s) {
   sim::SimConfig config = s.sim;
-  if (s.controller.type == "leader_follower" && s.formation) config.formation = s.formation->params;
-  if (s.controller.type == "self_organizing" &&
+  if (s.controller.type == ControllerType::leader_follower && s.formation) config.formation = s.formation->params;
+  if (s.controller.type == ControllerType::self_organizing &&
       s.controller.self_organizing.neighbours == control::NeighbourSource::communicated) {
     config.communication_radius_m = s.controller.self_organizing.communication_radius;
   }

@@ -513,7 +513,7 @@ class Loader {
     goal_node_ = root["goal"];
     read_controller(root["controller"], s);
     if (root["formation"]) read_formation(root["formation"], s);
-    if (s.controller.type == "leader_follower" && !root["formation"]) formation_node_ = root;
+    if (s.controller.type == ControllerType::leader_follower && !root["formation"]) formation_node_ = root;
     read_robots(root["robots"], s);
     if (r_.diagnostics().empty()) resolve_leader(s, root["robots"]);
     return s;
@@ -668,10 +668,10 @@ class Loader {
     if (n["type"]) {
       if (auto t = r_.choice(n["type"], "controller.type",
                              {"velocity_potential", "apf", "leader_follower", "self_organizing"})) {
-        s.controller = controller_defaults(*t);
+        s.controller = controller_defaults(*parse_controller_type(*t));
       }
     }
-    const std::string& type = s.controller.type;
+    const ControllerType type = s.controller.type;
     // Keys of another type's tables are not errors but ignored, so
     // `--set controller.type=apf` works on a file tuned for another type.
     std::vector<std::string> ignored;
@@ -680,7 +680,7 @@ class Loader {
       if (ignored.empty()) first_ignored = at;
       ignored.push_back(path);
     };
-    if (type == "self_organizing") {
+    if (type == ControllerType::self_organizing) {
       r_.fields(n, "controller", control::self_organizing_fields(), s.controller.self_organizing);
     } else {
       for (const auto& f : control::self_organizing_fields()) {
@@ -689,15 +689,15 @@ class Loader {
       }
     }
     if (const YAML::Node p = n["params"]) {
-      if (type == "apf") {
-        read_params(p, control::apf_fields(), control::velocity_potential_fields(), type, s.controller.apf, ignore);
+      if (type == ControllerType::apf) {
+        read_params(p, control::apf_fields(), control::velocity_potential_fields(), "apf", s.controller.apf, ignore);
       } else {
         read_params(p, control::velocity_potential_fields(), control::apf_fields(), "velocity_potential",
                     s.controller.velocity_potential, ignore);
       }
     }
     if (const YAML::Node f = n["follower"]) {
-      if (type != "leader_follower") {
+      if (type != ControllerType::leader_follower) {
         ignore(f, "controller.follower");
       } else if (r_.expect_map(f, "controller.follower", keys_of("controller.follower"))) {
         r_.fields(f, "controller.follower", control::leader_follower_fields(), s.controller.follower);
@@ -711,7 +711,7 @@ class Loader {
     // Said once: a type changed by --set on a tuned file would otherwise
     // warn of every parameter it leaves behind.
     if (!ignored.empty()) {
-      const std::string what = fmt::format("ignored, not read by {}: {}", type, join_list(ignored));
+      const std::string what = fmt::format("ignored, not read by {}: {}", to_string(type), join_list(ignored));
       if (r_.from_override("controller.type")) {
         r_.warn(n["type"], "controller.type", what);
       } else {
@@ -719,7 +719,7 @@ class Loader {
       }
     }
     // A formation runs until its leader arrives, unless told otherwise.
-    if (type == "leader_follower" && !stop_given_) s.sim.stop = sim::StopCondition::leader_arrived;
+    if (type == ControllerType::leader_follower && !stop_given_) s.sim.stop = sim::StopCondition::leader_arrived;
   }
 
   // controller.params: the keys of the type that runs are read, those of
@@ -1062,8 +1062,7 @@ class Loader {
         }
       }
     }
-    if (s.controller.type == "velocity_potential" || s.controller.type == "apf" ||
-        s.controller.type == "self_organizing") {
+    if (s.controller.type != ControllerType::leader_follower) {
       for (std::size_t id = 0; id < s.robots.size(); ++id) {
         if (!s.robots[id].goal) {
           r_.error(decls[id].item, decls[id].path,
@@ -1077,7 +1076,7 @@ class Loader {
   // The leader by name, or by id when no robot has that name; then what a
   // formation needs of the robots.
   void resolve_leader(Scenario& s, const YAML::Node& robots) {
-    const bool lf = s.controller.type == "leader_follower";
+    const bool lf = s.controller.type == ControllerType::leader_follower;
     if (s.formation && !lf) {
       r_.warn(formation_node_, "formation", "a formation runs with controller.type leader_follower; ignored");
       return;
@@ -1214,13 +1213,35 @@ Scenario load_text(std::string text, const fs::path& file, const std::vector<Ove
   return s;
 }
 
-ControllerSpec controller_defaults(const std::string& type) {
+std::string_view to_string(ControllerType t) {
+  switch (t) {
+    case ControllerType::velocity_potential:
+      return "velocity_potential";
+    case ControllerType::apf:
+      return "apf";
+    case ControllerType::leader_follower:
+      return "leader_follower";
+    case ControllerType::self_organizing:
+      return "self_organizing";
+  }
+  return "velocity_potential";
+}
+
+std::optional<ControllerType> parse_controller_type(std::string_view name) {
+  for (const ControllerType t : {ControllerType::velocity_potential, ControllerType::apf,
+                                 ControllerType::leader_follower, ControllerType::self_organizing}) {
+    if (name == to_string(t)) return t;
+  }
+  return std::nullopt;
+}
+
+ControllerSpec controller_defaults(ControllerType type) {
   ControllerSpec c;
   c.type = type;
   // A swarm's members navigate with the thesis' navigator unless the file
   // asks for memory: every member would keep a map and plan over it, which
   // in swarms of thousands costs over a hundred times the step.
-  if (type == "self_organizing") c.velocity_potential.variant = control::NavigatorVariant::thesis;
+  if (type == ControllerType::self_organizing) c.velocity_potential.variant = control::NavigatorVariant::thesis;
   return c;
 }
 

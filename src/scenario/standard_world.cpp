@@ -214,7 +214,7 @@ void set_standard_run(Scenario& s, std::uint64_t seed) {
   s.sim.max_time_s = 300.0;
   s.sim.stop = sim::StopCondition::all_arrived;
   s.sim.seed = seed;
-  s.controller = controller_defaults("self_organizing");
+  s.controller = controller_defaults(ControllerType::self_organizing);
   s.formation.reset();
 }
 
@@ -910,7 +910,7 @@ std::vector<RobotSpec> formation_robots(const Scenario& s, std::size_t n, const 
 
 void place_robots(Scenario& s, const PlacementOptions& o) {
   if (o.robots == 0) throw std::invalid_argument("place at least one robot");
-  const bool formation = s.formation && s.controller.type == "leader_follower";
+  const bool formation = s.formation && s.controller.type == ControllerType::leader_follower;
   if (formation && o.robots < 2) throw std::invalid_argument("a formation needs a leader and at least one follower");
   // A formation section under another controller is ignored (the loader
   // warns of it), so it is not carried over.

@@ -897,7 +897,8 @@ Scenario generate_world(const FamilyOptions& o, GenerationReport* report) {
     s.sim.max_time_s = kMaxTime;
     s.sim.seed = o.seed;
     s.sim.stop = sim::StopCondition::all_arrived;
-    s.controller = controller_defaults(team.kind == Travellers::swarm ? "self_organizing" : "velocity_potential");
+    s.controller = controller_defaults(team.kind == Travellers::swarm ? ControllerType::self_organizing
+                                                                      : ControllerType::velocity_potential);
     // A family's swarm is small (kMaxFamilyRobots): its members navigate
     // with memory, which self_organizing leaves off by default for the
     // cost of swarms of thousands.
@@ -906,7 +907,7 @@ Scenario generate_world(const FamilyOptions& o, GenerationReport* report) {
       // The run ends when the whole team is in: the leader at the goal and
       // every follower in its slot (the bundled formations end when the
       // leader arrives, as the thesis' runs did).
-      s.controller = controller_defaults("leader_follower");
+      s.controller = controller_defaults(ControllerType::leader_follower);
       s.sim.stop = sim::StopCondition::team_arrived;
       s.sim.leader = 0;
       FormationSpec f;

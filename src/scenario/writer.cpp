@@ -101,7 +101,7 @@ std::string all_params(const P& p, std::span<const control::ParamField<P>> field
 }  // namespace
 
 std::string to_yaml(const Scenario& s, const YamlOptions& options) {
-  const bool formation = s.controller.type == "leader_follower" && s.formation;
+  const bool formation = s.controller.type == ControllerType::leader_follower && s.formation;
   if (s.map && options.map_image.empty()) throw std::invalid_argument("to_yaml: a map needs options.map_image");
   std::string out;
   for (const std::string& c : options.comments) out += c.empty() ? "#\n" : "# " + c + "\n";
@@ -143,8 +143,8 @@ std::string to_yaml(const Scenario& s, const YamlOptions& options) {
     if (r.shortest_path_m) item += fmt::format(", shortest_path: {}", *r.shortest_path_m);
     out += "  - {" + item + "}\n";
   }
-  out += fmt::format("controller:\n  type: {}\n", s.controller.type);
-  if (s.controller.type == "self_organizing") {
+  out += fmt::format("controller:\n  type: {}\n", to_string(s.controller.type));
+  if (s.controller.type == ControllerType::self_organizing) {
     for (const auto& f : control::self_organizing_fields()) {
       if (f.is_scalar_key()) out += fmt::format("  {}: {}\n", f.key, f.value_text(s.controller.self_organizing));
     }
@@ -153,7 +153,7 @@ std::string to_yaml(const Scenario& s, const YamlOptions& options) {
   // through the bool member pointers of ApfParams, which has no bools.
   static const ControllerSpec any_type{};
   const ControllerSpec type_defaults = controller_defaults(s.controller.type);
-  const std::string params = s.controller.type == "apf"
+  const std::string params = s.controller.type == ControllerType::apf
                                  ? changed_params(s.controller.apf, any_type.apf, control::apf_fields())
                                  : changed_params(s.controller.velocity_potential, type_defaults.velocity_potential,
                                                   control::velocity_potential_fields());

@@ -99,7 +99,7 @@ Simulation::Simulation(world::World world, std::vector<RobotSetup> robots, const
     offset += static_cast<std::uint32_t>(m.sensors.size());
     max_radius_ = std::max(max_radius_, m.radius_m);
     model_of_.push_back(static_cast<std::uint32_t>(model_index(m)));
-    static_.push_back({std::move(r.name), std::move(r.role), r.goal, std::move(r.controller)});
+    static_.push_back({std::move(r.name), r.role, r.goal, std::move(r.controller)});
   }
   readings_.resize(offset);
   for (std::size_t id = 0; id < n; ++id) {
@@ -244,9 +244,14 @@ void Simulation::reshape() {
   team_->settle(metrics_.robots[leader].arrived, max_radius_, kRestMargin);
   for (std::size_t id : team_->followers()) {
     const formation::FollowerTarget t = team_->target(id);
-    targets_[id] = control::FormationTarget{
-        poses_[t.reference], executed_[t.reference].v, executed_[t.reference].omega, t.rho_d_m,
-        t.alpha_d_rad,       team_->leader_path(),     team_->leader_path_dropped(), metrics_.robots[leader].arrived};
+    targets_[id] = control::FormationTarget{.reference_pose = poses_[t.reference],
+                                            .reference_v = executed_[t.reference].v,
+                                            .reference_omega = executed_[t.reference].omega,
+                                            .rho_d = t.rho_d_m,
+                                            .alpha_d = t.alpha_d_rad,
+                                            .trail = team_->leader_path(),
+                                            .trail_dropped = team_->leader_path_dropped(),
+                                            .leader_arrived = metrics_.robots[leader].arrived};
   }
 }
 
@@ -271,8 +276,13 @@ void Simulation::decide_robot(std::size_t id, Scratch& s) {
   obs.ranges.resize(r.size());
   for (std::size_t k = 0; k < r.size(); ++k) {
     const robot::RangeSensorSpec& spec = m.sensors[k];
-    obs.ranges[k] = {spec.mount.position, spec.mount.theta, r[k].range_m, spec.max_range_m, r[k].hit,
-                     spec.fov_rad,        spec.min_range_m};
+    obs.ranges[k] = {.mount = spec.mount.position,
+                     .bearing_rad = spec.mount.theta,
+                     .range_m = r[k].range_m,
+                     .max_range_m = spec.max_range_m,
+                     .hit = r[k].hit,
+                     .fov_rad = spec.fov_rad,
+                     .min_range_m = spec.min_range_m};
   }
   obs.formation.reset();
   obs.teammates.clear();

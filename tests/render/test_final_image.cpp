@@ -67,7 +67,7 @@ const Pose2 kFinalPose{{4.0, 1.0}, geometry::kPi / 2.0};
 const Vec2 kGoal{5.0, 3.0};
 
 Scene small_scene(const world::World& world) {
-  RobotTrack robot{"r0", "navigator", kRadiusM, {}};
+  RobotTrack robot{"r0", sim::Role::navigator, kRadiusM, {}};
   // A curve along the bottom, from (0.5, 0.5) to the final pose.
   constexpr int kSteps = 50;
   for (int i = 0; i <= kSteps; ++i) {
@@ -129,7 +129,7 @@ TEST(render_final_image, WithoutBoundsTheBoxHoldsObstaclesGoalsAndTrails) {
   std::vector<geometry::Circle> circles{{{0.0, 0.0}, 1.0}};
   const world::World world({}, std::move(circles), std::nullopt, std::nullopt);
   Scene scene{&world, {}, {{{4.0, 0.0}, 0.5}}, 0.0, ""};
-  scene.robots.push_back({"r", "navigator", 0.25, {{{2.0, -1.5}, 0.0}, {{2.0, 0.5}, 0.0}}});
+  scene.robots.push_back({"r", sim::Role::navigator, 0.25, {{{2.0, -1.5}, 0.0}, {{2.0, 0.5}, 0.0}}});
   // x: circle -1 .. goal 4.5; y: trail -1.75 .. circle 1; plus 0.5 m: 6.5 m x 3.75 m.
   const ImageOptions opt{650, 1000, 0.5};
   const std::string path = temp_path("render_no_bounds.png");
@@ -175,8 +175,8 @@ TEST(render_final_image, LeaderIsRedAndFollowerBlue) {
   Scene scene{&world, {}, {}, 3.0, "roles"};
   const Pose2 leader{{4.5, 3.0}, 0.0};
   const Pose2 follower{{3.5, 3.0}, 0.0};
-  scene.robots.push_back({"leader", "leader", kRadiusM, {{{4.0, 3.0}, 0.0}, leader}});
-  scene.robots.push_back({"f1", "follower", kRadiusM, {{{3.0, 3.0}, 0.0}, follower}});
+  scene.robots.push_back({"leader", sim::Role::leader, kRadiusM, {{{4.0, 3.0}, 0.0}, leader}});
+  scene.robots.push_back({"f1", sim::Role::follower, kRadiusM, {{{3.0, 3.0}, 0.0}, follower}});
   const ImageOptions opt{700, 1000, 0.5};
   const std::string path = temp_path("render_roles.png");
   ASSERT_EQ(write_png(scene, path, opt), "");
@@ -229,8 +229,8 @@ TEST(render_final_image, BadOptionsReturnAnError) {
 TEST(render_final_image, EmptyAndOddTracksStillDraw) {
   const world::World world;
   Scene scene{&world, {}, {}, 0.0, ""};
-  scene.robots.push_back({"none", "navigator", kRadiusM, {}});
-  scene.robots.push_back({"nan", "navigator", kRadiusM, {{{std::nan(""), 0.0}, 0.0}, {{1.0, 1.0}, 0.0}}});
+  scene.robots.push_back({"none", sim::Role::navigator, kRadiusM, {}});
+  scene.robots.push_back({"nan", sim::Role::navigator, kRadiusM, {{{std::nan(""), 0.0}, 0.0}, {{1.0, 1.0}, 0.0}}});
   EXPECT_EQ(write_png(scene, temp_path("render_odd.png")), "");
 }
 

@@ -438,7 +438,7 @@ TEST(render_plots, StandardPlotsOfTwoRobotsAtConstantTwists) {
 TEST(render_plots, StandardPlotsLeaveOutWhatARunDoesNotHave) {
   const world::World open;
   sim::Recording rec;
-  rec.robots.push_back({"solo", "navigator", robot::x80(), std::nullopt});
+  rec.robots.push_back({"solo", sim::Role::navigator, robot::x80(), std::nullopt});
   rec.times = {0.0, 0.1};
   rec.poses = {{{0.0, 0.0}, 0.0}, {{0.1, 0.0}, 0.0}};
   rec.twists = {{1.0, 0.0}, {0.0, 0.0}};
@@ -473,7 +473,7 @@ TEST(render_plots, MinSeparationEqualsBruteForceForManyRobots) {
     robot::RobotModel m = robot::x80();
     m.radius_m = radius(rng);
     radii.push_back(m.radius_m);
-    rec.robots.push_back({"r" + std::to_string(i), "navigator", m, std::nullopt});
+    rec.robots.push_back({"r" + std::to_string(i), sim::Role::navigator, m, std::nullopt});
   }
   // Scattered; a column along y (the sweep must turn to that axis); a row
   // with one robot lost (NaN) and two overlapping.

@@ -47,7 +47,7 @@ sim::Recording circling(std::size_t n, std::size_t frames) {
   sim::Recording rec;
   rec.dt_s = 0.1;
   for (std::size_t id = 0; id < n; ++id) {
-    const std::string role = id == 0 ? "leader" : id < 3 ? "follower" : "navigator";
+    const sim::Role role = id == 0 ? sim::Role::leader : id < 3 ? sim::Role::follower : sim::Role::navigator;
     rec.robots.push_back({"robot" + std::to_string(id + 1), role, robot::x80(), sim::Goal{{8.0, 8.0}, 0.2}});
   }
   constexpr double kV = 0.4;
@@ -243,8 +243,8 @@ TEST(render_replay, BeamsAreNoiseFreeReadingsOneBytePerSensor) {
   sim::Recording rec;
   robot::RobotModel noisy = robot::x80();
   for (robot::RangeSensorSpec& s : noisy.sensors) s.noise_sd_m = 0.5;  // must not show
-  rec.robots.push_back({"seer", "navigator", noisy, std::nullopt});
-  rec.robots.push_back({"blocker", "navigator", robot::x80(), std::nullopt});
+  rec.robots.push_back({"seer", sim::Role::navigator, noisy, std::nullopt});
+  rec.robots.push_back({"blocker", sim::Role::navigator, robot::x80(), std::nullopt});
   rec.times = {0.0, 0.1};
   // Frame 0: the other robot far behind; frame 1: 0.32 m in front of the sonar.
   rec.poses = {{{5.0, 2.0}, 0.0}, {{1.0, 3.0}, 0.0}, {{5.0, 2.0}, 0.0}, {{5.7, 2.0}, 0.0}};
@@ -274,7 +274,7 @@ TEST(render_replay, BeamsCastAgainForACrowdAreThoseOfABruteForceCast) {
   std::uniform_real_distribution<double> at(0.5, 11.5);
   std::uniform_real_distribution<double> heading(-3.1, 3.1);
   const std::size_t n = 60;
-  for (std::size_t i = 0; i < n; ++i) rec.robots.push_back({"r", "member", robot::x80(), std::nullopt});
+  for (std::size_t i = 0; i < n; ++i) rec.robots.push_back({"r", sim::Role::member, robot::x80(), std::nullopt});
   rec.times = {0.0};
   for (std::size_t i = 0; i < n; ++i) rec.poses.push_back({{at(rng), at(rng)}, heading(rng)});
   rec.twists.resize(n);
@@ -304,8 +304,8 @@ TEST(render_replay, RecordedReadingsGoIntoThePageAsTheyWere) {
   // page carries those bytes, not readings cast again.
   const world::World world({}, {}, Rect{{0.0, 0.0}, {6.0, 4.0}}, std::nullopt);
   sim::Recording rec;
-  rec.robots.push_back({"seer", "navigator", robot::x80(), std::nullopt});
-  rec.robots.push_back({"blocker", "navigator", robot::x80(), std::nullopt});
+  rec.robots.push_back({"seer", sim::Role::navigator, robot::x80(), std::nullopt});
+  rec.robots.push_back({"blocker", sim::Role::navigator, robot::x80(), std::nullopt});
   rec.times = {0.0, 0.1};
   rec.poses = {{{5.0, 2.0}, 0.0}, {{1.0, 3.0}, 0.0}, {{5.0, 2.0}, 0.0}, {{5.7, 2.0}, 0.0}};
   rec.twists.resize(4);
@@ -369,7 +369,7 @@ TEST(render_replay, BigSwarmsLoseTheirBeamsAndStillFit) {
   sim::Recording rec;
   constexpr std::size_t kRobots = kReplayMaxBeamRobots + 500;
   for (std::size_t id = 0; id < kRobots; ++id) {
-    rec.robots.push_back({"robot" + std::to_string(id + 1), "navigator", robot::x80(), std::nullopt});
+    rec.robots.push_back({"robot" + std::to_string(id + 1), sim::Role::navigator, robot::x80(), std::nullopt});
   }
   for (std::size_t f = 0; f < 40; ++f) {
     rec.times.push_back(0.1 * static_cast<double>(f));

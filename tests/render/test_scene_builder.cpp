@@ -12,9 +12,9 @@ sim::Recording facing_wall() {
   sim::Recording rec;
   rec.dt_s = 0.1;
   const sim::Goal goal{{1.0, -2.0}, 0.1};
-  rec.robots.push_back({"lead", "leader", robot::x80(), goal});
-  rec.robots.push_back({"f1", "follower", robot::x80(), goal});
-  rec.robots.push_back({"f2", "follower", robot::x80(), sim::Goal{{2.0, 1.0}, 0.1}});
+  rec.robots.push_back({"lead", sim::Role::leader, robot::x80(), goal});
+  rec.robots.push_back({"f1", sim::Role::follower, robot::x80(), goal});
+  rec.robots.push_back({"f2", sim::Role::follower, robot::x80(), sim::Goal{{2.0, 1.0}, 0.1}});
   for (int f = 0; f <= 10; ++f) {
     rec.times.push_back(0.1 * f);
     for (int id = 0; id < 3; ++id) {

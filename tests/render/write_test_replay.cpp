@@ -63,7 +63,9 @@ int main(int argc, char** argv) {
     const double phase = geometry::kTwoPi * slot / on_ring;
     sim::RobotSetup s;
     s.name = id == 0 ? "leader" : "robot" + std::to_string(id + 1);
-    s.role = id == 0 ? "leader" : id < 3 ? "follower" : "navigator";
+    s.role = id == 0  ? ::formation::sim::Role::leader
+             : id < 3 ? ::formation::sim::Role::follower
+                      : ::formation::sim::Role::navigator;
     s.model = robot::x80();
     s.pose = {radius * geometry::unit(phase), geometry::wrap_angle(phase + geometry::kPi / 2.0)};
     s.goal = sim::Goal{{5.0, -5.0}, 0.3};

@@ -331,7 +331,7 @@ controller:
   params: {}
 )");
   const sc::Scenario s = sc::load(p);
-  EXPECT_EQ(s.controller.type, "velocity_potential");
+  EXPECT_EQ(s.controller.type, ::formation::scenario::ControllerType::velocity_potential);
   const control::VelocityPotentialParams defaults{};
   const auto& got = s.controller.velocity_potential;
   ASSERT_FALSE(control::velocity_potential_fields().empty());
@@ -354,7 +354,7 @@ controller:
   params: {}
 )");
   const sc::Scenario s = sc::load(p);
-  EXPECT_EQ(s.controller.type, "apf");
+  EXPECT_EQ(s.controller.type, ::formation::scenario::ControllerType::apf);
   const control::ApfParams defaults{};
   ASSERT_FALSE(control::apf_fields().empty());
   for (const auto& f : control::apf_fields()) {
@@ -554,7 +554,7 @@ controller:
   params: {v_max: 0.3, k_a: 0.8, k_n: 1.0, k_t: 1.0, goal_radius: 1.0, obstacle_radius: 1.0}
 )");
   const sc::Scenario s = sc::load(p, {set_key("controller.type=apf")});
-  EXPECT_EQ(s.controller.type, "apf");
+  EXPECT_EQ(s.controller.type, ::formation::scenario::ControllerType::apf);
   // v_max is a parameter of both; the others are not apf's.
   EXPECT_NEAR(s.controller.apf.v_max, 0.3, kTol);
   ASSERT_EQ(s.warnings.size(), 1u) << dump(s.warnings);

@@ -171,7 +171,7 @@ TEST_P(StandardWorld, SameSeedSameScenarioAnotherSeedAnother) {
 TEST_P(StandardWorld, RunsTheStandardNavigation) {
   const sc::Scenario s = make(GetParam().world, GetParam().robots);
   EXPECT_EQ(s.name, "bench/" + GetParam().world + "-" + std::to_string(GetParam().robots));
-  EXPECT_EQ(s.controller.type, "self_organizing");
+  EXPECT_EQ(s.controller.type, ::formation::scenario::ControllerType::self_organizing);
   EXPECT_NEAR(s.sim.dt_s, 0.1, 1e-12);
   EXPECT_NEAR(s.sim.max_time_s, 300.0, 1e-9);
   EXPECT_EQ(s.sim.stop, formation::sim::StopCondition::all_arrived);
@@ -418,7 +418,7 @@ TEST(StandardWorld, ToYamlWritesFormationsThatLoadBackTheSame) {
     const sc::Scenario s = sc::load(kSource / "scenarios" / "thesis" / (name + ".yaml"));
     ASSERT_TRUE(s.formation) << name;
     const sc::Scenario back = round_trip(s, name);
-    EXPECT_EQ(back.controller.type, "leader_follower");
+    EXPECT_EQ(back.controller.type, ::formation::scenario::ControllerType::leader_follower);
     EXPECT_EQ(back.sim.dt_s, s.sim.dt_s);
     EXPECT_EQ(back.sim.max_time_s, s.sim.max_time_s);
     EXPECT_EQ(back.sim.stop, s.sim.stop);
@@ -481,7 +481,7 @@ TEST(PlaceRobots, AFormationKeepsItsLeaderAndPutsTheFollowersInTheirSlots) {
   sc::place_robots(s, {7, 3, std::nullopt});
   ASSERT_EQ(s.robots.size(), 7u);
   ASSERT_TRUE(s.formation);
-  EXPECT_EQ(s.controller.type, "leader_follower");
+  EXPECT_EQ(s.controller.type, ::formation::scenario::ControllerType::leader_follower);
   EXPECT_EQ(s.sim.stop, file.sim.stop);
   EXPECT_EQ(s.sim.max_time_s, file.sim.max_time_s);
   EXPECT_EQ(s.sim.leader, 0u);

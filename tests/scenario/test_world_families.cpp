@@ -219,7 +219,7 @@ TEST_P(EveryFamily, IsCertifiedOverManySeeds) {
       const Scenario s = make(std::string(f.name), seed, Travellers::single, 1, {}, &report);
       draws += report.draws;
       ASSERT_EQ(s.robots.size(), 1u);
-      EXPECT_EQ(s.controller.type, "velocity_potential");
+      EXPECT_EQ(s.controller.type, ::formation::scenario::ControllerType::velocity_potential);
       EXPECT_EQ(s.sim.max_time_s, 600.0);
       EXPECT_EQ(s.sim.dt_s, 0.1);
       EXPECT_EQ(s.sim.stop, sim::StopCondition::all_arrived);
@@ -335,7 +335,7 @@ TEST(WorldFamilies, TeamsAreCertifiedEveryRobot) {
       GenerationReport report;
       const Scenario swarm = make(family, seed, Travellers::swarm, 5, {}, &report);
       ASSERT_EQ(swarm.robots.size(), 5u);
-      EXPECT_EQ(swarm.controller.type, "self_organizing");
+      EXPECT_EQ(swarm.controller.type, ::formation::scenario::ControllerType::self_organizing);
       expect_certified(swarm, report, false);
       // Every member its own goal, no two overlapping.
       std::set<std::pair<double, double>> goals;
@@ -346,7 +346,7 @@ TEST(WorldFamilies, TeamsAreCertifiedEveryRobot) {
         // A grid maze has no room for a team: corridors only.
         const Scenario team = make(family, seed, t, 3, {}, &report);
         ASSERT_EQ(team.robots.size(), 3u);
-        EXPECT_EQ(team.controller.type, "leader_follower");
+        EXPECT_EQ(team.controller.type, ::formation::scenario::ControllerType::leader_follower);
         ASSERT_TRUE(team.formation);
         EXPECT_TRUE(team.formation->params.reconfigure);
         EXPECT_EQ(team.sim.stop, sim::StopCondition::team_arrived);

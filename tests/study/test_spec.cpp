@@ -87,7 +87,7 @@ set: {sim.max_time: 3}
 )");
   const auto runs = expand(spec);
   const scenario::Scenario scn = load_run(spec, runs[0]).scenario;
-  EXPECT_EQ(scn.controller.type, "apf");
+  EXPECT_EQ(scn.controller.type, ::formation::scenario::ControllerType::apf);
   EXPECT_DOUBLE_EQ(scn.sim.max_time_s, 3.0);
   EXPECT_EQ(scn.seed, 7u);
   // As formation run --set would load it.

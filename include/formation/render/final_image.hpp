@@ -7,6 +7,7 @@
 
 #include "formation/geometry/pose2.hpp"
 #include "formation/geometry/vec2.hpp"
+#include "formation/sim/role.hpp"
 #include "formation/world/world.hpp"
 
 namespace formation::render {
@@ -15,9 +16,10 @@ namespace formation::render {
 struct RobotTrack {
   /// Robot name, as in the scenario.
   std::string name;
-  /// "leader" is drawn red, "follower" blue; robots of any other role
-  /// ("navigator", ...) take the colours of a small palette in scene order.
-  std::string role;
+  /// A leader is drawn red, a follower blue; robots of any other role
+  /// (navigators, swarm members) take the colours of a small palette in
+  /// scene order.
+  sim::Role role = sim::Role::navigator;
   /// Footprint radius [m]; > 0.
   double radius_m = 0.0;
   /// The trail in time order, world frame [m, rad]; the last is the final pose.

@@ -80,8 +80,16 @@ struct Override {
 std::optional<Override> parse_override(const std::string& text);
 
 /// The controller section, with every type's parameters (defaults where unset).
+/// The controllers a scenario runs (`controller.type`).
+enum class ControllerType { velocity_potential, apf, leader_follower, self_organizing };
+
+/// Its name in a scenario ("velocity_potential", ...).
+std::string_view to_string(ControllerType t);
+/// The type of that name; nullopt for a name that is none.
+std::optional<ControllerType> parse_controller_type(std::string_view name);
+
 struct ControllerSpec {
-  std::string type = "velocity_potential";
+  ControllerType type = ControllerType::velocity_potential;
   /// The navigator's: the robots' with velocity_potential, the leader's
   /// (and the followers' avoidance) with leader_follower.
   control::VelocityPotentialParams velocity_potential;
@@ -96,7 +104,7 @@ struct ControllerSpec {
 /// a self_organizing swarm's members navigate with the thesis variant
 /// (docs/controllers.md). The loader starts a file's controller from it, and
 /// the writer leaves out what equals it.
-ControllerSpec controller_defaults(const std::string& type);
+ControllerSpec controller_defaults(ControllerType type);
 
 /// The formation section (leader-follower), validated.
 struct FormationSpec {

@@ -17,7 +17,7 @@ namespace formation::sim {
 /// What stays the same about one robot over a run.
 struct RobotInfo {
   std::string name;
-  std::string role;
+  Role role = Role::navigator;
   robot::RobotModel model;
   std::optional<Goal> goal;
 };

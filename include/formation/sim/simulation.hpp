@@ -15,6 +15,7 @@
 #include "formation/robot/kinematics.hpp"
 #include "formation/robot/robot_model.hpp"
 #include "formation/sim/metrics.hpp"
+#include "formation/sim/role.hpp"
 #include "formation/world/world.hpp"
 
 namespace formation::world {
@@ -48,7 +49,7 @@ std::string_view to_string(StopReason r);
 /// One robot as the simulation is given it.
 struct RobotSetup {
   std::string name;
-  std::string role = "navigator";
+  Role role = Role::navigator;
   robot::RobotModel model = robot::x80();
   /// When set, the robot's model instead of `model`: robots that share one
   /// need not each carry a copy of its sensor list while the simulation is
@@ -134,7 +135,7 @@ class Simulation {
 
   std::size_t robot_count() const { return poses_.size(); }
   const std::string& name(std::size_t id) const { return static_[id].name; }
-  const std::string& role(std::size_t id) const { return static_[id].role; }
+  Role role(std::size_t id) const { return static_[id].role; }
   const robot::RobotModel& model(std::size_t id) const { return models_[model_of_[id]]; }
   const std::optional<Goal>& goal(std::size_t id) const { return static_[id].goal; }
   /// How many robots have a goal (those all_arrived counts).
@@ -172,7 +173,7 @@ class Simulation {
  private:
   struct Static {
     std::string name;
-    std::string role;
+    Role role = Role::navigator;
     std::optional<Goal> goal;
     std::unique_ptr<control::Controller> controller;
   };
