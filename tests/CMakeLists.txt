@@ -113,7 +113,7 @@ function(formation_fuzzer name test seconds)
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp" WORKING_DIRECTORY ${fuzz_out})
 endfunction()
 formation_fuzzer(scenario_loader scenario.fuzz_loader 10 geometry random world robot sensing control formation plant sim scenario)
-formation_fuzzer(png_map world.fuzz_png_map 10 geometry world)
+formation_fuzzer(png_map world.fuzz_png_map 10 geometry random world)
 # ---- end of the input fuzzers ---------------------------------------------
 
 # End-to-end tests through the CLI, in Python (Debian's python3, with the

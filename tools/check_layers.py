@@ -17,7 +17,7 @@ import sys
 USES = {
     "geometry": [],
     "random": [],
-    "world": ["geometry"],
+    "world": ["geometry", "random"],
     "robot": ["geometry"],
     "sensing": ["world", "robot", "random"],
     "control": ["geometry"],

@@ -18,17 +18,17 @@
 #include "formation/world/occupancy_map.hpp"
 #include "formation/world/path_search.hpp"
 #include "formation/world/world.hpp"
-#include "scenario/generated.hpp"
+#include "world/generated.hpp"
 
 namespace formation::scenario {
 
 namespace {
 
-using detail::to_mm;
 using geometry::Circle;
 using geometry::Polygon;
 using geometry::Rect;
 using geometry::Vec2;
+using world::detail::to_mm;
 
 // ---- the families and their parameters (docs/worlds.md, "Families")
 
@@ -94,7 +94,7 @@ constexpr WorldFamily kFamilies[] = {
 // ---- numbers
 
 // Coordinates are whole millimetres, as the standard worlds' are
-// (detail::to_mm).
+// (world::detail::to_mm).
 
 // Starts, goals and every robot of a team keep this much more than the
 // certificate's margin from everything, and twice it from each other [m].
@@ -118,8 +118,6 @@ random::Stream draw_stream(std::uint64_t seed, std::size_t draw) {
   constexpr std::uint64_t kTag = 0x46414d494c590000ULL;  // "FAMILY"
   return {seed, kTag | (static_cast<std::uint64_t>(draw) << 8), static_cast<std::uint64_t>(random::Purpose::placement)};
 }
-
-double uniform(random::Stream& rng, double lo, double hi) { return lo + rng.uniform() * (hi - lo); }
 
 // ---- the parameters of one draw
 
@@ -266,7 +264,7 @@ std::optional<Layout> build_gap(const Drawn& d, random::Stream& rng, const Team&
   Layout l;
   if (low > 0.0) l.polygons.push_back(box(-0.5 * t, 0.0, 0.5 * t, low));
   if (low + w < len) l.polygons.push_back(box(-0.5 * t, low + w, 0.5 * t, len));
-  const double ys = uniform(rng, 0.5, len - 0.5), yg = uniform(rng, 0.5, len - 0.5);
+  const double ys = rng.uniform(0.5, len - 0.5), yg = rng.uniform(0.5, len - 0.5);
   l.start = to_mm(Vec2{-d["start"], ys});
   l.goal = to_mm(Vec2{d["goal"], yg});
   l.heading = geometry::angle_of(l.goal - l.start);
@@ -292,7 +290,7 @@ std::optional<Layout> build_rooms(const Drawn& d, random::Stream& rng, const Tea
     const int side = std::min(3, static_cast<int>(rng.uniform() * 4.0));  // bottom, right, top, left
     const double span = side % 2 == 0 ? w : h;
     if (span < door + 0.1) return std::nullopt;
-    const double at = uniform(rng, 0.05 + 0.5 * door, span - 0.05 - 0.5 * door);  // the door's middle, along its wall
+    const double at = rng.uniform(0.05 + 0.5 * door, span - 0.05 - 0.5 * door);  // the door's middle, along its wall
     sides += "BRTL"[side];
     // Bottom and top span the whole outer width; left and right fit between.
     auto wall_x = [&](double y_lo, double y_hi, bool with_door) {
@@ -324,7 +322,7 @@ std::optional<Layout> build_rooms(const Drawn& d, random::Stream& rng, const Tea
   l.bounds = rounded(grown(all, d["margin"]));
   const double keep = robot::x80().radius_m + 0.1;
   auto inside = [&](const Rect& r) {
-    return Vec2{uniform(rng, r.min.x + keep, r.max.x - keep), uniform(rng, r.min.y + keep, r.max.y - keep)};
+    return Vec2{rng.uniform(r.min.x + keep, r.max.x - keep), rng.uniform(r.min.y + keep, r.max.y - keep)};
   };
   std::optional<Vec2> outside;
   for (int tries = 0; tries < 100 && !outside; ++tries) {
@@ -502,8 +500,8 @@ std::optional<Layout> build_clutter(const Drawn& d, random::Stream& rng, const T
   const double field_area = (field.max.x - field.min.x) * width;
   const double target = d["cover"] * field_area;
   Layout l;
-  l.start = to_mm(Vec2{0.0, uniform(rng, -0.25 * width, 0.25 * width)});
-  l.goal = to_mm(Vec2{len, uniform(rng, -0.25 * width, 0.25 * width)});
+  l.start = to_mm(Vec2{0.0, rng.uniform(-0.25 * width, 0.25 * width)});
+  l.goal = to_mm(Vec2{len, rng.uniform(-0.25 * width, 0.25 * width)});
   l.heading = geometry::angle_of(l.goal - l.start);
   l.bounds = rounded({{-1.0 - team.depth_m, field.min.y - 1.0}, {len + 1.0, field.max.y + 1.0}});
   std::vector<Circle> placed;  // every obstacle's circumscribed circle
@@ -512,8 +510,8 @@ std::optional<Layout> build_clutter(const Drawn& d, random::Stream& rng, const T
   while (target - covered > 1e-4 && misses < kClutterMisses) {
     const bool disc = rng.uniform() < 0.5;
     const int vertices = 3 + std::min(3, static_cast<int>(rng.uniform() * 4.0));
-    double r = 0.5 * uniform(rng, 0.5 * size, size);
-    const Vec2 c{uniform(rng, field.min.x + r, field.max.x - r), uniform(rng, field.min.y + r, field.max.y - r)};
+    double r = 0.5 * rng.uniform(0.5 * size, size);
+    const Vec2 c{rng.uniform(field.min.x + r, field.max.x - r), rng.uniform(field.min.y + r, field.max.y - r)};
     // Vertices on the circle, evenly spaced, each moved by up to a quarter
     // of the spacing: a convex polygon.
     std::vector<double> angles;
@@ -571,7 +569,7 @@ std::optional<Layout> build_cave(const Drawn& d, random::Stream& rng, const Team
   const double side = d["size"], feature = d["feature"];
   const int n = std::max(8, static_cast<int>(std::lround(side / kCaveCell)));
   const int m = static_cast<int>(std::ceil(side / feature)) + 1;  // automaton cells on a side
-  const std::vector<std::uint8_t> rock = detail::cave_automaton(m, d["fill"], rng);
+  const std::vector<std::uint8_t> rock = world::detail::cave_automaton(m, d["fill"], rng);
   auto rock_at = [&](int i, int j) {
     return i < 0 || j < 0 || i >= m || j >= m
                ? 1

@@ -30,6 +30,8 @@ class Stream {
   }
   /// Uniform in [0, 1).
   double uniform() { return static_cast<double>(next_u64() >> 11) * 0x1.0p-53; }
+  /// Uniform in [lo, hi).
+  double uniform(double lo, double hi) { return lo + uniform() * (hi - lo); }
   /// Standard normal by Box-Muller (one value per call; the second is dropped
   /// so the stream position depends only on the number of calls).
   double gaussian() {

@@ -9,7 +9,8 @@
 
 // What the generated worlds (the standard worlds and the world families)
 // share: their numbers in whole millimetres, and the cave's automaton.
-namespace formation::scenario::detail {
+// Private to the library.
+namespace formation::world::detail {
 
 // Positions are whole millimetres: k / 1000.0 is the double nearest the
 // decimal k/1000, so the shortest decimal that to_yaml writes reads back as
@@ -24,4 +25,4 @@ inline geometry::Vec2 to_mm(geometry::Vec2 p) { return {to_mm(p.x), to_mm(p.y)};
 // cave closes off at the edges).
 std::vector<std::uint8_t> cave_automaton(int m, double rock_fill, random::Stream& rng);
 
-}  // namespace formation::scenario::detail
+}  // namespace formation::world::detail

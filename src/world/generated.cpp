@@ -1,8 +1,8 @@
-#include "scenario/generated.hpp"
+#include "world/generated.hpp"
 
 #include <cstddef>
 
-namespace formation::scenario::detail {
+namespace formation::world::detail {
 
 namespace {
 constexpr int kRounds = 4;    // smoothing rounds
@@ -32,4 +32,4 @@ std::vector<std::uint8_t> cave_automaton(int m, double rock_fill, random::Stream
   return g;
 }
 
-}  // namespace formation::scenario::detail
+}  // namespace formation::world::detail
