@@ -312,8 +312,25 @@ void Simulation::decide_robot(std::size_t id, Scratch& s) {
 void Simulation::act() {
   previous_poses_ = poses_;
   plant_->act(commands_, config_.dt_s, {poses_, executed_, contacts_});
+  if (!simulated_) check_reported();
   if (!plant_->reports_contacts()) judge_contacts();
   for (std::size_t id = 0; id < poses_.size(); ++id) count_contacts(id, contacts_[id]);
+}
+
+void Simulation::check_reported() {
+  // What real robots report comes from outside: a number that is not
+  // finite would poison the index and every measure after it. The run
+  // ends there, as when a link fails, with every robot stopped.
+  for (std::size_t id = 0; id < poses_.size(); ++id) {
+    Pose2& p = poses_[id];
+    const robot::Twist& t = executed_[id];
+    if (!std::isfinite(p.position.x) || !std::isfinite(p.position.y) || !std::isfinite(p.theta) ||
+        !std::isfinite(t.v) || !std::isfinite(t.omega)) {
+      plant_->stop();
+      throw plant::LinkLost("robot " + name(id) + " reported a pose or twist that is not a finite number");
+    }
+    p.theta = geometry::wrap_angle(p.theta);
+  }
 }
 
 void Simulation::judge_contacts() {

@@ -515,6 +515,38 @@ TEST(SimulationPlant, AGivenPlantSensesAndMovesTheRobotsAndTheLoopJudgesItsConta
   EXPECT_EQ(plant.stops, 1);
 }
 
+TEST(SimulationPlant, APlantThatReportsWhatCannotBeEndsTheRunWithEveryRobotStopped) {
+  struct Broken final : plant::Plant {
+    int stops = 0;
+    void sense(std::size_t, std::span<robot::RangeReading> out, int) override {
+      for (robot::RangeReading& r : out) r = {1.0, false};
+    }
+    int acts = 0;
+    void act(std::span<const robot::Twist>, double, const plant::Motion& motion) override {
+      motion.poses[0].theta = 7.0;  // not wrapped: the loop wraps it
+      if (++acts == 2) motion.poses[1].position.y = std::numeric_limits<double>::quiet_NaN();
+    }
+    void stop() noexcept override { ++stops; }
+  };
+  std::vector<RobotSetup> robots;
+  robots.push_back(robot_at({{0, 0}, 0.0}, std::make_unique<Constant>(0.1, 0.0)));
+  robots.push_back(robot_at({{1, 0}, 0.0}, std::make_unique<Constant>(0.1, 0.0)));
+  robots[1].name = "second";
+  auto owned = std::make_unique<Broken>();
+  Broken& plant = *owned;
+  Simulation sim(box_world(3.0), std::move(robots), SimConfig{}, std::move(owned));
+  sim.step();
+  EXPECT_DOUBLE_EQ(sim.poses()[0].theta, geometry::wrap_angle(7.0));
+  EXPECT_EQ(plant.stops, 0);
+  try {
+    sim.step();
+    FAIL() << "a NaN pose was accepted";
+  } catch (const plant::LinkLost& e) {
+    EXPECT_NE(std::string(e.what()).find("second"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(plant.stops, 1);
+}
+
 TEST(SimulationPlant, TheSimulatedRobotsAreThePlantWhenNoneIsGiven) {
   std::vector<RobotSetup> robots;
   robots.push_back(robot_at({{0, 0}, 0.0}, std::make_unique<Constant>(0.3, 0.0)));

@@ -59,7 +59,9 @@ class Plant {
   /// [0, threads)); each robot is sensed by one worker.
   virtual void sense(std::size_t id, std::span<robot::RangeReading> out, int worker) = 0;
   /// Carries out commands[id] for dt seconds and updates `motion`. Throws
-  /// LinkLost when it cannot, after stopping every robot.
+  /// LinkLost when it cannot, after stopping every robot. The loop wraps
+  /// the headings reported, and ends the run (LinkLost, every robot
+  /// stopped) at a pose or twist that is not finite.
   virtual void act(std::span<const robot::Twist> commands, double dt, const Motion& motion) = 0;
   /// Whether act() fills Motion::contacts. A plant that does not (real
   /// robots, which do not say what they touched) leaves the loop to judge

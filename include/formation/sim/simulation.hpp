@@ -191,6 +191,7 @@ class Simulation {
   void reshape();
   bool active(std::size_t id) const;
   void act();
+  void check_reported();
   void judge_contacts();
   void count_contacts(std::size_t id, plant::Contact c);
   void measure();
