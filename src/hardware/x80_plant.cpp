@@ -166,11 +166,10 @@ void X80Plant::act(std::span<const robot::Twist> commands, double dt, const plan
   while (!fresh() && Clock::now() < give_up) poll_all(Clock::now());
   check_links();
   for (std::size_t i = 0; i < robots_.size(); ++i) {
-    const geometry::Pose2 from = motion.poses[i];
-    const geometry::Pose2& p = robots_[i]->pose();
-    motion.poses[i] = {p.position, geometry::wrap_angle(p.theta)};
-    // What the robot did, not what it was told: the arc from its last pose to this one.
-    motion.executed[i] = robot::arc_between(from, motion.poses[i], dt);
+    // What the robot did, not what it was told: the arc from its last pose
+    // to this one (the loop wraps the heading).
+    motion.executed[i] = robot::arc_between(motion.poses[i], robots_[i]->pose(), dt);
+    motion.poses[i] = robots_[i]->pose();
   }
 }
 
