@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <exception>
 #include <filesystem>
 
 #include "formation/geometry/angle.hpp"
@@ -51,7 +52,12 @@ void frame_2000_robots(benchmark::State& state) {
   formation::render::PixelBuffer pixels;
   for (auto _ : state) {
     const auto scene = formation::render::scene_at(world, rec, rec.frame_count() - 1, "bench", so);
-    if (auto err = formation::render::draw_pixels(scene, opt, pixels); !err.empty()) state.SkipWithError(err.c_str());
+    try {
+      formation::render::draw_pixels(scene, opt, pixels);
+    } catch (const std::exception& e) {
+      state.SkipWithError(e.what());
+      break;
+    }
     benchmark::DoNotOptimize(pixels.data.data());
   }
   state.counters["frames_per_s"] =
@@ -63,7 +69,12 @@ void replay_20_robots_3000_steps(benchmark::State& state) {
   const auto rec = circling(20, 3001);
   const std::string path = (std::filesystem::temp_directory_path() / "bench_replay.html").string();
   for (auto _ : state) {
-    if (auto err = formation::render::write_replay(world, rec, path); !err.empty()) state.SkipWithError(err.c_str());
+    try {
+      formation::render::write_replay(world, rec, path);
+    } catch (const std::exception& e) {
+      state.SkipWithError(e.what());
+      return;
+    }
   }
   state.counters["bytes"] = static_cast<double>(std::filesystem::file_size(path));
   std::filesystem::remove(path);

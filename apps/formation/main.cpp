@@ -136,11 +136,6 @@ void add_output_options(CLI::App* cmd, formation::run::OutputOptions& o, std::st
   cmd->add_option("--height", o.height_px, "largest picture height [px]")->check(CLI::Range(200, 8000));
 }
 
-// Whole or not at all (io::AtomicFile): a full disk is an error, never a short file.
-void write_file(const fs::path& path, const std::string& text) {
-  if (std::string err = formation::io::write_file_atomically(path, text); !err.empty()) throw UsageError{err};
-}
-
 void create_dir(const fs::path& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
@@ -359,15 +354,13 @@ int render_command(RenderOptions opt, formation::run::OutputOptions outputs) {
   }
   // One run's files, all written: never a picture of a run cut short, nor
   // one run's trajectory in another's world.
-  if (std::string err = formation::io::check_one_complete_run(dir); !err.empty()) throw UsageError{err};
+  formation::io::check_one_complete_run(dir);
   const auto scn = formation::scenario::load(scenario);
   // The robots as the run had them: names, roles, models, goals.
   const auto sim = formation::scenario::make_simulation(scn);
   formation::sim::Recorder recorder(*sim, formation::sim::Recorder::kMaxEntries);
   formation::sim::Recording rec = recorder.take();
-  if (auto err = formation::io::read_trajectory((dir / "trajectory.csv").string(), rec); !err.empty()) {
-    throw UsageError{err};
-  }
+  formation::io::read_trajectory((dir / "trajectory.csv").string(), rec);
   const auto format = opt.format == "png"   ? formation::render::ImageFormat::png
                       : opt.format == "svg" ? formation::render::ImageFormat::svg
                       : opt.format == "pdf"
@@ -377,10 +370,7 @@ int render_command(RenderOptions opt, formation::run::OutputOptions outputs) {
   const fs::path out = opt.out.empty() ? dir : fs::path(opt.out);
   create_dir(out);
   std::vector<std::string> written, notes;
-  if (auto err = formation::run::write_outputs(sim->world(), rec, scn.name, out, outputs, written, notes, &progress);
-      !err.empty()) {
-    throw UsageError{err};
-  }
+  formation::run::write_outputs(sim->world(), rec, scn.name, out, outputs, written, notes, &progress);
   progress.clear();
   if (!opt.quiet) {
     fmt::print("{}: {} frames of {} robots redrawn\n", dir.string(), rec.frame_count(), rec.robot_count());
@@ -846,12 +836,12 @@ int new_command(const NewOptions& opt) {
                                  text.size(), sc::kLimits.max_file_bytes)};
   }
   if (scn.map) {
-    std::string why;
-    if (!scn.map->save_png(png.string(), &why)) throw UsageError{why};
+    scn.map->save_png(png.string());
     also = fmt::format(" and {}", png.string());
   }
   progress.stage("writing " + out.string(), "");
-  write_file(out, text);
+  // Whole or not at all: a full disk is an error, never a short file.
+  formation::io::write_file_atomically(out, text);
   progress.clear();
   if (!opt.quiet) fmt::print("wrote {}{}: {}\n", out.string(), also, scn.description);
   return kExitOk;
@@ -1007,7 +997,14 @@ int main(int argc, char** argv) {
   } catch (const UsageError& e) {
     fmt::print(stderr, "formation: error: {}\n", e.message);
     return kExitBadInput;
-  } catch (const formation::run::RunError& e) {
+  } catch (const formation::io::FileError& e) {
+    fmt::print(stderr, "formation: error: {}\n", e.what());
+    return kExitBadInput;
+  } catch (const formation::world::MapError& e) {
+    fmt::print(stderr, "formation: error: {}\n", e.what());
+    return kExitBadInput;
+  } catch (const std::invalid_argument& e) {
+    // What the library refuses of the values it was given: the user's.
     fmt::print(stderr, "formation: error: {}\n", e.what());
     return kExitBadInput;
   } catch (const formation::hardware::AddressError& e) {

@@ -23,6 +23,16 @@ namespace formation::app {
 
 namespace {
 
+// The address `text` given with `option` ("--robot a=HOST:PORT"); UsageError
+// saying both when it is not one.
+hardware::LinkAddress address_of(const std::string& text, const std::string& option) {
+  try {
+    return hardware::parse_link_address(text);
+  } catch (const hardware::AddressError& e) {
+    throw UsageError{fmt::format("{}: {}", option, e.what())};
+  }
+}
+
 // The terminal in raw mode (no line buffering, no echo) while in scope.
 class RawTerminal {
  public:
@@ -83,17 +93,15 @@ std::vector<hardware::PlantRobot> mapped_robots(const scenario::Scenario& scn, c
     if (it == robots.end()) throw UsageError{fmt::format("--robot {}: the scenario has no robot '{}'", m, name)};
     const auto i = static_cast<std::size_t>(it - robots.begin());
     if (mapped[i]) throw UsageError{fmt::format("--robot {}: robot '{}' is mapped twice", m, name)};
-    std::string why;
-    const auto address = hardware::parse_link_address(m.substr(eq + 1), &why);
-    if (!address) throw UsageError{fmt::format("--robot {}: {}", m, why)};
+    const hardware::LinkAddress address = address_of(m.substr(eq + 1), "--robot " + m);
     // One robot a link: a second host on one X80 would fight the first
     // for it (and the emulator answers only one).
     for (std::size_t j = 0; j < robots.size(); ++j) {
-      if (mapped[j] && hardware::to_string(robots[j].address) == hardware::to_string(*address))
+      if (mapped[j] && hardware::to_string(robots[j].address) == hardware::to_string(address))
         throw UsageError{
-            fmt::format("--robot {}: robot '{}' is already at {}", m, robots[j].name, hardware::to_string(*address))};
+            fmt::format("--robot {}: robot '{}' is already at {}", m, robots[j].name, hardware::to_string(address))};
     }
-    it->address = *address;
+    it->address = address;
     mapped[i] = true;
   }
   std::string missing;
@@ -159,9 +167,7 @@ CLI::App* add_teleop_command(CLI::App& app, TeleopCliOptions& o) {
 int teleop_command(const TeleopCliOptions& o) {
   const std::size_t eq = o.robot.find('=');
   const std::string text = eq == std::string::npos ? o.robot : o.robot.substr(eq + 1);
-  std::string why;
-  const auto address = hardware::parse_link_address(text, &why);
-  if (!address) throw UsageError{fmt::format("--robot {}: {}", o.robot, why)};
+  const hardware::LinkAddress address = address_of(text, "--robot " + o.robot);
 
   // The input first: a joystick FIFO's open waits for its writer.
   hardware::FileDescriptor input;
@@ -180,7 +186,7 @@ int teleop_command(const TeleopCliOptions& o) {
   const RawTerminal raw(STDIN_FILENO);
   StopOnSignal stop;
 
-  hardware::X80Robot robot(hardware::open_link(*address), {{0.0, 0.0}, 0.0});
+  hardware::X80Robot robot(hardware::open_link(address), {{0.0, 0.0}, 0.0});
   stop.on_force([link = robot.shared_link()] { hardware::send_stop(*link); });
   const auto start = std::chrono::steady_clock::now();
   auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
@@ -320,23 +326,22 @@ int emulator_command(const EmulatorOptions& o) {
   check_probability(o.faults.reorder, "reorder");
   // HOST:0 asks for any free port, which a robot's address never has.
   const bool any_port = o.listen.ends_with(":0");
-  std::string why;
-  const auto at = hardware::parse_link_address(any_port ? o.listen.substr(0, o.listen.size() - 2) : o.listen, &why);
-  if (!at || at->kind != hardware::LinkAddress::Kind::udp) {
-    throw UsageError{fmt::format("--listen {}: {}", o.listen, at ? "want HOST:PORT, not a device" : why)};
+  const auto at = address_of(any_port ? o.listen.substr(0, o.listen.size() - 2) : o.listen, "--listen " + o.listen);
+  if (at.kind != hardware::LinkAddress::Kind::udp) {
+    throw UsageError{fmt::format("--listen {}: want HOST:PORT, not a device", o.listen)};
   }
   emulator::EmulatorConfig config;
-  config.host = at->host;
-  config.port = any_port ? 0 : at->port;
+  config.host = at.host;
+  config.port = any_port ? 0 : at.port;
   config.faults = o.faults;
   config.board.watchdog_s = o.watchdog_s;
   config.board.feedback_period_s = 1.0 / o.feedback_hz;
   config.peer_timeout_s = o.peer_timeout_s;
-  if (!hardware::is_loopback(at->host)) {
+  if (!hardware::is_loopback(at.host)) {
     fmt::print(stderr,
                "x80-emulator: warning: listening on {}, not on loopback: other machines can reach the emulated "
                "robots (each answers only the first host that talks to it)\n",
-               at->host);
+               at.host);
   }
   if (o.scenario) {
     const auto file = scenario::resolve(*o.scenario);
@@ -361,7 +366,7 @@ int emulator_command(const EmulatorOptions& o) {
   StopOnSignal stop;
   emulator::Emulator emulator(std::move(config));
   for (std::size_t i = 0; i < emulator.robots(); ++i) {
-    fmt::print("x80-emulator: {} on udp://{}:{}\n", emulator.name(i), at->host, emulator.port(i));
+    fmt::print("x80-emulator: {} on udp://{}:{}\n", emulator.name(i), at.host, emulator.port(i));
   }
   if (!o.quiet) fmt::print("x80-emulator: serving until Ctrl-C\n");
   std::fflush(stdout);

@@ -22,9 +22,10 @@ def scenarios_dir():
 
 
 from ._core import (  # noqa: E402
+    FileError,
     FormationTarget,
+    MapError,
     Observation,
-    RunError,
     Scenario,
     ScenarioError,
     Sensor,
@@ -40,9 +41,10 @@ from ._core import (  # noqa: E402
 )
 
 __all__ = [
+    "FileError",
     "FormationTarget",
+    "MapError",
     "Observation",
-    "RunError",
     "Scenario",
     "ScenarioError",
     "Sensor",

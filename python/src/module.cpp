@@ -20,11 +20,13 @@
 #include <vector>
 
 #include "formation/build_info.hpp"
+#include "formation/io/file_error.hpp"
 #include "formation/run/runner.hpp"
 #include "formation/scenario/scenario.hpp"
 #include "formation/sim/simulation.hpp"
 #include "formation/study/spec.hpp"
 #include "formation/study/sweep.hpp"
+#include "formation/world/occupancy_map.hpp"
 #include "python_controller.hpp"
 
 namespace formation::python {
@@ -393,7 +395,8 @@ PYBIND11_MODULE(_core, m) {
   m.attr("commit") = std::string(app::commit());
 
   static py::exception<scenario::ScenarioError> scenario_error(m, "ScenarioError", PyExc_ValueError);
-  static py::exception<run::RunError> run_error(m, "RunError", PyExc_OSError);
+  static py::exception<io::FileError> file_error(m, "FileError", PyExc_OSError);
+  static py::exception<world::MapError> map_error(m, "MapError", PyExc_OSError);
   static py::exception<study::SweepError> sweep_error(m, "SweepError", PyExc_ValueError);
   // pybind11 takes a translator of this very signature, by value.
   // NOLINTNEXTLINE(performance-unnecessary-value-param)
@@ -402,8 +405,10 @@ PYBIND11_MODULE(_core, m) {
       if (p) std::rethrow_exception(p);
     } catch (const scenario::ScenarioError& e) {
       scenario_error(e.what());
-    } catch (const run::RunError& e) {
-      run_error(e.what());
+    } catch (const io::FileError& e) {
+      file_error(e.what());
+    } catch (const world::MapError& e) {
+      map_error(e.what());
     } catch (const study::SweepError& e) {
       sweep_error(e.what());
     }

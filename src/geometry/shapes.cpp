@@ -5,6 +5,7 @@
 #include <iterator>
 #include <limits>
 #include <set>
+#include <stdexcept>
 
 namespace formation::geometry {
 
@@ -135,47 +136,52 @@ bool non_adjacent_edges_meet(const std::vector<Vec2>& v) {
   return false;
 }
 
-}  // namespace
-
-std::optional<Polygon> make_polygon(std::vector<Vec2> v, std::string* why) {
-  auto reject = [why](const char* msg) -> std::optional<Polygon> {
-    if (why) *why = msg;
-    return std::nullopt;
-  };
-  if (v.size() < 3) return reject("a polygon needs at least 3 vertices");
+// Why v is not a simple polygon, or null when it is; then v is turned
+// counter-clockwise.
+const char* polygon_fault(std::vector<Vec2>& v) {
+  if (v.size() < 3) return "a polygon needs at least 3 vertices";
   for (Vec2 p : v) {
-    if (!std::isfinite(p.x) || !std::isfinite(p.y)) return reject("a polygon vertex is not finite");
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) return "a polygon vertex is not finite";
   }
   const std::size_t n = v.size();
-  if (!all_distinct(v)) return reject("a polygon has a repeated vertex");
+  if (!all_distinct(v)) return "a polygon has a repeated vertex";
   // All vertices on one line: say so, rather than which edges overlap.
   double spread = 0.0;
   for (std::size_t i = 1; i + 1 < n; ++i) spread += std::abs(cross(v[i] - v[0], v[i + 1] - v[0]));
-  if (spread <= 2e-12) return reject("a polygon has zero area");
+  if (spread <= 2e-12) return "a polygon has zero area";
   for (std::size_t i = 0; i < n; ++i) {
-    if (folds_back(v[(i + n - 1) % n], v[i], v[(i + 1) % n])) {
-      return reject("a polygon's edges overlap (it must be simple)");
-    }
+    if (folds_back(v[(i + n - 1) % n], v[i], v[(i + 1) % n])) return "a polygon's edges overlap (it must be simple)";
   }
-  if (non_adjacent_edges_meet(v)) return reject("a polygon's edges cross (it must be simple)");
+  if (non_adjacent_edges_meet(v)) return "a polygon's edges cross (it must be simple)";
   // After the crossing test: a bow-tie can have zero signed area, and
   // "edges cross" says why.
   const double area = signed_area(v);
-  if (std::abs(area) <= 1e-12) return reject("a polygon has zero area");
+  if (std::abs(area) <= 1e-12) return "a polygon has zero area";
   if (area < 0.0) std::reverse(v.begin(), v.end());
-  Polygon poly;
-  Rect b{v[0], v[0]};
-  for (Vec2 p : v) {
-    b.min = {std::min(b.min.x, p.x), std::min(b.min.y, p.y)};
-    b.max = {std::max(b.max.x, p.x), std::max(b.max.y, p.y)};
+  return nullptr;
+}
+
+}  // namespace
+
+Polygon::Polygon(std::vector<Vec2> ccw) : vertices_(std::move(ccw)), bounds_{vertices_[0], vertices_[0]} {
+  for (Vec2 p : vertices_) {
+    bounds_.min = {std::min(bounds_.min.x, p.x), std::min(bounds_.min.y, p.y)};
+    bounds_.max = {std::max(bounds_.max.x, p.x), std::max(bounds_.max.y, p.y)};
   }
-  poly.vertices_ = std::move(v);
-  poly.bounds_ = b;
-  return poly;
+}
+
+Polygon make_polygon(std::vector<Vec2> vertices) {
+  if (const char* fault = polygon_fault(vertices)) throw std::invalid_argument(fault);
+  return Polygon(std::move(vertices));
+}
+
+std::optional<Polygon> try_make_polygon(std::vector<Vec2> vertices) {
+  if (polygon_fault(vertices) != nullptr) return std::nullopt;
+  return Polygon(std::move(vertices));
 }
 
 Polygon rect_polygon(const Rect& r) {
-  auto p = make_polygon({r.min, {r.max.x, r.min.y}, r.max, {r.min.x, r.max.y}});
+  auto p = try_make_polygon({r.min, {r.max.x, r.min.y}, r.max, {r.min.x, r.max.y}});
   // A Rect with min < max always makes a valid polygon; callers validate the rect.
   return p ? *p : Polygon{};
 }

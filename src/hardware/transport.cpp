@@ -196,23 +196,19 @@ FileDescriptor::~FileDescriptor() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-std::optional<LinkAddress> parse_link_address(const std::string& text, std::string* why) {
-  auto bad = [&](const std::string& what) -> std::optional<LinkAddress> {
-    if (why) *why = what;
-    return std::nullopt;
-  };
-  if (text.empty()) return bad("an empty address (want HOST:PORT or a serial device's path)");
+LinkAddress parse_link_address(const std::string& text) {
+  if (text.empty()) throw AddressError("an empty address (want HOST:PORT or a serial device's path)");
   if (text.front() == '/') return LinkAddress{LinkAddress::Kind::serial, text, 0};
   LinkAddress a;
   const std::size_t colon = text.rfind(':');
   a.host = text.substr(0, colon);
-  if (a.host.empty()) return bad("no host in '" + text + "'");
+  if (a.host.empty()) throw AddressError("no host in '" + text + "'");
   if (colon != std::string::npos) {
     const std::string p = text.substr(colon + 1);
     unsigned value = 0;
     const auto [end, ec] = std::from_chars(p.data(), p.data() + p.size(), value);
     if (ec != std::errc() || end != p.data() + p.size() || value == 0 || value > 65535)
-      return bad("bad port '" + p + "' in '" + text + "' (want 1 to 65535)");
+      throw AddressError("bad port '" + p + "' in '" + text + "' (want 1 to 65535)");
     a.port = static_cast<std::uint16_t>(value);
   }
   return a;

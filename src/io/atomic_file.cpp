@@ -32,12 +32,17 @@ AtomicFile::AtomicFile(fs::path path) : path_(std::move(path)) {
   // usual 0666 less the umask, not mkstemp's private 0600.
   for (int attempt = 0; attempt < 100; ++attempt) {
     temp_ = path_.parent_path() / (".tmp-" + random_tag() + "-" + path_.filename().string());
-    if (open(O_EXCL) != EEXIST) return;
+    if (open(O_EXCL) != EEXIST) break;
     error_.clear();
   }
+  if (fd_ < 0) fail("no free temporary name beside it");
+  check();
 }
 
-AtomicFile::AtomicFile(fs::path path, fs::path temp) : path_(std::move(path)), temp_(std::move(temp)) { open(O_TRUNC); }
+AtomicFile::AtomicFile(fs::path path, fs::path temp) : path_(std::move(path)), temp_(std::move(temp)) {
+  open(O_TRUNC);
+  check();
+}
 
 int AtomicFile::open(int flags) {
   fd_ = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC | flags, 0666);
@@ -60,29 +65,46 @@ void AtomicFile::fail(std::string_view why) {
   if (error_.empty()) error_ = fmt::format("cannot write '{}': {}", path_.string(), why);
 }
 
-bool AtomicFile::write(std::string_view bytes) {
-  if (!ok() || fd_ < 0) {
-    fail("the file is already closed");
-    return false;
-  }
-  while (!bytes.empty()) {
-    const ssize_t n = ::write(fd_, bytes.data(), bytes.size());
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      fail(std::strerror(errno));
-      return false;
-    }
-    bytes.remove_prefix(static_cast<std::size_t>(n));
-  }
-  return true;
+void AtomicFile::check() const {
+  if (!error_.empty()) throw FileError(error_);
 }
 
-const std::string& AtomicFile::commit() {
+bool AtomicFile::write_or_keep_failure(std::string_view bytes) noexcept {
+  try {
+    if (!error_.empty()) return false;
+    if (fd_ < 0) {
+      fail("the file is already closed");
+      return false;
+    }
+    while (!bytes.empty()) {
+      const ssize_t n = ::write(fd_, bytes.data(), bytes.size());
+      if (n < 0) {
+        if (errno == EINTR) continue;
+        fail(std::strerror(errno));
+        return false;
+      }
+      bytes.remove_prefix(static_cast<std::size_t>(n));
+    }
+    return true;
+  } catch (...) {
+    // Only the message's allocation can throw; the failure stays a failure.
+    return false;
+  }
+}
+
+void AtomicFile::write(std::string_view bytes) {
+  if (!write_or_keep_failure(bytes)) {
+    check();
+    throw FileError(fmt::format("cannot write '{}'", path_.string()));
+  }
+}
+
+void AtomicFile::commit() {
+  check();
   if (fd_ < 0) {
     fail("the file is already closed");
-    return error_;
+    check();
   }
-  if (!ok()) return error_;
   // Some file systems report a full disk only here (delayed allocation,
   // NFS); EINVAL is a file that cannot be synchronised (a pipe), not a loss.
   if (::fsync(fd_) != 0 && errno != EINVAL) fail(std::strerror(errno));
@@ -90,19 +112,16 @@ const std::string& AtomicFile::commit() {
   const int closed = ::close(fd_);
   fd_ = -1;
   if (closed != 0) fail(std::strerror(errno));
-  if (!ok()) return error_;
-  if (std::rename(temp_.c_str(), path_.c_str()) != 0) {
-    fail(std::strerror(errno));
-    return error_;
-  }
+  check();
+  if (std::rename(temp_.c_str(), path_.c_str()) != 0) fail(std::strerror(errno));
+  check();
   committed_ = true;
-  return error_;
 }
 
-std::string write_file_atomically(const fs::path& path, std::string_view bytes) {
+void write_file_atomically(const fs::path& path, std::string_view bytes) {
   AtomicFile file(path);
-  if (file.write(bytes)) file.commit();
-  return file.error();
+  file.write(bytes);
+  file.commit();
 }
 
 }  // namespace formation::io

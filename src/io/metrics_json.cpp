@@ -127,9 +127,9 @@ std::string metrics_json_text(const sim::Simulation& sim, const std::string& sce
   return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + '\n';
 }
 
-std::string write_metrics_json(const sim::Simulation& sim, const std::string& scenario_name, const RunInfo& info,
-                               const std::string& path) {
-  return write_file_atomically(path, metrics_json_text(sim, scenario_name, info));
+void write_metrics_json(const sim::Simulation& sim, const std::string& scenario_name, const RunInfo& info,
+                        const std::string& path) {
+  write_file_atomically(path, metrics_json_text(sim, scenario_name, info));
 }
 
 }  // namespace formation::io

@@ -58,7 +58,7 @@ std::optional<std::string> read_run_id(const fs::path& file) {
   return parse_run_id_line(line);
 }
 
-std::string check_one_complete_run(const fs::path& dir) {
+void check_one_complete_run(const fs::path& dir) {
   const fs::path metrics = dir / "metrics.json";
   const auto incomplete = [&](std::string_view why) {
     return fmt::format(
@@ -67,15 +67,16 @@ std::string check_one_complete_run(const fs::path& dir) {
         dir.string(), why);
   };
   std::ifstream in(metrics);
-  if (!in) return incomplete(fmt::format("there is no {}", metrics.string()));
+  if (!in) throw FileError(incomplete(fmt::format("there is no {}", metrics.string())));
   const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-  if (j.is_discarded() || !j.is_object()) return incomplete(fmt::format("{} is not a JSON object", metrics.string()));
+  if (j.is_discarded() || !j.is_object())
+    throw FileError(incomplete(fmt::format("{} is not a JSON object", metrics.string())));
   const auto complete = j.find("complete");
   if (complete == j.end() || *complete != true) {
-    return incomplete(fmt::format("{} does not say \"complete\": true", metrics.string()));
+    throw FileError(incomplete(fmt::format("{} does not say \"complete\": true", metrics.string())));
   }
   const auto id = j.find("run_id");
-  if (id == j.end() || !id->is_string()) return incomplete(fmt::format("{} has no run_id", metrics.string()));
+  if (id == j.end() || !id->is_string()) throw FileError(incomplete(fmt::format("{} has no run_id", metrics.string())));
   const std::string run = id->get<std::string>();
   const auto mixed = [&](const fs::path& file, const std::optional<std::string>& other) {
     return fmt::format(
@@ -90,12 +91,12 @@ std::string check_one_complete_run(const fs::path& dir) {
   const auto named_crc = j.find("trajectory_crc32");
   const bool names_one = named_crc != j.end() && named_crc->is_string();
   if (has_trajectory != names_one) {
-    return fmt::format(
+    throw FileError(fmt::format(
         "'{}' mixes runs: {}", dir.string(),
         has_trajectory
             ? fmt::format("{} names no trajectory (a run with --no-trajectory) but {} is there", metrics.string(),
                           trajectory.string())
-            : fmt::format("{} names a trajectory but {} is not there", metrics.string(), trajectory.string()));
+            : fmt::format("{} names a trajectory but {} is not there", metrics.string(), trajectory.string())));
   }
   if (has_trajectory) {
     std::ifstream t(trajectory, std::ios::binary);
@@ -110,17 +111,16 @@ std::string check_one_complete_run(const fs::path& dir) {
     }
     const auto named_bytes = j.find("trajectory_bytes");
     if (crc32_text(crc) != named_crc->get<std::string>() || named_bytes == j.end() || *named_bytes != bytes) {
-      return fmt::format(
+      throw FileError(fmt::format(
           "'{}' mixes runs: {} is not the trajectory {} of run {} was written with ({} bytes, CRC-32 {}; it names {}, "
           "{}); run again into an empty directory (or the same one: a run removes an earlier run's files)",
           dir.string(), trajectory.string(), metrics.string(), run, bytes, crc32_text(crc),
           named_bytes == j.end() ? std::string("no size") : named_bytes->dump() + " bytes",
-          named_crc->get<std::string>());
+          named_crc->get<std::string>()));
     }
   }
   const fs::path scenario = dir / "scenario.yaml";
-  if (const auto other = read_run_id(scenario); other && other != run) return mixed(scenario, other);
-  return {};
+  if (const auto other = read_run_id(scenario); other && other != run) throw FileError(mixed(scenario, other));
 }
 
 }  // namespace formation::io

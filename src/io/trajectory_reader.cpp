@@ -27,9 +27,9 @@ bool parse_row(const std::string& line, double (&out)[7]) {
 
 }  // namespace
 
-std::string read_trajectory(const std::string& path, sim::Recording& rec) {
+void read_trajectory(const std::string& path, sim::Recording& rec) {
   std::ifstream in(path);
-  if (!in) return fmt::format("{}: cannot open", path);
+  if (!in) throw FileError(fmt::format("{}: cannot open", path));
   std::string line;
   int line_no = 0;
   // Comment lines before the header: the run id ("# run_id: ...").
@@ -37,10 +37,10 @@ std::string read_trajectory(const std::string& path, sim::Recording& rec) {
   while ((got = static_cast<bool>(std::getline(in, line))) && line.starts_with('#')) ++line_no;
   ++line_no;
   if (!got || line.rfind("t,robot,x,y,theta,v,omega", 0) != 0) {
-    return fmt::format("{}:{}: expected the header t,robot,x,y,theta,v,omega", path, line_no);
+    throw FileError(fmt::format("{}:{}: expected the header t,robot,x,y,theta,v,omega", path, line_no));
   }
   const std::size_t n = rec.robot_count();
-  if (n == 0) return fmt::format("{}: the run has no robots", path);
+  if (n == 0) throw FileError(fmt::format("{}: the run has no robots", path));
   rec.times.clear();
   rec.poses.clear();
   rec.twists.clear();
@@ -49,25 +49,25 @@ std::string read_trajectory(const std::string& path, sim::Recording& rec) {
     ++line_no;
     if (line.empty()) continue;
     double f[7];
-    if (!parse_row(line, f)) return fmt::format("{}:{}: expected 7 numbers", path, line_no);
+    if (!parse_row(line, f)) throw FileError(fmt::format("{}:{}: expected 7 numbers", path, line_no));
     if (f[1] != static_cast<double>(expect)) {
-      return fmt::format("{}:{}: expected robot {} (every robot at every time, in id order)", path, line_no, expect);
+      throw FileError(
+          fmt::format("{}:{}: expected robot {} (every robot at every time, in id order)", path, line_no, expect));
     }
     if (expect == 0) {
       if (!rec.times.empty() && !(f[0] > rec.times.back())) {
-        return fmt::format("{}:{}: time {} does not increase", path, line_no, f[0]);
+        throw FileError(fmt::format("{}:{}: time {} does not increase", path, line_no, f[0]));
       }
       rec.times.push_back(f[0]);
     } else if (f[0] != rec.times.back()) {
-      return fmt::format("{}:{}: time {} differs from the frame's {}", path, line_no, f[0], rec.times.back());
+      throw FileError(fmt::format("{}:{}: time {} differs from the frame's {}", path, line_no, f[0], rec.times.back()));
     }
     rec.poses.push_back({{f[2], f[3]}, f[4]});
     rec.twists.push_back({f[5], f[6]});
     expect = (expect + 1) % n;
   }
-  if (expect != 0) return fmt::format("{}:{}: the last frame is missing robots", path, line_no);
-  if (rec.times.empty()) return fmt::format("{}: no rows", path);
-  return {};
+  if (expect != 0) throw FileError(fmt::format("{}:{}: the last frame is missing robots", path, line_no));
+  if (rec.times.empty()) throw FileError(fmt::format("{}: no rows", path));
 }
 
 }  // namespace formation::io

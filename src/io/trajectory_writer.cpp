@@ -37,11 +37,10 @@ void TrajectoryWriter::after_step(const sim::Simulation& sim) {
 void TrajectoryWriter::finish(const sim::Simulation& sim) {
   write_rows(sim, sim.time(), true);
   flush();
-  if (ok()) file_.commit();
+  file_.commit();
 }
 
 void TrajectoryWriter::write_rows(const sim::Simulation& sim, double t, bool final_rows) {
-  if (!ok()) return;
   const auto poses = final_rows ? sim.poses() : sim.previous_poses();
   const auto twists = sim.executed();
   for (std::size_t id = 0; id < poses.size(); ++id) {
@@ -55,12 +54,11 @@ void TrajectoryWriter::write_rows(const sim::Simulation& sim, double t, bool fin
 
 void TrajectoryWriter::flush() {
   last_flush_ = std::chrono::steady_clock::now();
-  if (buffer_.empty() || !ok()) return;
+  if (buffer_.empty()) return;
   // The buffer ends at a row's end: one write puts whole rows in the file.
-  if (file_.write(buffer_)) {
-    bytes_ += buffer_.size();
-    crc_ = io::crc32(buffer_, crc_);
-  }
+  file_.write(buffer_);
+  bytes_ += buffer_.size();
+  crc_ = io::crc32(buffer_, crc_);
   buffer_.clear();
 }
 

@@ -30,19 +30,17 @@ struct TrajectoryOptions {
 /// error, an exception), the partial file is removed.
 class TrajectoryWriter {
  public:
-  /// Opens the partial file for writing; check ok() / error().
+  /// Opens the partial file for writing; throws FileError when it cannot.
   TrajectoryWriter(const std::filesystem::path& path, const TrajectoryOptions& opt);
   TrajectoryWriter(const TrajectoryWriter&) = delete;
   TrajectoryWriter& operator=(const TrajectoryWriter&) = delete;
 
-  bool ok() const { return file_.ok(); }
-  const std::string& error() const { return file_.error(); }
-
   /// Call after every step: writes the step's start (previous poses with the
   /// twists carried out) when its tick is a multiple of record_every.
+  /// Throws FileError when the rows cannot be written (a full disk).
   void after_step(const sim::Simulation& sim);
   /// Call once at the end: the final poses with a zero twist; the file is
-  /// flushed, closed and renamed to its path. Check ok() / error().
+  /// flushed, closed and renamed to its path. Throws FileError on failure.
   void finish(const sim::Simulation& sim);
   /// What went into the file so far: its size and CRC-32, for metrics.json.
   std::uint64_t bytes() const { return bytes_; }

@@ -851,60 +851,56 @@ cairo_status_t append_to_string(void* closure, const unsigned char* data, unsign
   return CAIRO_STATUS_SUCCESS;
 }
 
-std::string write_png_plot(const Layout& lay, const Plot& plot, const std::string& path, const std::string& what) {
+// Throws FileError(what + cairo's reason) unless st is success.
+void check_cairo(cairo_status_t st, const std::string& what) {
+  if (st != CAIRO_STATUS_SUCCESS) throw io::FileError(what + cairo_status_to_string(st));
+}
+
+void write_png_plot(const Layout& lay, const Plot& plot, const std::string& path, const std::string& what) {
   const SurfacePtr surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, lay.width_px, lay.height_px));
-  if (const cairo_status_t st = cairo_surface_status(surface.get()); st != CAIRO_STATUS_SUCCESS) {
-    return what + cairo_status_to_string(st);
-  }
+  check_cairo(cairo_surface_status(surface.get()), what);
   {
     const ContextPtr cr(cairo_create(surface.get()));
     draw_plot(cr.get(), lay, plot);
     // Cairo errors are sticky: one check after drawing catches any on the way.
-    if (const cairo_status_t st = cairo_status(cr.get()); st != CAIRO_STATUS_SUCCESS) {
-      return what + cairo_status_to_string(st);
-    }
+    check_cairo(cairo_status(cr.get()), what);
   }
   cairo_surface_flush(surface.get());
   io::AtomicFile file(path);
-  if (!file.ok()) return file.error();
   if (const cairo_status_t st = cairo_surface_write_to_png_stream(surface.get(), write_to_atomic_file, &file);
       st != CAIRO_STATUS_SUCCESS) {
-    return file.ok() ? what + cairo_status_to_string(st) : file.error();
+    // A failed write shows as cairo's WRITE_ERROR; the file says why.
+    file.check();
+    check_cairo(st, what);
   }
-  return file.commit();
+  file.commit();
 }
 
-std::string write_svg_plot(const Layout& lay, const Plot& plot, const std::string& path, const std::string& what) {
+void write_svg_plot(const Layout& lay, const Plot& plot, const std::string& path, const std::string& what) {
   // Cairo writes the document to memory, so the file is written (and its
   // errors reported) in one place, and the title can be added: cairo draws
   // text as glyph outlines, which leaves the document no searchable words.
   std::string doc;
   {
     const SurfacePtr surface(cairo_svg_surface_create_for_stream(append_to_string, &doc, lay.width_px, lay.height_px));
-    if (const cairo_status_t st = cairo_surface_status(surface.get()); st != CAIRO_STATUS_SUCCESS) {
-      return what + cairo_status_to_string(st);
-    }
+    check_cairo(cairo_surface_status(surface.get()), what);
     cairo_svg_surface_set_document_unit(surface.get(), CAIRO_SVG_UNIT_PX);
     {
       const ContextPtr cr(cairo_create(surface.get()));
       draw_plot(cr.get(), lay, plot);
-      if (const cairo_status_t st = cairo_status(cr.get()); st != CAIRO_STATUS_SUCCESS) {
-        return what + cairo_status_to_string(st);
-      }
+      check_cairo(cairo_status(cr.get()), what);
     }
     cairo_surface_finish(surface.get());
-    if (const cairo_status_t st = cairo_surface_status(surface.get()); st != CAIRO_STATUS_SUCCESS) {
-      return what + cairo_status_to_string(st);
-    }
+    check_cairo(cairo_surface_status(surface.get()), what);
   }
   const std::string title = printable(plot.title);
   if (!title.empty()) {
     const std::size_t root = doc.find("<svg");
     const std::size_t root_end = root == std::string::npos ? root : doc.find('>', root);
-    if (root_end == std::string::npos) return what + "cairo wrote no <svg> element";
+    if (root_end == std::string::npos) throw io::FileError(what + "cairo wrote no <svg> element");
     doc.insert(root_end + 1, "\n<title>" + xml_escaped(title) + "</title>");
   }
-  return io::write_file_atomically(path, doc);
+  io::write_file_atomically(path, doc);
 }
 
 PlotOptions clamped(const PlotOptions& opt) {
@@ -920,20 +916,24 @@ PlotFrame plot_frame(const Plot& plot, const PlotOptions& opt) {
   return compute_layout(m.cr.get(), plot, o.width_px, o.height_px).frame;
 }
 
-std::string write_plot(const Plot& plot, const std::string& path, PlotFormat format, const PlotOptions& opt) {
+void write_plot(const Plot& plot, const std::string& path, PlotFormat format, const PlotOptions& opt) {
   const std::string what =
       std::string("cannot write ") + (format == PlotFormat::png ? "PNG" : "SVG") + " plot '" + path + "': ";
   if (opt.width_px < kMinPlotWidthPx || opt.width_px > kMaxSidePx || opt.height_px < kMinPlotHeightPx ||
       opt.height_px > kMaxSidePx) {
-    return what + "the size must be in [" + std::to_string(kMinPlotWidthPx) + ", " + std::to_string(kMaxSidePx) +
-           "] x [" + std::to_string(kMinPlotHeightPx) + ", " + std::to_string(kMaxSidePx) + "] pixels";
+    throw io::FileError(what + "the size must be in [" + std::to_string(kMinPlotWidthPx) + ", " +
+                        std::to_string(kMaxSidePx) + "] x [" + std::to_string(kMinPlotHeightPx) + ", " +
+                        std::to_string(kMaxSidePx) + "] pixels");
   }
   const Measure m;
-  if (const cairo_status_t st = m.status(); st != CAIRO_STATUS_SUCCESS) return what + cairo_status_to_string(st);
+  check_cairo(m.status(), what);
   const Layout layout = compute_layout(m.cr.get(), plot, opt.width_px, opt.height_px);
-  if (const cairo_status_t st = m.status(); st != CAIRO_STATUS_SUCCESS) return what + cairo_status_to_string(st);
-  return format == PlotFormat::png ? write_png_plot(layout, plot, path, what)
-                                   : write_svg_plot(layout, plot, path, what);
+  check_cairo(m.status(), what);
+  if (format == PlotFormat::png) {
+    write_png_plot(layout, plot, path, what);
+  } else {
+    write_svg_plot(layout, plot, path, what);
+  }
 }
 
 }  // namespace formation::render

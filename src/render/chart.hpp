@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "formation/io/file_error.hpp"
+
 namespace formation::render {
 
 /// One line of a plot: a name for the legend and (x, y) points, x[i] with
@@ -98,8 +100,8 @@ struct PlotFrame {
 /// (sizes out of range are clamped into it, as write_plot would refuse them).
 PlotFrame plot_frame(const Plot& plot, const PlotOptions& opt = {});
 
-/// Draws one plot to a file at path; returns an error message naming the
-/// path on failure, an empty string on success.
-std::string write_plot(const Plot& plot, const std::string& path, PlotFormat format, const PlotOptions& opt = {});
+/// Draws one plot to a file at path; throws io::FileError naming the path on
+/// failure.
+void write_plot(const Plot& plot, const std::string& path, PlotFormat format, const PlotOptions& opt = {});
 
 }  // namespace formation::render

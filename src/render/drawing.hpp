@@ -25,10 +25,11 @@ using ContextPtr = std::unique_ptr<cairo_t, ContextDeleter>;
 
 /// A cairo_write_func_t into the io::AtomicFile given as closure: cairo's
 /// *_for_stream surfaces and PNG writer then write where every output goes,
-/// and the file's error says why a write failed (a full disk, say).
+/// and the file keeps why a write failed (a full disk, say) for its check().
 inline cairo_status_t write_to_atomic_file(void* closure, const unsigned char* data, unsigned int length) {
   auto* file = static_cast<io::AtomicFile*>(closure);
-  return file->write({reinterpret_cast<const char*>(data), length}) ? CAIRO_STATUS_SUCCESS : CAIRO_STATUS_WRITE_ERROR;
+  return file->write_or_keep_failure({reinterpret_cast<const char*>(data), length}) ? CAIRO_STATUS_SUCCESS
+                                                                                    : CAIRO_STATUS_WRITE_ERROR;
 }
 
 /// A colour, components in [0, 1].

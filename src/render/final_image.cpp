@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <limits>
 #include <memory>
+#include <stdexcept>
 
 #include "formation/io/atomic_file.hpp"
 #include "render/drawing.hpp"
@@ -514,7 +515,8 @@ std::optional<ImageFormat> format_from_extension(const std::string& path) {
 
 namespace {
 
-std::string check_options(const Scene& scene, const ImageOptions& opt) {
+// What is wrong with the options, empty when nothing is.
+std::string bad_options(const Scene& scene, const ImageOptions& opt) {
   assert(scene.world != nullptr);
   if (scene.world == nullptr) return "the scene has no world";
   if (opt.width_px < 1 || opt.width_px > kMaxSidePx || opt.max_height_px < 1 || opt.max_height_px > kMaxSidePx) {
@@ -527,57 +529,60 @@ std::string check_options(const Scene& scene, const ImageOptions& opt) {
   return {};
 }
 
+// Cairo's reason for st, empty on success.
+std::string cairo_failure(cairo_status_t st) { return st == CAIRO_STATUS_SUCCESS ? "" : cairo_status_to_string(st); }
+
 // Draws onto a fresh surface of the view's size and checks cairo's sticky
-// error status once afterwards.
+// error status once afterwards; returns cairo's reason on failure, empty on
+// success (each caller says what it was drawing).
 std::string draw_on(cairo_surface_t* surface, const Scene& scene, const View& v, const Layers& layers) {
-  if (const cairo_status_t st = cairo_surface_status(surface); st != CAIRO_STATUS_SUCCESS) {
-    return cairo_status_to_string(st);
-  }
+  if (std::string why = cairo_failure(cairo_surface_status(surface)); !why.empty()) return why;
   const ContextPtr cr(cairo_create(surface));
-  if (const cairo_status_t st = cairo_status(cr.get()); st != CAIRO_STATUS_SUCCESS) return cairo_status_to_string(st);
+  if (std::string why = cairo_failure(cairo_status(cr.get())); !why.empty()) return why;
   draw_scene(cr.get(), scene, v, layers);
-  if (const cairo_status_t st = cairo_status(cr.get()); st != CAIRO_STATUS_SUCCESS) return cairo_status_to_string(st);
-  return {};
+  return cairo_failure(cairo_status(cr.get()));
 }
 
 }  // namespace
 
-std::string write_image(const Scene& scene, const std::string& path, ImageFormat format, const ImageOptions& opt) {
+void write_image(const Scene& scene, const std::string& path, ImageFormat format, const ImageOptions& opt) {
   const char* kind = format == ImageFormat::png ? "PNG" : format == ImageFormat::svg ? "SVG" : "PDF";
   const std::string what = std::string("cannot write ") + kind + " image '" + path + "': ";
-  if (std::string bad = check_options(scene, opt); !bad.empty()) return what + bad;
+  if (std::string bad = bad_options(scene, opt); !bad.empty()) throw std::invalid_argument(what + bad);
   const View v = make_view(scene, opt);
   io::AtomicFile file(path);
-  if (!file.ok()) return file.error();
   // A failed write shows as cairo's WRITE_ERROR; the file says why.
-  const auto failed = [&](cairo_status_t st) { return file.ok() ? what + cairo_status_to_string(st) : file.error(); };
+  const auto check = [&](const std::string& why) {
+    if (why.empty()) return;
+    file.check();
+    throw io::FileError(what + why);
+  };
   if (format == ImageFormat::png) {
     const SurfacePtr surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, v.width_px, v.height_px));
-    if (std::string err = draw_on(surface.get(), scene, v, opt.layers); !err.empty()) return what + err;
+    check(draw_on(surface.get(), scene, v, opt.layers));
     cairo_surface_flush(surface.get());
-    if (const cairo_status_t st = cairo_surface_write_to_png_stream(surface.get(), detail::write_to_atomic_file, &file);
-        st != CAIRO_STATUS_SUCCESS) {
-      return failed(st);
-    }
+    check(cairo_failure(cairo_surface_write_to_png_stream(surface.get(), detail::write_to_atomic_file, &file)));
   } else {
     // Vector surfaces: one point per pixel of the PNG, written when finished.
     const SurfacePtr surface(
         format == ImageFormat::svg
             ? cairo_svg_surface_create_for_stream(detail::write_to_atomic_file, &file, v.width_px, v.height_px)
             : cairo_pdf_surface_create_for_stream(detail::write_to_atomic_file, &file, v.width_px, v.height_px));
-    if (std::string err = draw_on(surface.get(), scene, v, opt.layers); !err.empty()) return what + err;
+    check(draw_on(surface.get(), scene, v, opt.layers));
     cairo_surface_finish(surface.get());
-    if (const cairo_status_t st = cairo_surface_status(surface.get()); st != CAIRO_STATUS_SUCCESS) return failed(st);
+    check(cairo_failure(cairo_surface_status(surface.get())));
   }
-  return file.commit();
+  file.commit();
 }
 
-std::string draw_pixels(const Scene& scene, const ImageOptions& opt, PixelBuffer& out) {
-  if (std::string bad = check_options(scene, opt); !bad.empty()) return "cannot draw the picture: " + bad;
+void draw_pixels(const Scene& scene, const ImageOptions& opt, PixelBuffer& out) {
+  if (std::string bad = bad_options(scene, opt); !bad.empty()) {
+    throw std::invalid_argument("cannot draw the picture: " + bad);
+  }
   const View v = make_view(scene, opt);
   const SurfacePtr surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, v.width_px, v.height_px));
-  if (std::string err = draw_on(surface.get(), scene, v, opt.layers); !err.empty()) {
-    return "cannot draw the picture: " + err;
+  if (std::string why = draw_on(surface.get(), scene, v, opt.layers); !why.empty()) {
+    throw std::runtime_error("cannot draw the picture: " + why);
   }
   cairo_surface_flush(surface.get());
   out.width = v.width_px;
@@ -585,11 +590,10 @@ std::string draw_pixels(const Scene& scene, const ImageOptions& opt, PixelBuffer
   out.stride = cairo_image_surface_get_stride(surface.get());
   const unsigned char* data = cairo_image_surface_get_data(surface.get());
   out.data.assign(data, data + static_cast<std::size_t>(out.stride) * static_cast<std::size_t>(out.height));
-  return {};
 }
 
-std::string write_png(const Scene& scene, const std::string& path, const ImageOptions& opt) {
-  return write_image(scene, path, ImageFormat::png, opt);
+void write_png(const Scene& scene, const std::string& path, const ImageOptions& opt) {
+  write_image(scene, path, ImageFormat::png, opt);
 }
 
 }  // namespace formation::render

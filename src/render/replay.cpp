@@ -8,6 +8,7 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -658,14 +659,16 @@ bool replace_marker(std::string& page, std::string_view marker, std::string_view
 
 }  // namespace
 
-std::string write_replay(const world::World& world, const sim::Recording& rec, const std::string& path,
-                         const ReplayOptions& opt) {
+void write_replay(const world::World& world, const sim::Recording& rec, const std::string& path,
+                  const ReplayOptions& opt) {
   const std::size_t n = rec.robot_count();
   if (rec.poses.size() != rec.frame_count() * n) {
-    return path + ": recording has " + std::to_string(rec.poses.size()) + " poses for " +
-           std::to_string(rec.frame_count()) + " frames of " + std::to_string(n) + " robots";
+    throw std::invalid_argument(path + ": recording has " + std::to_string(rec.poses.size()) + " poses for " +
+                                std::to_string(rec.frame_count()) + " frames of " + std::to_string(n) + " robots");
   }
-  if (rec.twists.size() != rec.poses.size()) return path + ": recording has mismatched poses and twists";
+  if (rec.twists.size() != rec.poses.size()) {
+    throw std::invalid_argument(path + ": recording has mismatched poses and twists");
+  }
 
   std::vector<std::string> notes;
   const WorldJson wj = world_json(world, opt.max_bytes);
@@ -678,13 +681,13 @@ std::string write_replay(const world::World& world, const sim::Recording& rec, c
   const std::string title = opt.title.empty() ? std::string("formation replay") : opt.title;
   if (!replace_marker(page, "{{style}}", replay_assets::kCss) ||
       !replace_marker(page, "{{script}}", replay_assets::kJs)) {
-    return path + ": replay player template is missing a marker";
+    throw std::logic_error(path + ": replay player template is missing a marker");
   }
   const std::string head = "{\"format\":1,\"title\":" + json_string(title) + ",\"dt\":" + num(rec.dt_s, 6) +
                            ",\"world\":" + wj.json + ",\"goals\":" + join(goals) + ",\"robots\":" + robots;
   replace_marker(page, "{{title}}", detail::xml_escaped(title));
   const std::size_t data_at = page.find("{{data}}");
-  if (data_at == std::string::npos) return path + ": replay player template is missing a marker";
+  if (data_at == std::string::npos) throw std::logic_error(path + ": replay player template is missing a marker");
   page.erase(data_at, std::string_view("{{data}}").size());
 
   BeamCache beams(world, rec);
@@ -712,8 +715,8 @@ std::string write_replay(const world::World& world, const sim::Recording& rec, c
     }
   }
   if (!chosen) {
-    return path + ": a replay of " + std::to_string(n) + " robots does not fit in " + std::to_string(opt.max_bytes) +
-           " bytes, even with two frames";
+    throw io::FileError(path + ": a replay of " + std::to_string(n) + " robots does not fit in " +
+                        std::to_string(opt.max_bytes) + " bytes, even with two frames");
   }
 
   if (chosen->stride > 1) {
@@ -731,11 +734,11 @@ std::string write_replay(const world::World& world, const sim::Recording& rec, c
   std::string data = head + ",\"frames\":" + chosen->frames.json + ",\"notes\":" + join(note_json) + "}";
   page.insert(data_at, data);
   if (page.size() > opt.max_bytes) {
-    return path + ": the replay came to " + std::to_string(page.size()) + " bytes, over the limit of " +
-           std::to_string(opt.max_bytes);
+    throw io::FileError(path + ": the replay came to " + std::to_string(page.size()) + " bytes, over the limit of " +
+                        std::to_string(opt.max_bytes));
   }
 
-  return io::write_file_atomically(path, page);
+  io::write_file_atomically(path, page);
 }
 
 }  // namespace formation::render

@@ -7,6 +7,7 @@
 #include <limits>
 #include <optional>
 
+#include "formation/io/file_error.hpp"
 #include "world/separation.hpp"
 
 namespace formation::render {
@@ -150,19 +151,18 @@ std::vector<std::pair<std::string, Plot>> standard_plots(const world::World& wor
   return out;
 }
 
-std::string write_standard_plots(const world::World& world, const sim::Recording& rec, const std::string& dir) {
+void write_standard_plots(const world::World& world, const sim::Recording& rec, const std::string& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec) return "cannot create plot directory '" + dir + "': " + ec.message();
+  if (ec) throw io::FileError("cannot create plot directory '" + dir + "': " + ec.message());
   for (const std::string& key : standard_keys(world, rec)) {
     const Plot plot = standard_plot(key, world, rec);
     for (const PlotFormat format : {PlotFormat::png, PlotFormat::svg}) {
       const std::string path =
           (std::filesystem::path(dir) / (key + (format == PlotFormat::png ? ".png" : ".svg"))).string();
-      if (std::string err = write_plot(plot, path, format); !err.empty()) return err;
+      write_plot(plot, path, format);
     }
   }
-  return {};
 }
 
 }  // namespace formation::render

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "formation/io/file_error.hpp"
 #include "formation/sim/recording.hpp"
 #include "formation/world/world.hpp"
 #include "render/chart.hpp"
@@ -36,9 +37,9 @@ inline constexpr std::array<std::string_view, 5> kStandardPlotKeys = {"speed", "
                                                                       "clearance", "min_separation"};
 
 /// Writes every standard plot as DIR/<key>.png and DIR/<key>.svg, creating
-/// DIR and its parents; returns an error message naming the path that
-/// failed, an empty string on success. Builds one plot at a time, so a
-/// long run's plots are never all in memory at once.
-std::string write_standard_plots(const world::World& world, const sim::Recording& rec, const std::string& dir);
+/// DIR and its parents; throws io::FileError naming the path that failed.
+/// Builds one plot at a time, so a long run's plots are never all in memory
+/// at once.
+void write_standard_plots(const world::World& world, const sim::Recording& rec, const std::string& dir);
 
 }  // namespace formation::render

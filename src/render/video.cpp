@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cassert>
 #include <cerrno>
 #include <cmath>
 #include <csignal>
@@ -48,24 +49,25 @@ bool write_all(int fd, const unsigned char* data, std::size_t n) {
 }  // namespace
 
 VideoEncoder::VideoEncoder(const std::string& ffmpeg, const std::string& path, double fps)
-    : ffmpeg_(ffmpeg), path_(path), file_(std::make_unique<io::AtomicFile>(path)), fps_(fps) {
-  if (!(fps_ > 0.0)) error_ = "cannot write video '" + path + "': frames per second must be > 0";
-  if (!file_->ok()) error_ = file_->error();
+    : ffmpeg_(ffmpeg), path_(path), fps_(fps) {
+  if (!(fps_ > 0.0)) fail("frames per second must be > 0");
+  file_ = std::make_unique<io::AtomicFile>(path);
 }
 
 // Not finished (an error elsewhere, an exception): ffmpeg is waited for and
 // what it wrote is dropped with file_, never put in place.
 VideoEncoder::~VideoEncoder() { stop_ffmpeg(); }
 
-bool VideoEncoder::start(int width, int height) {
+void VideoEncoder::fail(const std::string& why) const {
+  throw io::FileError("cannot write video '" + path_ + "': " + why);
+}
+
+void VideoEncoder::start(int width, int height) {
   width_ = width;
   height_ = height;
   int fds[2];
   // Close-on-exec: ffmpeg inherits only the read end, as its stdin.
-  if (pipe2(fds, O_CLOEXEC) != 0) {
-    error_ = "cannot write video '" + path_ + "': " + std::strerror(errno);
-    return false;
-  }
+  if (pipe2(fds, O_CLOEXEC) != 0) fail(std::strerror(errno));
   const std::string size = std::to_string(width) + "x" + std::to_string(height);
   char rate[32];
   std::snprintf(rate, sizeof rate, "%.6g", fps_);
@@ -101,10 +103,10 @@ bool VideoEncoder::start(int width, int height) {
   argv.push_back(nullptr);
   child_ = fork();
   if (child_ < 0) {
-    error_ = "cannot write video '" + path_ + "': " + std::strerror(errno);
+    const int err = errno;
     close(fds[0]);
     close(fds[1]);
-    return false;
+    fail(std::strerror(err));
   }
   if (child_ == 0) {
     signal(SIGPIPE, SIG_DFL);  // the caller ignores it; ffmpeg need not
@@ -118,26 +120,20 @@ bool VideoEncoder::start(int width, int height) {
   }
   close(fds[0]);
   fd_ = fds[1];
-  return true;
 }
 
 void VideoEncoder::add_frame(const PixelBuffer& frame) {
-  if (!error_.empty()) return;
-  if (child_ < 0 && !start(frame.width, frame.height)) return;
-  if (frame.width != width_ || frame.height != height_) {
-    error_ = "cannot write video '" + path_ + "': frames differ in size";
-    return;
-  }
+  if (child_ < 0) start(frame.width, frame.height);
+  if (frame.width != width_ || frame.height != height_) fail("frames differ in size");
   for (int y = 0; y < frame.height; ++y) {
     const unsigned char* row = frame.data.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(frame.stride);
     if (!write_all(fd_, row, static_cast<std::size_t>(frame.width) * 4)) {
-      error_ = "cannot write video '" + path_ + "': ffmpeg stopped reading (" + std::strerror(errno) + ")";
-      return;
+      fail(std::string("ffmpeg stopped reading (") + std::strerror(errno) + ")");
     }
   }
 }
 
-void VideoEncoder::stop_ffmpeg() {
+std::string VideoEncoder::stop_ffmpeg() {
   if (fd_ >= 0) {
     close(fd_);
     fd_ = -1;
@@ -147,24 +143,19 @@ void VideoEncoder::stop_ffmpeg() {
     while (waitpid(child_, &status, 0) < 0 && errno == EINTR) {
     }
     child_ = -1;
-    if (error_.empty() && !(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
-      error_ = "cannot write video '" + path_ + "': ffmpeg failed (exit status " +
-               std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")";
+    if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
+      return "ffmpeg failed (exit status " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")";
     }
-  } else if (error_.empty() && width_ == 0) {
-    error_ = "cannot write video '" + path_ + "': no frames";
+    return {};
   }
+  return width_ == 0 ? "no frames" : "";
 }
 
-const std::string& VideoEncoder::finish() {
-  stop_ffmpeg();
+void VideoEncoder::finish() {
+  if (std::string why = stop_ffmpeg(); !why.empty()) fail(why);
   // ffmpeg wrote the temporary by name; ours is the same file, flushed and
-  // renamed here. Dropped on an error, it is removed.
-  if (file_) {
-    if (error_.empty()) error_ = file_->commit();
-    file_.reset();
-  }
-  return error_;
+  // renamed here. Dropped on an error, it is removed with this encoder.
+  file_->commit();
 }
 
 namespace {
@@ -189,7 +180,8 @@ GifPixelType palette_index(int r, int g, int b) {
 // giflib's OutputFunc: the encoder's bytes into its AtomicFile (UserData).
 int gif_output(GifFileType* gif, const GifByteType* data, int length) {
   auto* file = static_cast<io::AtomicFile*>(gif->UserData);
-  return file->write({reinterpret_cast<const char*>(data), static_cast<std::size_t>(length)}) ? length : 0;
+  return file->write_or_keep_failure({reinterpret_cast<const char*>(data), static_cast<std::size_t>(length)}) ? length
+                                                                                                              : 0;
 }
 
 }  // namespace
@@ -197,17 +189,10 @@ int gif_output(GifFileType* gif, const GifByteType* data, int length) {
 GifEncoder::GifEncoder(const std::string& path, double delay_s)
     : path_(path), delay_cs_(std::clamp(static_cast<int>(std::lround(delay_s * 100.0)), 2, 65535)) {
   file_ = std::make_unique<io::AtomicFile>(path);
-  if (!file_->ok()) {
-    error_ = file_->error();
-    return;
-  }
   // giflib hands its bytes to gif_output, which writes them to file_.
   int err = 0;
   GifFileType* gif = EGifOpen(file_.get(), gif_output, &err);
-  if (gif == nullptr) {
-    error_ = "cannot write GIF '" + path + "': " + GifErrorString(err);
-    return;
-  }
+  if (gif == nullptr) fail_gif(err);
   EGifSetGifVersion(gif, true);  // GIF89a: animation needs its extension blocks
   gif_ = gif;
 }
@@ -215,8 +200,17 @@ GifEncoder::GifEncoder(const std::string& path, double delay_s)
 // Not finished: giflib's state is freed and the file dropped with file_.
 GifEncoder::~GifEncoder() { close_gif(); }
 
+void GifEncoder::fail(const std::string& why) const { throw io::FileError("cannot write GIF '" + path_ + "': " + why); }
+
+void GifEncoder::fail_gif(int gif_error) const {
+  // A failed write shows in giflib as E_GIF_ERR_WRITE_FAILED; the file says why.
+  file_->check();
+  const char* why = GifErrorString(gif_error);
+  fail(why != nullptr ? why : "giflib failed");
+}
+
 void GifEncoder::add_frame(const PixelBuffer& frame) {
-  if (!error_.empty() || gif_ == nullptr) return;
+  assert(gif_ != nullptr);
   auto* gif = static_cast<GifFileType*>(gif_);
   if (width_ == 0) {
     width_ = frame.width;
@@ -245,20 +239,15 @@ void GifEncoder::add_frame(const PixelBuffer& frame) {
     if (!ok || EGifPutExtensionLeader(gif, APPLICATION_EXT_FUNC_CODE) != GIF_OK ||
         EGifPutExtensionBlock(gif, 11, app) != GIF_OK || EGifPutExtensionBlock(gif, 3, loop) != GIF_OK ||
         EGifPutExtensionTrailer(gif) != GIF_OK) {
-      error_ = "cannot write GIF '" + path_ + "': " + GifErrorString(gif->Error);
-      return;
+      fail_gif(gif->Error);
     }
   }
-  if (frame.width != width_ || frame.height != height_) {
-    error_ = "cannot write GIF '" + path_ + "': frames differ in size";
-    return;
-  }
+  if (frame.width != width_ || frame.height != height_) fail("frames differ in size");
   unsigned char control[4] = {0, static_cast<unsigned char>(delay_cs_ & 0xff),
                               static_cast<unsigned char>(delay_cs_ >> 8), 0};
   if (EGifPutExtension(gif, GRAPHICS_EXT_FUNC_CODE, 4, control) != GIF_OK ||
       EGifPutImageDesc(gif, 0, 0, width_, height_, false, nullptr) != GIF_OK) {
-    error_ = "cannot write GIF '" + path_ + "': " + GifErrorString(gif->Error);
-    return;
+    fail_gif(gif->Error);
   }
   std::vector<GifPixelType> line(static_cast<std::size_t>(width_));
   for (int y = 0; y < height_; ++y) {
@@ -267,36 +256,23 @@ void GifEncoder::add_frame(const PixelBuffer& frame) {
       const unsigned char* px = row + 4 * static_cast<std::ptrdiff_t>(x);  // B, G, R, X
       line[static_cast<std::size_t>(x)] = palette_index(px[2], px[1], px[0]);
     }
-    if (EGifPutLine(gif, line.data(), width_) != GIF_OK) {
-      error_ = "cannot write GIF '" + path_ + "': " + GifErrorString(gif->Error);
-      return;
-    }
+    if (EGifPutLine(gif, line.data(), width_) != GIF_OK) fail_gif(gif->Error);
   }
 }
 
-void GifEncoder::close_gif() {
-  if (gif_ != nullptr) {
-    int err = 0;
-    if (EGifCloseFile(static_cast<GifFileType*>(gif_), &err) != GIF_OK && error_.empty()) {
-      error_ = "cannot write GIF '" + path_ + "': " + GifErrorString(err);
-    }
-    gif_ = nullptr;
-    if (error_.empty() && width_ == 0) error_ = "cannot write GIF '" + path_ + "': no frames";
-  }
+int GifEncoder::close_gif() {
+  if (gif_ == nullptr) return 0;
+  int err = 0;
+  const bool closed = EGifCloseFile(static_cast<GifFileType*>(gif_), &err) == GIF_OK;
+  gif_ = nullptr;
+  return closed ? 0 : (err != 0 ? err : E_GIF_ERR_CLOSE_FAILED);
 }
 
-const std::string& GifEncoder::finish() {
-  close_gif();
-  if (file_) {
-    // A failed write shows in giflib as E_GIF_ERR_WRITE_FAILED; the file says why.
-    if (!file_->ok()) {
-      error_ = file_->error();
-    } else if (error_.empty()) {
-      error_ = file_->commit();
-    }
-    file_.reset();
-  }
-  return error_;
+void GifEncoder::finish() {
+  if (const int err = close_gif(); err != 0) fail_gif(err);
+  if (width_ == 0) fail("no frames");
+  file_->check();
+  file_->commit();
 }
 
 }  // namespace formation::render

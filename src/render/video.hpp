@@ -18,28 +18,28 @@ std::optional<std::string> find_ffmpeg();
 /// Streams frames into an H.264 MP4 through an ffmpeg child process (no
 /// shell: the path reaches ffmpeg as one argument). Every frame must have
 /// the first frame's size. The caller should ignore SIGPIPE, so a failing
-/// ffmpeg shows as an error here rather than ending the program. ffmpeg
-/// writes a temporary beside path (an io::AtomicFile's), renamed onto path
-/// by finish() once ffmpeg has succeeded.
+/// ffmpeg shows as an io::FileError here rather than ending the program.
+/// ffmpeg writes a temporary beside path (an io::AtomicFile's), renamed onto
+/// path by finish() once ffmpeg has succeeded. Every failure is thrown as an
+/// io::FileError naming the path.
 class VideoEncoder {
  public:
-  /// Starts ffmpeg writing path at fps frames per second; check error().
+  /// Makes the temporary; ffmpeg starts with the first frame.
   VideoEncoder(const std::string& ffmpeg, const std::string& path, double fps);
   VideoEncoder(const VideoEncoder&) = delete;
   VideoEncoder& operator=(const VideoEncoder&) = delete;
   ~VideoEncoder();
 
-  /// Empty while all is well.
-  const std::string& error() const { return error_; }
   void add_frame(const PixelBuffer& frame);
-  /// Closes the stream, waits for ffmpeg and puts the file in place;
-  /// returns error().
-  const std::string& finish();
+  /// Closes the stream, waits for ffmpeg and puts the file in place.
+  void finish();
 
  private:
-  bool start(int width, int height);
-  /// Closes ffmpeg's input and waits for it to end.
-  void stop_ffmpeg();
+  [[noreturn]] void fail(const std::string& why) const;
+  void start(int width, int height);
+  /// Closes ffmpeg's input and waits for it to end; returns what went wrong
+  /// (a failing exit status, no frames), empty when nothing did.
+  std::string stop_ffmpeg();
 
   std::string ffmpeg_;
   std::string path_;
@@ -49,28 +49,31 @@ class VideoEncoder {
   int height_ = 0;
   int fd_ = -1;
   pid_t child_ = -1;
-  std::string error_;
 };
 
 /// Writes an animated GIF (looping) with a fixed palette: a 6x6x6 colour
 /// cube and a ramp of 40 greys, through an io::AtomicFile: the file is at
-/// path only once finish() has written it whole.
+/// path only once finish() has written it whole. Every failure is thrown as
+/// an io::FileError naming the path.
 class GifEncoder {
  public:
-  /// Opens path; frames are shown for delay_s each. Check error().
+  /// Opens path; frames are shown for delay_s each.
   GifEncoder(const std::string& path, double delay_s);
   GifEncoder(const GifEncoder&) = delete;
   GifEncoder& operator=(const GifEncoder&) = delete;
   ~GifEncoder();
 
-  const std::string& error() const { return error_; }
   void add_frame(const PixelBuffer& frame);
-  /// Writes the trailer, closes the file and puts it in place; returns error().
-  const std::string& finish();
+  /// Writes the trailer, closes the file and puts it in place.
+  void finish();
 
  private:
-  /// Writes the trailer (when frames came) and frees giflib's state.
-  void close_gif();
+  [[noreturn]] void fail(const std::string& why) const;
+  /// Throws the write failure the file kept, else fail(giflib's reason).
+  [[noreturn]] void fail_gif(int gif_error) const;
+  /// Writes the trailer (when frames came) and frees giflib's state;
+  /// returns giflib's error code, 0 when all went well.
+  int close_gif();
 
   void* gif_ = nullptr;  // GifFileType*, kept out of this header
   std::string path_;
@@ -78,7 +81,6 @@ class GifEncoder {
   int delay_cs_;
   int width_ = 0;
   int height_ = 0;
-  std::string error_;
 };
 
 }  // namespace formation::render

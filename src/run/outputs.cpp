@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <stdexcept>
 #include <string_view>
 
 #include "formation/render/replay.hpp"
@@ -59,9 +60,9 @@ render::ImageOptions image_options(const OutputOptions& opt, const render::Layer
   return io;
 }
 
-std::string write_animation(const world::World& world, const sim::Recording& rec, const std::string& title,
-                            const fs::path& dir, const OutputOptions& opt, std::vector<std::string>& written,
-                            std::vector<std::string>& notes, Progress* progress) {
+void write_animation(const world::World& world, const sim::Recording& rec, const std::string& title,
+                     const fs::path& dir, const OutputOptions& opt, std::vector<std::string>& written,
+                     std::vector<std::string>& notes, Progress* progress) {
   const auto [first, last] = window(rec, opt);
   const double t0 = rec.times[first], t1 = rec.times[last];
   // By default the whole window plays in about 20 s, never slower than real time.
@@ -87,8 +88,8 @@ std::string write_animation(const world::World& world, const sim::Recording& rec
   constexpr double kMaxFrames = 1e5;
   const double frames_wanted = std::floor((t1 - t0) / speed * fps) + 1;
   if (!(frames_wanted <= kMaxFrames)) {
-    return fmt::format("a video speed of {} gives {:.3g} frames; at most {:.0f} are allowed", speed, frames_wanted,
-                       kMaxFrames);
+    throw std::invalid_argument(fmt::format("a video speed of {} gives {:.3g} frames; at most {:.0f} are allowed",
+                                            speed, frames_wanted, kMaxFrames));
   }
   const auto n_frames = static_cast<std::size_t>(frames_wanted);
   if (progress)
@@ -99,30 +100,27 @@ std::string write_animation(const world::World& world, const sim::Recording& rec
     const double t = std::min(t0 + static_cast<double>(k) * speed / fps, t1);
     const render::Scene scene = render::scene_at(world, rec, rec.frame_at(t), title, so);
     if (video) {
-      if (auto err = render::draw_pixels(scene, image_options(opt, layers), pixels); !err.empty()) return err;
+      render::draw_pixels(scene, image_options(opt, layers), pixels);
       video->add_frame(pixels);
-      if (!video->error().empty()) return video->error();
     }
     if (gif && t + 1e-9 >= next_gif) {
       render::ImageOptions gopt = image_options(opt, layers);
       gopt.width_px = std::min(opt.width_px, 640);
       gopt.max_height_px = std::min(opt.height_px, 640);
-      if (auto err = render::draw_pixels(scene, gopt, small); !err.empty()) return err;
+      render::draw_pixels(scene, gopt, small);
       gif->add_frame(small);
-      if (!gif->error().empty()) return gif->error();
       next_gif += speed / gif_fps;
     }
     show_pictures(progress, k + 1, n_frames);
   }
   if (video) {
-    if (const std::string& err = video->finish(); !err.empty()) return err;
+    video->finish();
     written.push_back((dir / "run.mp4").string());
   }
   if (gif) {
-    if (const std::string& err = gif->finish(); !err.empty()) return err;
+    gif->finish();
     written.push_back((dir / "run.gif").string());
   }
-  return {};
 }
 
 bool all_digits(std::string_view s) {
@@ -188,7 +186,7 @@ void remove_files(const fs::path& dir, Ours ours, std::string& failed) {
 
 }  // namespace
 
-std::string remove_earlier_run(const fs::path& dir) {
+void remove_earlier_run(const fs::path& dir) {
   std::string failed;
   remove_files(dir, is_run_output, failed);
   const fs::path plots = dir / "plots";
@@ -197,13 +195,13 @@ std::string remove_earlier_run(const fs::path& dir) {
     remove_files(plots, is_standard_plot, failed);
     if (fs::is_empty(plots, ec)) fs::remove(plots, ec);
   }
-  return failed;
+  if (!failed.empty()) throw io::FileError(failed);
 }
 
-std::string write_outputs(const world::World& world, const sim::Recording& rec, const std::string& title,
-                          const fs::path& dir, const OutputOptions& opt, std::vector<std::string>& written,
-                          std::vector<std::string>& notes, Progress* progress) {
-  if (rec.frame_count() == 0) return "nothing was recorded";
+void write_outputs(const world::World& world, const sim::Recording& rec, const std::string& title, const fs::path& dir,
+                   const OutputOptions& opt, std::vector<std::string>& written, std::vector<std::string>& notes,
+                   Progress* progress) {
+  if (rec.frame_count() == 0) throw std::invalid_argument("nothing was recorded");
   const auto [first, last] = window(rec, opt);
   const double trail = rec.times[last] - rec.times[first];
   if (opt.final_picture) {
@@ -213,17 +211,15 @@ std::string write_outputs(const world::World& world, const sim::Recording& rec, 
     so.trail_window_s = trail;
     const render::Scene scene = render::scene_at(world, rec, last, title, so);
     const fs::path path = dir / fmt::format("final.{}", extension(opt.format));
-    if (auto err = render::write_image(scene, path.string(), opt.format, image_options(opt, layers)); !err.empty()) {
-      return err;
-    }
+    render::write_image(scene, path.string(), opt.format, image_options(opt, layers));
     written.push_back(path.string());
   }
   if (opt.snapshots_every_s > 0.0) {
     constexpr double kMaxSnapshots = 10000;
     const double count_wanted = (rec.times[last] - rec.times[first]) / opt.snapshots_every_s;
     if (count_wanted > kMaxSnapshots) {
-      return fmt::format("--snapshots {} would write {:.0f} pictures; at most {:.0f} are allowed",
-                         opt.snapshots_every_s, count_wanted, kMaxSnapshots);
+      throw std::invalid_argument(fmt::format("--snapshots {} would write {:.0f} pictures; at most {:.0f} are allowed",
+                                              opt.snapshots_every_s, count_wanted, kMaxSnapshots));
     }
     const render::Layers layers = moving_layers(opt, rec);
     render::SceneOptions so;
@@ -245,30 +241,27 @@ std::string write_outputs(const world::World& world, const sim::Recording& rec, 
       so.trail_window_s = t - rec.times[first];
       const render::Scene scene = render::scene_at(world, rec, rec.frame_at(t), title, so);
       const fs::path path = dir / fmt::format("snap-{:0{}.{}f}s.{}", t, 5 + decimals, decimals, extension(opt.format));
-      if (auto err = render::write_image(scene, path.string(), opt.format, image_options(opt, layers)); !err.empty()) {
-        return err;
-      }
+      render::write_image(scene, path.string(), opt.format, image_options(opt, layers));
       ++count;
       show_pictures(progress, count, static_cast<std::size_t>(count_wanted) + 1);
     }
     written.push_back(fmt::format("{}/snap-*.{} ({} pictures)", dir.string(), extension(opt.format), count));
   }
   if (opt.video || opt.gif) {
-    if (auto err = write_animation(world, rec, title, dir, opt, written, notes, progress); !err.empty()) return err;
+    write_animation(world, rec, title, dir, opt, written, notes, progress);
   }
   if (opt.plots) {
     if (progress) progress->stage("drawing plots/", "");
-    if (auto err = render::write_standard_plots(world, rec, (dir / "plots").string()); !err.empty()) return err;
+    render::write_standard_plots(world, rec, (dir / "plots").string());
     written.push_back((dir / "plots").string() + "/*.png, *.svg");
   }
   if (opt.replay) {
     if (progress) progress->stage("writing replay.html", "");
     render::ReplayOptions ro;
     ro.title = title;
-    if (auto err = render::write_replay(world, rec, (dir / "replay.html").string(), ro); !err.empty()) return err;
+    render::write_replay(world, rec, (dir / "replay.html").string(), ro);
     written.push_back((dir / "replay.html").string());
   }
-  return {};
 }
 
 }  // namespace formation::run

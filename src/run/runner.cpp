@@ -44,10 +44,6 @@ std::string host_name() {
   return name;
 }
 
-void throw_if(const std::string& err) {
-  if (!err.empty()) throw RunError(err);
-}
-
 }  // namespace
 
 int default_record_every(std::size_t robots) {
@@ -60,14 +56,14 @@ Runner::Runner(const scenario::Scenario& scn, RunSettings settings)
   if (out.empty()) return;
   std::error_code ec;
   fs::create_directories(out, ec);
-  if (ec) throw RunError(fmt::format("cannot create output directory '{}': {}", out.string(), ec.message()));
+  if (ec) throw io::FileError(fmt::format("cannot create output directory '{}': {}", out.string(), ec.message()));
   // No mixing of runs: an earlier run's files go before this one writes any.
-  throw_if(remove_earlier_run(out));
+  remove_earlier_run(out);
   // The run directory is self-contained: `formation render` redraws it.
   // (Never over the scenario file itself, when out is its folder.)
   std::error_code same_ec;
   if (settings_.scenario_file.empty() || !fs::equivalent(settings_.scenario_file, out / "scenario.yaml", same_ec)) {
-    throw_if(io::write_file_atomically(out / "scenario.yaml", io::run_id_line(run_id_) + scn_.effective_yaml));
+    io::write_file_atomically(out / "scenario.yaml", io::run_id_line(run_id_) + scn_.effective_yaml);
   }
 }
 
@@ -82,7 +78,6 @@ RunResult Runner::run(sim::Simulation& sim) {
   if (writes && settings_.trajectory) {
     const int every = settings_.record_every > 0 ? settings_.record_every : default_record_every(sim.robot_count());
     traj.emplace(out / "trajectory.csv", io::TrajectoryOptions{.record_every = every});
-    if (!traj->ok()) throw RunError(traj->error());
   }
   // Frames for the pictures, thinned as the run goes when it grows large;
   // final.* alone needs far fewer than animations, plots and replays.
@@ -110,11 +105,8 @@ RunResult Runner::run(sim::Simulation& sim) {
       sim.interrupt(true);
       break;
     }
-    if (traj) {
-      traj->after_step(sim);
-      // A full disk ends the run now, not at max_time.
-      if (!traj->ok()) throw RunError(traj->error());
-    }
+    // A full disk ends the run now (a FileError), not at max_time.
+    if (traj) traj->after_step(sim);
     if (recorder) recorder->after_step(sim);
     if (progress) {
       progress->update([&] {
@@ -129,10 +121,7 @@ RunResult Runner::run(sim::Simulation& sim) {
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!writes) return result;
   recorder->finish(sim);
-  if (traj) {
-    traj->finish(sim);
-    if (!traj->ok()) throw RunError(traj->error());
-  }
+  if (traj) traj->finish(sim);
   io::RunInfo info = run_info(scn_, sim, settings_, result.wall_time_s);
   info.start_time = start_time_;
   info.run_id = run_id_;
@@ -142,10 +131,9 @@ RunResult Runner::run(sim::Simulation& sim) {
   }
   result.written = {(out / "metrics.json").string()};
   if (traj) result.written.push_back((out / "trajectory.csv").string());
-  throw_if(
-      write_outputs(sim.world(), recorder->recording(), scn_.name, out, o, result.written, result.notes, progress));
+  write_outputs(sim.world(), recorder->recording(), scn_.name, out, o, result.written, result.notes, progress);
   // Last: "complete": true in it says every other file is written.
-  throw_if(io::write_metrics_json(sim, scn_.name, info, (out / "metrics.json").string()));
+  io::write_metrics_json(sim, scn_.name, info, (out / "metrics.json").string());
   return result;
 }
 

@@ -596,12 +596,11 @@ class Loader {
         if (!v) return;
         vs.push_back(*v);
       }
-      std::string why;
-      if (auto poly = geometry::make_polygon(vs, &why)) {
-        if (at >= 0) polygon_at_[at] = s.polygons.size();
-        s.polygons.push_back(std::move(*poly));
-      } else {
-        r_.error(p, pp, why);
+      try {
+        s.polygons.push_back(geometry::make_polygon(std::move(vs)));
+        if (at >= 0) polygon_at_[at] = s.polygons.size() - 1;
+      } catch (const std::invalid_argument& e) {
+        r_.error(p, pp, e.what());
       }
     } else if (const YAML::Node c = n["circle"]) {
       const std::string cp = path + ".circle";
@@ -635,31 +634,33 @@ class Loader {
     }
     if (!image || !size || !origin) return;
     const fs::path path = file_.parent_path() / *image;
-    std::string why;
-    if (auto m = world::OccupancyMap::load_png(path.string(), *origin, *size, &why)) {
-      const geometry::Vec2 cell = m->cell_size();
-      // Cells too small for a double to measure make every distance on the
-      // map meaningless (a size of 5e-324 m makes them zero).
-      if (!(std::isnormal(cell.x) && std::isnormal(cell.y) && cell.x >= limits_.min_map_cell_m &&
-            cell.y >= limits_.min_map_cell_m)) {
-        r_.error(n["size"], "world.map.size",
-                 fmt::format("a {} x {} px image over {} m x {} m has cells of {:g} m x {:g} m; they must be at "
-                             "least {:g} m",
-                             m->cols(), m->rows(), size->x, size->y, cell.x, cell.y, limits_.min_map_cell_m));
-        return;
-      }
-      // Stage's and ROS's maps have square cells; other ones mostly mean a
-      // size that does not match the image's shape.
-      if (std::abs(cell.x - cell.y) > 1e-3 * std::max(cell.x, cell.y)) {
-        r_.warn(n["size"], "world.map.size",
-                fmt::format("the map's cells are {:g} m wide and {:g} m high: a {} x {} px image over {:g} m x {:g} m "
-                            "is stretched",
-                            cell.x, cell.y, m->cols(), m->rows(), size->x, size->y));
-      }
-      s.map = std::move(*m);
-    } else {
-      r_.error(n["image"], "world.map.image", why);
+    std::optional<world::OccupancyMap> m;
+    try {
+      m = world::OccupancyMap::load_png(path.string(), *origin, *size);
+    } catch (const world::MapError& e) {
+      r_.error(n["image"], "world.map.image", e.what());
+      return;
     }
+    const geometry::Vec2 cell = m->cell_size();
+    // Cells too small for a double to measure make every distance on the
+    // map meaningless (a size of 5e-324 m makes them zero).
+    if (!(std::isnormal(cell.x) && std::isnormal(cell.y) && cell.x >= limits_.min_map_cell_m &&
+          cell.y >= limits_.min_map_cell_m)) {
+      r_.error(n["size"], "world.map.size",
+               fmt::format("a {} x {} px image over {} m x {} m has cells of {:g} m x {:g} m; they must be at "
+                           "least {:g} m",
+                           m->cols(), m->rows(), size->x, size->y, cell.x, cell.y, limits_.min_map_cell_m));
+      return;
+    }
+    // Stage's and ROS's maps have square cells; other ones mostly mean a
+    // size that does not match the image's shape.
+    if (std::abs(cell.x - cell.y) > 1e-3 * std::max(cell.x, cell.y)) {
+      r_.warn(n["size"], "world.map.size",
+              fmt::format("the map's cells are {:g} m wide and {:g} m high: a {} x {} px image over {:g} m x {:g} m "
+                          "is stretched",
+                          cell.x, cell.y, m->cols(), m->rows(), size->x, size->y));
+    }
+    s.map = std::move(*m);
   }
 
   void read_controller(const YAML::Node& n, Scenario& s) {

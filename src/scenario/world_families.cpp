@@ -195,9 +195,9 @@ Team make_team(const FamilyOptions& o, double radius) {
 
 Polygon polygon(std::vector<Vec2> v) {
   for (Vec2& p : v) p = to_mm(p);
-  std::string why;
-  auto poly = geometry::make_polygon(std::move(v), &why);
-  if (!poly) throw std::logic_error("world family: a bad polygon: " + why);
+  // A family's own shapes are simple by construction: a fault here is ours.
+  auto poly = geometry::try_make_polygon(std::move(v));
+  if (!poly) throw std::logic_error("world family: a polygon that is not simple");
   return *poly;
 }
 

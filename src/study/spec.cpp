@@ -681,8 +681,7 @@ FamilyText family_text(const WorldEntry& world, std::uint64_t seed, const std::s
     const fs::path png =
         fs::temp_directory_path(ec) / fmt::format("formation-sweep-{}-{}-{}.png", ::getpid(), key,
                                                   std::hash<std::thread::id>{}(std::this_thread::get_id()));
-    std::string why;
-    if (!g.map->save_png(png.string(), &why)) throw ScenarioError({{png.string(), 0, 0, why}});
+    g.map->save_png(png.string());
     out.map_png = png;
     y.map_image = png.string();
   }

@@ -7,6 +7,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "formation/io/file_error.hpp"
 #include "formation/io/text.hpp"
 #include "render/chart.hpp"
 
@@ -252,13 +253,12 @@ std::string slug(const std::string& text) {
 // title): the labels would not be legible.
 constexpr std::size_t kMaxBoxes = 60;
 
-std::string write_both(const render::Plot& plot, const fs::path& stem, std::vector<std::string>& written) {
+void write_both(const render::Plot& plot, const fs::path& stem, std::vector<std::string>& written) {
   for (const auto& [ext, format] : {std::pair{".png", render::PlotFormat::png}, {".svg", render::PlotFormat::svg}}) {
     const fs::path file = fs::path(stem.string() + ext);
-    if (std::string err = render::write_plot(plot, file.string(), format); !err.empty()) return err;
+    render::write_plot(plot, file.string(), format);
     written.push_back(file.string());
   }
-  return "";
 }
 
 // Success against `key` in one world (or against the controllers with no
@@ -330,26 +330,19 @@ std::string group_label(const GroupSummary& g) {
 
 }  // namespace
 
-std::string write_plots(const std::vector<Row>& rows, const std::vector<GroupSummary>& groups,
-                        const std::vector<std::string>& grid_keys, const fs::path& dir,
-                        std::vector<std::string>& written) {
+void write_plots(const std::vector<Row>& rows, const std::vector<GroupSummary>& groups,
+                 const std::vector<std::string>& grid_keys, const fs::path& dir, std::vector<std::string>& written) {
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec) return fmt::format("cannot create '{}': {}", dir.string(), ec.message());
+  if (ec) throw io::FileError(fmt::format("cannot create '{}': {}", dir.string(), ec.message()));
   std::vector<std::string> worlds;
   for (const GroupSummary& g : groups) {
     if (std::find(worlds.begin(), worlds.end(), g.world) == worlds.end()) worlds.push_back(g.world);
   }
   for (const std::string& w : worlds) {
-    if (grid_keys.empty()) {
-      if (auto err = write_both(success_plot(rows, w, nullptr), dir / ("success-" + slug(w)), written); !err.empty())
-        return err;
-    }
+    if (grid_keys.empty()) write_both(success_plot(rows, w, nullptr), dir / ("success-" + slug(w)), written);
     for (const std::string& k : grid_keys) {
-      if (auto err =
-              write_both(success_plot(rows, w, &k), dir / fmt::format("success-{}-{}", slug(w), slug(k)), written);
-          !err.empty())
-        return err;
+      write_both(success_plot(rows, w, &k), dir / fmt::format("success-{}-{}", slug(w), slug(k)), written);
     }
     render::Plot box;
     box.x_label = "group (controller, settings)";
@@ -375,9 +368,8 @@ std::string write_plots(const std::vector<Row>& rows, const std::vector<GroupSum
     box.title = in_world > kMaxBoxes
                     ? fmt::format("{}: time to arrive, successful runs (first {} of {} groups)", w, kMaxBoxes, in_world)
                     : fmt::format("{}: time to arrive, successful runs", w);
-    if (auto err = write_both(box, dir / ("time-" + slug(w)), written); !err.empty()) return err;
+    write_both(box, dir / ("time-" + slug(w)), written);
   }
-  return "";
 }
 
 }  // namespace formation::study

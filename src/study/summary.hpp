@@ -54,10 +54,10 @@ std::string summary_md(const std::vector<GroupSummary>& groups, const std::strin
 /// bars, a line per controller (success-WORLD-KEY), or against the
 /// controllers without a grid (success-WORLD); box plots of the time to
 /// arrive of each group's successful runs (time-WORLD); each as PNG and
-/// SVG. Appends the files written; returns an error naming the file that
-/// failed, empty on success.
-std::string write_plots(const std::vector<Row>& rows, const std::vector<GroupSummary>& groups,
-                        const std::vector<std::string>& grid_keys, const std::filesystem::path& dir,
-                        std::vector<std::string>& written);
+/// SVG. Appends the files written; throws io::FileError naming the file
+/// that failed.
+void write_plots(const std::vector<Row>& rows, const std::vector<GroupSummary>& groups,
+                 const std::vector<std::string>& grid_keys, const std::filesystem::path& dir,
+                 std::vector<std::string>& written);
 
 }  // namespace formation::study

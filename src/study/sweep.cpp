@@ -132,10 +132,6 @@ std::vector<Row> read_rows(const fs::path& dir, std::size_t* torn = nullptr) {
   return rows;
 }
 
-void write_or_throw(const fs::path& p, const std::string& text) {
-  if (std::string err = io::write_file_atomically(p, text); !err.empty()) throw SweepError(err);
-}
-
 // Every finished run's row, sorted, in runs.jsonl and runs.csv (replacing
 // what was appended), then the summary and the plots.
 void write_results(const fs::path& dir, const Meta& meta, std::vector<Row>& rows, std::size_t runs_total,
@@ -147,18 +143,16 @@ void write_results(const fs::path& dir, const Meta& meta, std::vector<Row>& rows
     jsonl += to_json_line(r) + "\n";
     csv += csv_line(r, meta.grid_keys, meta.draw_keys);
   }
-  write_or_throw(dir / kRows, jsonl);
-  write_or_throw(dir / kCsv, csv);
+  io::write_file_atomically(dir / kRows, jsonl);
+  io::write_file_atomically(dir / kCsv, csv);
   written.push_back((dir / kRows).string());
   written.push_back((dir / kCsv).string());
   const auto groups = summarize(rows);
-  write_or_throw(dir / "summary.csv", summary_csv(groups, meta.grid_keys, meta.draw_keys));
-  write_or_throw(dir / "summary.json", summary_json(groups, meta.name, runs_total));
-  write_or_throw(dir / "summary.md", summary_md(groups, meta.name, runs_total));
+  io::write_file_atomically(dir / "summary.csv", summary_csv(groups, meta.grid_keys, meta.draw_keys));
+  io::write_file_atomically(dir / "summary.json", summary_json(groups, meta.name, runs_total));
+  io::write_file_atomically(dir / "summary.md", summary_md(groups, meta.name, runs_total));
   for (const char* f : {"summary.csv", "summary.json", "summary.md"}) written.push_back((dir / f).string());
-  if (std::string err = write_plots(rows, groups, meta.grid_keys, dir / "plots", written); !err.empty()) {
-    throw SweepError(err);
-  }
+  write_plots(rows, groups, meta.grid_keys, dir / "plots", written);
 }
 
 // One sweep at a time in a directory: an advisory lock, released when the
@@ -168,7 +162,7 @@ class DirLock {
   explicit DirLock(const fs::path& dir) {
     const fs::path p = dir / ".sweep.lock";
     fd_ = ::open(p.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw SweepError(fmt::format("cannot open '{}': {}", p.string(), std::strerror(errno)));
+    if (fd_ < 0) throw io::FileError(fmt::format("cannot open '{}': {}", p.string(), std::strerror(errno)));
     if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
       ::close(fd_);
       throw SweepError(fmt::format("another sweep is writing into '{}'", dir.string()));
@@ -189,7 +183,7 @@ class Appender {
  public:
   explicit Appender(const fs::path& path) : path_(path) {
     fd_ = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw SweepError(fmt::format("cannot open '{}': {}", path.string(), std::strerror(errno)));
+    if (fd_ < 0) throw io::FileError(fmt::format("cannot open '{}': {}", path.string(), std::strerror(errno)));
   }
   ~Appender() {
     if (fd_ >= 0) ::close(fd_);
@@ -201,13 +195,13 @@ class Appender {
     while (!bytes.empty()) {
       const ssize_t n = ::write(fd_, bytes.data(), bytes.size());
       if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) throw SweepError(fmt::format("cannot write '{}': {}", path_.string(), std::strerror(errno)));
+      if (n <= 0) throw io::FileError(fmt::format("cannot write '{}': {}", path_.string(), std::strerror(errno)));
       bytes.remove_prefix(static_cast<std::size_t>(n));
     }
   }
   void sync() {
     if (::fdatasync(fd_) != 0) {
-      throw SweepError(fmt::format("cannot write '{}': {}", path_.string(), std::strerror(errno)));
+      throw io::FileError(fmt::format("cannot write '{}': {}", path_.string(), std::strerror(errno)));
     }
   }
 
@@ -252,7 +246,7 @@ void prepare_dir(const fs::path& dir) {
     throw SweepError(fmt::format("--out '{}' is not a directory", dir.string()));
   }
   fs::create_directories(dir, ec);
-  if (ec) throw SweepError(fmt::format("cannot create '{}': {}", dir.string(), ec.message()));
+  if (ec) throw io::FileError(fmt::format("cannot create '{}': {}", dir.string(), ec.message()));
   if (fs::exists(dir / kMeta, ec)) return;
   for (const auto& entry : fs::directory_iterator(dir, ec)) {
     if (entry.path().filename() != ".sweep.lock") {
@@ -284,8 +278,8 @@ SweepResult run_sweep(const SweepSpec& spec, const SweepOptions& opt) {
                                    shard_text(meta.shard)));
     }
   } else {
-    write_or_throw(opt.out / "spec.yaml", spec.text);
-    write_or_throw(opt.out / kMeta, meta_json(meta));
+    io::write_file_atomically(opt.out / "spec.yaml", spec.text);
+    io::write_file_atomically(opt.out / kMeta, meta_json(meta));
   }
 
   // The shard's runs, and those already finished.
@@ -316,8 +310,8 @@ SweepResult run_sweep(const SweepSpec& spec, const SweepOptions& opt) {
       jsonl += to_json_line(r) + "\n";
       csv += csv_line(r, meta.grid_keys, meta.draw_keys);
     }
-    write_or_throw(opt.out / kRows, jsonl);
-    write_or_throw(opt.out / kCsv, csv);
+    io::write_file_atomically(opt.out / kRows, jsonl);
+    io::write_file_atomically(opt.out / kCsv, csv);
   }
 
   std::atomic<bool> never{false};
@@ -464,8 +458,8 @@ SweepResult merge_sweeps(const std::vector<fs::path>& dirs, const fs::path& out)
   }
   Meta merged = *meta;
   merged.shard.reset();
-  write_or_throw(out / "spec.yaml", read_whole(first / "spec.yaml"));
-  write_or_throw(out / kMeta, meta_json(merged));
+  io::write_file_atomically(out / "spec.yaml", read_whole(first / "spec.yaml"));
+  io::write_file_atomically(out / kMeta, meta_json(merged));
   SweepResult result;
   result.total = merged.runs_total;
   result.resumed = rows.size();

@@ -85,7 +85,7 @@ std::optional<Polygon> convex_polygon(Vec2 c, double across, double base, const 
     const double a = base + geometry::kTwoPi * (static_cast<double>(k) + jitter[k]) / n;
     vs.push_back(to_mm(c + 0.5 * across * geometry::unit(a)));
   }
-  return geometry::make_polygon(std::move(vs));
+  return geometry::try_make_polygon(std::move(vs));
 }
 
 }  // namespace

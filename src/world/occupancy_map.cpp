@@ -87,60 +87,53 @@ cairo_status_t read_png_bytes(void* closure, unsigned char* out, unsigned int le
 
 }  // namespace
 
-std::optional<OccupancyMap> OccupancyMap::load_png(const std::string& path, Vec2 origin, Vec2 size, std::string* why) {
-  auto fail = [why](std::string msg) -> std::optional<OccupancyMap> {
-    if (why) *why = std::move(msg);
-    return std::nullopt;
-  };
+OccupancyMap OccupancyMap::load_png(const std::string& path, Vec2 origin, Vec2 size) {
   // Only a regular file: a FIFO or a device would block or never end.
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
-  if (ec) return fail("cannot open the map image '" + path + "': " + ec.message());
+  if (ec) throw MapError("cannot open the map image '" + path + "': " + ec.message());
   if (!std::filesystem::is_regular_file(status)) {
-    return fail("the map image '" + path + "' is not a regular file" +
-                (std::filesystem::is_directory(status) ? " (it is a directory)" : ""));
+    throw MapError("the map image '" + path + "' is not a regular file" +
+                   (std::filesystem::is_directory(status) ? " (it is a directory)" : ""));
   }
   const auto bytes_on_disk = std::filesystem::file_size(path, ec);
-  if (ec) return fail("cannot read the map image '" + path + "': " + ec.message());
+  if (ec) throw MapError("cannot read the map image '" + path + "': " + ec.message());
   if (bytes_on_disk > kMaxPngBytes) {
-    return fail("the map image '" + path + "' is " + std::to_string(bytes_on_disk) + " bytes; at most " +
-                std::to_string(kMaxPngBytes) + " are read");
+    throw MapError("the map image '" + path + "' is " + std::to_string(bytes_on_disk) + " bytes; at most " +
+                   std::to_string(kMaxPngBytes) + " are read");
   }
   std::ifstream in(path, std::ios::binary);
-  if (!in) return fail("cannot open the map image '" + path + "': " + std::strerror(errno));
+  if (!in) throw MapError("cannot open the map image '" + path + "': " + std::strerror(errno));
   std::vector<std::uint8_t> bytes(static_cast<std::size_t>(bytes_on_disk));
   in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
   if (in.gcount() != static_cast<std::streamsize>(bytes.size())) {
-    return fail("cannot read the map image '" + path + "': " + std::strerror(errno));
+    throw MapError("cannot read the map image '" + path + "': " + std::strerror(errno));
   }
-  return decode_png(bytes, origin, size, why, "'" + path + "'");
+  return decode_png(bytes, origin, size, "'" + path + "'");
 }
 
-std::optional<OccupancyMap> OccupancyMap::decode_png(std::span<const std::uint8_t> bytes, Vec2 origin, Vec2 size,
-                                                     std::string* why, const std::string& name) {
-  auto fail = [why](std::string msg) -> std::optional<OccupancyMap> {
-    if (why) *why = std::move(msg);
-    return std::nullopt;
-  };
+OccupancyMap OccupancyMap::decode_png(std::span<const std::uint8_t> bytes, Vec2 origin, Vec2 size,
+                                      const std::string& name) {
   // Cairo says "out of memory" of a file that is not a PNG: look first.
   const std::string because = not_png_because(bytes.data(), bytes.size());
   if (!because.empty())
-    return fail("the map image " + name + " is not a PNG file: " + because + " (maps are read as PNG only)");
+    throw MapError("the map image " + name + " is not a PNG file: " + because + " (maps are read as PNG only)");
   // The image's size, from its header (the first chunk, IHDR), before
   // anything is decoded: a small file can claim a huge image.
   constexpr std::size_t kHeaderEnd = 8 + 4 + 4 + 8;  // signature, length, type, width and height
   if (bytes.size() < kHeaderEnd || big_endian(bytes.data() + 8) != 13 ||
       !std::equal(bytes.begin() + 12, bytes.begin() + 16, "IHDR")) {
-    return fail("cannot read the PNG image " + name + ": it does not start with an IHDR header (damaged or cut short)");
+    throw MapError("cannot read the PNG image " + name +
+                   ": it does not start with an IHDR header (damaged or cut short)");
   }
   const std::uint32_t w = big_endian(bytes.data() + 16);
   const std::uint32_t h = big_endian(bytes.data() + 20);
   if (w == 0 || h == 0)
-    return fail("the PNG image " + name + " is empty (" + std::to_string(w) + " x " + std::to_string(h) + " px)");
+    throw MapError("the PNG image " + name + " is empty (" + std::to_string(w) + " x " + std::to_string(h) + " px)");
   if (w > kMaxMapSide || h > kMaxMapSide || std::uint64_t{w} * h > kMaxMapPixels) {
-    return fail("the PNG image " + name + " is " + std::to_string(w) + " x " + std::to_string(h) +
-                " px; a map has at most " + std::to_string(kMaxMapPixels) + " pixels and " +
-                std::to_string(kMaxMapSide) + " on a side");
+    throw MapError("the PNG image " + name + " is " + std::to_string(w) + " x " + std::to_string(h) +
+                   " px; a map has at most " + std::to_string(kMaxMapPixels) + " pixels and " +
+                   std::to_string(kMaxMapSide) + " on a side");
   }
   PngReader reader{bytes, 0};
   std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface(
@@ -148,16 +141,16 @@ std::optional<OccupancyMap> OccupancyMap::decode_png(std::span<const std::uint8_
   if (const cairo_status_t st = cairo_surface_status(surface.get()); st != CAIRO_STATUS_SUCCESS) {
     // A PNG signature on a file cairo cannot decode: cut short or damaged
     // (cairo reports those as out of memory or a read error too).
-    return fail("cannot read the PNG image " + name + ": " +
-                (st == CAIRO_STATUS_NO_MEMORY || st == CAIRO_STATUS_READ_ERROR
-                     ? std::string("the file is damaged or cut short")
-                     : std::string(cairo_status_to_string(st))));
+    throw MapError("cannot read the PNG image " + name + ": " +
+                   (st == CAIRO_STATUS_NO_MEMORY || st == CAIRO_STATUS_READ_ERROR
+                        ? std::string("the file is damaged or cut short")
+                        : std::string(cairo_status_to_string(st))));
   }
   cairo_surface_t* s = surface.get();
   const int cols = cairo_image_surface_get_width(s);
   const int rows = cairo_image_surface_get_height(s);
   if (cols <= 0 || rows <= 0 || static_cast<std::uint32_t>(cols) != w || static_cast<std::uint32_t>(rows) != h) {
-    return fail("cannot read the PNG image " + name + ": its size does not match its header");
+    throw MapError("cannot read the PNG image " + name + ": its size does not match its header");
   }
   const cairo_format_t format = cairo_image_surface_get_format(s);
   const int stride = cairo_image_surface_get_stride(s);
@@ -194,17 +187,15 @@ std::optional<OccupancyMap> OccupancyMap::decode_png(std::span<const std::uint8_
   return OccupancyMap(cols, rows, std::move(cells), origin, size);
 }
 
-bool OccupancyMap::save_png(const std::string& path, std::string* why) const {
+void OccupancyMap::save_png(const std::string& path) const {
   // One bit a pixel in memory: cairo writes an A1 surface as a grey PNG,
   // set bits white, which load_png reads back as free.
   std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface(
       cairo_image_surface_create(CAIRO_FORMAT_A1, cols_, rows_), &cairo_surface_destroy);
   cairo_surface_t* s = surface.get();
   if (cairo_surface_status(s) != CAIRO_STATUS_SUCCESS) {
-    if (why)
-      *why = "cannot make a " + std::to_string(cols_) + " x " + std::to_string(rows_) +
-             " image: " + cairo_status_to_string(cairo_surface_status(s));
-    return false;
+    throw MapError("cannot make a " + std::to_string(cols_) + " x " + std::to_string(rows_) +
+                   " image: " + cairo_status_to_string(cairo_surface_status(s)));
   }
   cairo_surface_flush(s);
   unsigned char* data = cairo_image_surface_get_data(s);
@@ -220,11 +211,7 @@ bool OccupancyMap::save_png(const std::string& path, std::string* why) const {
   }
   cairo_surface_mark_dirty(s);
   const cairo_status_t st = cairo_surface_write_to_png(s, path.c_str());
-  if (st != CAIRO_STATUS_SUCCESS) {
-    if (why) *why = "cannot write '" + path + "': " + cairo_status_to_string(st);
-    return false;
-  }
-  return true;
+  if (st != CAIRO_STATUS_SUCCESS) throw MapError("cannot write '" + path + "': " + cairo_status_to_string(st));
 }
 
 Rect OccupancyMap::cell_rect(int col, int row) const {

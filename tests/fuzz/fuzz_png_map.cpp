@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 
@@ -18,12 +19,15 @@ namespace world = formation::world;
 using formation::geometry::Vec2;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  std::string why;
   const Vec2 origin{-1.0, -2.0};
   const Vec2 extent{8.0, 6.0};
-  const auto map = world::OccupancyMap::decode_png(std::span(data, size), origin, extent, &why, "fuzz.png");
-  if (!map) {
-    if (why.empty()) __builtin_trap();
+  std::optional<world::OccupancyMap> map;
+  try {
+    map = world::OccupancyMap::decode_png(std::span(data, size), origin, extent, "fuzz.png");
+  } catch (const world::MapError& e) {
+    // Refused, as it may be; never without a reason. Any other exception
+    // escapes and is a finding.
+    if (std::string(e.what()).empty()) __builtin_trap();
     return 0;
   }
   const auto pixels = static_cast<std::uint64_t>(map->cols()) * static_cast<std::uint64_t>(map->rows());

@@ -254,7 +254,7 @@ TEST(CastRayPolygon, RandomStarPolygonsFirstBoundaryPoint) {
   for (int k = 0; k < 300; ++k) {
     const Vec2 centre{coord(rng), coord(rng)};
     const auto v = random_star(rng, centre, 0.3, 3.0);
-    const auto poly = make_polygon(v);
+    const auto poly = try_make_polygon(v);
     ASSERT_TRUE(poly.has_value());
     for (int i = 0; i < 40; ++i) {
       const Ray r = i % 2 == 0 ? random_ray(rng, 6.0, 0.5, 10.0) : aimed_ray(rng, centre, 6.0, 0.5, 10.0);
@@ -291,7 +291,7 @@ TEST(CastRayPolygon, NoBoundaryPointBeforeTheHitByMarching) {
   constexpr double kStep = 0.01;
   int checked = 0;
   for (int k = 0; k < 60; ++k) {
-    const auto poly = make_polygon(random_star(rng, {0.0, 0.0}, 0.3, 2.5));
+    const auto poly = try_make_polygon(random_star(rng, {0.0, 0.0}, 0.3, 2.5));
     ASSERT_TRUE(poly.has_value());
     for (int i = 0; i < 4; ++i) {
       const Ray r = aimed_ray(rng, {0.0, 0.0}, 5.0, 1.0, 8.0);
@@ -314,7 +314,7 @@ TEST(CastRayPolygon, MissesWhenOutOfRange) {
   std::mt19937_64 rng(8);
   std::uniform_real_distribution<double> angle(-kPi, kPi);
   for (int k = 0; k < 500; ++k) {
-    const auto poly = make_polygon(random_star(rng, {0.0, 0.0}, 0.3, 2.0));
+    const auto poly = try_make_polygon(random_star(rng, {0.0, 0.0}, 0.3, 2.0));
     ASSERT_TRUE(poly.has_value());
     // From 10 m away, aimed at the centre: the first hit is at least 8 m away.
     const double a = angle(rng);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -60,12 +61,17 @@ bool brute_inside(const std::vector<Vec2>& v, Vec2 p) {
   return crossings % 2 == 1;
 }
 
-std::string rejection(std::vector<Vec2> v) {
-  std::string why;
-  const auto poly = make_polygon(std::move(v), &why);
-  EXPECT_FALSE(poly.has_value());
-  EXPECT_FALSE(why.empty());
-  return why;
+// What make_polygon says of v; try_make_polygon must refuse it too.
+std::string rejection(const std::vector<Vec2>& v) {
+  EXPECT_FALSE(try_make_polygon(v).has_value());
+  try {
+    make_polygon(v);
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()), "");
+    return e.what();
+  }
+  ADD_FAILURE() << "make_polygon accepted it";
+  return {};
 }
 
 TEST(MakePolygon, RejectsFewerThanThreeVertices) {
@@ -117,16 +123,14 @@ TEST(MakePolygon, RejectsEdgesFoldingBack) {
 
 TEST(MakePolygon, AcceptsCollinearConsecutiveVertices) {
   // A vertex in the middle of a straight side is harmless.
-  std::string why;
-  const auto poly = make_polygon({{0, 0}, {1, 0}, {2, 0}, {2, 2}, {0, 2}}, &why);
-  ASSERT_TRUE(poly.has_value()) << why;
-  EXPECT_EQ(poly->size(), 5u);
+  const Polygon poly = make_polygon({{0, 0}, {1, 0}, {2, 0}, {2, 2}, {0, 2}});
+  EXPECT_EQ(poly.size(), 5u);
 }
 
 TEST(MakePolygon, ClockwiseInputComesBackCounterClockwise) {
   const std::vector<Vec2> cw{{0, 0}, {0, 2}, {3, 2}, {3, 0}};
   ASSERT_LT(signed_area(cw), 0.0);
-  const auto poly = make_polygon(cw);
+  const auto poly = try_make_polygon(cw);
   ASSERT_TRUE(poly.has_value());
   EXPECT_NEAR(signed_area(poly->vertices()), 6.0, kTol);
   ASSERT_EQ(poly->size(), 4u);
@@ -148,7 +152,7 @@ TEST(MakePolygon, ClockwiseInputComesBackCounterClockwise) {
 
 TEST(MakePolygon, CounterClockwiseInputKeepsItsOrderAndBounds) {
   const std::vector<Vec2> ccw{{-1, -2}, {3, -1}, {2, 4}, {-2, 1}};
-  const auto poly = make_polygon(ccw);
+  const auto poly = try_make_polygon(ccw);
   ASSERT_TRUE(poly.has_value());
   EXPECT_EQ(poly->vertices(), ccw);
   const Rect b = poly->bounds();
@@ -163,11 +167,10 @@ TEST(MakePolygon, RandomStarPolygonsAreAcceptedCounterClockwise) {
   for (int i = 0; i < 500; ++i) {
     std::vector<Vec2> v = random_star(rng, {0.0, 0.0}, 0.2, 3.0);
     if (i % 2 == 1) std::reverse(v.begin(), v.end());
-    std::string why;
-    const auto poly = make_polygon(v, &why);
-    ASSERT_TRUE(poly.has_value()) << "case " << i << ": " << why;
-    ASSERT_GT(signed_area(poly->vertices()), 0.0);
-    ASSERT_NEAR(signed_area(poly->vertices()), std::abs(signed_area(v)), kTol);
+    SCOPED_TRACE(i);
+    const Polygon poly = make_polygon(v);
+    ASSERT_GT(signed_area(poly.vertices()), 0.0);
+    ASSERT_NEAR(signed_area(poly.vertices()), std::abs(signed_area(v)), kTol);
   }
 }
 
@@ -188,7 +191,7 @@ TEST(RectPolygon, IsTheRectangleCounterClockwise) {
 }
 
 TEST(ContainsAndSignedDistance, Square) {
-  const auto sq = make_polygon({{0, 0}, {2, 0}, {2, 2}, {0, 2}});
+  const auto sq = try_make_polygon({{0, 0}, {2, 0}, {2, 2}, {0, 2}});
   ASSERT_TRUE(sq.has_value());
   EXPECT_TRUE(contains(*sq, {1, 1}));
   EXPECT_NEAR(signed_distance(*sq, {1, 1}), -1.0, kTol);
@@ -210,7 +213,7 @@ TEST(ContainsAndSignedDistance, Square) {
 
 TEST(ContainsAndSignedDistance, ConcaveNotchIsOutside) {
   // A U shape: the notch between the arms is outside, the arms inside.
-  const auto u = make_polygon({{0, 0}, {3, 0}, {3, 3}, {2, 3}, {2, 1}, {1, 1}, {1, 3}, {0, 3}});
+  const auto u = try_make_polygon({{0, 0}, {3, 0}, {3, 3}, {2, 3}, {2, 1}, {1, 1}, {1, 3}, {0, 3}});
   ASSERT_TRUE(u.has_value());
   EXPECT_FALSE(contains(*u, {1.5, 2.0}));
   EXPECT_NEAR(signed_distance(*u, {1.5, 2.0}), 0.5, kTol);
@@ -233,7 +236,7 @@ TEST(ContainsAndSignedDistance, RandomStarPolygonsMatchBruteForce) {
   for (int k = 0; k < 200; ++k) {
     const Vec2 centre{coord(rng) * 0.25, coord(rng) * 0.25};
     const auto v = random_star(rng, centre, 0.3, 3.0);
-    const auto poly = make_polygon(v);
+    const auto poly = try_make_polygon(v);
     ASSERT_TRUE(poly.has_value()) << "polygon " << k;
     for (int i = 0; i < 100; ++i) {
       const Vec2 p{coord(rng), coord(rng)};

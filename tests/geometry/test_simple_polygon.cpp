@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -90,7 +91,7 @@ TEST(SimplePolygon, AgreesWithAllPairsOnRandomGridPolygons) {
     const std::size_t n = 3 + static_cast<std::size_t>(i % 9);
     const std::vector<Vec2> v = grid_polygon(rng, n, i % 3 == 0 ? 3 : 6);
     const bool expected = brute_force_simple(v);
-    ASSERT_EQ(make_polygon(v).has_value(), expected) << "case " << i << ": " << describe(v);
+    ASSERT_EQ(try_make_polygon(v).has_value(), expected) << "case " << i << ": " << describe(v);
     (expected ? simple : not_simple)++;
   }
   // Both kinds occur, so the comparison means something.
@@ -106,7 +107,7 @@ TEST(SimplePolygon, AgreesWithAllPairsOnStarsAndDisturbedStars) {
     const std::size_t n = 3 + static_cast<std::size_t>(i % 60);
     const std::vector<Vec2> v = star_polygon(rng, n, i % 2 == 1);
     const bool expected = brute_force_simple(v);
-    ASSERT_EQ(make_polygon(v).has_value(), expected) << "case " << i << ": " << describe(v);
+    ASSERT_EQ(try_make_polygon(v).has_value(), expected) << "case " << i << ": " << describe(v);
     (expected ? simple : not_simple)++;
   }
   EXPECT_GT(simple, 500);
@@ -128,7 +129,7 @@ TEST(SimplePolygon, DegenerateCasesAgreeWithAllPairs) {
       {{0, 0}, {1, 0}, {1, 1}},                                  // a triangle
   };
   for (const auto& v : cases) {
-    EXPECT_EQ(make_polygon(v).has_value(), brute_force_simple(v)) << describe(v);
+    EXPECT_EQ(try_make_polygon(v).has_value(), brute_force_simple(v)) << describe(v);
   }
 }
 
@@ -143,12 +144,16 @@ TEST(SimplePolygon, TwentyThousandVertices) {
     v[k] = {r * std::cos(a), r * std::sin(a)};
   }
   const auto start = std::chrono::steady_clock::now();
-  EXPECT_TRUE(make_polygon(v).has_value());
+  EXPECT_TRUE(try_make_polygon(v).has_value());
   std::vector<Vec2> crossed = v;
   crossed[kN / 2] = {150.0, 0.5};
-  std::string why;
-  EXPECT_FALSE(make_polygon(crossed, &why).has_value());
-  EXPECT_NE(why.find("cross"), std::string::npos) << why;
+  EXPECT_FALSE(try_make_polygon(crossed).has_value());
+  try {
+    make_polygon(crossed);
+    ADD_FAILURE() << "a crossed polygon was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("cross"), std::string::npos) << e.what();
+  }
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf("two 20,000-vertex polygons checked in %.3f s\n", s);
 }

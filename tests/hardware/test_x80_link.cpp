@@ -10,11 +10,13 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <string>
 #include <thread>
 
 #include "formation/emulator/x80_emulator.hpp"
 #include "formation/hardware/x80_robot.hpp"
 #include "support/running_emulator.hpp"
+#include "support/thrown.hpp"
 
 namespace formation::hardware {
 namespace {
@@ -230,22 +232,20 @@ TEST(X80Link, DrivesOverASerialLine) {
 
 TEST(LinkAddress, ParsesHostPortsAndDevices) {
   auto a = parse_link_address("192.168.0.205:10002");
-  ASSERT_TRUE(a);
-  EXPECT_EQ(a->kind, LinkAddress::Kind::udp);
-  EXPECT_EQ(a->host, "192.168.0.205");
-  EXPECT_EQ(a->port, 10002);
+  EXPECT_EQ(a.kind, LinkAddress::Kind::udp);
+  EXPECT_EQ(a.host, "192.168.0.205");
+  EXPECT_EQ(a.port, 10002);
   a = parse_link_address("robot1");
-  ASSERT_TRUE(a);
-  EXPECT_EQ(a->port, kX80DefaultPort);
+  EXPECT_EQ(a.port, kX80DefaultPort);
   a = parse_link_address("/dev/ttyUSB0");
-  ASSERT_TRUE(a);
-  EXPECT_EQ(a->kind, LinkAddress::Kind::serial);
-  std::string why;
-  EXPECT_FALSE(parse_link_address("host:0", &why));
-  EXPECT_NE(why.find("bad port"), std::string::npos);
-  EXPECT_FALSE(parse_link_address("host:70000"));
-  EXPECT_FALSE(parse_link_address(":10001"));
-  EXPECT_FALSE(parse_link_address(""));
+  EXPECT_EQ(a.kind, LinkAddress::Kind::serial);
+  const auto refusal = [](const std::string& text) {
+    return ::formation::testing::thrown<AddressError>([&] { parse_link_address(text); });
+  };
+  EXPECT_NE(refusal("host:0").find("bad port"), std::string::npos);
+  EXPECT_NE(refusal("host:70000").find("bad port"), std::string::npos);
+  EXPECT_NE(refusal(":10001").find("no host"), std::string::npos);
+  EXPECT_NE(refusal("").find("empty"), std::string::npos);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include "formation/control/leader_follower.hpp"
 #include "formation/io/metrics_json.hpp"
 #include "support/constant_controller.hpp"
+#include "support/thrown.hpp"
 
 namespace formation::io {
 namespace {
@@ -35,7 +36,7 @@ nlohmann::json written(const RunInfo& info) {
   sim::Simulation sim(world::World{}, std::move(robots), cfg);
   sim.step();
   const fs::path path = fs::path(::testing::TempDir()) / "formation_test_metrics.json";
-  EXPECT_EQ(write_metrics_json(sim, "test/two", info, path.string()), "");
+  write_metrics_json(sim, "test/two", info, path.string());
   std::ifstream in(path);
   return nlohmann::json::parse(in);
 }
@@ -117,7 +118,8 @@ TEST(MetricsJson, AWriteErrorIsReportedAndLeavesNoFile) {
   RunInfo info = info_for_two();
   info.robots.resize(1);
   const fs::path path = fs::path(::testing::TempDir()) / "formation_no_such_dir" / "metrics.json";
-  const std::string err = write_metrics_json(sim, "test/one", info, path.string());
+  const std::string err =
+      ::formation::testing::thrown<FileError>([&] { write_metrics_json(sim, "test/one", info, path.string()); });
   EXPECT_NE(err.find(path.string()), std::string::npos) << err;
   EXPECT_FALSE(fs::exists(path));
 }

@@ -10,6 +10,7 @@
 #include "io/trajectory_writer.hpp"
 #include "support/constant_controller.hpp"
 #include "support/files.hpp"
+#include "support/thrown.hpp"
 
 namespace formation::io {
 namespace {
@@ -18,6 +19,7 @@ namespace fs = std::filesystem;
 
 fs::path fresh_dir(const std::string& name) { return ::formation::testing::fresh_dir("trajectory_" + name); }
 using ::formation::testing::read_file;
+using ::formation::testing::thrown;
 
 std::size_t count_lines(const std::string& text) {
   return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
@@ -46,7 +48,6 @@ TEST(TrajectoryWriter, StreamsWholeRowsToThePartialFileAndRenamesItAtTheEnd) {
   const fs::path path = dir / "trajectory.csv";
   sim::Simulation sim = two_robots();
   TrajectoryWriter writer(path, {.record_every = 1, .flush_every = {}});
-  ASSERT_TRUE(writer.ok()) << writer.error();
   while (!sim.done()) {
     sim.step();
     writer.after_step(sim);
@@ -57,7 +58,6 @@ TEST(TrajectoryWriter, StreamsWholeRowsToThePartialFileAndRenamesItAtTheEnd) {
     EXPECT_FALSE(fs::exists(path)) << "not under its name before the run ends";
   }
   writer.finish(sim);
-  ASSERT_TRUE(writer.ok()) << writer.error();
   EXPECT_FALSE(fs::exists(partial_path(path)));
   const std::string text = read_file(path);
   EXPECT_TRUE(text.starts_with("t,robot,x,y,theta,v,omega\n")) << "the header first, as the contract has it";
@@ -68,7 +68,7 @@ TEST(TrajectoryWriter, StreamsWholeRowsToThePartialFileAndRenamesItAtTheEnd) {
   sim::Simulation again = two_robots();
   sim::Recorder recorder(again);
   sim::Recording rec = recorder.take();
-  EXPECT_EQ(read_trajectory(path.string(), rec), "");
+  read_trajectory(path.string(), rec);
   EXPECT_EQ(rec.frame_count(), 11u);
 }
 
@@ -80,13 +80,10 @@ TEST(TrajectoryWriter, AFullDiskIsAnErrorAndLeavesNoTrajectory) {
   sim::Simulation sim = two_robots();
   {
     TrajectoryWriter writer(path, {.partial = dir / "rows", .flush_every = {}});
-    ASSERT_TRUE(writer.ok()) << writer.error();
     sim.step();
-    writer.after_step(sim);
-    EXPECT_FALSE(writer.ok());
-    EXPECT_NE(writer.error().find("No space left on device"), std::string::npos) << writer.error();
-    writer.finish(sim);
-    EXPECT_FALSE(writer.ok());
+    const std::string err = thrown<FileError>([&] { writer.after_step(sim); });
+    EXPECT_NE(err.find("No space left on device"), std::string::npos) << err;
+    EXPECT_EQ(thrown<FileError>([&] { writer.finish(sim); }), err);
   }
   EXPECT_FALSE(fs::exists(path));
   EXPECT_TRUE(fs::exists("/dev/full"));
@@ -98,7 +95,7 @@ TEST(TrajectoryReader, NamesTheLineOfABadHeaderAfterTheRunId) {
   sim::Simulation sim = two_robots();
   sim::Recorder recorder(sim);
   sim::Recording rec = recorder.take();
-  const std::string err = read_trajectory(path.string(), rec);
+  const std::string err = thrown<FileError>([&] { read_trajectory(path.string(), rec); });
   EXPECT_NE(err.find("trajectory.csv:2: expected the header"), std::string::npos) << err;
 }
 
@@ -110,6 +107,11 @@ TEST(RunId, Crc32IsZlibs) {
   EXPECT_EQ(crc32("56789", crc32("1234")), 0xCBF43926u) << "continued over pieces";
   EXPECT_EQ(crc32(""), 0u);
   EXPECT_EQ(crc32_text(0xCBF43926u), "0xcbf43926");
+}
+
+// What check_one_complete_run says of a directory it must refuse.
+std::string incomplete(const fs::path& dir) {
+  return thrown<FileError>([&] { check_one_complete_run(dir); });
 }
 
 TEST(RunId, ACompleteRunIsOneRunAndAnythingElseIsNamed) {
@@ -128,15 +130,15 @@ TEST(RunId, ACompleteRunIsOneRunAndAnythingElseIsNamed) {
   };
   write("scenario.yaml", run_id_line(id) + "name: x\n");
   write("trajectory.csv", trajectory);
-  EXPECT_NE(check_one_complete_run(dir).find("there is no"), std::string::npos);
+  EXPECT_NE(incomplete(dir).find("there is no"), std::string::npos);
   write("metrics.json", metrics(false, trajectory));
-  EXPECT_NE(check_one_complete_run(dir).find("does not say \"complete\": true"), std::string::npos);
+  EXPECT_NE(incomplete(dir).find("does not say \"complete\": true"), std::string::npos);
   write("metrics.json", metrics(true, trajectory));
-  EXPECT_EQ(check_one_complete_run(dir), "");
+  EXPECT_NO_THROW(check_one_complete_run(dir));
 
   // Another run's trajectory: one digit differs.
   write("trajectory.csv", "t,robot,x,y,theta,v,omega\n0,0,1,0,0,0,0\n");
-  std::string err = check_one_complete_run(dir);
+  std::string err = incomplete(dir);
   EXPECT_NE(err.find("mixes runs"), std::string::npos) << err;
   EXPECT_NE(err.find((dir / "trajectory.csv").string() + " is not the trajectory " + (dir / "metrics.json").string() +
                      " of run " + id),
@@ -144,21 +146,21 @@ TEST(RunId, ACompleteRunIsOneRunAndAnythingElseIsNamed) {
       << err;
   // A run with --no-trajectory names none; one lying there is another run's.
   write("metrics.json", nlohmann::json{{"run_id", id}, {"complete", true}}.dump());
-  err = check_one_complete_run(dir);
+  err = incomplete(dir);
   EXPECT_NE(err.find("names no trajectory"), std::string::npos) << err;
   fs::remove(dir / "trajectory.csv");
-  EXPECT_EQ(check_one_complete_run(dir), "");
+  EXPECT_NO_THROW(check_one_complete_run(dir));
   write("metrics.json", metrics(true, trajectory));
-  err = check_one_complete_run(dir);
+  err = incomplete(dir);
   EXPECT_NE(err.find("names a trajectory but"), std::string::npos) << err;
 
   write("trajectory.csv", trajectory);
   write("scenario.yaml", run_id_line("00000000deadbeef") + "name: x\n");
-  err = check_one_complete_run(dir);
+  err = incomplete(dir);
   EXPECT_NE(err.find((dir / "scenario.yaml").string() + " of run 00000000deadbeef"), std::string::npos) << err;
   // A scenario file run with --out its own folder carries no id of its own.
   write("scenario.yaml", "name: x\n");
-  EXPECT_EQ(check_one_complete_run(dir), "");
+  EXPECT_NO_THROW(check_one_complete_run(dir));
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 
 #include "formation/render/final_image.hpp"
 #include "support/png_probe.hpp"
+#include "support/thrown.hpp"
 
 // fontconfig 2.14 leaks a little while parsing its configuration the first
 // time cairo picks a font; that is not ours to fix, so LeakSanitizer is told
@@ -57,7 +58,7 @@ std::string temp_path(const std::string& name) { return (std::filesystem::path(:
 // A 6 m x 4 m arena with a 1 m square obstacle and a circle.
 world::World small_world() {
   std::vector<geometry::Polygon> polygons;
-  polygons.push_back(*geometry::make_polygon({{2.0, 1.0}, {3.0, 1.0}, {3.0, 2.0}, {2.0, 2.0}}));
+  polygons.push_back(*geometry::try_make_polygon({{2.0, 1.0}, {3.0, 1.0}, {3.0, 2.0}, {2.0, 2.0}}));
   std::vector<geometry::Circle> circles{{{1.0, 2.5}, 0.4}};
   return world::World(std::move(polygons), std::move(circles), Rect{{0.0, 0.0}, {6.0, 4.0}}, std::nullopt);
 }
@@ -87,7 +88,7 @@ TEST(render_final_image, ImageSizeFollowsTheBoundsMarginAndOptions) {
   // The box is 7 m x 5 m with the margin, drawn below the header band:
   // the width limits first (100 px/m) ...
   const ImageOptions wide{700, 1000, 0.5};
-  ASSERT_EQ(write_png(scene, path, wide), "");
+  ASSERT_NO_THROW(write_png(scene, path, wide));
   {
     const Png png(path);
     ASSERT_TRUE(png.ok());
@@ -97,7 +98,7 @@ TEST(render_final_image, ImageSizeFollowsTheBoundsMarginAndOptions) {
   // ... then the height does: what is left of 260 px under the header.
   const ImageOptions low{700, 260, 0.5};
   const int world_h = 260 - header_height_px(low);
-  ASSERT_EQ(write_png(scene, path, low), "");
+  ASSERT_NO_THROW(write_png(scene, path, low));
   {
     const Png png(path);
     ASSERT_TRUE(png.ok());
@@ -133,7 +134,7 @@ TEST(render_final_image, WithoutBoundsTheBoxHoldsObstaclesGoalsAndTrails) {
   // x: circle -1 .. goal 4.5; y: trail -1.75 .. circle 1; plus 0.5 m: 6.5 m x 3.75 m.
   const ImageOptions opt{650, 1000, 0.5};
   const std::string path = temp_path("render_no_bounds.png");
-  ASSERT_EQ(write_png(scene, path, opt), "");
+  ASSERT_NO_THROW(write_png(scene, path, opt));
   const Png png(path);
   ASSERT_TRUE(png.ok());
   EXPECT_EQ(png.width(), 650);
@@ -148,7 +149,7 @@ TEST(render_final_image, ProbesFindObstaclesGoalRobotAndFreeSpace) {
   const Scene scene = small_scene(world);
   const ImageOptions opt{700, 1000, 0.5};
   const std::string path = temp_path("render_probes.png");
-  ASSERT_EQ(write_png(scene, path, opt), "");
+  ASSERT_NO_THROW(write_png(scene, path, opt));
   const Png png(path);
   ASSERT_TRUE(png.ok());
   auto probe = [&](Vec2 world_point) { return png.at(world_to_pixel(scene, opt, world_point)); };
@@ -179,7 +180,7 @@ TEST(render_final_image, LeaderIsRedAndFollowerBlue) {
   scene.robots.push_back({"f1", sim::Role::follower, kRadiusM, {{{3.0, 3.0}, 0.0}, follower}});
   const ImageOptions opt{700, 1000, 0.5};
   const std::string path = temp_path("render_roles.png");
-  ASSERT_EQ(write_png(scene, path, opt), "");
+  ASSERT_NO_THROW(write_png(scene, path, opt));
   const Png png(path);
   ASSERT_TRUE(png.ok());
   const Rgb8 red = png.at(world_to_pixel(scene, opt, leader.to_world({-0.5 * kRadiusM, 0.0})));
@@ -197,7 +198,7 @@ TEST(render_final_image, OccupiedMapCellsAreGrey) {
   const Scene scene{&world, {}, {}, 0.0, ""};
   const ImageOptions opt{500, 500, 0.5};
   const std::string path = temp_path("render_map.png");
-  ASSERT_EQ(write_png(scene, path, opt), "");
+  ASSERT_NO_THROW(write_png(scene, path, opt));
   const Png png(path);
   ASSERT_TRUE(png.ok());
   auto probe = [&](Vec2 world_point) { return png.at(world_to_pixel(scene, opt, world_point)); };
@@ -208,22 +209,25 @@ TEST(render_final_image, OccupiedMapCellsAreGrey) {
   EXPECT_PRED1(is_white, probe({2.25, 1.75})) << probe({2.25, 1.75});
 }
 
-TEST(render_final_image, WritingIntoAMissingDirectoryReturnsAnErrorNamingThePath) {
+TEST(render_final_image, WritingIntoAMissingDirectoryIsAFileErrorNamingThePath) {
   const world::World world = small_world();
   const Scene scene = small_scene(world);
   const std::string path = temp_path("no_such_dir_for_render/out.png");
-  const std::string error = write_png(scene, path);
-  EXPECT_FALSE(error.empty());
+  const std::string error = ::formation::testing::thrown<io::FileError>([&] { write_png(scene, path); });
   EXPECT_NE(error.find(path), std::string::npos) << error;
 }
 
-TEST(render_final_image, BadOptionsReturnAnError) {
+TEST(render_final_image, BadOptionsAreRefusedSayingWhich) {
   const world::World world = small_world();
   const Scene scene = small_scene(world);
   const std::string path = temp_path("render_bad.png");
-  EXPECT_NE(write_png(scene, path, {0, 100, 0.5}), "");
-  EXPECT_NE(write_png(scene, path, {100, 100, -1.0}), "");
-  EXPECT_NE(write_png(scene, path, {100, 100, std::nan("")}), "");
+  const auto refusal = [&](const ImageOptions& opt) {
+    return ::formation::testing::thrown<std::invalid_argument>([&] { write_png(scene, path, opt); });
+  };
+  EXPECT_NE(refusal({0, 100, 0.5}).find("width and height"), std::string::npos);
+  EXPECT_NE(refusal({100, 100, -1.0}).find("margin"), std::string::npos);
+  EXPECT_NE(refusal({100, 100, std::nan("")}).find("margin"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(path));
 }
 
 TEST(render_final_image, EmptyAndOddTracksStillDraw) {
@@ -231,7 +235,7 @@ TEST(render_final_image, EmptyAndOddTracksStillDraw) {
   Scene scene{&world, {}, {}, 0.0, ""};
   scene.robots.push_back({"none", sim::Role::navigator, kRadiusM, {}});
   scene.robots.push_back({"nan", sim::Role::navigator, kRadiusM, {{{std::nan(""), 0.0}, 0.0}, {{1.0, 1.0}, 0.0}}});
-  EXPECT_EQ(write_png(scene, temp_path("render_odd.png")), "");
+  EXPECT_NO_THROW(write_png(scene, temp_path("render_odd.png")));
 }
 
 }  // namespace

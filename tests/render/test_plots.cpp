@@ -21,6 +21,7 @@
 #include "support/constant_controller.hpp"
 #include "support/files.hpp"
 #include "support/png_probe.hpp"
+#include "support/thrown.hpp"
 
 namespace formation::render {
 namespace {
@@ -165,7 +166,7 @@ TEST(render_plots, PngHasTheSizeAndTheLineWhereTheFrameMapsIt) {
   const Plot plot = known_plot();
   const PlotOptions opt{640, 360};
   const std::string path = temp_path("plots_known.png");
-  ASSERT_EQ(write_plot(plot, path, PlotFormat::png, opt), "");
+  ASSERT_NO_THROW(write_plot(plot, path, PlotFormat::png, opt));
   const PngImage png(path);
   ASSERT_TRUE(png.ok());
   EXPECT_EQ(png.width(), 640);
@@ -201,7 +202,7 @@ TEST(render_plots, PngHasTheSizeAndTheLineWhereTheFrameMapsIt) {
 TEST(render_plots, SvgIsWellFormedAndCarriesTheTitle) {
   const Plot plot = known_plot();
   const std::string path = temp_path("plots_known.svg");
-  ASSERT_EQ(write_plot(plot, path, PlotFormat::svg), "");
+  ASSERT_NO_THROW(write_plot(plot, path, PlotFormat::svg));
   const std::string doc = read_file(path);
   ASSERT_FALSE(doc.empty());
   EXPECT_EQ(xml_problem(doc), "");
@@ -226,7 +227,7 @@ TEST(render_plots, ASpikeSurvivesDecimationAndTheSvgStaysSmall) {
   plot.y_min = -0.1;
   plot.y_max = 1.1;
   const std::string png_path = temp_path("plots_spike.png");
-  ASSERT_EQ(write_plot(plot, png_path, PlotFormat::png), "");
+  ASSERT_NO_THROW(write_plot(plot, png_path, PlotFormat::png));
   const PngImage png(png_path);
   ASSERT_TRUE(png.ok());
   const PlotFrame f = plot_frame(plot);
@@ -240,7 +241,7 @@ TEST(render_plots, ASpikeSurvivesDecimationAndTheSvgStaysSmall) {
   // Undecimated, 100,000 points would take megabytes of path data; two per
   // pixel column take a few tens of kilobytes.
   const std::string svg_path = temp_path("plots_spike.svg");
-  ASSERT_EQ(write_plot(plot, svg_path, PlotFormat::svg), "");
+  ASSERT_NO_THROW(write_plot(plot, svg_path, PlotFormat::svg));
   const std::string doc = read_file(svg_path);
   EXPECT_EQ(xml_problem(doc), "");
   EXPECT_LT(doc.size(), 300'000u);
@@ -271,7 +272,7 @@ TEST(render_plots, ASinglePointIsPaddedOnBothAxesAndDrawnAsADot) {
   EXPECT_LT(f.y_min, 3.0);
   EXPECT_GT(f.y_max, 3.0);
   const std::string path = temp_path("plots_point.png");
-  ASSERT_EQ(write_plot(plot, path, PlotFormat::png), "");
+  ASSERT_NO_THROW(write_plot(plot, path, PlotFormat::png));
   const PngImage png(path);
   ASSERT_TRUE(png.ok());
   EXPECT_TRUE(is_first_series_colour(png.at(f.x_to_px(2.0), f.y_to_px(3.0))));
@@ -288,7 +289,7 @@ TEST(render_plots, NonFinitePointsAreSkippedAndBreakTheLine) {
   EXPECT_GT(f.y_max, 2.0);
   EXPECT_LT(f.y_max, 3.0);
   const std::string path = temp_path("plots_gappy.png");
-  ASSERT_EQ(write_plot(plot, path, PlotFormat::png), "");
+  ASSERT_NO_THROW(write_plot(plot, path, PlotFormat::png));
   const PngImage png(path);
   ASSERT_TRUE(png.ok());
   EXPECT_TRUE(is_first_series_colour(png.at(f.x_to_px(0.5), f.y_to_px(1.0))));
@@ -300,11 +301,11 @@ TEST(render_plots, NonFinitePointsAreSkippedAndBreakTheLine) {
 TEST(render_plots, EmptyPlotsManySeriesAndOddTextStillDraw) {
   Plot empty;
   empty.title = "nothing";
-  EXPECT_EQ(write_plot(empty, temp_path("plots_empty.png"), PlotFormat::png), "");
-  EXPECT_EQ(write_plot(empty, temp_path("plots_empty.svg"), PlotFormat::svg), "");
+  EXPECT_NO_THROW(write_plot(empty, temp_path("plots_empty.png"), PlotFormat::png));
+  EXPECT_NO_THROW(write_plot(empty, temp_path("plots_empty.svg"), PlotFormat::svg));
   empty.series.push_back({"no points", {}, {}});
   empty.series.push_back({"mismatched", {1.0, 2.0}, {}});
-  EXPECT_EQ(write_plot(empty, temp_path("plots_empty2.png"), PlotFormat::png), "");
+  EXPECT_NO_THROW(write_plot(empty, temp_path("plots_empty2.png"), PlotFormat::png));
 
   Plot many;
   many.title =
@@ -319,8 +320,8 @@ TEST(render_plots, EmptyPlotsManySeriesAndOddTextStillDraw) {
     many.series.push_back(std::move(s));
   }
   for (const PlotOptions opt : {PlotOptions{}, PlotOptions{kMinPlotWidthPx, kMinPlotHeightPx}}) {
-    EXPECT_EQ(write_plot(many, temp_path("plots_many.png"), PlotFormat::png, opt), "");
-    EXPECT_EQ(write_plot(many, temp_path("plots_many.svg"), PlotFormat::svg, opt), "");
+    EXPECT_NO_THROW(write_plot(many, temp_path("plots_many.png"), PlotFormat::png, opt));
+    EXPECT_NO_THROW(write_plot(many, temp_path("plots_many.svg"), PlotFormat::svg, opt));
     EXPECT_EQ(xml_problem(read_file(temp_path("plots_many.svg"))), "");
     const PlotFrame f = plot_frame(many, opt);
     EXPECT_LT(f.left_px + 20.0, f.right_px);
@@ -331,12 +332,16 @@ TEST(render_plots, EmptyPlotsManySeriesAndOddTextStillDraw) {
 TEST(render_plots, WritingWhereNoFileCanBeMadeNamesThePath) {
   const Plot plot = known_plot();
   const std::string png_path = "/nonexistent-formation-dir/plot.png";
-  const std::string png_err = write_plot(plot, png_path, PlotFormat::png);
+  const std::string png_err =
+      ::formation::testing::thrown<io::FileError>([&] { write_plot(plot, png_path, PlotFormat::png); });
   EXPECT_NE(png_err.find(png_path), std::string::npos) << png_err;
   const std::string svg_path = "/nonexistent-formation-dir/plot.svg";
-  const std::string svg_err = write_plot(plot, svg_path, PlotFormat::svg);
+  const std::string svg_err =
+      ::formation::testing::thrown<io::FileError>([&] { write_plot(plot, svg_path, PlotFormat::svg); });
   EXPECT_NE(svg_err.find(svg_path), std::string::npos) << svg_err;
-  const std::string size_err = write_plot(plot, temp_path("plots_tiny.png"), PlotFormat::png, {10, 10});
+  const std::string size_err = ::formation::testing::thrown<io::FileError>([&] {
+    write_plot(plot, temp_path("plots_tiny.png"), PlotFormat::png, {10, 10});
+  });
   EXPECT_NE(size_err.find("plots_tiny.png"), std::string::npos) << size_err;
 }
 
@@ -501,7 +506,7 @@ TEST(render_plots, WriteStandardPlotsWritesEveryKeyInBothFormats) {
   const sim::Recording rec = two_robot_recording(world);
   const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "plots_standard" / "nested";
   std::filesystem::remove_all(dir);
-  ASSERT_EQ(write_standard_plots(world, rec, dir.string()), "");
+  ASSERT_NO_THROW(write_standard_plots(world, rec, dir.string()));
   for (const char* key : {"speed", "turn_rate", "distance_to_goal", "clearance", "min_separation"}) {
     const PngImage png((dir / (std::string(key) + ".png")).string());
     EXPECT_TRUE(png.ok()) << key;
@@ -517,7 +522,7 @@ TEST(render_plots, WriteStandardPlotsReportsADirectoryThatCannotBeMade) {
   const std::string blocker = temp_path("plots_blocker");
   std::ofstream(blocker) << "not a directory";
   const std::string dir = blocker + "/plots";
-  const std::string err = write_standard_plots(world, rec, dir);
+  const std::string err = ::formation::testing::thrown<io::FileError>([&] { write_standard_plots(world, rec, dir); });
   EXPECT_NE(err.find(dir), std::string::npos) << err;
 }
 
@@ -544,7 +549,7 @@ TEST(render_plots, ErrorBarsBoxesAndCategoriesAreDrawnWhereTheFrameMapsThem) {
   plot.boxes.push_back({1.0, 2.0, 3.0, 4.0, 6.0, 8.0});
   const PlotOptions opt{640, 360};
   const std::string path = temp_path("plots_bars.png");
-  ASSERT_EQ(write_plot(plot, path, PlotFormat::png, opt), "");
+  ASSERT_NO_THROW(write_plot(plot, path, PlotFormat::png, opt));
   const PngImage png(path);
   ASSERT_TRUE(png.ok());
   const PlotFrame f = plot_frame(plot, opt);
@@ -562,7 +567,7 @@ TEST(render_plots, ErrorBarsBoxesAndCategoriesAreDrawnWhereTheFrameMapsThem) {
   EXPECT_TRUE(inside.b > inside.r && !is_white(inside)) << inside;
   EXPECT_TRUE(png.any_near(f.x_to_px(1.0) + 10.0, f.y_to_px(4.0), 1, is_first_series_colour));
   EXPECT_TRUE(is_light(png.at(f.x_to_px(1.0) + 10.0, f.y_to_px(9.5))));
-  ASSERT_EQ(write_plot(plot, temp_path("plots_bars.svg"), PlotFormat::svg, opt), "");
+  ASSERT_NO_THROW(write_plot(plot, temp_path("plots_bars.svg"), PlotFormat::svg, opt));
   EXPECT_EQ(xml_problem(read_file(temp_path("plots_bars.svg"))), "");
 }
 

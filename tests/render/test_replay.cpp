@@ -14,6 +14,7 @@
 #include "formation/render/replay.hpp"
 #include "formation/robot/robot_model.hpp"
 #include "formation/sensing/range_sensing.hpp"
+#include "support/thrown.hpp"
 
 namespace formation::render {
 namespace {
@@ -36,7 +37,7 @@ world::World hexagon_world() {
   std::vector<Vec2> hex;
   for (int k = 0; k < 6; ++k) hex.push_back(1.5 * geometry::unit(k * geometry::kPi / 3.0));
   std::vector<geometry::Polygon> polygons;
-  polygons.push_back(*geometry::make_polygon(hex));
+  polygons.push_back(*geometry::try_make_polygon(hex));
   std::vector<geometry::Circle> circles{{{7.0, 7.0}, 0.5}};
   return world::World(std::move(polygons), std::move(circles), Rect{{-10.0, -10.0}, {10.0, 10.0}}, std::nullopt);
 }
@@ -131,7 +132,7 @@ TEST(render_replay, WritesOneSelfContainedPage) {
   const world::World world = hexagon_world();
   const sim::Recording rec = circling(5, 301);
   const std::string path = temp_path("replay_small.html");
-  ASSERT_EQ(write_replay(world, rec, path, {.max_bytes = 2'000'000, .title = "hexagon <test> & co"}), "");
+  ASSERT_NO_THROW(write_replay(world, rec, path, {.max_bytes = 2'000'000, .title = "hexagon <test> & co"}));
   ASSERT_TRUE(std::filesystem::exists(path));
   const std::string page = read_file(path);
   EXPECT_EQ(page.rfind("<!DOCTYPE html>", 0), 0u);
@@ -168,7 +169,7 @@ TEST(render_replay, PosesAndTwistsDecodeToTheRecording) {
   rec.poses[100 * 4 + 1] = {{-9.5, 9.5}, geometry::kPi};
   rec.poses[101 * 4 + 1] = {{-9.4, 9.4}, -geometry::kPi + 0.01};
   const std::string path = temp_path("replay_decode.html");
-  ASSERT_EQ(write_replay(world, rec, path), "");
+  ASSERT_NO_THROW(write_replay(world, rec, path));
   const std::string page = read_file(path);
   ASSERT_EQ(json_int(page, "frames", "posScale"), 1000);
   ASSERT_EQ(json_int(page, "frames", "thetaScale"), 10000);
@@ -250,7 +251,7 @@ TEST(render_replay, BeamsAreNoiseFreeReadingsOneBytePerSensor) {
   rec.poses = {{{5.0, 2.0}, 0.0}, {{1.0, 3.0}, 0.0}, {{5.0, 2.0}, 0.0}, {{5.7, 2.0}, 0.0}};
   rec.twists.resize(4);
   const std::string path = temp_path("replay_beams.html");
-  ASSERT_EQ(write_replay(world, rec, path), "");
+  ASSERT_NO_THROW(write_replay(world, rec, path));
   const std::string page = read_file(path);
   const std::size_t n_sensors = robot::x80().sensors.size();
   const auto beams = decode_beams(page, 2, {n_sensors, n_sensors});
@@ -279,7 +280,7 @@ TEST(render_replay, BeamsCastAgainForACrowdAreThoseOfABruteForceCast) {
   for (std::size_t i = 0; i < n; ++i) rec.poses.push_back({{at(rng), at(rng)}, heading(rng)});
   rec.twists.resize(n);
   const std::string path = temp_path("replay_crowd_beams.html");
-  ASSERT_EQ(write_replay(world, rec, path), "");
+  ASSERT_NO_THROW(write_replay(world, rec, path));
   const std::size_t n_sensors = robot::x80().sensors.size();
   const auto beams = decode_beams(read_file(path), 1, std::vector<std::size_t>(n, n_sensors));
   ASSERT_EQ(beams.size(), 1u);
@@ -313,7 +314,7 @@ TEST(render_replay, RecordedReadingsGoIntoThePageAsTheyWere) {
   rec.reading_offsets = {0, n_sensors, 2 * n_sensors};
   for (std::size_t k = 0; k < 2 * 2 * n_sensors; ++k) rec.readings.push_back(static_cast<std::uint8_t>(k % 200));
   const std::string path = temp_path("replay_recorded_beams.html");
-  ASSERT_EQ(write_replay(world, rec, path), "");
+  ASSERT_NO_THROW(write_replay(world, rec, path));
   const auto beams = decode_beams(read_file(path), 2, {n_sensors, n_sensors});
   ASSERT_EQ(beams.size(), 2u);
   for (std::size_t f = 0; f < 2; ++f) {
@@ -326,7 +327,7 @@ TEST(render_replay, TwentyRobotsOverThreeThousandFramesFitWithoutDecimation) {
   const sim::Recording rec = circling(20, 3000);
   const std::string path = temp_path("replay_20x3000.html");
   const ReplayOptions opt;
-  ASSERT_EQ(write_replay(world, rec, path, opt), "");
+  ASSERT_NO_THROW(write_replay(world, rec, path, opt));
   const auto size = std::filesystem::file_size(path);
   EXPECT_LE(size, opt.max_bytes);
   const std::string page = read_file(path);
@@ -342,7 +343,7 @@ TEST(render_replay, DecimatesFramesToStayUnderMaxBytes) {
   const sim::Recording rec = circling(20, 3000);
   const std::string path = temp_path("replay_decimated.html");
   const ReplayOptions opt{.max_bytes = 300'000, .title = "small"};
-  ASSERT_EQ(write_replay(world, rec, path, opt), "");
+  ASSERT_NO_THROW(write_replay(world, rec, path, opt));
   EXPECT_LE(std::filesystem::file_size(path), opt.max_bytes);
   const std::string page = read_file(path);
   const auto stride = json_int(page, "frames", "stride");
@@ -381,7 +382,7 @@ TEST(render_replay, BigSwarmsLoseTheirBeamsAndStillFit) {
     }
   }
   const std::string path = temp_path("replay_swarm.html");
-  ASSERT_EQ(write_replay(world, rec, path), "");
+  ASSERT_NO_THROW(write_replay(world, rec, path));
   EXPECT_LE(std::filesystem::file_size(path), ReplayOptions{}.max_bytes);
   const std::string page = read_file(path);
   EXPECT_NE(page.find("\"beams\":null"), std::string::npos);
@@ -398,7 +399,7 @@ TEST(render_replay, OccupancyMapsAreRunLengthCoded) {
   const world::World world({}, {}, std::nullopt, map);
   const sim::Recording rec = circling(1, 10);
   const std::string path = temp_path("replay_map.html");
-  ASSERT_EQ(write_replay(world, rec, path), "");
+  ASSERT_NO_THROW(write_replay(world, rec, path));
   const std::string page = read_file(path);
   EXPECT_EQ(json_int(page, "map", "cols"), 40);
   EXPECT_EQ(json_int(page, "map", "rows"), 20);
@@ -413,21 +414,26 @@ TEST(render_replay, OccupancyMapsAreRunLengthCoded) {
 TEST(render_replay, ReportsWhatItCannotDo) {
   const world::World world = hexagon_world();
   const sim::Recording rec = circling(5, 100);
-  const std::string too_small = write_replay(world, rec, temp_path("replay_tiny.html"), {.max_bytes = 1000});
+  const std::string too_small = ::formation::testing::thrown<io::FileError>(
+      [&] { write_replay(world, rec, temp_path("replay_tiny.html"), {.max_bytes = 1000}); });
   EXPECT_NE(too_small.find("does not fit in 1000 bytes"), std::string::npos) << too_small;
   const std::string bad_dir = temp_path("no_such_dir/replay.html");
-  const std::string unwritable = write_replay(world, rec, bad_dir);
+  const std::string unwritable =
+      ::formation::testing::thrown<io::FileError>([&] { write_replay(world, rec, bad_dir); });
   EXPECT_NE(unwritable.find(bad_dir), std::string::npos) << unwritable;
   sim::Recording broken = rec;
   broken.poses.pop_back();
-  EXPECT_NE(write_replay(world, broken, temp_path("replay_broken.html")), "");
+  EXPECT_NE(::formation::testing::thrown<std::invalid_argument>([&] {
+              write_replay(world, broken, temp_path("replay_broken.html"));
+            }).find("poses for"),
+            std::string::npos);
 }
 
 TEST(render_replay, EmptyRecordingStillMakesAPage) {
   const world::World world = hexagon_world();
   sim::Recording rec;
   const std::string path = temp_path("replay_empty.html");
-  ASSERT_EQ(write_replay(world, rec, path), "");
+  ASSERT_NO_THROW(write_replay(world, rec, path));
   const std::string page = read_file(path);
   EXPECT_EQ(json_int(page, "frames", "count"), 0);
   EXPECT_EQ(json_int(page, "robots", "count"), 0);

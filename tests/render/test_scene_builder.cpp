@@ -104,9 +104,9 @@ TEST(SceneBuilder, TheBeamsLayerDrawsHitPointsInRed) {
   ImageOptions opt;
   PixelBuffer with, without;
   opt.layers.beams = true;
-  ASSERT_EQ(draw_pixels(s, opt, with), "");
+  ASSERT_NO_THROW(draw_pixels(s, opt, with));
   opt.layers.beams = false;
-  ASSERT_EQ(draw_pixels(s, opt, without), "");
+  ASSERT_NO_THROW(draw_pixels(s, opt, without));
   ASSERT_EQ(with.width, without.width);
   // Where the middle robot's front sonar meets the wall, just inside it.
   const geometry::Vec2 px = world_to_pixel(s, opt, {1.99, 0.0});

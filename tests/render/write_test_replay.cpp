@@ -3,6 +3,7 @@
 // usage: write_test_replay OUT.html [ROBOTS=5] [SECONDS=30] [MAX_BYTES=2000000]
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <memory>
 #include <string>
 #include <vector>
@@ -48,7 +49,7 @@ int main(int argc, char** argv) {
   std::vector<geometry::Vec2> hex;
   for (int k = 0; k < 6; ++k) hex.push_back(1.5 * geometry::unit(k * geometry::kPi / 3.0 + geometry::kPi / 6.0));
   std::vector<geometry::Polygon> polygons;
-  polygons.push_back(*geometry::make_polygon(hex));
+  polygons.push_back(*geometry::try_make_polygon(hex));
   world::World world(std::move(polygons), {{{4.5, 4.5}, 0.4}}, geometry::Rect{{-6.0, -6.0}, {6.0, 6.0}}, std::nullopt);
 
   // Up to 16 robots share a ring 2.2 m out, close enough for the side
@@ -87,8 +88,10 @@ int main(int argc, char** argv) {
   render::ReplayOptions opt;
   opt.max_bytes = static_cast<std::size_t>(max_bytes);
   opt.title = "test: " + std::to_string(robots) + " robots round a hexagon";
-  if (const std::string err = render::write_replay(simulation.world(), recorder.recording(), out, opt); !err.empty()) {
-    std::fprintf(stderr, "write_test_replay: %s\n", err.c_str());
+  try {
+    render::write_replay(simulation.world(), recorder.recording(), out, opt);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "write_test_replay: %s\n", e.what());
     return 1;
   }
   std::printf("%s: %zu frames\n", out.c_str(), recorder.recording().frame_count());

@@ -112,7 +112,7 @@ TEST(Runner, WritesOnlyWhatItIsAskedForAndClearsAnEarlierRunFirst) {
   EXPECT_EQ(metrics_of(dir)["run_id"], second.run_id);
 }
 
-TEST(Runner, ADirectoryThatCannotBeMadeIsARunErrorNamingIt) {
+TEST(Runner, ADirectoryThatCannotBeMadeIsAFileErrorNamingIt) {
   const scenario::Scenario scn = v_of_three();
   const fs::path dir = fresh_dir("runner_blocked");
   // A file where the directory's parent should be.
@@ -122,7 +122,7 @@ TEST(Runner, ADirectoryThatCannotBeMadeIsARunErrorNamingIt) {
   try {
     Runner runner(scn, settings);
     FAIL() << "no error";
-  } catch (const RunError& e) {
+  } catch (const io::FileError& e) {
     EXPECT_NE(std::string(e.what()).find((dir / "file" / "run").string()), std::string::npos) << e.what();
   }
 }

@@ -862,9 +862,8 @@ TEST(Loader, TheShortestPathOfARobotRoundTrips) {
 // with a warning that its cells are not square.
 TEST(Loader, AMapWithNonSquareCellsIsAWarning) {
   const world::OccupancyMap m(4, 2, std::vector<std::uint8_t>(8, 0), {0, 0}, {4, 2});
-  std::string why;
   const std::string png = ::testing::TempDir() + "/review_map_4x2.png";
-  ASSERT_TRUE(m.save_png(png, &why)) << why;
+  m.save_png(png);
   const std::string head =
       "goal: {position: [3, 0.5]}\nrobots:\n  - pose: [0.5, 0.5, 0]\nworld:\n  map: {image: " + png;
   EXPECT_TRUE(load(temp_scenario("square", head + ", size: [4, 2]}\n")).warnings.empty());

@@ -356,8 +356,7 @@ sc::Scenario round_trip(const sc::Scenario& s, const std::string& stem) {
   fs::create_directories(dir);
   sc::YamlOptions yaml;
   if (s.map) {
-    std::string why;
-    EXPECT_TRUE(s.map->save_png((dir / (stem + ".png")).string(), &why)) << why;
+    s.map->save_png((dir / (stem + ".png")).string());
     yaml.map_image = stem + ".png";
   }
   const fs::path file = dir / (stem + ".yaml");

@@ -36,7 +36,7 @@ world::World wall_ahead(const Pose2& robot, double distance) {
        {Vec2{distance, -3.0}, Vec2{distance + 0.5, -3.0}, Vec2{distance + 0.5, 3.0}, Vec2{distance, 3.0}}) {
     v.push_back(robot.to_world(local));
   }
-  auto wall = geometry::make_polygon(std::move(v));
+  auto wall = geometry::try_make_polygon(std::move(v));
   EXPECT_TRUE(wall.has_value());
   return world::World({*wall}, {}, std::nullopt, std::nullopt);
 }

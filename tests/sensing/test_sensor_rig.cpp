@@ -39,7 +39,7 @@ world::World random_world(std::mt19937_64& rng, double half) {
   std::vector<Circle> circles;
   const int n_poly = static_cast<int>(u01(rng) * 6);
   for (int i = 0; i < n_poly; ++i) {
-    if (auto p = geometry::make_polygon(::formation::testing::random_star(rng, {coord(rng), coord(rng)}, 0.2, 1.5)))
+    if (auto p = geometry::try_make_polygon(::formation::testing::random_star(rng, {coord(rng), coord(rng)}, 0.2, 1.5)))
       polys.push_back(*p);
   }
   const int n_circ = static_cast<int>(u01(rng) * 6);

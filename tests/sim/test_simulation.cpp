@@ -167,7 +167,7 @@ TEST(Simulation, VelocityPotentialArrivesFromRandomStartsInTheOpen) {
 TEST(Simulation, RunsAreBitIdenticalAndNoiseFollowsTheSeed) {
   auto run = [](std::uint64_t seed) {
     std::vector<geometry::Polygon> polys;
-    polys.push_back(*geometry::make_polygon({{2, -0.5}, {3, -0.5}, {3, 0.6}, {2, 0.6}}));
+    polys.push_back(*geometry::try_make_polygon({{2, -0.5}, {3, -0.5}, {3, 0.6}, {2, 0.6}}));
     std::vector<RobotSetup> robots;
     RobotSetup r = robot_at({{0, 0}, 0.0}, std::make_unique<control::VelocityPotential>(), Goal{{5, 0}, 0.1});
     for (auto& s : r.model.sensors) s.noise_sd_m = 0.02;

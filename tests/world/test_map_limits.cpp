@@ -8,10 +8,12 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "formation/world/occupancy_map.hpp"
+#include "support/thrown.hpp"
 
 namespace formation::world {
 namespace {
@@ -92,10 +94,14 @@ std::string write_file(const std::string& name, const std::vector<std::uint8_t>&
   return path;
 }
 
+// What load_png says of a file it must refuse.
+std::string load_error(const std::string& path, geometry::Vec2 origin, geometry::Vec2 size) {
+  return ::formation::testing::thrown<MapError>([&] { OccupancyMap::load_png(path, origin, size); });
+}
+
 TEST(MapLimits, AHandWrittenPngIsRead) {
-  std::string why;
-  const auto map = OccupancyMap::load_png(write_file("small.png", white_png(10, 3)), {0, 0}, {10, 3}, &why);
-  ASSERT_TRUE(map.has_value()) << why;
+  const std::optional<OccupancyMap> map =
+      OccupancyMap::load_png(write_file("small.png", white_png(10, 3)), {0, 0}, {10, 3});
   EXPECT_EQ(map->cols(), 10);
   EXPECT_EQ(map->rows(), 3);
   EXPECT_FALSE(map->occupied(0, 0));
@@ -106,12 +112,11 @@ TEST(MapLimits, AHandWrittenPngIsRead) {
 TEST(MapLimits, TooManyPixelsAreRefusedFromTheHeader) {
   const std::string path = write_file("huge.png", white_png(20000, 20000, true));
   std::string why;
-  EXPECT_FALSE(OccupancyMap::load_png(path, {0, 0}, {10, 10}, &why).has_value());
+  why = load_error(path, {0, 0}, {10, 10});
   EXPECT_NE(why.find("20000 x 20000 px"), std::string::npos) << why;
   EXPECT_NE(why.find("at most 50000000 pixels"), std::string::npos) << why;
   // Too wide for cairo, though few pixels.
-  why.clear();
-  EXPECT_FALSE(OccupancyMap::load_png(write_file("wide.png", white_png(40000, 1, true)), {0, 0}, {10, 10}, &why));
+  why = load_error(write_file("wide.png", white_png(40000, 1, true)), {0, 0}, {10, 10});
   EXPECT_NE(why.find("on a side"), std::string::npos) << why;
 }
 
@@ -119,11 +124,12 @@ TEST(MapLimits, AnEmptyOrHeaderlessImageIsRefused) {
   std::vector<std::uint8_t> zero_width = white_png(1, 1);
   zero_width[16 + 3] = 0;  // width 1 -> 0 (the CRC no longer matters: refused first)
   std::string why;
-  EXPECT_FALSE(OccupancyMap::decode_png(zero_width, {0, 0}, {1, 1}, &why, "zero"));
+  why = ::formation::testing::thrown<MapError>([&] { OccupancyMap::decode_png(zero_width, {0, 0}, {1, 1}, "zero"); });
   EXPECT_NE(why.find("is empty"), std::string::npos) << why;
   const std::vector<std::uint8_t> signature_only = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  why.clear();
-  EXPECT_FALSE(OccupancyMap::decode_png(signature_only, {0, 0}, {1, 1}, &why, "short"));
+  why = ::formation::testing::thrown<MapError>([&] {
+    OccupancyMap::decode_png(signature_only, {0, 0}, {1, 1}, "short");
+  });
   EXPECT_NE(why.find("IHDR"), std::string::npos) << why;
 }
 
@@ -131,7 +137,7 @@ TEST(MapLimits, ABadCrcIsRefused) {
   std::vector<std::uint8_t> bytes = white_png(8, 8);
   bytes[bytes.size() - 20] ^= 0xff;  // inside the IDAT chunk
   std::string why;
-  EXPECT_FALSE(OccupancyMap::decode_png(bytes, {0, 0}, {1, 1}, &why, "crc"));
+  why = ::formation::testing::thrown<MapError>([&] { OccupancyMap::decode_png(bytes, {0, 0}, {1, 1}, "crc"); });
   EXPECT_FALSE(why.empty());
 }
 
@@ -142,11 +148,10 @@ TEST(MapLimits, OnlyARegularFileIsRead) {
   fs::remove(fifo);
   ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
   std::string why;
-  EXPECT_FALSE(OccupancyMap::load_png(fifo, {0, 0}, {1, 1}, &why).has_value());
+  why = load_error(fifo, {0, 0}, {1, 1});
   EXPECT_NE(why.find("not a regular file"), std::string::npos) << why;
   fs::remove(fifo);
-  why.clear();
-  EXPECT_FALSE(OccupancyMap::load_png(::testing::TempDir(), {0, 0}, {1, 1}, &why).has_value());
+  why = load_error(::testing::TempDir(), {0, 0}, {1, 1});
   EXPECT_NE(why.find("directory"), std::string::npos) << why;
 }
 

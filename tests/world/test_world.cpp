@@ -18,6 +18,7 @@
 #include "formation/world/occupancy_map.hpp"
 #include "formation/world/world.hpp"
 #include "support/random_star.hpp"
+#include "support/thrown.hpp"
 
 namespace formation::world {
 namespace {
@@ -36,7 +37,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // A random simple polygon (tests/support/random_star.hpp), validated.
 Polygon random_star(std::mt19937_64& rng, Vec2 centre, double r_min, double r_max) {
   std::vector<Vec2> v = ::formation::testing::random_star(rng, centre, r_min, r_max, 10);
-  auto poly = geometry::make_polygon(std::move(v));
+  auto poly = geometry::try_make_polygon(std::move(v));
   EXPECT_TRUE(poly.has_value());
   return *poly;
 }
@@ -148,6 +149,11 @@ void expect_same_hit(const std::optional<RayHit>& got, const std::optional<doubl
   ASSERT_NEAR(got->point.y, r.at(*want).y, kTol) << where;
 }
 
+// What load_png says of a file it must refuse.
+std::string load_error(const std::string& path, geometry::Vec2 origin, geometry::Vec2 size) {
+  return ::formation::testing::thrown<MapError>([&] { OccupancyMap::load_png(path, origin, size); });
+}
+
 TEST(WorldCastRay, MatchesBruteForceInRandomWorlds) {
   std::mt19937_64 rng(1);
   int hits = 0;
@@ -172,7 +178,7 @@ TEST(WorldCastRay, AxisAlignedRaysOnGridLines) {
   // start on them and run along them must still see what lies on the lines.
   std::mt19937_64 rng(2);
   const Rect bounds{{0.0, 0.0}, {12.0, 9.0}};
-  const auto on_lines = geometry::make_polygon({{3, 2}, {6, 2}, {6, 5}, {3, 5}});
+  const auto on_lines = geometry::try_make_polygon({{3, 2}, {6, 2}, {6, 5}, {3, 5}});
   ASSERT_TRUE(on_lines.has_value());
   Scene s;
   s.polygons = {*on_lines, random_star(rng, {9.0, 6.0}, 0.5, 1.5)};
@@ -206,7 +212,7 @@ TEST(WorldCastRay, AxisAlignedRaysOnGridLines) {
 }
 
 TEST(WorldCastRay, FromInsideSolidIsMetAtOnce) {
-  const auto sq = geometry::make_polygon({{0, 0}, {4, 0}, {4, 4}, {0, 4}});
+  const auto sq = geometry::try_make_polygon({{0, 0}, {4, 0}, {4, 4}, {0, 4}});
   ASSERT_TRUE(sq.has_value());
   const World world({*sq}, {{{10, 10}, 1.0}}, Rect{{-5, -5}, {15, 15}}, std::nullopt);
   for (Vec2 d : {Vec2{1, 0}, Vec2{0, -1}, geometry::unit(2.5)}) {
@@ -557,10 +563,8 @@ TEST(OccupancyMapPng, BlackSquareOnWhiteIsPlacedByOriginAndSize) {
     const std::string path =
         write_png(format == CAIRO_FORMAT_ARGB32 ? "argb" : "rgb", format, 20, 10,
                   [](int x, int y) -> std::uint32_t { return in_black_block(x, y) ? 0xff000000u : 0xffffffffu; });
-    std::string why;
     // 20 x 10 pixels over 4 m x 2 m from (-1, 2): 0.2 m cells.
-    const auto map = OccupancyMap::load_png(path, {-1.0, 2.0}, {4.0, 2.0}, &why);
-    ASSERT_TRUE(map.has_value()) << why;
+    const std::optional<OccupancyMap> map = OccupancyMap::load_png(path, {-1.0, 2.0}, {4.0, 2.0});
     EXPECT_EQ(map->cols(), 20);
     EXPECT_EQ(map->rows(), 10);
     EXPECT_NEAR(map->cell_size().x, 0.2, kTol);
@@ -600,16 +604,14 @@ TEST(OccupancyMapPng, DarkAndOpaqueIsOccupied) {
   };
   const bool expected[] = {true, false, false, true, false, true, false};
   const std::string path = write_png("levels", CAIRO_FORMAT_ARGB32, 7, 1, [&](int x, int) { return cases[x]; });
-  std::string why;
-  const auto map = OccupancyMap::load_png(path, {0.0, 0.0}, {7.0, 1.0}, &why);
-  ASSERT_TRUE(map.has_value()) << why;
+  const std::optional<OccupancyMap> map = OccupancyMap::load_png(path, {0.0, 0.0}, {7.0, 1.0});
   for (int x = 0; x < 7; ++x) EXPECT_EQ(map->occupied(x, 0), expected[x]) << "pixel " << x;
 }
 
 TEST(OccupancyMapPng, UnreadableFilesGiveAReason) {
   std::string why;
   const std::string missing = ::testing::TempDir() + "/formation_no_such_map.png";
-  EXPECT_FALSE(OccupancyMap::load_png(missing, {0, 0}, {1, 1}, &why).has_value());
+  why = load_error(missing, {0, 0}, {1, 1});
   EXPECT_NE(why.find(missing), std::string::npos) << why;
 
   const std::string not_png = ::testing::TempDir() + "/formation_not_a_png.png";
@@ -617,8 +619,7 @@ TEST(OccupancyMapPng, UnreadableFilesGiveAReason) {
     std::ofstream out(not_png);
     out << "this is not an image\n";
   }
-  why.clear();
-  EXPECT_FALSE(OccupancyMap::load_png(not_png, {0, 0}, {1, 1}, &why).has_value());
+  why = load_error(not_png, {0, 0}, {1, 1});
   EXPECT_NE(why.find(not_png), std::string::npos) << why;
   EXPECT_NE(why.find("is not a PNG file"), std::string::npos) << why;
   EXPECT_EQ(why.find("memory"), std::string::npos) << why;
@@ -629,8 +630,7 @@ TEST(OccupancyMapPng, UnreadableFilesGiveAReason) {
     std::ofstream out(pgm, std::ios::binary);
     out << "P5\n2 2\n255\n" << std::string(4, '\0');
   }
-  why.clear();
-  EXPECT_FALSE(OccupancyMap::load_png(pgm, {0, 0}, {1, 1}, &why).has_value());
+  why = load_error(pgm, {0, 0}, {1, 1});
   EXPECT_NE(why.find("PGM"), std::string::npos) << why;
 
   // A real PNG cut short is damaged, not "out of memory".
@@ -644,11 +644,8 @@ TEST(OccupancyMapPng, UnreadableFilesGiveAReason) {
   ASSERT_GT(bytes.size(), 60u);
   const std::string cut = ::testing::TempDir() + "/formation_cut.png";
   std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
-  why.clear();
-  EXPECT_FALSE(OccupancyMap::load_png(cut, {0, 0}, {1, 1}, &why).has_value());
+  why = load_error(cut, {0, 0}, {1, 1});
   EXPECT_NE(why.find("damaged or cut short"), std::string::npos) << why;
-  // A null reason pointer is allowed.
-  EXPECT_FALSE(OccupancyMap::load_png(missing, {0, 0}, {1, 1}, nullptr).has_value());
 }
 
 }  // namespace

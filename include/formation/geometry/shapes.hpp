@@ -32,6 +32,7 @@ struct Rect {
 /// Build it with make_polygon, which validates and orients.
 class Polygon {
  public:
+  Polygon() = default;
   /// Vertices, counter-clockwise, at least 3 [m].
   const std::vector<Vec2>& vertices() const { return vertices_; }
   /// Edge i runs from vertex i to vertex i+1 (mod n).
@@ -41,15 +42,24 @@ class Polygon {
   Rect bounds() const { return bounds_; }
 
  private:
-  friend std::optional<Polygon> make_polygon(std::vector<Vec2>, std::string*);
+  friend Polygon make_polygon(std::vector<Vec2>);
+  friend std::optional<Polygon> try_make_polygon(std::vector<Vec2>);
+  /// Vertices already checked simple and turned counter-clockwise.
+  explicit Polygon(std::vector<Vec2> ccw);
+
   std::vector<Vec2> vertices_;
   Rect bounds_;
 };
 
 /// Validates a vertex list as a simple polygon: at least 3 vertices, finite,
 /// non-zero area, no repeated vertices, no two non-adjacent edges touching.
-/// Returns the polygon oriented counter-clockwise, or nullopt with *why set.
-std::optional<Polygon> make_polygon(std::vector<Vec2> vertices, std::string* why = nullptr);
+/// Returns the polygon oriented counter-clockwise; throws
+/// std::invalid_argument saying what is wrong ("a polygon's edges cross").
+Polygon make_polygon(std::vector<Vec2> vertices);
+
+/// make_polygon for vertices that may well not be simple (drawn at random):
+/// nullopt instead of an exception.
+std::optional<Polygon> try_make_polygon(std::vector<Vec2> vertices);
 
 /// The polygon of an axis-aligned rectangle, counter-clockwise.
 Polygon rect_polygon(const Rect& r);

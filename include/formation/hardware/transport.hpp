@@ -86,8 +86,9 @@ struct LinkAddress {
   std::string host;  // or the device's path
   std::uint16_t port = kX80DefaultPort;
 };
-/// Parses an address; nullopt (with why) when it is not one.
-std::optional<LinkAddress> parse_link_address(const std::string& text, std::string* why = nullptr);
+/// Parses an address; throws AddressError saying what is wrong when it is
+/// not one.
+LinkAddress parse_link_address(const std::string& text);
 std::string to_string(const LinkAddress& a);
 
 /// A UDP socket connected to the robot; AddressError when the host does

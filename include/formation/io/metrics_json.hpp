@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "formation/io/file_error.hpp"
 #include "formation/sim/simulation.hpp"
 
 namespace formation::io {
@@ -43,10 +44,10 @@ std::string metrics_json_text(const sim::Simulation& sim, const std::string& sce
 
 /// Writes metrics.json for a finished (or stopped) run, with "complete":
 /// true: call it after every other file of the run is written. The file is
-/// written atomically (AtomicFile): whole under path, or not there. Returns
-/// an error message naming the path, empty on success. Precondition:
+/// written atomically (AtomicFile): whole under path, or not there; a
+/// failure is thrown as FileError naming the path. Precondition:
 /// info.robots.size() == sim.robot_count().
-std::string write_metrics_json(const sim::Simulation& sim, const std::string& scenario_name, const RunInfo& info,
-                               const std::string& path);
+void write_metrics_json(const sim::Simulation& sim, const std::string& scenario_name, const RunInfo& info,
+                        const std::string& path);
 
 }  // namespace formation::io

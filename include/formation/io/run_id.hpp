@@ -6,6 +6,8 @@
 #include <string>
 #include <string_view>
 
+#include "formation/io/file_error.hpp"
+
 namespace formation::io {
 
 /// A run's identity: 16 hex digits drawn from the system's random source,
@@ -37,8 +39,8 @@ std::optional<std::string> read_run_id(const std::filesystem::path& file);
 /// true and gives a run id, trajectory.csv is the one it names (its size and
 /// CRC-32; a run with --no-trajectory names none and has none), and the
 /// scenario.yaml copy carries the same run id if it carries one (a scenario
-/// file run with --out its own folder carries none). Returns what is wrong,
-/// naming the files, empty when all holds.
-std::string check_one_complete_run(const std::filesystem::path& dir);
+/// file run with --out its own folder carries none). Throws FileError saying
+/// what is wrong, naming the files, unless all holds.
+void check_one_complete_run(const std::filesystem::path& dir);
 
 }  // namespace formation::io

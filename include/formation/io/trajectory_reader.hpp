@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include "formation/io/file_error.hpp"
 #include "formation/sim/recording.hpp"
 
 namespace formation::io {
@@ -10,7 +11,8 @@ namespace formation::io {
 /// lines starting with '#' before the header (the run id) are skipped.
 /// rec.robots must already list the run's robots (from its scenario); rows
 /// must hold every robot at every time, sorted by time then robot.
-/// Returns an error message "PATH:LINE: ..." on failure, empty on success.
-std::string read_trajectory(const std::string& path, sim::Recording& rec);
+/// Throws FileError "PATH:LINE: ..." when the file cannot be read or is not
+/// such a trajectory.
+void read_trajectory(const std::string& path, sim::Recording& rec);
 
 }  // namespace formation::io

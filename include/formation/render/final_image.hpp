@@ -7,6 +7,7 @@
 
 #include "formation/geometry/pose2.hpp"
 #include "formation/geometry/vec2.hpp"
+#include "formation/io/file_error.hpp"
 #include "formation/sim/role.hpp"
 #include "formation/world/world.hpp"
 
@@ -107,21 +108,22 @@ struct PixelBuffer {
 /// The world is drawn below it, in the rest of max_height_px.
 int header_height_px(const ImageOptions& opt);
 
-/// Writes the scene in the given format; returns an error message naming
-/// the path on failure, an empty string on success. SVG and PDF are vector
-/// pictures with one point per pixel of the PNG.
-std::string write_image(const Scene& scene, const std::string& path, ImageFormat format, const ImageOptions& opt = {});
+/// Writes the scene in the given format; throws io::FileError naming the
+/// path when it cannot be written, std::invalid_argument for options out of
+/// range (a size of 0 pixels). SVG and PDF are vector pictures with one
+/// point per pixel of the PNG.
+void write_image(const Scene& scene, const std::string& path, ImageFormat format, const ImageOptions& opt = {});
 
-/// Draws the scene into memory (for video frames); returns an error message
-/// on failure, an empty string on success.
-std::string draw_pixels(const Scene& scene, const ImageOptions& opt, PixelBuffer& out);
+/// Draws the scene into memory (for video frames); throws
+/// std::invalid_argument for options out of range, std::runtime_error when
+/// cairo fails (out of memory).
+void draw_pixels(const Scene& scene, const ImageOptions& opt, PixelBuffer& out);
 
-/// Writes the scene as a PNG at path; returns an error message naming the
-/// path on failure, an empty string on success.
+/// Writes the scene as a PNG at path, as write_image does.
 /// The view box is the world's bounds if it has any, else the box around all
 /// obstacles, goals and trails, grown by margin_m; it is scaled to fit
 /// width_px and max_height_px with its aspect ratio kept, and that is the image size.
-std::string write_png(const Scene& scene, const std::string& path, const ImageOptions& opt = {});
+void write_png(const Scene& scene, const std::string& path, const ImageOptions& opt = {});
 
 /// Where a world point [m] is drawn, in image pixel units from the image's
 /// top-left corner, x right and y down: the point lies in pixel

@@ -3,6 +3,7 @@
 #include <cstddef>
 #include <string>
 
+#include "formation/io/file_error.hpp"
 #include "formation/sim/recording.hpp"
 #include "formation/world/world.hpp"
 
@@ -24,12 +25,15 @@ inline constexpr std::size_t kReplayMaxBeamRobots = 2000;
 /// Writes a self-contained interactive replay of the recording to path: one
 /// HTML file with the player and the data inline, no external resources.
 /// Poses and twists are fixed point (1 mm, 1e-4 rad, 1 mm/s, 1e-3 rad/s),
-/// sensor beams are recomputed noise-free against the world and the other
-/// robots, one byte per sensor and frame. Frames are kept evenly (always the
-/// first and the last) so the file stays under opt.max_bytes; the page says
-/// what was left out. Returns an error message naming the path on failure
-/// (unwritable, or too small a max_bytes for even two frames), empty on success.
-std::string write_replay(const world::World& world, const sim::Recording& rec, const std::string& path,
-                         const ReplayOptions& opt = {});
+/// sensor beams are the readings the controllers got, one byte per sensor
+/// and frame as recorded (cast again noise-free against the world and the
+/// other robots for a recording read back from trajectory.csv, which holds
+/// none). Frames are kept evenly (always the first and the last) so the
+/// file stays under opt.max_bytes; the page says what was left out. Throws
+/// io::FileError naming the path when it cannot be written or even two
+/// frames do not fit in max_bytes, std::invalid_argument for a recording
+/// whose arrays disagree.
+void write_replay(const world::World& world, const sim::Recording& rec, const std::string& path,
+                  const ReplayOptions& opt = {});
 
 }  // namespace formation::render

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "formation/io/file_error.hpp"
 #include "formation/render/final_image.hpp"
 #include "formation/run/progress.hpp"
 #include "formation/sim/recording.hpp"
@@ -41,10 +42,12 @@ inline constexpr std::size_t kMostRobotsWithBeams = 200;
 
 /// Writes the outputs asked for into dir; every file written is appended to
 /// `written` and every remark (ffmpeg missing, say) to `notes`; long work
-/// shows on `progress` when given. Returns an error message, empty on success.
-std::string write_outputs(const world::World& world, const sim::Recording& rec, const std::string& title,
-                          const std::filesystem::path& dir, const OutputOptions& opt, std::vector<std::string>& written,
-                          std::vector<std::string>& notes, Progress* progress = nullptr);
+/// shows on `progress` when given. Throws io::FileError naming the file that
+/// could not be written, std::invalid_argument for options that would
+/// write absurdly many pictures (or an empty recording).
+void write_outputs(const world::World& world, const sim::Recording& rec, const std::string& title,
+                   const std::filesystem::path& dir, const OutputOptions& opt, std::vector<std::string>& written,
+                   std::vector<std::string>& notes, Progress* progress = nullptr);
 
 /// Removes from dir what an earlier run wrote there, so that a run into a
 /// used directory leaves none of the earlier run's files beside its own:
@@ -54,8 +57,8 @@ std::string write_outputs(const world::World& world, const sim::Recording& rec, 
 /// when that empties it), and the temporaries of all these and of
 /// scenario.yaml that a killed run left (.tmp-XXXXXX-NAME). Nothing else:
 /// not scenario.yaml (a run writes its own), no file of another name, no
-/// directory by one of these names. Returns an error naming what could not
-/// be removed, empty on success.
-std::string remove_earlier_run(const std::filesystem::path& dir);
+/// directory by one of these names. Throws io::FileError naming what could
+/// not be removed (after removing all it could).
+void remove_earlier_run(const std::filesystem::path& dir);
 
 }  // namespace formation::run

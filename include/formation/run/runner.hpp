@@ -9,10 +9,10 @@
 #include <cstddef>
 #include <filesystem>
 #include <functional>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "formation/io/file_error.hpp"
 #include "formation/io/metrics_json.hpp"
 #include "formation/run/outputs.hpp"
 #include "formation/run/progress.hpp"
@@ -20,13 +20,6 @@
 #include "formation/sim/simulation.hpp"
 
 namespace formation::run {
-
-/// A run's directory or one of its files could not be made or written; the
-/// message names it.
-class RunError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 /// Runs of up to this many robots record every step by default.
 inline constexpr std::size_t kFullTrajectoryRobots = 1000;
@@ -88,14 +81,14 @@ struct RunResult {
 class Runner {
  public:
   /// Makes settings.out ready for a run of `scn` and writes its
-  /// scenario.yaml (nothing without a directory). Throws RunError.
+  /// scenario.yaml (nothing without a directory). Throws io::FileError.
   Runner(const scenario::Scenario& scn, RunSettings settings);
 
   /// Steps `sim`, made from the same scenario, until it is done or
   /// settings.stop_requested() is true, recording it, then writes the
   /// run's files, metrics.json last. A lost robot link (plant::LinkLost)
   /// ends the run as RunEnd::link_lost with what was measured until then.
-  /// Throws RunError when a file cannot be written. Call once.
+  /// Throws io::FileError when a file cannot be written. Call once.
   RunResult run(sim::Simulation& sim);
 
   const std::string& run_id() const { return run_id_; }
@@ -115,7 +108,7 @@ io::RunInfo run_info(const scenario::Scenario& scn, const sim::Simulation& sim, 
                      double wall_time_s);
 
 /// Runs `scn` in simulation into settings.out: a Runner over
-/// scenario::make_simulation(scn). Throws RunError (and what making the
+/// scenario::make_simulation(scn). Throws io::FileError (and what making the
 /// simulation throws).
 RunResult run_scenario(const scenario::Scenario& scn, RunSettings settings);
 

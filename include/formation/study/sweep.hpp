@@ -13,12 +13,15 @@
 #include <string>
 #include <vector>
 
+#include "formation/io/file_error.hpp"
 #include "formation/study/row.hpp"
 #include "formation/study/spec.hpp"
 
 namespace formation::study {
 
-/// A problem with a sweep directory or its files: a message for the user.
+/// A sweep directory that does not fit the sweep: of another spec or shard,
+/// holding something else, in use by another sweep. (A file that cannot be
+/// read or written is an io::FileError.)
 class SweepError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
@@ -68,7 +71,8 @@ struct SweepResult {
 /// writes the summary and plots of every finished run. Refuses (SweepError)
 /// a directory of another spec or shard, or one that holds anything but a
 /// sweep; throws scenario::ScenarioError for a run whose scenario cannot
-/// be loaded (after writing what finished).
+/// be loaded (after writing what finished), io::FileError for a file that
+/// cannot be written.
 SweepResult run_sweep(const SweepSpec& spec, const SweepOptions& options);
 
 /// Joins shard directories of one sweep into `out`: their rows, a summary

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -10,6 +11,13 @@
 #include "formation/geometry/shapes.hpp"
 
 namespace formation::world {
+
+/// A map image that cannot be read or written; the message names the file
+/// and says why.
+class MapError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 /// A bitmap of occupied cells placed in the world, as Stage places a map:
 /// the image covers `size` metres with its lower-left corner at `origin`.
@@ -30,17 +38,17 @@ class OccupancyMap {
 
   /// Loads a PNG: a pixel is occupied when it is dark (luminance < 0.5) and
   /// opaque (alpha >= 0.5). Only a regular file of at most kMaxPngBytes is
-  /// read. Returns nullopt with *why set when unreadable or too large.
-  static std::optional<OccupancyMap> load_png(const std::string& path, geometry::Vec2 origin, geometry::Vec2 size,
-                                              std::string* why);
-  /// The same from the bytes of a PNG file; `name` names it in *why.
-  static std::optional<OccupancyMap> decode_png(std::span<const std::uint8_t> bytes, geometry::Vec2 origin,
-                                                geometry::Vec2 size, std::string* why, const std::string& name);
+  /// read. Throws MapError naming the file when it is unreadable, not a
+  /// PNG, damaged or too large.
+  static OccupancyMap load_png(const std::string& path, geometry::Vec2 origin, geometry::Vec2 size);
+  /// The same from the bytes of a PNG file; `name` names it in the error.
+  static OccupancyMap decode_png(std::span<const std::uint8_t> bytes, geometry::Vec2 origin, geometry::Vec2 size,
+                                 const std::string& name);
 
   /// Writes the map as a PNG that load_png reads back cell for cell: black
-  /// occupied, white free, the top row first. False with *why set when the
-  /// file cannot be written.
-  bool save_png(const std::string& path, std::string* why) const;
+  /// occupied, white free, the top row first. Throws MapError when the file
+  /// cannot be written.
+  void save_png(const std::string& path) const;
 
   int cols() const { return cols_; }
   int rows() const { return rows_; }
