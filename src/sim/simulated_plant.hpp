@@ -10,12 +10,12 @@
 
 #include "formation/geometry/shapes.hpp"
 #include "formation/plant/plant.hpp"
-#include "formation/random/stream.hpp"
 #include "formation/robot/robot_model.hpp"
-#include "formation/sensing/range_sensing.hpp"
-#include "formation/world/disc_index.hpp"
 #include "formation/world/world.hpp"
+#include "random/stream.hpp"
+#include "sensing/range_sensing.hpp"
 #include "sim/worker_pool.hpp"
+#include "world/disc_index.hpp"
 
 namespace formation::sim::detail {
 

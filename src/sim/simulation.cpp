@@ -6,9 +6,10 @@
 #include <cmath>
 #include <limits>
 
-#include "formation/world/disc_index.hpp"
 #include "sim/simulated_plant.hpp"
+#include "sim/team_coordinator.hpp"
 #include "sim/worker_pool.hpp"
+#include "world/disc_index.hpp"
 #include "world/separation.hpp"
 
 namespace formation::sim {
@@ -18,17 +19,6 @@ using geometry::Pose2;
 using geometry::Vec2;
 
 namespace {
-// A leader's reading this near a follower's footprint is taken as a hit on it [m].
-constexpr double kMemberHitMargin = 0.05;
-// A formation at rest turns its slots until each keeps this much more than
-// a footprint from what the leader sensed [m], so a follower stopped a
-// little off its slot is still clear of the wall.
-constexpr double kRestMargin = 0.05;
-// What the leader sensed, for that, is its hits placed within this [m]
-// (a beam's half-width at the range: an X80 sonar's up to 1.1 m away, any
-// of its infrared ones); a farther echo of a corner may lie well inside a
-// gap.
-constexpr double kRestSpreadMax = 0.1;
 // Robots a worker takes at a time: enough to outweigh the hand-over.
 constexpr std::size_t kGrain = 256;
 // The robot index's cells [m]: about a robot's sensing reach in three.
@@ -123,13 +113,9 @@ Simulation::Simulation(world::World world, std::vector<RobotSetup> robots, const
     plant_ = std::move(sim);
   }
   if (config_.formation && config_.leader < n) {
-    std::vector<std::size_t> followers;
-    for (std::size_t id = 0; id < n; ++id)
-      if (id != config_.leader) followers.push_back(id);
-    team_.emplace(*config_.formation, config_.leader, std::move(followers), poses_);
-    targets_.assign(n, {});
-    leader_hits_.reserve(model(config_.leader).sensors.size());
-    leader_seen_.reserve(model(config_.leader).sensors.size());
+    std::vector<const robot::RobotModel*> models(n);
+    for (std::size_t id = 0; id < n; ++id) models[id] = &model(id);
+    team_ = std::make_unique<detail::TeamCoordinator>(*config_.formation, config_.leader, models, poses_);
     metrics_.formation.emplace();
   }
   measure();
@@ -145,6 +131,8 @@ std::size_t Simulation::model_index(const robot::RobotModel& m) {
   models_.push_back(m);
   return models_.size() - 1;
 }
+
+const formation::Team* Simulation::team() const { return team_ ? &team_->team() : nullptr; }
 
 std::string_view Simulation::controller_type() const {
   if (team_) return "leader_follower";
@@ -167,7 +155,13 @@ void Simulation::step() {
   if (team_) {
     // The leader's readings reshape the team between sensing and deciding.
     sense_all();
-    reshape();
+    const std::size_t leader = team_->leader();
+    team_->coordinate({.time_s = time(),
+                       .poses = poses_,
+                       .executed = executed_,
+                       .leader_readings = readings(leader),
+                       .leader_arrived = metrics_.robots[leader].arrived,
+                       .leader_travel_m = metrics_.robots[leader].path_length_m});
     pool_->for_chunks(poses_.size(), kGrain, [this](std::size_t b, std::size_t e, int slot) {
       for (std::size_t id = b; id < e; ++id) decide_robot(id, scratch_[static_cast<std::size_t>(slot)]);
     });
@@ -206,53 +200,8 @@ void Simulation::sense_all() {
 
 bool Simulation::active(std::size_t id) const {
   // An arrived robot stops, unless it is a follower: the formation goes on.
-  const bool follower = team_ && id != team_->leader();
+  const bool follower = team_ && team_->follows(id);
   return static_[id].controller && (follower || !metrics_.robots[id].arrived);
-}
-
-void Simulation::reshape() {
-  // The leader's hit points in its own frame: it measures the corridor
-  // across its heading (section 9.2, without the thesis' world-y fault).
-  const std::size_t leader = team_->leader();
-  // With the leader in, followers out of rank order trade ranks (docs/controllers.md).
-  if (metrics_.robots[leader].arrived) team_->rerank_from_front(poses_);
-  // Hits on its own followers, whose poses it is told, are not terrain.
-  const Pose2& lp = poses_[leader];
-  const robot::RobotModel& lm = model(leader);
-  const auto lr = readings(leader);
-  leader_hits_.clear();
-  leader_seen_.clear();
-  for (std::size_t k = 0; k < lr.size(); ++k) {
-    if (!lr[k].hit) continue;
-    const Pose2& mount = lm.sensors[k].mount;
-    const Vec2 local = mount.position + lr[k].range_m * geometry::unit(mount.theta);
-    const Vec2 world = lp.position + rotate(local, lp.theta);
-    const bool on_member = std::any_of(team_->followers().begin(), team_->followers().end(), [&](std::size_t id) {
-      const double reach = model(id).radius_m + kMemberHitMargin;
-      return norm2(world - poses_[id].position) <= reach * reach;
-    });
-    if (!on_member) {
-      leader_hits_.push_back(local);
-      // What made the echo lies within the beam's half-width at its range;
-      // a far one places it too loosely to tell where a slot may stand.
-      const double spread = lr[k].range_m * std::tan(0.5 * lm.sensors[k].fov_rad);
-      if (spread <= kRestSpreadMax) leader_seen_.push_back({world, spread});
-    }
-  }
-  team_->remember(leader_seen_);
-  team_->update(time(), metrics_.robots[leader].path_length_m, leader_hits_);
-  team_->settle(metrics_.robots[leader].arrived, max_radius_, kRestMargin);
-  for (std::size_t id : team_->followers()) {
-    const formation::FollowerTarget t = team_->target(id);
-    targets_[id] = control::FormationTarget{.reference_pose = poses_[t.reference],
-                                            .reference_v = executed_[t.reference].v,
-                                            .reference_omega = executed_[t.reference].omega,
-                                            .rho_d = t.rho_d_m,
-                                            .alpha_d = t.alpha_d_rad,
-                                            .trail = team_->leader_path(),
-                                            .trail_dropped = team_->leader_path_dropped(),
-                                            .leader_arrived = metrics_.robots[leader].arrived};
-  }
 }
 
 void Simulation::decide_robot(std::size_t id, Scratch& s) {
@@ -286,15 +235,9 @@ void Simulation::decide_robot(std::size_t id, Scratch& s) {
   }
   obs.formation.reset();
   obs.teammates.clear();
-  const std::size_t leader = team_ ? team_->leader() : 0;
-  if (team_ && id != leader) {
-    // Every member's pose is shared with the followers, as the thesis'
-    // central controller knew them all.
-    obs.formation = targets_[id];
-    obs.teammates.push_back({poses_[leader].position, model(leader).radius_m});
-    for (std::size_t other : team_->followers()) {
-      if (other != id) obs.teammates.push_back({poses_[other].position, model(other).radius_m});
-    }
+  if (team_ && team_->follows(id)) {
+    obs.formation = team_->target(id);
+    team_->teammates(id, poses_, obs.teammates);
   } else if (config_.communication_radius_m > 0.0) {
     const double radius = config_.communication_radius_m;
     const Vec2 p = poses_[id].position;
@@ -383,21 +326,7 @@ void Simulation::measure() {
   const double t = time();
   for (std::size_t id = 0; id < n; ++id) centers_[id] = poses_[id].position;
   index_->rebuild(centers_, kIndexCell);
-  if (team_) {
-    // The poses after the step: trails and the targets reshape() reads next.
-    team_->record(poses_);
-    FormationMetrics& f = *metrics_.formation;
-    const bool settled = t >= team_->params().settle_time_s - 1e-9;
-    f.final_error_m = 0.0;
-    for (std::size_t id : team_->followers()) {
-      const double e = distance(poses_[id].position, team_->slot_point(id, poses_));
-      f.final_error_m = std::max(f.final_error_m, e);
-      if (!settled) continue;
-      f.sum_squared_error_m2 += e * e;
-      ++f.samples;
-      f.max_error_m = std::max(f.max_error_m, e);
-    }
-  }
+  if (team_) team_->after_step(t, poses_, *metrics_.formation);
   for (std::size_t id = 0; id < n; ++id) {
     RobotMetrics& m = metrics_.robots[id];
     m.path_length_m += distance(previous_poses_[id].position, poses_[id].position);

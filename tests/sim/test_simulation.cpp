@@ -9,8 +9,8 @@
 #include "formation/geometry/angle.hpp"
 #include "formation/plant/plant.hpp"
 #include "formation/robot/kinematics.hpp"
-#include "formation/sensing/range_sensing.hpp"
 #include "formation/sim/simulation.hpp"
+#include "sensing/range_sensing.hpp"
 #include "support/constant_controller.hpp"
 
 namespace formation::sim {

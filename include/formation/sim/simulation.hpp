@@ -81,6 +81,7 @@ struct SimConfig {
 namespace detail {
 class WorkerPool;
 class SimulatedPlant;
+class TeamCoordinator;
 }  // namespace detail
 
 /// The fixed-step loop of DESIGN.md over a plant::Plant: each step every
@@ -160,7 +161,7 @@ class Simulation {
   std::span<const robot::RangeReading> readings(std::size_t id) const;
 
   /// The formation, if one runs.
-  const formation::Team* team() const { return team_ ? &*team_ : nullptr; }
+  const formation::Team* team() const;
 
   /// What has been measured so far.
   const RunMetrics& metrics() const { return metrics_; }
@@ -188,7 +189,6 @@ class Simulation {
   }
   void sense_all();
   void decide_robot(std::size_t id, Scratch& s);
-  void reshape();
   bool active(std::size_t id) const;
   void act();
   void check_reported();
@@ -218,11 +218,8 @@ class Simulation {
   std::vector<robot::RangeReading> readings_;
   std::vector<Scratch> scratch_;  // by worker slot
   std::unique_ptr<detail::WorkerPool> pool_;
-  std::optional<formation::Team> team_;
-  std::vector<control::FormationTarget> targets_;  // by robot, for followers
-  std::vector<geometry::Vec2> leader_hits_;
-  std::vector<geometry::Circle> leader_seen_;  // the same hits, world frame, with their beams' spread
-  std::vector<plant::Contact> in_contact_;     // as of the step before, to count when a contact begins
+  std::unique_ptr<detail::TeamCoordinator> team_;  // when a formation runs
+  std::vector<plant::Contact> in_contact_;         // as of the step before, to count when a contact begins
   RunMetrics metrics_;
   std::optional<StopReason> stop_reason_;
   std::unique_ptr<plant::Plant> plant_;
