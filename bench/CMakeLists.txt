@@ -7,3 +7,7 @@ add_executable(bench_formation bench_formation.cpp)
 target_link_libraries(bench_formation PRIVATE formation::sim benchmark::benchmark)
 add_executable(bench_sensing bench_sensing.cpp)
 target_link_libraries(bench_sensing PRIVATE formation::sensing benchmark::benchmark)
+# Benchmarks of the internals see the layers' private headers, as the tests do.
+foreach(b bench_step bench_render bench_formation bench_sensing)
+  target_include_directories(${b} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+endforeach()

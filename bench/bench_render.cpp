@@ -10,7 +10,7 @@
 #include "formation/geometry/angle.hpp"
 #include "formation/render/final_image.hpp"
 #include "formation/render/replay.hpp"
-#include "formation/render/scene_builder.hpp"
+#include "render/scene_builder.hpp"
 
 namespace {
 

@@ -10,11 +10,11 @@
 #include <vector>
 
 #include "formation/geometry/angle.hpp"
-#include "formation/random/stream.hpp"
 #include "formation/robot/robot_model.hpp"
-#include "formation/sensing/range_sensing.hpp"
-#include "formation/world/disc_index.hpp"
 #include "formation/world/world.hpp"
+#include "random/stream.hpp"
+#include "sensing/range_sensing.hpp"
+#include "world/disc_index.hpp"
 
 namespace {
 

@@ -22,9 +22,7 @@
 #include "formation/formation/param_table.hpp"
 #include "formation/hardware/x80_plant.hpp"
 #include "formation/io/atomic_file.hpp"
-#include "formation/io/run_id.hpp"
 #include "formation/io/text.hpp"
-#include "formation/io/trajectory_reader.hpp"
 #include "formation/progress_settings.hpp"
 #include "formation/render/final_image.hpp"
 #include "formation/run/outputs.hpp"
@@ -347,20 +345,8 @@ int render_command(RenderOptions opt, formation::run::OutputOptions outputs) {
   if (!opt.layers.empty()) outputs.layers = parse_layers(opt.layers);
   formation::run::Progress progress("formation render", formation::app::progress_settings(opt.quiet));
   const fs::path dir = opt.run_dir;
-  const fs::path scenario = dir / "scenario.yaml";
-  std::error_code ec;
-  if (!fs::is_regular_file(scenario, ec)) {
-    throw UsageError{fmt::format("'{}' is not a run directory (it has no scenario.yaml)", dir.string())};
-  }
-  // One run's files, all written: never a picture of a run cut short, nor
-  // one run's trajectory in another's world.
-  formation::io::check_one_complete_run(dir);
-  const auto scn = formation::scenario::load(scenario);
-  // The robots as the run had them: names, roles, models, goals.
-  const auto sim = formation::scenario::make_simulation(scn);
-  formation::sim::Recorder recorder(*sim, formation::sim::Recorder::kMaxEntries);
-  formation::sim::Recording rec = recorder.take();
-  formation::io::read_trajectory((dir / "trajectory.csv").string(), rec);
+  const formation::run::FinishedRun run = formation::run::read_run(dir);
+  const formation::sim::Recording& rec = run.recording;
   const auto format = opt.format == "png"   ? formation::render::ImageFormat::png
                       : opt.format == "svg" ? formation::render::ImageFormat::svg
                       : opt.format == "pdf"
@@ -370,7 +356,7 @@ int render_command(RenderOptions opt, formation::run::OutputOptions outputs) {
   const fs::path out = opt.out.empty() ? dir : fs::path(opt.out);
   create_dir(out);
   std::vector<std::string> written, notes;
-  formation::run::write_outputs(sim->world(), rec, scn.name, out, outputs, written, notes, &progress);
+  formation::run::write_outputs(run.world, rec, run.scenario.name, out, outputs, written, notes, &progress);
   progress.clear();
   if (!opt.quiet) {
     fmt::print("{}: {} frames of {} robots redrawn\n", dir.string(), rec.frame_count(), rec.robot_count());

@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "formation/io/atomic_file.hpp"
-#include "formation/io/run_id.hpp"
+#include "io/run_id.hpp"
 
 namespace formation::io {
 

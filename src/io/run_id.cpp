@@ -1,4 +1,4 @@
-#include "formation/io/run_id.hpp"
+#include "io/run_id.hpp"
 
 #include <fmt/format.h>
 

@@ -1,4 +1,4 @@
-#include "formation/io/trajectory_reader.hpp"
+#include "io/trajectory_reader.hpp"
 
 #include <fmt/format.h>
 

@@ -4,7 +4,7 @@
 
 #include <iterator>
 
-#include "formation/io/run_id.hpp"
+#include "io/run_id.hpp"
 
 namespace formation::io {
 

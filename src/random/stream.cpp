@@ -1,4 +1,4 @@
-#include "formation/random/stream.hpp"
+#include "random/stream.hpp"
 
 namespace formation::random {
 

@@ -14,10 +14,10 @@
 #include <vector>
 
 #include "formation/io/atomic_file.hpp"
-#include "formation/random/stream.hpp"
-#include "formation/sensing/range_sensing.hpp"
-#include "formation/world/disc_index.hpp"
+#include "random/stream.hpp"
 #include "render/drawing.hpp"
+#include "sensing/range_sensing.hpp"
+#include "world/disc_index.hpp"
 
 // The player's sources (src/render/replay/), embedded at build time by
 // src/render/replay/embed.cmake.

@@ -1,11 +1,11 @@
-#include "formation/render/scene_builder.hpp"
+#include "render/scene_builder.hpp"
 
 #include <algorithm>
 #include <cassert>
 #include <cmath>
 
-#include "formation/sensing/range_sensing.hpp"
 #include "formation/sim/recording.hpp"
+#include "sensing/range_sensing.hpp"
 
 namespace formation::render {
 

@@ -9,8 +9,10 @@
 #include <string_view>
 
 #include "formation/render/replay.hpp"
-#include "formation/render/scene_builder.hpp"
+#include "io/run_id.hpp"
+#include "io/trajectory_reader.hpp"
 #include "render/run_plots.hpp"
+#include "render/scene_builder.hpp"
 #include "render/video.hpp"
 
 namespace formation::run {
@@ -185,6 +187,25 @@ void remove_files(const fs::path& dir, Ours ours, std::string& failed) {
 }
 
 }  // namespace
+
+FinishedRun read_run(const fs::path& dir) {
+  const fs::path scenario = dir / "scenario.yaml";
+  std::error_code ec;
+  if (!fs::is_regular_file(scenario, ec)) {
+    throw io::FileError(fmt::format("'{}' is not a run directory (it has no scenario.yaml)", dir.string()));
+  }
+  // One run's files, all written: never a picture of a run cut short, nor
+  // one run's trajectory in another's world.
+  io::check_one_complete_run(dir);
+  scenario::Scenario scn = scenario::load(scenario);
+  // The robots as the run had them: names, roles, models, goals.
+  const auto sim = scenario::make_simulation(scn);
+  sim::Recorder recorder(*sim, sim::Recorder::kMaxEntries);
+  sim::Recording rec = recorder.take();
+  io::read_trajectory((dir / "trajectory.csv").string(), rec);
+  world::World world = sim->world();
+  return {std::move(scn), std::move(world), std::move(rec)};
+}
 
 void remove_earlier_run(const fs::path& dir) {
   std::string failed;

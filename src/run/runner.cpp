@@ -13,9 +13,9 @@
 
 #include "formation/io/atomic_file.hpp"
 #include "formation/io/metrics_json.hpp"
-#include "formation/io/run_id.hpp"
 #include "formation/plant/plant.hpp"
 #include "formation/sim/recording.hpp"
+#include "io/run_id.hpp"
 #include "io/trajectory_writer.hpp"
 
 namespace formation::run {

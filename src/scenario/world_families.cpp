@@ -12,12 +12,12 @@
 #include "formation/formation/shapes.hpp"
 #include "formation/geometry/angle.hpp"
 #include "formation/geometry/shapes.hpp"
-#include "formation/random/stream.hpp"
 #include "formation/robot/robot_model.hpp"
 #include "formation/scenario/standard_world.hpp"
 #include "formation/world/occupancy_map.hpp"
 #include "formation/world/path_search.hpp"
 #include "formation/world/world.hpp"
+#include "random/stream.hpp"
 #include "world/generated.hpp"
 
 namespace formation::scenario {

@@ -1,4 +1,4 @@
-#include "formation/sensing/range_sensing.hpp"
+#include "sensing/range_sensing.hpp"
 
 #include <algorithm>
 #include <array>

@@ -6,9 +6,9 @@
 
 #include "formation/geometry/pose2.hpp"
 #include "formation/geometry/shapes.hpp"
-#include "formation/random/stream.hpp"
 #include "formation/robot/robot_model.hpp"
 #include "formation/world/world.hpp"
+#include "random/stream.hpp"
 
 namespace formation::sensing {
 

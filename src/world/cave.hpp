@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "formation/random/stream.hpp"
+#include "random/stream.hpp"
 
 namespace formation::world {
 

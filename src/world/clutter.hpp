@@ -8,7 +8,7 @@
 
 #include "formation/geometry/shapes.hpp"
 #include "formation/geometry/vec2.hpp"
-#include "formation/random/stream.hpp"
+#include "random/stream.hpp"
 #include "world/disc_grid.hpp"
 
 namespace formation::world {

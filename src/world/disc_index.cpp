@@ -1,4 +1,4 @@
-#include "formation/world/disc_index.hpp"
+#include "world/disc_index.hpp"
 
 #include <algorithm>
 #include <cassert>

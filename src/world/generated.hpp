@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "formation/geometry/vec2.hpp"
-#include "formation/random/stream.hpp"
+#include "random/stream.hpp"
 
 // What the generated worlds (the standard worlds and the world families)
 // share: their numbers in whole millimetres, and the cave's automaton.

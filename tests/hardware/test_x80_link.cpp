@@ -13,6 +13,7 @@
 #include <string>
 #include <thread>
 
+#include "emulator/x80_board.hpp"
 #include "formation/emulator/x80_emulator.hpp"
 #include "formation/hardware/x80_robot.hpp"
 #include "support/running_emulator.hpp"

@@ -5,8 +5,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "formation/io/run_id.hpp"
-#include "formation/io/trajectory_reader.hpp"
+#include "io/run_id.hpp"
+#include "io/trajectory_reader.hpp"
 #include "io/trajectory_writer.hpp"
 #include "support/constant_controller.hpp"
 #include "support/files.hpp"

@@ -30,7 +30,7 @@ class Layers(unittest.TestCase):
     def test_a_planted_forbidden_include_fails(self):
         plants = [
             ("src/hardware/x80_robot.cpp", "formation/sim/simulation.hpp", "'hardware' may not include 'sim'"),
-            ("include/formation/plant/plant.hpp", "formation/sensing/range_sensing.hpp",
+            ("include/formation/plant/plant.hpp", "sensing/range_sensing.hpp",
              "'plant' may not include 'sensing'"),
             ("src/sim/simulation.cpp", "formation/hardware/x80_plant.hpp", "'sim' may not include 'hardware'"),
             ("src/sim/simulation.cpp", "formation/render/final_image.hpp", "'sim' may not include 'render'"),

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <cstdint>
 
-#include "formation/random/stream.hpp"
+#include "random/stream.hpp"
 
 namespace formation::random {
 namespace {

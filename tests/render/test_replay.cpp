@@ -13,7 +13,7 @@
 
 #include "formation/render/replay.hpp"
 #include "formation/robot/robot_model.hpp"
-#include "formation/sensing/range_sensing.hpp"
+#include "sensing/range_sensing.hpp"
 #include "support/thrown.hpp"
 
 namespace formation::render {

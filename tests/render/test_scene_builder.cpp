@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "formation/render/scene_builder.hpp"
+#include "render/scene_builder.hpp"
 
 namespace formation::render {
 namespace {

@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "formation/io/run_id.hpp"
 #include "formation/run/runner.hpp"
 #include "formation/scenario/scenario.hpp"
+#include "io/run_id.hpp"
 #include "support/files.hpp"
 
 namespace formation::run {

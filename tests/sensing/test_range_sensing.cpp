@@ -8,10 +8,10 @@
 
 #include "formation/geometry/angle.hpp"
 #include "formation/geometry/shapes.hpp"
-#include "formation/random/stream.hpp"
 #include "formation/robot/robot_model.hpp"
-#include "formation/sensing/range_sensing.hpp"
 #include "formation/world/world.hpp"
+#include "random/stream.hpp"
+#include "sensing/range_sensing.hpp"
 
 namespace formation::sensing {
 namespace {

@@ -11,8 +11,8 @@
 
 #include "formation/geometry/angle.hpp"
 #include "formation/robot/robot_model.hpp"
-#include "formation/sensing/range_sensing.hpp"
 #include "formation/world/world.hpp"
+#include "sensing/range_sensing.hpp"
 #include "support/random_star.hpp"
 
 namespace formation::sensing {

@@ -4,7 +4,7 @@
 #include <random>
 #include <vector>
 
-#include "formation/world/disc_index.hpp"
+#include "world/disc_index.hpp"
 
 namespace formation::world {
 namespace {

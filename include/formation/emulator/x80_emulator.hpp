@@ -28,9 +28,7 @@
 #include "formation/hardware/transport.hpp"
 #include "formation/hardware/x80_physics.hpp"
 #include "formation/hardware/x80_protocol.hpp"
-#include "formation/random/stream.hpp"
 #include "formation/robot/robot_model.hpp"
-#include "formation/sensing/range_sensing.hpp"
 #include "formation/world/world.hpp"
 
 namespace formation::emulator {
@@ -51,61 +49,12 @@ struct BoardOptions {
   double top_wheel_speed_mps = x80::kTopWheelSpeedMps;  ///< set points beyond it are clipped
 };
 
-/// One emulated robot and its board. Not thread-safe; time is whatever the
-/// caller says (seconds, non-decreasing), so it runs as well in a test as
-/// against the clock.
-class X80Board {
- public:
-  X80Board(std::shared_ptr<const world::World> world, const geometry::Pose2& start, BoardOptions options = {});
-
-  /// A frame from the host at time now; replies go to out.
-  void receive(const x80::Frame& frame, double now, std::vector<x80::Frame>& out);
-  /// Moves the robot on to now and appends the feedback due. `others` are
-  /// the other robots' footprints: obstacles to this one and to its sensors.
-  void advance(double now, std::vector<x80::Frame>& out, std::span<const geometry::Circle> others = {});
-
-  const geometry::Pose2& pose() const { return pose_; }
-  double radius() const { return model_.radius_m; }
-  /// The wheels' forward speeds [m/s] now.
-  x80::WheelSpeeds wheels() const { return {wheel_[0], wheel_[1]}; }
-  bool moving() const { return wheel_[0] != 0.0 || wheel_[1] != 0.0; }
-
-  struct Stats {
-    std::uint64_t frames = 0;          ///< frames taken from the host
-    std::uint64_t ignored = 0;         ///< unknown, malformed or not for the board
-    std::uint64_t watchdog_trips = 0;  ///< times the host fell silent
-    std::uint64_t stalls = 0;          ///< physics steps the footprint was blocked
-  };
-  const Stats& stats() const { return stats_; }
-
- private:
-  void apply(const x80::Command& c);
-  void set_wheel(x80::Wheel w, double forward_mps);
-  void step(double dt, std::span<const geometry::Circle> others);
-  void emit(std::vector<x80::Frame>& out, std::span<const geometry::Circle> others);
-
-  std::shared_ptr<const world::World> world_;
-  robot::RobotModel model_;
-  BoardOptions options_;
-  geometry::Pose2 pose_;
-  double now_ = 0.0;
-  double last_heard_ = 0.0;
-  double next_feedback_ = 0.0;
-  bool heard_ = false;
-  bool watchdog_tripped_ = false;
-  double wheel_[2] = {0.0, 0.0};  // forward speed [m/s], left and right
-  std::int8_t polarity_[2] = {1, 1};
-  double travel_ticks_[2] = {0.0, 0.0};  // not yet counted fractions of a tick
-  std::uint16_t count_[2] = {0, 0};      // the encoder counters
-  double speed_ticks_[2] = {0.0, 0.0};
-  bool stream_motor_ = false;
-  bool stream_custom_ = false;
-  bool stream_sensor_ = false;
-  random::Stream noise_;
-  sensing::SensorRig rig_;  // culls for other X80s
-  sensing::SensingScratch scratch_;
-  std::vector<sensing::RangeReading> readings_;
-  Stats stats_;
+/// What a board has counted.
+struct BoardStats {
+  std::uint64_t frames = 0;          ///< frames taken from the host
+  std::uint64_t ignored = 0;         ///< unknown, malformed or not for the board
+  std::uint64_t watchdog_trips = 0;  ///< times the host fell silent
+  std::uint64_t stalls = 0;          ///< physics steps the footprint was blocked
 };
 
 /// Faults put on a link for tests: each datagram is lost, corrupted (one
@@ -120,27 +69,6 @@ struct FaultOptions {
   double reorder_delay_s = 0.03;  ///< a reordered one, this much later still
   std::uint64_t seed = 1;
   bool any() const { return loss > 0 || corrupt > 0 || duplicate > 0 || reorder > 0 || delay_s > 0; }
-};
-
-/// One direction of a link with faults on it.
-class FaultyChannel {
- public:
-  FaultyChannel(const FaultOptions& options, std::uint64_t stream);
-  /// A datagram sent at now.
-  void offer(std::vector<std::uint8_t> datagram, double now);
-  /// The next datagram due by now, if any.
-  std::optional<std::vector<std::uint8_t>> due(double now);
-
- private:
-  struct Pending {
-    double at;
-    std::uint64_t order;
-    std::vector<std::uint8_t> bytes;
-  };
-  FaultOptions options_;
-  random::Stream rng_;
-  std::vector<Pending> pending_;
-  std::uint64_t sent_ = 0;
 };
 
 /// A robot the emulator plays.
@@ -183,7 +111,7 @@ class Emulator {
   struct Snapshot {
     geometry::Pose2 pose;
     x80::WheelSpeeds wheels;
-    X80Board::Stats board;
+    BoardStats board;
     x80::StreamDecoder::Stats link;
     std::uint64_t foreign = 0;  ///< datagrams from others than the host it answers, dropped
   };

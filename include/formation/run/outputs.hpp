@@ -12,6 +12,7 @@
 #include "formation/io/file_error.hpp"
 #include "formation/render/final_image.hpp"
 #include "formation/run/progress.hpp"
+#include "formation/scenario/scenario.hpp"
 #include "formation/sim/recording.hpp"
 #include "formation/world/world.hpp"
 
@@ -48,6 +49,21 @@ inline constexpr std::size_t kMostRobotsWithBeams = 200;
 void write_outputs(const world::World& world, const sim::Recording& rec, const std::string& title,
                    const std::filesystem::path& dir, const OutputOptions& opt, std::vector<std::string>& written,
                    std::vector<std::string>& notes, Progress* progress = nullptr);
+
+/// A run as its directory keeps it, read back to be drawn again.
+struct FinishedRun {
+  scenario::Scenario scenario;  ///< its scenario.yaml
+  world::World world;
+  sim::Recording recording;  ///< its robots, and its frames from trajectory.csv
+};
+
+/// Reads the complete run in dir (what `formation render` draws): its
+/// scenario.yaml, and its trajectory.csv into a recording of the robots as
+/// the run had them (names, roles, models, goals). Throws io::FileError
+/// when dir holds no complete run, or one run's files mixed with
+/// another's (io::check_one_complete_run), or a trajectory that cannot be
+/// read; scenario::ScenarioError for a scenario that cannot.
+FinishedRun read_run(const std::filesystem::path& dir);
 
 /// Removes from dir what an earlier run wrote there, so that a run into a
 /// used directory leaves none of the earlier run's files beside its own:
