@@ -72,7 +72,7 @@ endfunction()
 
 formation_layer(geometry)
 formation_layer(random)
-formation_layer(world DEPS formation::geometry formation::random PkgConfig::CAIRO)
+formation_layer(world DEPS formation::geometry formation::random PkgConfig::CAIRO fmt::fmt)
 formation_layer(robot DEPS formation::geometry)
 formation_layer(sensing DEPS formation::world formation::robot formation::random)
 formation_layer(control DEPS formation::geometry fmt::fmt)

@@ -176,7 +176,7 @@ void Simulation::step() {
       Scratch& s = scratch_[static_cast<std::size_t>(slot)];
       for (std::size_t k = b; k < e; ++k) {
         const std::size_t id = order[k].id;
-        if (active(id)) plant_->sense(id, readings_span(id), slot);
+        sense_robot(id, slot);
         decide_robot(id, s);
       }
     });
@@ -192,10 +192,13 @@ void Simulation::sense_all() {
   const std::span<const world::DiscIndex::Entry> order = index_->entries();
   pool_->for_chunks(order.size(), kGrain, [this, order](std::size_t b, std::size_t e, int slot) {
     for (std::size_t k = b; k < e; ++k) {
-      const std::size_t id = order[k].id;
-      if (active(id)) plant_->sense(id, readings_span(id), slot);
+      sense_robot(order[k].id, slot);
     }
   });
+}
+
+void Simulation::sense_robot(std::size_t id, int slot) {
+  if (active(id)) plant_->sense(id, readings_span(id), slot);
 }
 
 bool Simulation::active(std::size_t id) const {

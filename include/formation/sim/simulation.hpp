@@ -188,6 +188,8 @@ class Simulation {
     return std::span<robot::RangeReading>(readings_).subspan(reading_offset_[id], model(id).sensors.size());
   }
   void sense_all();
+  /// Robot id's readings from the plant, if it is active, by worker slot.
+  void sense_robot(std::size_t id, int slot);
   void decide_robot(std::size_t id, Scratch& s);
   bool active(std::size_t id) const;
   void act();
