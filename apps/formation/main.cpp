@@ -13,6 +13,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -22,6 +23,7 @@
 #include "formation/formation/param_table.hpp"
 #include "formation/hardware/x80_plant.hpp"
 #include "formation/io/atomic_file.hpp"
+#include "formation/io/file_error.hpp"
 #include "formation/io/text.hpp"
 #include "formation/progress_settings.hpp"
 #include "formation/render/final_image.hpp"
@@ -36,6 +38,7 @@
 #include "formation/stop_on_signal.hpp"
 #include "formation/sweep_command.hpp"
 #include "formation/usage_error.hpp"
+#include "formation/world/occupancy_map.hpp"
 #include "formation/x80_commands.hpp"
 
 namespace fs = std::filesystem;

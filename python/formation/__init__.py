@@ -40,11 +40,16 @@ from ._core import (  # noqa: E402
     sweep,
 )
 
+# The name a run's file errors had before they became FileError; kept so
+# that `except formation.RunError` still catches them.
+RunError = FileError
+
 __all__ = [
     "FileError",
     "FormationTarget",
     "MapError",
     "Observation",
+    "RunError",
     "Scenario",
     "ScenarioError",
     "Sensor",

@@ -180,11 +180,7 @@ std::optional<Polygon> try_make_polygon(std::vector<Vec2> vertices) {
   return Polygon(std::move(vertices));
 }
 
-Polygon rect_polygon(const Rect& r) {
-  auto p = try_make_polygon({r.min, {r.max.x, r.min.y}, r.max, {r.min.x, r.max.y}});
-  // A Rect with min < max always makes a valid polygon; callers validate the rect.
-  return p ? *p : Polygon{};
-}
+Polygon rect_polygon(const Rect& r) { return make_polygon({r.min, {r.max.x, r.min.y}, r.max, {r.min.x, r.max.y}}); }
 
 Vec2 closest_point(const Segment& s, Vec2 p) {
   const Vec2 d = s.b - s.a;

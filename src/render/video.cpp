@@ -7,13 +7,13 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cassert>
 #include <cerrno>
 #include <cmath>
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <sstream>
+#include <stdexcept>
 #include <vector>
 
 namespace formation::render {
@@ -56,7 +56,13 @@ VideoEncoder::VideoEncoder(const std::string& ffmpeg, const std::string& path, d
 
 // Not finished (an error elsewhere, an exception): ffmpeg is waited for and
 // what it wrote is dropped with file_, never put in place.
-VideoEncoder::~VideoEncoder() { stop_ffmpeg(); }
+VideoEncoder::~VideoEncoder() {
+  try {
+    stop_ffmpeg();
+  } catch (...) {
+    // Only the reason's allocation can throw, after ffmpeg was waited for.
+  }
+}
 
 void VideoEncoder::fail(const std::string& why) const {
   throw io::FileError("cannot write video '" + path_ + "': " + why);
@@ -210,7 +216,7 @@ void GifEncoder::fail_gif(int gif_error) const {
 }
 
 void GifEncoder::add_frame(const PixelBuffer& frame) {
-  assert(gif_ != nullptr);
+  if (gif_ == nullptr) throw std::logic_error("GifEncoder::add_frame after finish()");
   auto* gif = static_cast<GifFileType*>(gif_);
   if (width_ == 0) {
     width_ = frame.width;

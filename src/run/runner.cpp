@@ -90,33 +90,40 @@ RunResult Runner::run(sim::Simulation& sim) {
   const std::size_t with_goal = sim.goal_count();
   if (progress) progress->stage("simulating", "steps");
   const auto start = std::chrono::steady_clock::now();
-  while (!sim.done()) {
-    if (settings_.stop_requested && settings_.stop_requested()) {
-      result.end = RunEnd::interrupted;
-      sim.interrupt();
-      break;
+  try {
+    while (!sim.done()) {
+      if (settings_.stop_requested && settings_.stop_requested()) {
+        result.end = RunEnd::interrupted;
+        sim.interrupt();
+        break;
+      }
+      try {
+        sim.step();
+      } catch (const plant::LinkLost& e) {
+        // The robots are stopped; what was measured until then is written.
+        result.end = RunEnd::link_lost;
+        result.link_error = e.what();
+        sim.interrupt(true);
+        break;
+      }
+      // A full disk ends the run now (a FileError), not at max_time.
+      if (traj) traj->after_step(sim);
+      if (recorder) recorder->after_step(sim);
+      if (progress) {
+        progress->update([&] {
+          const double max_time = sim.config().max_time_s;
+          return ProgressState{sim.time(), max_time, sim.tick(),
+                               fmt::format("t {:.1f}/{:g} s, arrived {}/{}", sim.time(), max_time,
+                                           sim.metrics().arrived_count, with_goal),
+                               true};
+        });
+      }
     }
-    try {
-      sim.step();
-    } catch (const plant::LinkLost& e) {
-      // The robots are stopped; what was measured until then is written.
-      result.end = RunEnd::link_lost;
-      result.link_error = e.what();
-      sim.interrupt(true);
-      break;
-    }
-    // A full disk ends the run now (a FileError), not at max_time.
-    if (traj) traj->after_step(sim);
-    if (recorder) recorder->after_step(sim);
-    if (progress) {
-      progress->update([&] {
-        const double max_time = sim.config().max_time_s;
-        return ProgressState{
-            sim.time(), max_time, sim.tick(),
-            fmt::format("t {:.1f}/{:g} s, arrived {}/{}", sim.time(), max_time, sim.metrics().arrived_count, with_goal),
-            true};
-      });
-    }
+  } catch (...) {
+    // A file that cannot be written (a full disk) ends the run here: real
+    // robots are stopped, and that confirmed, before the error goes on.
+    sim.interrupt();
+    throw;
   }
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!writes) return result;

@@ -614,7 +614,11 @@ class Loader {
           r_.number(c["radius"], cp + ".radius", 0.0, limits_.max_coordinate_m, true, "> 0 and <= 1e6 (metres)");
       if (center && radius) s.circles.push_back({*center, *radius});
     } else if (auto rc = r_.rect(n["rect"], path + ".rect")) {
-      s.polygons.push_back(geometry::rect_polygon(*rc));
+      try {
+        s.polygons.push_back(geometry::rect_polygon(*rc));
+      } catch (const std::invalid_argument& e) {
+        r_.error(n["rect"], path + ".rect", e.what());
+      }
     }
   }
 

@@ -24,6 +24,7 @@ constexpr double kRestMargin = 0.05;
 constexpr double kRestSpreadMax = 0.1;
 
 std::vector<std::size_t> all_but(std::size_t leader, std::size_t n) {
+  assert(leader < n);
   std::vector<std::size_t> followers;
   for (std::size_t id = 0; id < n; ++id)
     if (id != leader) followers.push_back(id);
@@ -36,7 +37,7 @@ TeamCoordinator::TeamCoordinator(const formation::FormationParams& params, std::
     : team_(params, leader, all_but(leader, models.size()), poses),
       leader_sensors_(models[leader]->sensors),
       targets_(models.size()) {
-  assert(leader < models.size() && models.size() == poses.size());
+  assert(models.size() == poses.size());
   radius_.reserve(models.size());
   for (const robot::RobotModel* m : models) {
     radius_.push_back(m->radius_m);

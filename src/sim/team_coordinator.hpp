@@ -37,7 +37,7 @@ class TeamCoordinator {
 
   const formation::Team& team() const { return team_; }
   std::size_t leader() const { return team_.leader(); }
-  /// Whether `id` is one of the followers.
+  /// Whether `id` (a robot of the team) is one of the followers.
   bool follows(std::size_t id) const { return id != team_.leader(); }
 
   /// Between sensing and deciding: the leader's hits on the terrain (not
@@ -46,8 +46,8 @@ class TeamCoordinator {
   void coordinate(const TeamState& now);
   /// Follower id's target, as coordinate() set it.
   const control::FormationTarget& target(std::size_t id) const { return targets_[id]; }
-  /// What follower id is told of its team: every other member's disc, as
-  /// the thesis' central controller knew them all.
+  /// What follower id is told of its team, appended to out: every other
+  /// member's disc, as the thesis' central controller knew them all.
   void teammates(std::size_t id, std::span<const geometry::Pose2> poses, std::vector<geometry::Circle>& out) const;
 
   /// After a step, with the poses it reached at time t: the trails grow,

@@ -685,7 +685,13 @@ FamilyText family_text(const WorldEntry& world, std::uint64_t seed, const std::s
     out.map_png = png;
     y.map_image = png.string();
   }
-  out.text = scenario::to_yaml(g, y);
+  try {
+    out.text = scenario::to_yaml(g, y);
+  } catch (...) {
+    std::error_code ec;
+    if (out.map_png) fs::remove(*out.map_png, ec);
+    throw;
+  }
   return out;
 }
 

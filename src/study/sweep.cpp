@@ -13,11 +13,11 @@
 #include <deque>
 #include <exception>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <set>
-#include <sstream>
 #include <thread>
 #include <utility>
 
@@ -75,9 +75,10 @@ std::string meta_json(const Meta& m) {
 
 std::string read_whole(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  if (!in) throw io::FileError(fmt::format("cannot read '{}': {}", p.string(), std::strerror(errno)));
+  std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  if (in.bad()) throw io::FileError(fmt::format("cannot read '{}': {}", p.string(), std::strerror(errno)));
+  return text;
 }
 
 std::optional<Meta> read_meta(const fs::path& dir) {
@@ -112,6 +113,8 @@ std::string shard_text(const std::optional<Shard>& s) {
 // newline at its end, or not a row) is left out.
 std::vector<Row> read_rows(const fs::path& dir, std::size_t* torn = nullptr) {
   std::vector<Row> rows;
+  std::error_code ec;
+  if (!fs::exists(dir / kRows, ec)) return rows;  // a sweep with no run finished yet
   const std::string text = read_whole(dir / kRows);
   std::size_t bad = 0;
   std::size_t at = 0;

@@ -24,10 +24,12 @@ using geometry::Vec2;
 
 Polygon polygon(std::vector<Vec2> v) {
   for (Vec2& p : v) p = to_mm(p);
-  // A family's own shapes are simple by construction: a fault here is ours.
-  auto poly = geometry::try_make_polygon(std::move(v));
-  if (!poly) throw std::logic_error("world family: a polygon that is not simple");
-  return *poly;
+  try {
+    return geometry::make_polygon(std::move(v));
+  } catch (const std::invalid_argument& e) {
+    // A family's own shapes are simple by construction: a fault here is ours.
+    throw std::logic_error(std::string("world family: a bad polygon: ") + e.what());
+  }
 }
 
 Polygon box(double x0, double y0, double x1, double y1) { return polygon({{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}); }

@@ -210,8 +210,19 @@ void OccupancyMap::save_png(const std::string& path) const {
     }
   }
   cairo_surface_mark_dirty(s);
-  const cairo_status_t st = cairo_surface_write_to_png(s, path.c_str());
-  if (st != CAIRO_STATUS_SUCCESS) throw MapError("cannot write '" + path + "': " + cairo_status_to_string(st));
+  // Under a name of its own until whole: a failed write leaves nothing
+  // under path (the world layer has no io::AtomicFile).
+  const std::string partial = path + ".partial";
+  const cairo_status_t st = cairo_surface_write_to_png(s, partial.c_str());
+  if (st != CAIRO_STATUS_SUCCESS) {
+    std::remove(partial.c_str());
+    throw MapError("cannot write '" + path + "': " + cairo_status_to_string(st));
+  }
+  if (std::rename(partial.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    std::remove(partial.c_str());
+    throw MapError("cannot write '" + path + "': " + std::strerror(err));
+  }
 }
 
 Rect OccupancyMap::cell_rect(int col, int row) const {

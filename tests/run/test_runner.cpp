@@ -4,10 +4,14 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <nlohmann/json.hpp>
+#include <span>
 #include <string>
 #include <vector>
 
+#include "formation/plant/plant.hpp"
+#include "formation/robot/kinematics.hpp"
 #include "formation/run/runner.hpp"
 #include "formation/scenario/scenario.hpp"
 #include "io/run_id.hpp"
@@ -110,6 +114,39 @@ TEST(Runner, WritesOnlyWhatItIsAskedForAndClearsAnEarlierRunFirst) {
   EXPECT_FALSE(fs::exists(dir / "trajectory.csv"));
   EXPECT_FALSE(fs::exists(dir / "final.png"));
   EXPECT_EQ(metrics_of(dir)["run_id"], second.run_id);
+}
+
+// Robots that fail on their third step with an error that is not the
+// link's (as a full disk fails the trajectory's writer): the run stops
+// them before the error goes on to the caller.
+TEST(Runner, AnErrorInTheMiddleOfARunStopsTheRobotsBeforeItIsReported) {
+  struct Failing final : plant::Plant {
+    int acts = 0;
+    int stops = 0;
+    void sense(std::size_t, std::span<robot::RangeReading> out, int) override {
+      for (robot::RangeReading& r : out) r = {1.0, false};
+    }
+    void act(std::span<const robot::Twist> commands, double dt, const plant::Motion& motion) override {
+      if (++acts == 3) throw io::FileError("cannot write 'somewhere': No space left on device");
+      for (std::size_t id = 0; id < commands.size(); ++id) {
+        motion.poses[id] = robot::integrate_arc(motion.poses[id], commands[id], dt);
+        motion.executed[id] = commands[id];
+      }
+    }
+    void stop() noexcept override { ++stops; }
+  };
+  const scenario::Scenario scn = v_of_three();
+  auto owned = std::make_unique<Failing>();
+  Failing& plant = *owned;
+  const auto sim = scenario::make_simulation(scn, std::move(owned));
+  RunSettings settings;
+  settings.out = fresh_dir("runner_failing");
+  Runner runner(scn, settings);
+  EXPECT_THROW(runner.run(*sim), io::FileError);
+  EXPECT_EQ(plant.acts, 3);
+  EXPECT_GE(plant.stops, 1) << "the robots were left moving";
+  EXPECT_EQ(sim->stop_reason(), sim::StopReason::interrupted);
+  EXPECT_FALSE(fs::exists(settings.out / "metrics.json")) << "no run that looks complete";
 }
 
 TEST(Runner, ADirectoryThatCannotBeMadeIsAFileErrorNamingIt) {

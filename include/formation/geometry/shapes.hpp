@@ -32,6 +32,7 @@ struct Rect {
 /// Build it with make_polygon, which validates and orients.
 class Polygon {
  public:
+  /// No vertices: a placeholder to assign a made polygon to.
   Polygon() = default;
   /// Vertices, counter-clockwise, at least 3 [m].
   const std::vector<Vec2>& vertices() const { return vertices_; }
@@ -61,7 +62,8 @@ Polygon make_polygon(std::vector<Vec2> vertices);
 /// nullopt instead of an exception.
 std::optional<Polygon> try_make_polygon(std::vector<Vec2> vertices);
 
-/// The polygon of an axis-aligned rectangle, counter-clockwise.
+/// The polygon of an axis-aligned rectangle, counter-clockwise; throws
+/// std::invalid_argument as make_polygon does for one of no area.
 Polygon rect_polygon(const Rect& r);
 
 /// Signed area [m^2]: positive for counter-clockwise vertex order.

@@ -28,8 +28,8 @@ struct RunInfo {
   int threads = 1;              ///< that sensed and decided
   std::string host;             ///< the machine's hostname
   std::string start_time;       ///< UTC, ISO-8601: "2024-05-01T12:34:56Z"
-  std::string run_id;           ///< make_run_id()'s, also in the scenario.yaml copy
-  /// trajectory.csv's size and CRC-32 (run_id.hpp); none with --no-trajectory.
+  std::string run_id;           ///< 16 hex digits, also in the scenario.yaml copy
+  /// trajectory.csv's size and CRC-32 (as zlib's); none with --no-trajectory.
   std::optional<std::uint64_t> trajectory_bytes;
   std::uint32_t trajectory_crc32 = 0;
   double wall_time_s = 0.0;  ///< the run's wall-clock time [s]

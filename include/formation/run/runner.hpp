@@ -88,7 +88,9 @@ class Runner {
   /// settings.stop_requested() is true, recording it, then writes the
   /// run's files, metrics.json last. A lost robot link (plant::LinkLost)
   /// ends the run as RunEnd::link_lost with what was measured until then.
-  /// Throws io::FileError when a file cannot be written. Call once.
+  /// Throws io::FileError when a file cannot be written (real robots
+  /// stopped first), std::invalid_argument for outputs that would be
+  /// absurdly many pictures. Call once.
   RunResult run(sim::Simulation& sim);
 
   const std::string& run_id() const { return run_id_; }

@@ -77,7 +77,8 @@ SweepResult run_sweep(const SweepSpec& spec, const SweepOptions& options);
 
 /// Joins shard directories of one sweep into `out`: their rows, a summary
 /// and plots. Refuses (SweepError) directories of different specs, a run
-/// in two of them, and runs missing from all, saying which.
+/// in two of them, and runs missing from all, saying which; throws
+/// io::FileError for a file that cannot be read or written.
 SweepResult merge_sweeps(const std::vector<std::filesystem::path>& dirs, const std::filesystem::path& out);
 
 }  // namespace formation::study
