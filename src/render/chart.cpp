@@ -921,9 +921,9 @@ void write_plot(const Plot& plot, const std::string& path, PlotFormat format, co
       std::string("cannot write ") + (format == PlotFormat::png ? "PNG" : "SVG") + " plot '" + path + "': ";
   if (opt.width_px < kMinPlotWidthPx || opt.width_px > kMaxSidePx || opt.height_px < kMinPlotHeightPx ||
       opt.height_px > kMaxSidePx) {
-    throw io::FileError(what + "the size must be in [" + std::to_string(kMinPlotWidthPx) + ", " +
-                        std::to_string(kMaxSidePx) + "] x [" + std::to_string(kMinPlotHeightPx) + ", " +
-                        std::to_string(kMaxSidePx) + "] pixels");
+    throw std::invalid_argument(what + "the size must be in [" + std::to_string(kMinPlotWidthPx) + ", " +
+                                std::to_string(kMaxSidePx) + "] x [" + std::to_string(kMinPlotHeightPx) + ", " +
+                                std::to_string(kMaxSidePx) + "] pixels");
   }
   const Measure m;
   check_cairo(m.status(), what);

@@ -101,7 +101,7 @@ struct PlotFrame {
 PlotFrame plot_frame(const Plot& plot, const PlotOptions& opt = {});
 
 /// Draws one plot to a file at path; throws io::FileError naming the path on
-/// failure.
+/// failure, std::invalid_argument for a size out of range.
 void write_plot(const Plot& plot, const std::string& path, PlotFormat format, const PlotOptions& opt = {});
 
 }  // namespace formation::render

@@ -515,32 +515,28 @@ std::optional<ImageFormat> format_from_extension(const std::string& path) {
 
 namespace {
 
-// What is wrong with the options, empty when nothing is.
-std::string bad_options(const Scene& scene, const ImageOptions& opt) {
+// Refuses options out of range: std::invalid_argument, `what` first.
+void check_options(const Scene& scene, const ImageOptions& opt, const std::string& what) {
   assert(scene.world != nullptr);
-  if (scene.world == nullptr) return "the scene has no world";
+  const auto refuse = [&](const std::string& why) { throw std::invalid_argument(what + why); };
+  if (scene.world == nullptr) refuse("the scene has no world");
   if (opt.width_px < 1 || opt.width_px > kMaxSidePx || opt.max_height_px < 1 || opt.max_height_px > kMaxSidePx) {
-    return "image width and height must be in [1, " + std::to_string(kMaxSidePx) + "] pixels";
+    refuse("image width and height must be in [1, " + std::to_string(kMaxSidePx) + "] pixels");
   }
-  if (!std::isfinite(opt.margin_m) || opt.margin_m < 0.0) return "the margin must be finite and >= 0";
+  if (!std::isfinite(opt.margin_m) || opt.margin_m < 0.0) refuse("the margin must be finite and >= 0");
   if (opt.view_box && !(opt.view_box->min.x < opt.view_box->max.x && opt.view_box->min.y < opt.view_box->max.y)) {
-    return "the view box must have min below max";
+    refuse("the view box must have min below max");
   }
-  return {};
 }
 
-// Cairo's reason for st, empty on success.
-std::string cairo_failure(cairo_status_t st) { return st == CAIRO_STATUS_SUCCESS ? "" : cairo_status_to_string(st); }
-
 // Draws onto a fresh surface of the view's size and checks cairo's sticky
-// error status once afterwards; returns cairo's reason on failure, empty on
-// success (each caller says what it was drawing).
-std::string draw_on(cairo_surface_t* surface, const Scene& scene, const View& v, const Layers& layers) {
-  if (std::string why = cairo_failure(cairo_surface_status(surface)); !why.empty()) return why;
+// error status once afterwards; each caller says what a failure means.
+cairo_status_t draw_on(cairo_surface_t* surface, const Scene& scene, const View& v, const Layers& layers) {
+  if (const cairo_status_t st = cairo_surface_status(surface); st != CAIRO_STATUS_SUCCESS) return st;
   const ContextPtr cr(cairo_create(surface));
-  if (std::string why = cairo_failure(cairo_status(cr.get())); !why.empty()) return why;
+  if (const cairo_status_t st = cairo_status(cr.get()); st != CAIRO_STATUS_SUCCESS) return st;
   draw_scene(cr.get(), scene, v, layers);
-  return cairo_failure(cairo_status(cr.get()));
+  return cairo_status(cr.get());
 }
 
 }  // namespace
@@ -548,20 +544,20 @@ std::string draw_on(cairo_surface_t* surface, const Scene& scene, const View& v,
 void write_image(const Scene& scene, const std::string& path, ImageFormat format, const ImageOptions& opt) {
   const char* kind = format == ImageFormat::png ? "PNG" : format == ImageFormat::svg ? "SVG" : "PDF";
   const std::string what = std::string("cannot write ") + kind + " image '" + path + "': ";
-  if (std::string bad = bad_options(scene, opt); !bad.empty()) throw std::invalid_argument(what + bad);
+  check_options(scene, opt, what);
   const View v = make_view(scene, opt);
   io::AtomicFile file(path);
   // A failed write shows as cairo's WRITE_ERROR; the file says why.
-  const auto check = [&](const std::string& why) {
-    if (why.empty()) return;
+  const auto check = [&](cairo_status_t st) {
+    if (st == CAIRO_STATUS_SUCCESS) return;
     file.check();
-    throw io::FileError(what + why);
+    throw io::FileError(what + cairo_status_to_string(st));
   };
   if (format == ImageFormat::png) {
     const SurfacePtr surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, v.width_px, v.height_px));
     check(draw_on(surface.get(), scene, v, opt.layers));
     cairo_surface_flush(surface.get());
-    check(cairo_failure(cairo_surface_write_to_png_stream(surface.get(), detail::write_to_atomic_file, &file)));
+    check(cairo_surface_write_to_png_stream(surface.get(), detail::write_to_atomic_file, &file));
   } else {
     // Vector surfaces: one point per pixel of the PNG, written when finished.
     const SurfacePtr surface(
@@ -570,19 +566,17 @@ void write_image(const Scene& scene, const std::string& path, ImageFormat format
             : cairo_pdf_surface_create_for_stream(detail::write_to_atomic_file, &file, v.width_px, v.height_px));
     check(draw_on(surface.get(), scene, v, opt.layers));
     cairo_surface_finish(surface.get());
-    check(cairo_failure(cairo_surface_status(surface.get())));
+    check(cairo_surface_status(surface.get()));
   }
   file.commit();
 }
 
 void draw_pixels(const Scene& scene, const ImageOptions& opt, PixelBuffer& out) {
-  if (std::string bad = bad_options(scene, opt); !bad.empty()) {
-    throw std::invalid_argument("cannot draw the picture: " + bad);
-  }
+  check_options(scene, opt, "cannot draw the picture: ");
   const View v = make_view(scene, opt);
   const SurfacePtr surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, v.width_px, v.height_px));
-  if (std::string why = draw_on(surface.get(), scene, v, opt.layers); !why.empty()) {
-    throw std::runtime_error("cannot draw the picture: " + why);
+  if (const cairo_status_t st = draw_on(surface.get(), scene, v, opt.layers); st != CAIRO_STATUS_SUCCESS) {
+    throw std::runtime_error(std::string("cannot draw the picture: ") + cairo_status_to_string(st));
   }
   cairo_surface_flush(surface.get());
   out.width = v.width_px;

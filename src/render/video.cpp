@@ -50,19 +50,13 @@ bool write_all(int fd, const unsigned char* data, std::size_t n) {
 
 VideoEncoder::VideoEncoder(const std::string& ffmpeg, const std::string& path, double fps)
     : ffmpeg_(ffmpeg), path_(path), fps_(fps) {
-  if (!(fps_ > 0.0)) fail("frames per second must be > 0");
+  if (!(fps_ > 0.0)) throw std::invalid_argument("cannot write video '" + path + "': frames per second must be > 0");
   file_ = std::make_unique<io::AtomicFile>(path);
 }
 
 // Not finished (an error elsewhere, an exception): ffmpeg is waited for and
 // what it wrote is dropped with file_, never put in place.
-VideoEncoder::~VideoEncoder() {
-  try {
-    stop_ffmpeg();
-  } catch (...) {
-    // Only the reason's allocation can throw, after ffmpeg was waited for.
-  }
-}
+VideoEncoder::~VideoEncoder() { stop_ffmpeg(); }
 
 void VideoEncoder::fail(const std::string& why) const {
   throw io::FileError("cannot write video '" + path_ + "': " + why);
@@ -139,7 +133,7 @@ void VideoEncoder::add_frame(const PixelBuffer& frame) {
   }
 }
 
-std::string VideoEncoder::stop_ffmpeg() {
+void VideoEncoder::stop_ffmpeg() noexcept {
   if (fd_ >= 0) {
     close(fd_);
     fd_ = -1;
@@ -149,16 +143,16 @@ std::string VideoEncoder::stop_ffmpeg() {
     while (waitpid(child_, &status, 0) < 0 && errno == EINTR) {
     }
     child_ = -1;
-    if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
-      return "ffmpeg failed (exit status " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")";
-    }
-    return {};
+    status_ = status;
   }
-  return width_ == 0 ? "no frames" : "";
 }
 
 void VideoEncoder::finish() {
-  if (std::string why = stop_ffmpeg(); !why.empty()) fail(why);
+  stop_ffmpeg();
+  if (width_ == 0) fail("no frames");
+  if (!(WIFEXITED(status_) && WEXITSTATUS(status_) == 0)) {
+    fail("ffmpeg failed (exit status " + std::to_string(WIFEXITED(status_) ? WEXITSTATUS(status_) : -1) + ")");
+  }
   // ffmpeg wrote the temporary by name; ours is the same file, flushed and
   // renamed here. Dropped on an error, it is removed with this encoder.
   file_->commit();

@@ -37,9 +37,8 @@ class VideoEncoder {
  private:
   [[noreturn]] void fail(const std::string& why) const;
   void start(int width, int height);
-  /// Closes ffmpeg's input and waits for it to end; returns what went wrong
-  /// (a failing exit status, no frames), empty when nothing did.
-  std::string stop_ffmpeg();
+  /// Closes ffmpeg's input and waits for it to end, keeping its wait status.
+  void stop_ffmpeg() noexcept;
 
   std::string ffmpeg_;
   std::string path_;
@@ -49,6 +48,7 @@ class VideoEncoder {
   int height_ = 0;
   int fd_ = -1;
   pid_t child_ = -1;
+  int status_ = -1;  // ffmpeg's wait status once it ended; -1: it never ran
 };
 
 /// Writes an animated GIF (looping) with a fixed palette: a 6x6x6 colour

@@ -339,7 +339,7 @@ TEST(render_plots, WritingWhereNoFileCanBeMadeNamesThePath) {
   const std::string svg_err =
       ::formation::testing::thrown<io::FileError>([&] { write_plot(plot, svg_path, PlotFormat::svg); });
   EXPECT_NE(svg_err.find(svg_path), std::string::npos) << svg_err;
-  const std::string size_err = ::formation::testing::thrown<io::FileError>([&] {
+  const std::string size_err = ::formation::testing::thrown<std::invalid_argument>([&] {
     write_plot(plot, temp_path("plots_tiny.png"), PlotFormat::png, {10, 10});
   });
   EXPECT_NE(size_err.find("plots_tiny.png"), std::string::npos) << size_err;
