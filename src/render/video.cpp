@@ -271,7 +271,7 @@ int GifEncoder::close_gif() {
 void GifEncoder::finish() {
   if (const int err = close_gif(); err != 0) fail_gif(err);
   if (width_ == 0) fail("no frames");
-  file_->check();
+  // A write giflib failed shows here: commit() throws the file's reason first.
   file_->commit();
 }
 
